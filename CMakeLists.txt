@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(fictio VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_package(TBB REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(doctest REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+
+add_compile_options(-Wall -Wextra)
+
+# core: the physics, no I/O
+add_library(fictio_core STATIC
+  core/fractions/sphere_fraction.cpp
+  core/drag/drag_law.cpp
+  core/fpm/fpm.cpp
+  core/gas/pressure_solver.cpp
+  core/gas/simple.cpp
+  core/step/simulation.cpp
+)
+target_include_directories(fictio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fictio_core PUBLIC TBB::tbb Eigen3::Eigen)
+
+# io: scenes, VTK, summaries
+add_library(fictio_io STATIC
+  io/scene.cpp
+  io/vtk_writer.cpp
+  io/summary.cpp
+)
+target_link_libraries(fictio_io PUBLIC fictio_core tomlplusplus::tomlplusplus
+  VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+
+# app: the fictio command line
+add_executable(fictio app/main.cpp app/run.cpp app/sweep.cpp)
+target_link_libraries(fictio PRIVATE fictio_io CLI11::CLI11)
+
+enable_testing()
+add_subdirectory(tests)

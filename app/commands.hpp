@@ -1,0 +1,34 @@
+// The fictio subcommands; main.cpp only parses flags.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "core/step/simulation.hpp"
+#include "io/scene.hpp"
+
+namespace fictio::app {
+
+struct RunOptions {
+  std::string out_dir;
+  int threads = 1;
+  bool quiet = false;
+};
+
+// Runs one loaded scene into out_dir (created); writes fields, summary.json, history.csv.
+RunResult run_scene(const io::Scene& scene, const RunOptions& options);
+
+struct SweepOptions {
+  std::string scene_path;
+  std::vector<std::string> sets;     // fixed overrides for every member
+  std::vector<std::string> varies;   // key=v1,v2,...
+  int repeats = 1;
+  int threads = 1;
+  int jobs = 0;                      // concurrent members (0: as many as threads)
+  std::string out_dir;
+  bool quiet = false;
+};
+int run_sweep(const SweepOptions& options);  // exit status
+
+std::string default_out_dir(const std::string& scene_path);
+
+}  // namespace fictio::app

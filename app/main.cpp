@@ -1,0 +1,80 @@
+// fictio: command line. Parses flags (CLI11), loads the scene, hands over to app/commands.
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "io/summary.hpp"
+
+using namespace fictio;
+
+int main(int argc, char** argv) {
+  CLI::App cli{"fictio: DEM-CFD with the fictitious particle method"};
+  cli.require_subcommand(1);
+  const int hw = int(tbb::info::default_concurrency());
+
+  std::string scene_path, out_dir;
+  std::vector<std::string> sets, varies;
+  int threads = hw, repeats = 1, jobs = 0;
+  bool quiet = false;
+  auto threads_check = CLI::Range(1, 1024);
+
+  auto* run = cli.add_subcommand("run", "run a scene");
+  run->add_option("scene", scene_path, "scene file (TOML)")->required();
+  run->add_option("--set", sets, "override a scene key: key=value (repeatable)");
+  run->add_option("--threads", threads, "worker threads")->check(threads_check);
+  run->add_option("--out", out_dir, "output folder (default runs/<scene name>)");
+  run->add_flag("--quiet", quiet, "no progress output");
+
+  auto* check = cli.add_subcommand("check", "validate a scene and print its resolved parameters");
+  check->add_option("scene", scene_path, "scene file (TOML)")->required();
+  check->add_option("--set", sets, "override a scene key: key=value (repeatable)");
+
+  auto* sweep = cli.add_subcommand("sweep", "run the Cartesian product of varied keys");
+  sweep->add_option("scene", scene_path, "scene file (TOML)")->required();
+  sweep->add_option("--vary", varies, "key=v1,v2,... (repeatable)")->required();
+  sweep->add_option("--set", sets, "override a scene key for every member (repeatable)");
+  sweep->add_option("--repeats", repeats, "runs per member")->check(CLI::Range(1, 1000));
+  sweep->add_option("--threads", threads, "thread budget shared by the members")->check(threads_check);
+  sweep->add_option("--jobs", jobs, "members run at once (default: one per thread)")->check(CLI::Range(0, 1024));
+  sweep->add_option("--out", out_dir, "output folder (default runs/<scene name>_sweep)");
+  sweep->add_flag("--quiet", quiet, "no progress output");
+
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = cli.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+
+  try {
+    if (*check) {
+      const io::Scene scene = io::load_scene(scene_path, sets);
+      std::cout << io::describe_scene(scene);
+      return 0;
+    }
+    if (*run) {
+      const io::Scene scene = io::load_scene(scene_path, sets);
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+      app::RunOptions opt{out_dir.empty() ? app::default_out_dir(scene_path) : out_dir, threads, quiet};
+      const RunResult r = app::run_scene(scene, opt);
+      return r.trouble.empty() ? 0 : 3;
+    }
+    if (*sweep) {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+      app::SweepOptions opt{scene_path, sets, varies, repeats, threads, jobs,
+                            out_dir.empty() ? app::default_out_dir(scene_path) + "_sweep" : out_dir, quiet};
+      return app::run_sweep(opt);
+    }
+  } catch (const io::SceneError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

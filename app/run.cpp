@@ -1,0 +1,77 @@
+// `fictio run`: one scene, its fields, summary.json and history.csv.
+#include <tbb/task_arena.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "app/commands.hpp"
+#include "io/summary.hpp"
+#include "io/vtk_writer.hpp"
+
+namespace fictio::app {
+
+std::string default_out_dir(const std::string& scene_path) {
+  return "runs/" + std::filesystem::path(scene_path).stem().string();
+}
+
+RunResult run_scene(const io::Scene& scene, const RunOptions& options) {
+  std::filesystem::create_directories(options.out_dir);
+  io::PvdSeries series(options.out_dir, "fields");
+  std::string pvd;
+  auto on_output = [&](const Simulation& sim, int step, double time_s, const std::string& label) {
+    const std::string file = io::write_gas_fields(sim, options.out_dir, label);
+    series.add(sim.config().gas.transient ? time_s : double(step), file);
+    pvd = "fields.pvd";
+  };
+
+  const bool tty = isatty(fileno(stderr));
+  auto last_print = std::chrono::steady_clock::now();
+  const auto start = last_print;
+  auto on_progress = [&](const Progress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    const double since = std::chrono::duration<double>(now - last_print).count();
+    if (since < (tty ? 0.2 : 5.0) && p.step != 1) return;
+    last_print = now;
+    const double elapsed = std::chrono::duration<double>(now - start).count();
+    char line[256];
+    if (p.end_time_s > 0.0 && scene.config.gas.transient) {
+      const double eta = p.time_s > 0 ? elapsed * (p.end_time_s - p.time_s) / p.time_s : 0.0;
+      std::snprintf(line, sizeof line, "t = %.4g / %.4g s  step %d  %.1f steps/s  residual %.2e  ETA %.0f s",
+                    p.time_s, p.end_time_s, p.step, p.step / std::max(elapsed, 1e-9), p.residual, eta);
+    } else {
+      std::snprintf(line, sizeof line, "iteration %d / %d  %.1f it/s  residual %.2e  monitor %.6g",
+                    p.step, p.max_steps, p.step / std::max(elapsed, 1e-9), p.residual, p.monitor);
+    }
+    if (tty) std::fprintf(stderr, "\r%-100s", line);
+    else std::fprintf(stderr, "%s\n", line);
+  };
+
+  RunResult result;
+  tbb::task_arena arena(options.threads);
+  arena.execute([&] {
+    Simulation sim(scene.config);
+    result = sim.run(on_output, options.quiet ? Simulation::ProgressHook{} : Simulation::ProgressHook(on_progress));
+  });
+  if (!options.quiet && tty) std::fprintf(stderr, "\n");
+
+  io::RunInfo info{options.threads, scene.path, pvd};
+  io::write_summary(options.out_dir, scene, result, info);
+  if (!result.trouble.empty()) {
+    std::cerr << "error: " << result.trouble << "\n  last good state: " << options.out_dir
+              << "/fields_last_good.vti; summary: " << options.out_dir << "/summary.json\n";
+  } else if (!options.quiet) {
+    std::cerr << (result.converged ? "converged" : "not converged") << " after " << result.steps
+              << " steps in " << result.wall_time_s << " s";
+    for (std::size_t s = 0; s < result.spheres.size(); ++s)
+      std::cerr << "; sphere " << s << " F = (" << result.spheres[s].fluid_force_N[0] << ", "
+                << result.spheres[s].fluid_force_N[1] << ", " << result.spheres[s].fluid_force_N[2]
+                << ") N";
+    std::cerr << "\n  output: " << options.out_dir << "/summary.json\n";
+  }
+  return result;
+}
+
+}  // namespace fictio::app

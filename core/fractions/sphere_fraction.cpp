@@ -1,0 +1,62 @@
+#include "core/fractions/sphere_fraction.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace fictio {
+
+SphereCells sphere_cells(const Grid& grid, const SphereShape& sphere, int subdivisions) {
+  if (subdivisions < 1) throw std::invalid_argument("sphere_cells: subdivisions must be >= 1");
+  const double h = grid.cell_size_m, r = sphere.radius_m, r2 = r * r;
+  std::array<int, 3> lo{}, hi{};
+  for (int d = 0; d < 3; ++d) {
+    lo[d] = std::max(0, int(std::floor((sphere.centre_m[d] - r - grid.origin_m[d]) / h)));
+    hi[d] = std::min(grid.n[d] - 1, int(std::floor((sphere.centre_m[d] + r - grid.origin_m[d]) / h)));
+  }
+  SphereCells out;
+  const int n = subdivisions;
+  const double sub = h / n, inv_n3 = 1.0 / (double(n) * n * n);
+  for (int k = lo[2]; k <= hi[2]; ++k)
+    for (int j = lo[1]; j <= hi[1]; ++j)
+      for (int i = lo[0]; i <= hi[0]; ++i) {
+        const Vec3 c0{grid.origin_m[0] + i * h, grid.origin_m[1] + j * h, grid.origin_m[2] + k * h};
+        // nearest and farthest point of the cell box from the centre
+        double near2 = 0.0, far2 = 0.0;
+        for (int d = 0; d < 3; ++d) {
+          const double a = c0[d] - sphere.centre_m[d], b = a + h;
+          const double nd = (a > 0.0) ? a : (b < 0.0 ? b : 0.0);
+          const double fd = std::max(std::abs(a), std::abs(b));
+          near2 += nd * nd;
+          far2 += fd * fd;
+        }
+        if (near2 >= r2) continue;  // box does not meet the sphere
+        double fraction = 1.0;      // all 8 corners inside
+        if (far2 > r2) {
+          int inside = 0;
+          for (int c = 0; c < n; ++c) {
+            const double z = c0[2] + (c + 0.5) * sub - sphere.centre_m[2];
+            for (int b = 0; b < n; ++b) {
+              const double y = c0[1] + (b + 0.5) * sub - sphere.centre_m[1];
+              const double yz2 = y * y + z * z;
+              for (int a = 0; a < n; ++a) {
+                const double x = c0[0] + (a + 0.5) * sub - sphere.centre_m[0];
+                inside += (x * x + yz2 < r2);
+              }
+            }
+          }
+          fraction = inside * inv_n3;
+        }
+        if (fraction > 0.0) {
+          out.cell.push_back(std::uint32_t(grid.cell(i, j, k)));
+          out.fraction.push_back(fraction);
+        }
+      }
+  return out;
+}
+
+void add_sphere_fraction(const SphereCells& cells, Field& alpha_s) {
+  for (std::size_t m = 0; m < cells.size(); ++m) alpha_s[cells.cell[m]] += cells.fraction[m];
+}
+
+}  // namespace fictio

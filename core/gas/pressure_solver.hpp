@@ -1,0 +1,44 @@
+// Pressure-correction solve of SIMPLE(C):  Σ_f c_f (p'_P − p'_nb) = −ṁ_P
+// c_f = ρ ε_f A d_f lives on faces (0 on walls and the inlet); outlet faces couple to p' = 0
+// (Dirichlet), so the matrix is symmetric positive definite.
+// Backends:
+//   Pcg      matrix-free conjugate gradients, Jacobi preconditioner, TBB-parallel and
+//            deterministic (fixed-grain reductions): no matrix is stored.
+//   EigenCg  Eigen::ConjugateGradient with IncompleteCholesky on an assembled SparseMatrix.
+#pragma once
+#include <array>
+#include <string_view>
+
+#include "core/grid/grid.hpp"
+
+namespace fictio {
+
+enum class PressureSolverKind { Pcg, EigenCg };
+PressureSolverKind pressure_solver_from_name(std::string_view name);  // throws
+
+struct PressureSystem {
+  const Grid& grid;
+  const std::array<Field, 3>& coef;  // c_f per face direction
+};
+
+struct LinearSolveReport {
+  int iterations = 0;
+  double relative_residual = 0.0;
+};
+
+class PressureSolver {
+ public:
+  PressureSolver(PressureSolverKind kind, std::size_t cells);
+  // Solves A x = b to ‖r‖ ≤ rel_tol ‖b‖; x holds the initial guess on entry.
+  LinearSolveReport solve(const PressureSystem& sys, const Field& rhs, Field& x, double rel_tol,
+                          int max_iterations);
+
+ private:
+  PressureSolverKind kind_;
+  Field r_, z_, s_, q_;  // PCG work vectors (Pcg only)
+};
+
+// y = A x (matrix-free); exposed for tests.
+void apply_pressure_operator(const PressureSystem& sys, const Field& x, Field& y);
+
+}  // namespace fictio

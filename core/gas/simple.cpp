@@ -1,0 +1,332 @@
+#include "core/gas/simple.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+#include <tbb/partitioner.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace fictio {
+
+namespace {
+
+using Index = std::array<int, 3>;
+
+Index unit(int d) {
+  Index e{0, 0, 0};
+  e[d] = 1;
+  return e;
+}
+Index add(Index a, const Index& b, int s = 1) {
+  for (int m = 0; m < 3; ++m) a[m] += s * b[m];
+  return a;
+}
+std::size_t cell_of(const Grid& g, const Index& c) { return g.cell(c[0], c[1], c[2]); }
+std::size_t face_of(const Grid& g, int d, const Index& f) { return g.face(d, f[0], f[1], f[2]); }
+
+// Mean of a cell field over the (one or two) cells that share face f of direction d.
+double face_mean(const Grid& g, int d, const Index& f, const Field& cells) {
+  const Index lo = add(f, unit(d), -1);
+  const bool has_lo = f[d] > 0, has_hi = f[d] < g.n[d];
+  if (has_lo && has_hi) return 0.5 * (cells[cell_of(g, lo)] + cells[cell_of(g, f)]);
+  return has_lo ? cells[cell_of(g, lo)] : cells[cell_of(g, f)];
+}
+
+template <class Body>
+void for_face_planes(int nk, Body&& body) {
+  tbb::parallel_for(tbb::blocked_range<int>(0, nk), [&](const tbb::blocked_range<int>& r) {
+    for (int k = r.begin(); k < r.end(); ++k) body(k);
+  });
+}
+
+// Momentum coefficients of one face control volume.
+struct FaceEquation {
+  double ap = 0.0;        // relaxed diagonal a_P/α
+  double sum_anb = 0.0;   // Σ a_nb
+  double rhs = 0.0;       // Σ a_nb u_nb + b
+};
+
+}  // namespace
+
+GasSolver::GasSolver(const Grid& grid, const GasParameters& params)
+    : grid_(grid), params_(params), pressure_solver_(params.pressure_solver, grid.cell_count()) {
+  const std::size_t nc = grid_.cell_count();
+  state_.pressure_Pa.assign(nc, 0.0);
+  state_.pressure_prev.assign(nc, 0.0);
+  state_.pressure_correction.assign(nc, 0.0);
+  state_.mass_imbalance.assign(nc, 0.0);
+  for (int d = 0; d < 3; ++d) {
+    state_.velocity[d].assign(grid_.face_count(d), 0.0);
+    state_.velocity_prev[d].assign(grid_.face_count(d), 0.0);
+    state_.coef[d].assign(grid_.face_count(d), 0.0);
+    if (params_.transient) state_.velocity_old_step[d].assign(grid_.face_count(d), 0.0);
+  }
+  if (params_.transient) state_.void_fraction_old_step.assign(nc, 1.0);
+}
+
+double GasSolver::inflow_mass_flux() const {
+  const Vec3 box = grid_.box_m();
+  return params_.gas.density_kg_m3 * params_.superficial_velocity_m_s * box[0] * box[1];
+}
+
+void GasSolver::initialise(const Field& eps, const Field& beta) {
+  const Grid& g = grid_;
+  const double u0 = params_.superficial_velocity_m_s, h = g.cell_size_m;
+  auto& w = state_.velocity[2];
+  for (int k = 0; k <= g.n[2]; ++k)
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int i = 0; i < g.n[0]; ++i) w[g.face(2, i, j, k)] = u0 / face_mean(g, 2, {i, j, k}, eps);
+  for (int d = 0; d < 2; ++d) std::fill(state_.velocity[d].begin(), state_.velocity[d].end(), 0.0);
+  // 1-D estimate: ε dp/dz = −β u per plane, integrated down from p = 0 at the outlet.
+  auto& p = state_.pressure_Pa;
+  double p_above = 0.0;
+  for (int k = g.n[2] - 1; k >= 0; --k) {
+    double grad = 0.0;
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int i = 0; i < g.n[0]; ++i) {
+        const std::size_t c = g.cell(i, j, k);
+        grad += beta[c] * u0 / (eps[c] * eps[c]);
+      }
+    grad /= double(g.n[0]) * g.n[1];
+    const double p_here = p_above + grad * (k == g.n[2] - 1 ? 0.5 * h : h);
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int i = 0; i < g.n[0]; ++i) p[g.cell(i, j, k)] = p_here;
+    p_above = p_here;
+  }
+}
+
+void GasSolver::restore_previous_iterate() {
+  for (int d = 0; d < 3; ++d) state_.velocity[d] = state_.velocity_prev[d];
+  state_.pressure_Pa = state_.pressure_prev;
+}
+
+void GasSolver::begin_time_step(const Field& eps) {
+  if (!params_.transient) return;
+  for (int d = 0; d < 3; ++d) state_.velocity_old_step[d] = state_.velocity[d];
+  state_.void_fraction_old_step = eps;
+}
+
+Vec3 GasSolver::cell_velocity(int i, int j, int k) const {
+  const auto& v = state_.velocity;
+  const Grid& g = grid_;
+  return {0.5 * (v[0][g.face(0, i, j, k)] + v[0][g.face(0, i + 1, j, k)]),
+          0.5 * (v[1][g.face(1, i, j, k)] + v[1][g.face(1, i, j + 1, k)]),
+          0.5 * (v[2][g.face(2, i, j, k)] + v[2][g.face(2, i, j, k + 1)])};
+}
+
+void GasSolver::momentum(int d, const Field& eps, const Field& beta,
+                         const SolidVelocityField* solid) {
+  const Grid& g = grid_;
+  const GasParameters& pp = params_;
+  const double rho = pp.gas.density_kg_m3, mu = pp.gas.viscosity_Pa_s;
+  const double h = g.cell_size_m, area = g.face_area(), volume = g.cell_volume();
+  const double diff = mu * area / h;  // D = μ A / h
+  const double alpha = pp.velocity_relaxation;
+  const auto fd = g.face_dims(d);
+  const Index ed = unit(d);
+  auto& u = state_.velocity[d];
+  const auto& uprev = state_.velocity_prev;
+  const Field& p = state_.pressure_Pa;
+
+  // mass flux ρ A ε_f u through face f of direction e, from the previous iterate
+  auto flux = [&](int e, const Index& f) {
+    return rho * area * face_mean(g, e, f, eps) * uprev[e][face_of(g, e, f)];
+  };
+
+  auto equation = [&](const Index& f) {
+    FaceEquation eq;
+    const bool outlet = (d == 2 && f[2] == g.n[2]);
+    const double cv = outlet ? 0.5 : 1.0;  // the outlet face owns half a cell
+    const double eps_p = face_mean(g, d, f, eps);
+    double ap = 0.0, b = 0.0, sum_anb = 0.0;
+    auto neighbour = [&](double a_nb, double value) {
+      sum_anb += a_nb;
+      b += a_nb * value;
+    };
+    // along d: neighbours are faces of the same direction, one cell away
+    {
+      const Index fm = add(f, ed, -1);
+      const double f_in = 0.5 * (flux(d, fm) + flux(d, f));  // through the CV face at cell f − e_d
+      ap += std::max(-f_in, 0.0) + diff * eps_p;
+      neighbour(std::max(f_in, 0.0) + diff * face_mean(g, d, fm, eps), u[face_of(g, d, fm)]);
+      if (!outlet) {
+        const Index fp = add(f, ed);
+        const double f_out = 0.5 * (flux(d, f) + flux(d, fp));
+        ap += std::max(f_out, 0.0) + diff * eps_p;
+        neighbour(std::max(-f_out, 0.0) + diff * face_mean(g, d, fp, eps), u[face_of(g, d, fp)]);
+      } else {
+        ap += std::max(flux(d, f), 0.0);  // zero-gradient outflow carries u_P out
+      }
+    }
+    // across: neighbours are faces of direction d displaced along e ≠ d
+    for (int e = 0; e < 3; ++e) {
+      if (e == d) continue;
+      const Index ee = unit(e);
+      const Index lo_cell = add(f, ed, -1);
+      for (int side = -1; side <= 1; side += 2) {
+        // flux through this CV side: mean of the e-fluxes of the two cells sharing face f
+        const Index nb = add(f, ee, side);
+        const Index e_face_lo = side > 0 ? add(lo_cell, ee) : lo_cell;
+        const Index e_face_hi = side > 0 ? add(f, ee) : f;
+        double f_side = outlet ? flux(e, e_face_lo) * 0.5
+                               : 0.5 * (flux(e, e_face_lo) + flux(e, e_face_hi));
+        const double dcoef = diff * cv;
+        const double f_out = side * f_side;  // outward
+        if (nb[e] >= 0 && nb[e] < fd[e]) {
+          ap += std::max(f_out, 0.0) + dcoef * eps_p;
+          neighbour(std::max(-f_out, 0.0) + dcoef * face_mean(g, d, nb, eps), u[face_of(g, d, nb)]);
+        } else if (e == 2 && side < 0) {
+          ap += 2.0 * dcoef * eps_p;  // inlet: tangential velocity 0, inflow carries none
+        } else if (e == 2 && side > 0) {
+          ap += std::max(f_out, 0.0);  // outlet: zero gradient
+        } else if (pp.walls == WallKind::NoSlip) {
+          ap += 2.0 * dcoef * eps_p;  // ghost value −u_P
+        }
+      }
+    }
+    // pressure [−ε ∇p], drag [β (U − u)] implicit, time derivative
+    const Index lo = add(f, ed, -1);
+    const double p_hi = outlet ? 0.0 : p[cell_of(g, f)];
+    b += eps_p * area * (p[cell_of(g, lo)] - p_hi);
+    const double beta_f = face_mean(g, d, f, beta);
+    ap += beta_f * volume * cv;
+    if (solid) b += beta_f * volume * cv * face_mean(g, d, f, solid->u[d]);
+    const std::size_t fi = face_of(g, d, f);
+    if (pp.transient) {
+      const double m = rho * volume * cv / pp.dt_s;
+      ap += m * eps_p;
+      b += m * face_mean(g, d, f, state_.void_fraction_old_step) * state_.velocity_old_step[d][fi];
+    }
+    // under-relaxation
+    eq.ap = ap / alpha;
+    eq.rhs = b + (1.0 - alpha) / alpha * ap * uprev[d][fi];
+    eq.sum_anb = sum_anb;
+    return eq;
+  };
+
+  // faces solved: interior ones, plus the outlet faces for w
+  const int first = 1, last = (d == 2) ? fd[d] - 1 : fd[d] - 2;
+  for (int sweep = 0; sweep < pp.momentum_sweeps; ++sweep) {
+    const bool final_sweep = (sweep + 1 == pp.momentum_sweeps);
+    for (int colour = 0; colour < 2; ++colour) {
+      for_face_planes(fd[2], [&](int k) {
+        for (int j = 0; j < fd[1]; ++j)
+          for (int i = 0; i < fd[0]; ++i) {
+            if (((i + j + k) & 1) != colour) continue;
+            const Index f{i, j, k};
+            if (f[d] < first || f[d] > last) continue;
+            const FaceEquation eq = equation(f);
+            const std::size_t fi = face_of(g, d, f);
+            u[fi] = eq.rhs / eq.ap;
+            if (final_sweep) {
+              // SIMPLEC: d_f = ε_f A / (a_P/α − Σ a_nb)
+              const double denom = std::max(eq.ap - eq.sum_anb, 0.05 * eq.ap);
+              state_.coef[d][fi] = face_mean(g, d, f, eps) * area / denom;
+            }
+          }
+      });
+    }
+  }
+}
+
+void GasSolver::mass_imbalance(const Field& eps, Field& out) const {
+  const Grid& g = grid_;
+  const double rho = params_.gas.density_kg_m3, area = g.face_area();
+  const auto& v = state_.velocity;
+  tbb::parallel_for(tbb::blocked_range<int>(0, g.n[2]), [&](const tbb::blocked_range<int>& r) {
+    for (int k = r.begin(); k < r.end(); ++k)
+      for (int j = 0; j < g.n[1]; ++j)
+        for (int i = 0; i < g.n[0]; ++i) {
+          double m = 0.0;
+          for (int d = 0; d < 3; ++d) {
+            Index lo{i, j, k};
+            Index hi = add(lo, unit(d));
+            m += face_mean(g, d, hi, eps) * v[d][face_of(g, d, hi)] -
+                 face_mean(g, d, lo, eps) * v[d][face_of(g, d, lo)];
+          }
+          m *= rho * area;
+          const std::size_t c = g.cell(i, j, k);
+          if (params_.transient)
+            m += rho * g.cell_volume() * (eps[c] - state_.void_fraction_old_step[c]) / params_.dt_s;
+          out[c] = m;
+        }
+  });
+}
+
+double GasSolver::continuity_residual(const Field& eps) const {
+  Field m(grid_.cell_count());
+  mass_imbalance(eps, m);
+  double s = 0.0;
+  for (double x : m) s += std::abs(x);
+  return s / inflow_mass_flux();
+}
+
+GasIteration GasSolver::iterate(const Field& eps, const Field& beta,
+                                const SolidVelocityField* solid) {
+  const Grid& g = grid_;
+  GasIteration rep;
+  // inflow boundary: superficial u0, interstitial u0/ε
+  for (int j = 0; j < g.n[1]; ++j)
+    for (int i = 0; i < g.n[0]; ++i)
+      state_.velocity[2][g.face(2, i, j, 0)] =
+          params_.superficial_velocity_m_s / eps[g.cell(i, j, 0)];
+  for (int d = 0; d < 3; ++d) state_.velocity_prev[d] = state_.velocity[d];
+  state_.pressure_prev = state_.pressure_Pa;
+
+  for (int d = 0; d < 3; ++d) momentum(d, eps, beta, solid);
+
+  // continuity of the predicted velocities
+  mass_imbalance(eps, state_.mass_imbalance);
+  double sum = 0.0;
+  for (double x : state_.mass_imbalance) sum += std::abs(x);
+  rep.mass_residual = sum / inflow_mass_flux();
+
+  // pressure-equation coefficients c_f = ρ ε_f A d_f (0 on walls and the inlet)
+  const double rho = params_.gas.density_kg_m3, area = g.face_area();
+  for (int d = 0; d < 3; ++d) {
+    auto fd = g.face_dims(d);
+    auto& c = state_.coef[d];
+    tbb::parallel_for(0, fd[2], [&](int k) {
+      for (int j = 0; j < fd[1]; ++j)
+        for (int i = 0; i < fd[0]; ++i) {
+          const Index f{i, j, k};
+          const std::size_t fi = face_of(g, d, f);
+          const bool solved = f[d] >= 1 && (f[d] <= g.n[d] - 1 || d == 2);
+          c[fi] = solved ? rho * face_mean(g, d, f, eps) * area * c[fi] : 0.0;
+        }
+    });
+  }
+  Field rhs(state_.mass_imbalance.size());
+  for (std::size_t m = 0; m < rhs.size(); ++m) rhs[m] = -state_.mass_imbalance[m];
+  std::fill(state_.pressure_correction.begin(), state_.pressure_correction.end(), 0.0);
+  const LinearSolveReport lin =
+      pressure_solver_.solve(PressureSystem{g, state_.coef}, rhs, state_.pressure_correction,
+                             params_.pressure_rel_tol, params_.pressure_max_iterations);
+  rep.pressure_iterations = lin.iterations;
+
+  // velocity and pressure correction: u_f += d_f (p'_lo − p'_hi), d_f = c_f / (ρ ε_f A)
+  const Field& pc = state_.pressure_correction;
+  for (int d = 0; d < 3; ++d) {
+    auto fd = g.face_dims(d);
+    tbb::parallel_for(0, fd[2], [&](int k) {
+      for (int j = 0; j < fd[1]; ++j)
+        for (int i = 0; i < fd[0]; ++i) {
+          const Index f{i, j, k};
+          const std::size_t fi = face_of(g, d, f);
+          const double c = state_.coef[d][fi];
+          if (c == 0.0) continue;
+          const double p_lo = pc[cell_of(g, add(f, unit(d), -1))];
+          const double p_hi = f[d] < g.n[d] ? pc[cell_of(g, f)] : 0.0;
+          state_.velocity[d][fi] += c / (rho * face_mean(g, d, f, eps) * area) * (p_lo - p_hi);
+        }
+    });
+  }
+  const double ap = params_.pressure_relaxation;
+  auto& p = state_.pressure_Pa;
+  tbb::parallel_for(std::size_t(0), p.size(), [&](std::size_t m) { p[m] += ap * pc[m]; });
+  return rep;
+}
+
+}  // namespace fictio

@@ -1,0 +1,326 @@
+#include "core/step/simulation.hpp"
+
+#include <tbb/flow_graph.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+namespace fictio {
+
+namespace flow = tbb::flow;
+
+DerivedParameters derive(const SimulationConfig& c) {
+  DerivedParameters d;
+  d.cells = c.grid.cell_count();
+  const GasProperties& gas = c.gas.gas;
+  const double u0 = c.gas.superficial_velocity_m_s, nu = gas.viscosity_Pa_s / gas.density_kg_m3;
+  if (!c.spheres.empty()) {
+    d.sphere_reynolds = u0 * c.spheres[0].diameter_m / nu;
+    d.sphere_cells_across = c.spheres[0].diameter_m / c.grid.cell_size_m;
+  }
+  if (c.bed.kind != BedKind::None) {
+    const double dp = c.bed.particle_diameter_m;
+    d.particle_reynolds = u0 * dp / nu;
+    d.beta_inside = beta_inside_from_factor(c.fpm.beta_inside_factor, dp, u0, gas);
+    d.d_fic_m = c.fpm.d_fic_over_dp * dp;
+    const double eps = 1.0 - c.bed.particle_fraction;
+    // [Eq. 10, 30] ε dp/dz = β u, u = u0/ε
+    const DragLaw law = make_drag_law(c.drag_law);
+    d.ergun_dpdz_Pa_m = drag_beta(law, eps, dp, u0 / eps, gas) * u0 / (eps * eps);
+  }
+  return d;
+}
+
+void ideal_bed_fraction(const Grid& g, const BedConfig& bed, const Field& sphere_fraction,
+                        Field& particle_fraction) {
+  const double top = bed.height_m > 0.0 ? bed.height_m : g.box_m()[2];
+  const double h = g.cell_size_m;
+  for (int k = 0; k < g.n[2]; ++k) {
+    const double z0 = g.origin_m[2] + k * h;
+    const double inside = std::clamp((top - z0) / h, 0.0, 1.0);
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int i = 0; i < g.n[0]; ++i) {
+        const std::size_t c = g.cell(i, j, k);
+        particle_fraction[c] =
+            bed.particle_fraction * inside * std::max(0.0, 1.0 - sphere_fraction[c]);
+      }
+  }
+}
+
+struct Simulation::Graph {
+  flow::graph graph;
+  flow::broadcast_node<flow::continue_msg> start{graph};
+  std::vector<std::unique_ptr<flow::continue_node<flow::continue_msg>>> nodes;
+  std::vector<std::string> names;
+
+  flow::continue_node<flow::continue_msg>& add(std::string name, std::function<void()> body) {
+    nodes.push_back(std::make_unique<flow::continue_node<flow::continue_msg>>(
+        graph, [body = std::move(body)](const flow::continue_msg&) { body(); }));
+    names.push_back(std::move(name));
+    return *nodes.back();
+  }
+  void step() {
+    start.try_put(flow::continue_msg());
+    graph.wait_for_all();
+  }
+};
+
+Simulation::Simulation(SimulationConfig config)
+    : config_(std::move(config)), drag_law_(make_drag_law(config_.drag_law)) {
+  const Grid& g = config_.grid;
+  const std::size_t nc = g.cell_count();
+  fpm_.particle_diameter_m = config_.bed.particle_diameter_m;
+  fpm_.fictitious_diameter_m = config_.fpm.d_fic_over_dp * config_.bed.particle_diameter_m;
+  fpm_.fictitious_fraction = config_.fpm.eps_fic;
+  fpm_.beta_inside = beta_inside_from_factor(config_.fpm.beta_inside_factor,
+                                             config_.bed.particle_diameter_m,
+                                             config_.gas.superficial_velocity_m_s, config_.gas.gas);
+  sphere_fraction_.assign(nc, 0.0);
+  if (config_.bed.kind != BedKind::None) particle_fraction_.assign(nc, 0.0);
+  void_fraction_.assign(nc, 1.0);
+  beta_.assign(nc, 0.0);
+  gas_ = std::make_unique<GasSolver>(g, config_.gas);
+  setup_fractions();
+}
+
+Simulation::~Simulation() = default;
+
+std::vector<std::string> active_modules(const SimulationConfig& config_) {
+  std::vector<std::string> m;
+  if (!config_.spheres.empty()) m.push_back("sphere subdivision (" + std::to_string(config_.spheres.size()) + " fixed)");
+  if (config_.bed.kind == BedKind::Ideal) m.push_back("ideal bed (prescribed particle fraction)");
+  m.push_back("drag coefficients (" + config_.drag_law + ")");
+  m.push_back(std::string("gas SIMPLEC (") + (config_.gas.transient ? "transient" : "steady") + ")");
+  if (!config_.spheres.empty()) m.push_back("sphere fluid force [Eq. 28]");
+  if (config_.output.fields) m.push_back("output (VTK fields)");
+  return m;
+}
+
+void Simulation::setup_fractions() {
+  const Grid& g = config_.grid;
+  sphere_cells_.resize(config_.spheres.size());
+  // one task per sphere, then the sum α_s = Σ ε_sj [Eq. 18]
+  tbb::parallel_for(std::size_t(0), config_.spheres.size(), [&](std::size_t s) {
+    const SphereConfig& sc = config_.spheres[s];
+    sphere_cells_[s] = fictio::sphere_cells(g, SphereShape{sc.position_m, 0.5 * sc.diameter_m},
+                                    config_.fpm.subdivisions);
+  });
+  std::fill(sphere_fraction_.begin(), sphere_fraction_.end(), 0.0);
+  for (const auto& sc : sphere_cells_) add_sphere_fraction(sc, sphere_fraction_);
+  for (double& a : sphere_fraction_) a = std::min(a, 1.0);  // overlapping spheres
+  if (config_.bed.kind == BedKind::Ideal)
+    ideal_bed_fraction(g, config_.bed, sphere_fraction_, particle_fraction_);
+  const Field zero_particles = particle_fraction_.empty() ? Field(g.cell_count(), 0.0) : Field{};
+  update_void_fraction(particle_fraction_.empty() ? zero_particles : particle_fraction_,
+                       sphere_fraction_, fpm_.fictitious_fraction, void_fraction_);
+}
+
+std::string Simulation::check_fields(int step) const {
+  const Grid& g = config_.grid;
+  const double limit = 1e3 * config_.gas.superficial_velocity_m_s /
+                       *std::min_element(void_fraction_.begin(), void_fraction_.end());
+  const auto& st = gas_->state();
+  for (int d = 0; d < 3; ++d) {
+    const auto fd = g.face_dims(d);
+    for (std::size_t f = 0; f < st.velocity[d].size(); ++f) {
+      const double v = st.velocity[d][f];
+      if (std::isfinite(v) && std::abs(v) < limit) continue;
+      const int i = int(f % fd[0]), j = int((f / fd[0]) % fd[1]), k = int(f / (std::size_t(fd[0]) * fd[1]));
+      std::ostringstream o;
+      o << "numerical trouble at iteration " << step << ": velocity component " << "xyz"[d]
+        << " = " << v << " m/s on face (" << i << ", " << j << ", " << k << ") near ("
+        << i * g.cell_size_m << ", " << j * g.cell_size_m << ", " << k * g.cell_size_m
+        << ") m. " << (std::isfinite(v) ? "Runaway velocity" : "Not a number")
+        << ": probably too large a velocity under-relaxation (gas.velocity_relaxation) or time "
+           "step (run.dt) for this drag contrast";
+      return o.str();
+    }
+  }
+  for (std::size_t c = 0; c < st.pressure_Pa.size(); ++c)
+    if (!std::isfinite(st.pressure_Pa[c]))
+      return "numerical trouble at iteration " + std::to_string(step) +
+             ": pressure is not a number in cell " + std::to_string(c) +
+             ": probably the pressure-correction solve diverged";
+  return {};
+}
+
+RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Grid& g = config_.grid;
+  const RunConfig& rc = config_.run;
+  const bool transient = config_.gas.transient;
+  const Field zero_particles = particle_fraction_.empty() ? Field(g.cell_count(), 0.0) : Field{};
+  const Field& eps_p = particle_fraction_.empty() ? zero_particles : particle_fraction_;
+
+  // ε must lie in (0, 1] before any flow is computed
+  for (std::size_t c = 0; c < void_fraction_.size(); ++c)
+    if (!(void_fraction_[c] > 0.0 && void_fraction_[c] <= 1.0)) {
+      RunResult bad;
+      bad.trouble = "void fraction " + std::to_string(void_fraction_[c]) + " out of (0, 1] in cell " +
+                    std::to_string(c) + ": particle fraction plus ε_fic α_s exceeds 1";
+      return bad;
+    }
+
+  RunResult result;
+  result.spheres.resize(config_.spheres.size());
+  for (std::size_t s = 0; s < sphere_cells_.size(); ++s) {
+    double v = 0.0;
+    for (double f : sphere_cells_[s].fraction) v += f * g.cell_volume();
+    result.spheres[s].volume_from_fractions_m3 = v;
+  }
+
+  // initial state: uniform interstitial inflow, β from it, 1-D pressure estimate
+  update_beta(*gas_, drag_law_, fpm_, eps_p, sphere_fraction_, nullptr, beta_);
+  gas_->initialise(void_fraction_, beta_);
+
+  // ---- the step graph, from the active modules ----
+  Graph graph;
+  GasIteration last_iteration;
+  std::vector<std::vector<Vec3>> force_history(config_.spheres.size());
+  int step = 0;
+  double time_s = 0.0;
+  bool output_due = false;
+  std::string output_label;
+
+  auto& drag = graph.add("drag coefficients", [&] {
+    update_beta(*gas_, drag_law_, fpm_, eps_p, sphere_fraction_, nullptr, beta_);
+  });
+  auto& gas = graph.add("gas SIMPLEC", [&] {
+    last_iteration = gas_->iterate(void_fraction_, beta_, nullptr);
+  });
+  flow::make_edge(graph.start, drag);
+  flow::make_edge(drag, gas);
+  flow::continue_node<flow::continue_msg>* tail = &gas;
+  if (!config_.spheres.empty()) {
+    auto& forces = graph.add("sphere forces", [&] {
+      tbb::parallel_for(std::size_t(0), config_.spheres.size(), [&](std::size_t s) {
+        SphereMotion motion;
+        motion.centre_m = config_.spheres[s].position_m;
+        force_history[s].push_back(
+            sphere_fluid_force(*gas_, sphere_cells_[s], motion, fpm_, void_fraction_, beta_));
+      });
+    });
+    flow::make_edge(*tail, forces);
+    tail = &forces;
+  }
+  if (on_output && config_.output.fields) {
+    auto& output = graph.add("output", [&] {
+      if (output_due) on_output(*this, step, time_s, output_label);
+    });
+    flow::make_edge(*tail, output);
+  }
+
+  auto monitor_value = [&]() {
+    if (!config_.spheres.empty()) return force_history[0].back()[2];
+    double s = 0.0;
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int i = 0; i < g.n[0]; ++i) s += gas_->state().pressure_Pa[g.cell(i, j, 0)];
+    return s / (double(g.n[0]) * g.n[1]);
+  };
+
+  const int max_steps = transient ? int(std::ceil(rc.end_time_s / config_.gas.dt_s - 1e-9))
+                                  : rc.max_iterations;
+  double next_output_time = config_.output.interval_s;
+  for (step = 1; step <= max_steps; ++step) {
+    output_due = false;
+    if (transient) {
+      gas_->begin_time_step(void_fraction_);
+      time_s = step * config_.gas.dt_s;
+      // outer SIMPLE iterations; the last one also runs forces and output
+      for (int outer = 0; outer < rc.outer_iterations; ++outer) {
+        if (outer > 0) {
+          for (auto& f : force_history) f.pop_back();
+        }
+        const bool last_outer = outer + 1 == rc.outer_iterations;
+        if (config_.output.interval_s > 0.0 && time_s + 1e-12 >= next_output_time && last_outer) {
+          output_due = true;
+          output_label = "step_" + std::to_string(step);
+        }
+        graph.step();
+        if (last_iteration.mass_residual < rc.tolerance) break;
+      }
+      if (config_.output.interval_s > 0.0 && time_s + 1e-12 >= next_output_time) {
+        if (!output_due && on_output && config_.output.fields)
+          on_output(*this, step, time_s, "step_" + std::to_string(step));
+        next_output_time += config_.output.interval_s;
+      }
+    } else {
+      output_due = config_.output.every > 0 && step % config_.output.every == 0;
+      output_label = "step_" + std::to_string(step);
+      graph.step();
+    }
+    result.steps = step;
+    result.simulated_time_s = time_s;
+    result.continuity_residual = last_iteration.mass_residual;
+
+    result.trouble = check_fields(step);
+    if (!result.trouble.empty()) {
+      gas_->restore_previous_iterate();
+      if (on_output && config_.output.fields) on_output(*this, step - 1, time_s, "last_good");
+      break;
+    }
+    result.monitor_history.push_back(monitor_value());
+    if (on_progress)
+      on_progress(Progress{step, time_s, last_iteration.mass_residual, result.monitor_history.back(),
+                           max_steps, rc.end_time_s});
+
+    if (!transient && step >= rc.min_iterations && last_iteration.mass_residual < rc.tolerance) {
+      // F_D steady: change < force_tolerance over the last tenth of the iterations
+      const auto& h = result.monitor_history;
+      const std::size_t window = std::max<std::size_t>(h.size() / 10, 5);
+      const double ref = h.back();
+      double change = 0.0;
+      for (std::size_t m = h.size() - std::min(window, h.size()); m < h.size(); ++m)
+        change = std::max(change, std::abs(h[m] - ref));
+      const double scale = std::max(std::abs(ref), 1e-30);
+      if (change <= rc.force_tolerance * scale) {
+        result.converged = true;
+        break;
+      }
+    }
+  }
+  if (transient && result.trouble.empty()) result.converged = true;
+  if (result.trouble.empty()) {
+    result.continuity_residual = gas_->continuity_residual(void_fraction_);
+  }
+
+  // time average of the force: steady, the last tenth of the iterations; transient, the window
+  const double u0 = config_.gas.superficial_velocity_m_s;
+  for (std::size_t s = 0; s < force_history.size(); ++s) {
+    const auto& h = force_history[s];
+    if (h.empty()) continue;
+    std::size_t count = std::max<std::size_t>(h.size() / 10, 1);
+    if (transient && rc.average_window_s > 0.0)
+      count = std::clamp<std::size_t>(std::size_t(rc.average_window_s / config_.gas.dt_s), 1, h.size());
+    Vec3 mean{0, 0, 0};
+    for (std::size_t m = h.size() - count; m < h.size(); ++m)
+      for (int d = 0; d < 3; ++d) mean[d] += h[m][d] / double(count);
+    result.spheres[s].fluid_force_N = mean;
+    result.spheres[s].last_force_N = h.back();
+    result.spheres[s].max_uz_inside_over_u0 = max_uz_fully_inside(*gas_, sphere_cells_[s]) / u0;
+  }
+
+  // bed pressure gradient between 10% and 25% of the bed height (plane means)
+  {
+    const double top = config_.bed.height_m > 0.0 ? config_.bed.height_m : g.box_m()[2];
+    const int k1 = std::max(0, int(0.10 * top / g.cell_size_m));
+    const int k2 = std::max(k1 + 1, int(0.25 * top / g.cell_size_m));
+    auto plane_mean = [&](int k) {
+      double s = 0.0;
+      for (int j = 0; j < g.n[1]; ++j)
+        for (int i = 0; i < g.n[0]; ++i) s += gas_->state().pressure_Pa[g.cell(i, j, k)];
+      return s / (double(g.n[0]) * g.n[1]);
+    };
+    if (k2 < g.n[2]) result.bed_dpdz_Pa_m = (plane_mean(k1) - plane_mean(k2)) / ((k2 - k1) * g.cell_size_m);
+  }
+
+  if (result.trouble.empty() && on_output && config_.output.fields)
+    on_output(*this, result.steps, time_s, "final");
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace fictio

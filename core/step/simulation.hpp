@@ -1,0 +1,152 @@
+// The step: a tbb::flow::graph built from the modules a scene activates.
+//
+//   [sphere subdivision]* ──► [drag coefficients β_FPM] ──► [SIMPLE iteration] ──► [forces, monitor]
+//                                                                                     │
+//                                                                          [output]* ◄┘
+//   * only where active: subdivision when a sphere moves (fixed spheres are subdivided once
+//     at set-up, one task per sphere); output when a snapshot is due and a writer is attached.
+// Simulation only wires components; physics lives in core/{fractions,drag,fpm,gas}.
+#pragma once
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/drag/drag_law.hpp"
+#include "core/fpm/fpm.hpp"
+#include "core/fractions/sphere_fraction.hpp"
+#include "core/gas/simple.hpp"
+#include "core/grid/grid.hpp"
+
+namespace fictio {
+
+enum class BedKind { None, Ideal };
+
+struct BedConfig {
+  BedKind kind = BedKind::Ideal;
+  double particle_diameter_m = 2e-3;
+  double particle_fraction = 0.6;  // ε_p outside spheres
+  double height_m = 0.0;           // bed top; 0 = fills the box
+};
+
+struct FpmConfig {
+  double d_fic_over_dp = 0.5;
+  double eps_fic = 0.74;
+  double beta_inside_factor = 1000.0;
+  int subdivisions = 10;
+};
+
+struct SphereConfig {
+  double diameter_m = 0.04;
+  double density_kg_m3 = 1530.0;
+  Vec3 position_m{0.075, 0.075, 0.2};
+  bool fixed = true;
+};
+
+struct RunConfig {
+  double end_time_s = 0.0;      // transient: stop at this simulated time
+  int max_iterations = 2000;    // steady: iteration cap
+  int min_iterations = 10;
+  double tolerance = 1e-5;        // continuity residual Σ|ṁ| / ṁ_in
+  double force_tolerance = 1e-3;  // steady: F_D change over the last tenth of iterations
+  int outer_iterations = 20;      // transient: SIMPLE iterations per time step (cap)
+  double average_window_s = 0.0;  // transient: force-averaging window (0: last tenth of steps)
+};
+
+struct OutputConfig {
+  bool fields = true;
+  int every = 0;                // steady: snapshot every N iterations (0: final only)
+  double interval_s = 0.0;      // transient: snapshot interval (0: final only)
+};
+
+struct SimulationConfig {
+  Grid grid;
+  GasParameters gas;
+  std::string drag_law = "ergun-wen-yu";
+  BedConfig bed;
+  FpmConfig fpm;
+  std::vector<SphereConfig> spheres;
+  RunConfig run;
+  OutputConfig output;
+};
+
+// Values derived from a config (shown by `fictio check`, stored in summary.json).
+struct DerivedParameters {
+  std::size_t cells = 0;
+  double sphere_reynolds = 0.0;     // Re_s = u0 d_s / ν [Eq. 29]
+  double particle_reynolds = 0.0;   // ρ u0 d_p / μ
+  double beta_inside = 0.0;         // β at α_s = 1
+  double ergun_dpdz_Pa_m = 0.0;     // Ergun bed pressure gradient at the bed's ε
+  double d_fic_m = 0.0;
+  double sphere_cells_across = 0.0;  // d_s / Δx
+};
+DerivedParameters derive(const SimulationConfig& config);
+// The modules a config activates, in graph order (what `fictio check` lists).
+std::vector<std::string> active_modules(const SimulationConfig& config);
+
+struct SphereResult {
+  Vec3 fluid_force_N{0, 0, 0};  // time-averaged [Eq. 28]
+  Vec3 last_force_N{0, 0, 0};
+  double max_uz_inside_over_u0 = 0.0;
+  double volume_from_fractions_m3 = 0.0;  // Σ ε_sj V_cell
+};
+
+struct RunResult {
+  int steps = 0;
+  double simulated_time_s = 0.0;
+  bool converged = false;
+  double continuity_residual = 0.0;
+  double wall_time_s = 0.0;
+  std::vector<SphereResult> spheres;
+  std::vector<double> monitor_history;  // F_D,z of the first sphere, or the inlet pressure
+  std::string trouble;                  // non-empty when the run stopped on numerical trouble
+  double bed_dpdz_Pa_m = 0.0;           // mean −dp/dz in the bed's lower half, away from spheres
+};
+
+struct Progress {
+  int step = 0;
+  double time_s = 0.0;
+  double residual = 0.0;
+  double monitor = 0.0;
+  int max_steps = 0;
+  double end_time_s = 0.0;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(SimulationConfig config);
+  ~Simulation();
+
+  // Writer called from the graph's output node (label: "step_N", "final", "last_good").
+  using OutputHook = std::function<void(const Simulation&, int step, double time_s,
+                                        const std::string& label)>;
+  using ProgressHook = std::function<void(const Progress&)>;
+  RunResult run(OutputHook on_output = {}, ProgressHook on_progress = {});
+
+  const SimulationConfig& config() const { return config_; }
+  const GasSolver& gas() const { return *gas_; }
+  const Field& void_fraction() const { return void_fraction_; }
+  const Field& sphere_fraction() const { return sphere_fraction_; }
+  const Field& particle_fraction() const { return particle_fraction_; }  // empty: no bed
+  const Field& beta() const { return beta_; }
+  const std::vector<SphereCells>& sphere_cells() const { return sphere_cells_; }
+
+ private:
+  struct Graph;
+  void setup_fractions();
+  std::string check_fields(int step) const;
+
+  SimulationConfig config_;
+  FpmParameters fpm_;
+  DragLaw drag_law_;
+  std::unique_ptr<GasSolver> gas_;
+  Field particle_fraction_, sphere_fraction_, void_fraction_, beta_;
+  std::vector<SphereCells> sphere_cells_;
+};
+
+// Prescribed ideal bed [§8.2]: ε_p = fraction × (1 − α_s) × (part of the cell below the bed top).
+void ideal_bed_fraction(const Grid& grid, const BedConfig& bed, const Field& sphere_fraction,
+                        Field& particle_fraction);
+
+}  // namespace fictio

@@ -1,0 +1,377 @@
+#include "io/scene.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <optional>
+#include <sstream>
+
+namespace fictio::io {
+
+namespace {
+
+enum class Type { Number, Integer, Bool, String, Vector };
+
+struct KeySpec {
+  std::string key;
+  Type type;
+  SceneValue fallback;
+  std::string unit, description;
+  // range check on numbers: returns "" or what was expected
+  std::function<std::string(double)> range = {};
+  std::vector<std::string> choices = {};
+};
+
+std::function<std::string(double)> positive() {
+  return [](double x) { return x > 0.0 ? "" : "a value > 0"; };
+}
+std::function<std::string(double)> non_negative() {
+  return [](double x) { return x >= 0.0 ? "" : "a value >= 0"; };
+}
+std::function<std::string(double)> open_unit() {
+  return [](double x) { return (x > 0.0 && x < 1.0) ? "" : "a value in (0, 1)"; };
+}
+std::function<std::string(double)> half_open_unit() {
+  return [](double x) { return (x > 0.0 && x <= 1.0) ? "" : "a value in (0, 1]"; };
+}
+std::function<std::string(double)> at_least(double lo) {
+  return [lo](double x) {
+    return x >= lo ? std::string() : "a value >= " + format_value(SceneValue(double(lo)));
+  };
+}
+
+const std::vector<KeySpec>& schema() {
+  static const std::vector<KeySpec> keys = {
+      {"grid.box", Type::Vector, Vec3{0.15, 0.15, 0.60}, "m", "box size (x, y, z); z is the flow direction", positive()},
+      {"grid.cell_size", Type::Number, 0.005, "m", "uniform cell size Δx; must tile the box", positive()},
+      {"gas.density", Type::Number, 1.205, "kg/m3", "gas density ρ_f", positive()},
+      {"gas.viscosity", Type::Number, 1.81e-5, "Pa s", "gas dynamic viscosity μ_f", positive()},
+      {"gas.superficial_velocity", Type::Number, 1.127, "m/s", "inflow superficial velocity u0", positive()},
+      {"gas.mode", Type::String, std::string("steady"), "", "steady (pseudo-time SIMPLEC) or transient", {}, {"steady", "transient"}},
+      {"gas.walls", Type::String, std::string("slip"), "", "side walls: slip or no-slip", {}, {"slip", "no-slip"}},
+      {"gas.drag_law", Type::String, std::string("ergun-wen-yu"), "", "drag correlation", {}, {"ergun-wen-yu", "di-felice"}},
+      {"gas.velocity_relaxation", Type::Number, 0.9, "", "momentum under-relaxation α_u", half_open_unit()},
+      {"gas.momentum_sweeps", Type::Integer, 2LL, "", "red-black Gauss-Seidel sweeps per momentum solve", at_least(1)},
+      {"gas.pressure_solver", Type::String, std::string("pcg"), "", "pressure correction: pcg (matrix-free, TBB) or eigen-cg", {}, {"pcg", "eigen-cg"}},
+      {"gas.pressure_tolerance", Type::Number, 0.05, "", "relative residual of each pressure-correction solve", open_unit()},
+      {"bed.kind", Type::String, std::string("ideal"), "", "ideal (prescribed particle fraction) or none", {}, {"ideal", "none"}},
+      {"bed.particle_diameter", Type::Number, 2.0e-3, "m", "particle diameter d_p", positive()},
+      {"bed.particle_fraction", Type::Number, 0.6, "", "particle volume fraction ε_p of the ideal bed", [](double x) { return (x >= 0.0 && x < 1.0) ? "" : "a value in [0, 1)"; }},
+      {"bed.height", Type::Number, 0.0, "m", "bed top; 0 fills the box", non_negative()},
+      {"fpm.d_fic_over_dp", Type::Number, 0.5, "", "fictitious particle diameter d_fic / d_p (cut cells)", positive()},
+      {"fpm.eps_fic", Type::Number, 0.74, "", "fictitious particle fraction ε_fic inside a sphere", open_unit()},
+      {"fpm.beta_inside_factor", Type::Number, 1000.0, "", "β at α_s = 1 as a multiple of β_Ergun(0.4, d_p) [Eq. 30]", positive()},
+      {"fpm.subdivisions", Type::Integer, 10LL, "", "sub-cells per direction for the sphere volume fraction", at_least(1)},
+      {"sphere.enabled", Type::Bool, false, "", "a large sphere is present (true when [sphere] is given)"},
+      {"sphere.diameter", Type::Number, 0.04, "m", "sphere diameter d_s", positive()},
+      {"sphere.density", Type::Number, 1530.0, "kg/m3", "sphere density ρ_s", positive()},
+      {"sphere.position", Type::Vector, Vec3{0.075, 0.075, 0.2}, "m", "sphere centre"},
+      {"sphere.fixed", Type::Bool, true, "", "sphere held fixed"},
+      {"run.end_time", Type::Number, 0.0, "s", "transient: stop at this simulated time", non_negative()},
+      {"run.dt", Type::Number, 1.0e-5, "s", "transient: gas time step", positive()},
+      {"run.max_iterations", Type::Integer, 2000LL, "", "steady: iteration cap", at_least(1)},
+      {"run.min_iterations", Type::Integer, 10LL, "", "steady: iterations before convergence is tested", at_least(1)},
+      {"run.tolerance", Type::Number, 1.0e-5, "", "continuity residual Σ|ṁ|/ṁ_in for convergence", positive()},
+      {"run.force_tolerance", Type::Number, 1.0e-3, "", "steady: allowed relative F_D change over the last tenth of iterations", positive()},
+      {"run.outer_iterations", Type::Integer, 20LL, "", "transient: SIMPLE iterations per step (cap)", at_least(1)},
+      {"forces.average_window", Type::Number, 0.0, "s", "transient: force-averaging window (0: last tenth of the steps; steady runs always use the last tenth of the iterations)", non_negative()},
+      {"output.fields", Type::Bool, true, "", "write gas fields as VTK"},
+      {"output.every", Type::Integer, 0LL, "", "steady: snapshot every N iterations (0: final only)", at_least(0)},
+      {"output.interval", Type::Number, 0.0, "s", "transient: snapshot interval (0: final only)", non_negative()},
+  };
+  return keys;
+}
+
+const KeySpec* find_spec(const std::string& key) {
+  for (const auto& s : schema())
+    if (s.key == key) return &s;
+  return nullptr;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+std::string did_you_mean(const std::string& key) {
+  std::string best;
+  std::size_t best_d = 1000;
+  const std::string leaf = key.substr(key.rfind('.') + 1);
+  for (const auto& s : schema()) {
+    std::size_t d = edit_distance(key, s.key);
+    const std::string sleaf = s.key.substr(s.key.rfind('.') + 1);
+    if (sleaf == leaf) d = std::min<std::size_t>(d, 1);  // right name, wrong section
+    if (d < best_d) best_d = d, best = s.key;
+  }
+  if (best_d <= std::max<std::size_t>(3, key.size() / 4)) return " (did you mean '" + best + "'?)";
+  return "";
+}
+
+std::string type_name(Type t) {
+  switch (t) {
+    case Type::Number: return "a number";
+    case Type::Integer: return "an integer";
+    case Type::Bool: return "true or false";
+    case Type::String: return "a string";
+    case Type::Vector: return "an array of 3 numbers";
+  }
+  return "";
+}
+
+[[noreturn]] void fail(const std::string& where, const std::string& key, const std::string& what) {
+  throw SceneError(where + ": key '" + key + "': " + what);
+}
+
+// Converts a TOML node to the key's type, or says what was expected.
+std::optional<SceneValue> convert(const KeySpec& spec, const toml::node& node) {
+  switch (spec.type) {
+    case Type::Number:
+      if (auto v = node.value_exact<double>()) return SceneValue(*v);
+      if (auto v = node.value_exact<int64_t>()) return SceneValue(double(*v));
+      return std::nullopt;
+    case Type::Integer:
+      if (auto v = node.value_exact<int64_t>()) return SceneValue((long long)*v);
+      return std::nullopt;
+    case Type::Bool:
+      if (auto v = node.value_exact<bool>()) return SceneValue(*v);
+      return std::nullopt;
+    case Type::String:
+      if (auto v = node.value_exact<std::string>()) return SceneValue(*v);
+      return std::nullopt;
+    case Type::Vector: {
+      const toml::array* a = node.as_array();
+      if (!a || a->size() != 3) return std::nullopt;
+      Vec3 out{};
+      for (std::size_t m = 0; m < 3; ++m) {
+        const toml::node& e = *a->get(m);
+        if (auto v = e.value_exact<double>()) out[m] = *v;
+        else if (auto w = e.value_exact<int64_t>()) out[m] = double(*w);
+        else return std::nullopt;
+      }
+      return SceneValue(out);
+    }
+  }
+  return std::nullopt;
+}
+
+std::string describe_node(const toml::node& node) {
+  std::ostringstream o;
+  if (node.is_table()) return "a table";
+  if (node.is_array()) {
+    o << "an array of " << node.as_array()->size();
+    return o.str();
+  }
+  node.visit([&](const auto& v) {
+    if constexpr (toml::is_string<decltype(v)>) o << '"' << v.get() << '"';
+    else if constexpr (toml::is_value<decltype(v)>) o << v;
+    else o << "a value";
+  });
+  return o.str();
+}
+
+void set_entry(Scene& scene, const KeySpec& spec, const toml::node& node, const std::string& where) {
+  auto v = convert(spec, node);
+  if (!v) fail(where, spec.key, "expected " + type_name(spec.type) + ", got " + describe_node(node));
+  if (spec.range) {
+    auto check = [&](double x) {
+      const std::string expect = spec.range(x);
+      if (!expect.empty())
+        fail(where, spec.key, "expected " + expect + ", got " + format_value(SceneValue(x)));
+    };
+    if (auto* d = std::get_if<double>(&*v)) check(*d);
+    if (auto* i = std::get_if<long long>(&*v)) check(double(*i));
+    if (auto* a = std::get_if<Vec3>(&*v))
+      for (double x : *a) check(x);
+  }
+  if (!spec.choices.empty()) {
+    const std::string& s = std::get<std::string>(*v);
+    if (std::find(spec.choices.begin(), spec.choices.end(), s) == spec.choices.end()) {
+      std::string list;
+      for (const auto& c : spec.choices) list += (list.empty() ? "" : ", ") + c;
+      fail(where, spec.key, "expected one of " + list + ", got \"" + s + "\"");
+    }
+  }
+  scene.entries[spec.key] = SceneEntry{*v, where};
+}
+
+void walk(Scene& scene, const toml::table& table, const std::string& prefix) {
+  for (const auto& [name, node] : table) {
+    const std::string key = prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
+    const std::string where = scene.path + ":" + std::to_string(node.source().begin.line);
+    if (const toml::table* t = node.as_table()) {
+      bool is_section = false;
+      for (const auto& s : schema())
+        if (s.key.rfind(key + ".", 0) == 0) is_section = true;
+      if (!is_section) fail(where, key, "unknown section" + did_you_mean(key));
+      if (key == "sphere") scene.entries["sphere.enabled"] = SceneEntry{true, where};
+      walk(scene, *t, key);
+      continue;
+    }
+    const KeySpec* spec = find_spec(key);
+    if (!spec) fail(where, key, "unknown key" + did_you_mean(key));
+    set_entry(scene, *spec, node, where);
+  }
+}
+
+const SceneEntry& entry(const Scene& s, const std::string& key) { return s.entries.at(key); }
+double num(const Scene& s, const std::string& key) { return std::get<double>(entry(s, key).value); }
+long long integer(const Scene& s, const std::string& key) { return std::get<long long>(entry(s, key).value); }
+bool flag(const Scene& s, const std::string& key) { return std::get<bool>(entry(s, key).value); }
+const std::string& str(const Scene& s, const std::string& key) { return std::get<std::string>(entry(s, key).value); }
+Vec3 vec(const Scene& s, const std::string& key) { return std::get<Vec3>(entry(s, key).value); }
+
+void resolve(Scene& s) {
+  SimulationConfig c;
+  const Vec3 box = vec(s, "grid.box");
+  const double h = num(s, "grid.cell_size");
+  for (int d = 0; d < 3; ++d) {
+    const double cells = box[d] / h;
+    const long long n = std::llround(cells);
+    if (n < 1 || std::abs(cells - double(n)) > 1e-6 * cells) {
+      std::ostringstream o;
+      o << "cell size " << h << " m does not tile the box: " << "xyz"[d] << " extent " << box[d]
+        << " m is " << cells << " cells (expected a whole number; box set at "
+        << entry(s, "grid.box").origin << ")";
+      fail(entry(s, "grid.cell_size").origin, "grid.cell_size", o.str());
+    }
+    if (n > 4096) fail(entry(s, "grid.cell_size").origin, "grid.cell_size", "more than 4096 cells along " + std::string(1, "xyz"[d]));
+    c.grid.n[d] = int(n);
+  }
+  c.grid.cell_size_m = h;
+
+  c.gas.gas = GasProperties{num(s, "gas.density"), num(s, "gas.viscosity")};
+  c.gas.superficial_velocity_m_s = num(s, "gas.superficial_velocity");
+  c.gas.transient = str(s, "gas.mode") == "transient";
+  c.gas.walls = str(s, "gas.walls") == "slip" ? WallKind::Slip : WallKind::NoSlip;
+  c.gas.dt_s = num(s, "run.dt");
+  c.gas.velocity_relaxation = num(s, "gas.velocity_relaxation");
+  c.gas.momentum_sweeps = int(integer(s, "gas.momentum_sweeps"));
+  c.gas.pressure_solver = pressure_solver_from_name(str(s, "gas.pressure_solver"));
+  c.gas.pressure_rel_tol = num(s, "gas.pressure_tolerance");
+  c.drag_law = str(s, "gas.drag_law");
+
+  c.bed.kind = str(s, "bed.kind") == "ideal" ? BedKind::Ideal : BedKind::None;
+  c.bed.particle_diameter_m = num(s, "bed.particle_diameter");
+  c.bed.particle_fraction = num(s, "bed.particle_fraction");
+  c.bed.height_m = num(s, "bed.height");
+  if (c.bed.height_m > box[2])
+    fail(entry(s, "bed.height").origin, "bed.height", "bed top above the box (" + format_value(box[2]) + " m)");
+
+  c.fpm.d_fic_over_dp = num(s, "fpm.d_fic_over_dp");
+  c.fpm.eps_fic = num(s, "fpm.eps_fic");
+  c.fpm.beta_inside_factor = num(s, "fpm.beta_inside_factor");
+  c.fpm.subdivisions = int(integer(s, "fpm.subdivisions"));
+  if (c.fpm.subdivisions > 64) fail(entry(s, "fpm.subdivisions").origin, "fpm.subdivisions", "expected at most 64");
+
+  if (flag(s, "sphere.enabled")) {
+    SphereConfig sc;
+    sc.diameter_m = num(s, "sphere.diameter");
+    sc.density_kg_m3 = num(s, "sphere.density");
+    sc.position_m = vec(s, "sphere.position");
+    sc.fixed = flag(s, "sphere.fixed");
+    const double r = 0.5 * sc.diameter_m;
+    for (int d = 0; d < 3; ++d)
+      if (sc.position_m[d] - r < 0.0 || sc.position_m[d] + r > box[d]) {
+        std::ostringstream o;
+        o << "sphere outside the box: centre " << "xyz"[d] << " = " << sc.position_m[d]
+          << " m with radius " << r << " m needs " << r << " <= " << "xyz"[d] << " <= "
+          << box[d] - r << " m";
+        fail(entry(s, "sphere.position").origin, "sphere.position", o.str());
+      }
+    if (!sc.fixed)
+      fail(entry(s, "sphere.fixed").origin, "sphere.fixed",
+           "free spheres need the DEM coupling, which this build does not have yet; expected true");
+    if (c.bed.kind == BedKind::None)
+      fail(entry(s, "bed.kind").origin, "bed.kind",
+           "a sphere needs a bed: β inside it is set from the bed's particle diameter [Eq. 30]");
+    c.spheres.push_back(sc);
+  }
+  if (c.bed.kind == BedKind::Ideal && c.bed.particle_fraction + 0.0 >= 1.0)
+    fail(entry(s, "bed.particle_fraction").origin, "bed.particle_fraction", "expected < 1");
+
+  c.run.end_time_s = num(s, "run.end_time");
+  c.run.max_iterations = int(integer(s, "run.max_iterations"));
+  c.run.min_iterations = int(integer(s, "run.min_iterations"));
+  c.run.tolerance = num(s, "run.tolerance");
+  c.run.force_tolerance = num(s, "run.force_tolerance");
+  c.run.outer_iterations = int(integer(s, "run.outer_iterations"));
+  c.run.average_window_s = num(s, "forces.average_window");
+  if (c.gas.transient && c.run.end_time_s <= 0.0)
+    fail(entry(s, "run.end_time").origin, "run.end_time", "a transient run needs run.end_time > 0");
+  c.output.fields = flag(s, "output.fields");
+  c.output.every = int(integer(s, "output.every"));
+  c.output.interval_s = num(s, "output.interval");
+  s.config = c;
+}
+
+}  // namespace
+
+std::string format_value(const SceneValue& v) {
+  std::ostringstream o;
+  o.precision(10);
+  std::visit(
+      [&](const auto& x) {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, bool>) o << (x ? "true" : "false");
+        else if constexpr (std::is_same_v<T, std::string>) o << '"' << x << '"';
+        else if constexpr (std::is_same_v<T, Vec3>) o << "[" << x[0] << ", " << x[1] << ", " << x[2] << "]";
+        else o << x;
+      },
+      v);
+  return o.str();
+}
+
+std::vector<KeyInfo> scene_keys() {
+  std::vector<KeyInfo> out;
+  for (const auto& s : schema()) out.push_back({s.key, s.unit, s.description});
+  return out;
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  Scene scene;
+  scene.path = path;
+  for (const auto& s : schema()) scene.entries[s.key] = SceneEntry{s.fallback, "default"};
+  toml::table table;
+  try {
+    table = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    const auto& src = e.source();
+    throw SceneError(path + ":" + std::to_string(src.begin.line) + ": TOML syntax error: " +
+                     std::string(e.description()));
+  }
+  walk(scene, table, "");
+  for (const auto& o : overrides) {
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw SceneError("--set " + o + ": expected key=value");
+    const std::string key = o.substr(0, eq), text = o.substr(eq + 1);
+    const KeySpec* spec = find_spec(key);
+    const std::string where = "--set " + o;
+    if (!spec) fail(where, key, "unknown key" + did_you_mean(key));
+    toml::table parsed;
+    try {
+      parsed = toml::parse("v = " + text);
+    } catch (const toml::parse_error&) {
+      if (spec->type != Type::String)
+        fail(where, key, "expected " + type_name(spec->type) + ", got '" + text + "'");
+      parsed.insert("v", text);  // bare word for a string key
+    }
+    set_entry(scene, *spec, *parsed.get("v"), where);
+    if (key.rfind("sphere.", 0) == 0 && key != "sphere.enabled" &&
+        scene.entries["sphere.enabled"].origin == "default")
+      scene.entries["sphere.enabled"] = SceneEntry{true, where};
+  }
+  resolve(scene);
+  return scene;
+}
+
+}  // namespace fictio::io

@@ -1,0 +1,138 @@
+#include "io/summary.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "io/vtk_writer.hpp"
+
+namespace fictio::io {
+
+namespace {
+
+std::string json_string(const std::string& s) {
+  std::ostringstream o;
+  o << '"';
+  for (char c : s) {
+    if (c == '"' || c == '\\') o << '\\' << c;
+    else if (c == '\n') o << "\\n";
+    else if (static_cast<unsigned char>(c) < 0x20) o << "\\u" << std::hex << std::setw(4) << std::setfill('0') << int(c) << std::dec;
+    else o << c;
+  }
+  o << '"';
+  return o.str();
+}
+
+std::string json_number(double x) {
+  if (!std::isfinite(x)) return "null";
+  std::ostringstream o;
+  o.precision(10);
+  o << x;
+  return o.str();
+}
+
+std::string json_vec(const Vec3& v) {
+  return "[" + json_number(v[0]) + ", " + json_number(v[1]) + ", " + json_number(v[2]) + "]";
+}
+
+std::string json_value(const SceneValue& v) {
+  return std::visit(
+      [](const auto& x) -> std::string {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, bool>) return x ? "true" : "false";
+        else if constexpr (std::is_same_v<T, std::string>) return json_string(x);
+        else if constexpr (std::is_same_v<T, Vec3>) return json_vec(x);
+        else if constexpr (std::is_same_v<T, double>) return json_number(x);
+        else return std::to_string(x);
+      },
+      v);
+}
+
+}  // namespace
+
+std::string summary_json(const Scene& scene, const RunResult& r, const RunInfo& info) {
+  const DerivedParameters d = derive(scene.config);
+  std::ostringstream o;
+  o << "{\n";
+  o << "  \"scene\": " << json_string(info.scene_path) << ",\n";
+  o << "  \"steps\": " << r.steps << ",\n";
+  o << "  \"simulated_time_s\": " << json_number(r.simulated_time_s) << ",\n";
+  o << "  \"wall_time_s\": " << json_number(r.wall_time_s) << ",\n";
+  o << "  \"threads\": " << info.threads << ",\n";
+  o << "  \"converged\": " << (r.converged ? "true" : "false") << ",\n";
+  o << "  \"continuity_residual\": " << json_number(r.continuity_residual) << ",\n";
+  o << "  \"trouble\": " << (r.trouble.empty() ? "null" : json_string(r.trouble)) << ",\n";
+  o << "  \"bed_dpdz_Pa_per_m\": " << json_number(r.bed_dpdz_Pa_m) << ",\n";
+  o << "  \"fields_pvd\": " << (info.fields_pvd.empty() ? "null" : json_string(info.fields_pvd)) << ",\n";
+  o << "  \"parameters\": {\n";
+  std::size_t m = 0;
+  for (const auto& k : scene_keys()) {
+    o << "    " << json_string(k.key) << ": " << json_value(scene.entries.at(k.key).value)
+      << (++m < scene.entries.size() ? ",\n" : "\n");
+  }
+  o << "  },\n";
+  o << "  \"derived\": {\n";
+  o << "    \"cells\": [" << scene.config.grid.n[0] << ", " << scene.config.grid.n[1] << ", " << scene.config.grid.n[2] << "],\n";
+  o << "    \"cell_count\": " << d.cells << ",\n";
+  o << "    \"sphere_reynolds\": " << json_number(d.sphere_reynolds) << ",\n";
+  o << "    \"particle_reynolds\": " << json_number(d.particle_reynolds) << ",\n";
+  o << "    \"beta_inside_kg_m3_s\": " << json_number(d.beta_inside) << ",\n";
+  o << "    \"d_fic_m\": " << json_number(d.d_fic_m) << ",\n";
+  o << "    \"sphere_cells_across\": " << json_number(d.sphere_cells_across) << ",\n";
+  o << "    \"ergun_dpdz_Pa_per_m\": " << json_number(d.ergun_dpdz_Pa_m) << "\n";
+  o << "  },\n";
+  o << "  \"spheres\": [";
+  for (std::size_t s = 0; s < r.spheres.size(); ++s) {
+    const SphereResult& sr = r.spheres[s];
+    const double vol = M_PI / 6.0 * std::pow(scene.config.spheres[s].diameter_m, 3);
+    o << (s ? ",\n" : "\n") << "    {\"fluid_force_N\": " << json_vec(sr.fluid_force_N)
+      << ", \"last_fluid_force_N\": " << json_vec(sr.last_force_N)
+      << ", \"max_uz_inside_over_u0\": " << json_number(sr.max_uz_inside_over_u0)
+      << ", \"volume_from_fractions_over_exact\": " << json_number(sr.volume_from_fractions_m3 / vol) << "}";
+  }
+  o << (r.spheres.empty() ? "]\n" : "\n  ]\n");
+  o << "}\n";
+  return o.str();
+}
+
+void write_summary(const std::string& dir, const Scene& scene, const RunResult& result,
+                   const RunInfo& info) {
+  write_file_atomically(dir + "/summary.json", summary_json(scene, result, info));
+  std::ostringstream h;
+  h.precision(10);
+  h << "step,monitor\n";
+  for (std::size_t m = 0; m < result.monitor_history.size(); ++m)
+    h << m + 1 << "," << result.monitor_history[m] << "\n";
+  write_file_atomically(dir + "/history.csv", h.str());
+}
+
+std::string describe_scene(const Scene& scene) {
+  std::ostringstream o;
+  o << "scene " << scene.path << "\n\nparameters:\n";
+  for (const auto& k : scene_keys()) {
+    const auto& e = scene.entries.at(k.key);
+    std::string line = "  " + k.key + " = " + format_value(e.value);
+    if (line.size() < 44) line.resize(44, ' ');
+    o << line << "  " << (k.unit.empty() ? "" : "[" + k.unit + "] ") << "(" << e.origin << ")\n";
+  }
+  const DerivedParameters d = derive(scene.config);
+  const auto& g = scene.config.grid;
+  o << "\nderived:\n";
+  o << "  cells = " << g.n[0] << " x " << g.n[1] << " x " << g.n[2] << " = " << d.cells << "\n";
+  if (!scene.config.spheres.empty()) {
+    o << "  Re_s = u0 d_s / nu = " << d.sphere_reynolds << "   [Eq. 29]\n";
+    o << "  d_s / dx = " << d.sphere_cells_across << "\n";
+  }
+  if (scene.config.bed.kind != BedKind::None) {
+    o << "  Re_p = rho u0 d_p / mu = " << d.particle_reynolds << "\n";
+    o << "  d_fic = " << d.d_fic_m << " m\n";
+    o << "  beta at alpha_s = 1 = " << d.beta_inside << " kg/(m3 s)   ["
+      << scene.config.fpm.beta_inside_factor << " x beta_Ergun(0.4, d_p), Eq. 30]\n";
+    o << "  bed dp/dz (drag law at the bed's eps) = " << d.ergun_dpdz_Pa_m << " Pa/m\n";
+  }
+  o << "\nphysics this scene activates:\n";
+  for (const auto& m : active_modules(scene.config)) o << "  - " << m << "\n";
+  return o.str();
+}
+
+}  // namespace fictio::io

@@ -1,0 +1,83 @@
+#include "io/vtk_writer.hpp"
+
+#include <vtkCellData.h>
+#include <vtkDoubleArray.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkXMLImageDataWriter.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace fictio::io {
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    if (!f) throw std::runtime_error("cannot write " + path);
+    f << text;
+    if (!f) throw std::runtime_error("cannot write " + path);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+std::string write_gas_fields(const Simulation& sim, const std::string& dir, const std::string& label) {
+  const Grid& g = sim.config().grid;
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(g.n[0] + 1, g.n[1] + 1, g.n[2] + 1);
+  image->SetSpacing(g.cell_size_m, g.cell_size_m, g.cell_size_m);
+  image->SetOrigin(g.origin_m[0], g.origin_m[1], g.origin_m[2]);
+  const vtkIdType nc = vtkIdType(g.cell_count());
+
+  auto scalar = [&](const char* name, const Field* f) {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    a->SetNumberOfTuples(nc);
+    for (vtkIdType c = 0; c < nc; ++c) a->SetValue(c, f ? (*f)[std::size_t(c)] : 0.0);
+    image->GetCellData()->AddArray(a);
+  };
+  scalar("void_fraction", &sim.void_fraction());
+  scalar("alpha_s", &sim.sphere_fraction());
+  scalar("eps_p", sim.particle_fraction().empty() ? nullptr : &sim.particle_fraction());
+  scalar("p", &sim.gas().state().pressure_Pa);
+  scalar("beta", &sim.beta());
+  vtkNew<vtkDoubleArray> u;
+  u->SetName("u");
+  u->SetNumberOfComponents(3);
+  u->SetNumberOfTuples(nc);
+  for (int k = 0; k < g.n[2]; ++k)
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int i = 0; i < g.n[0]; ++i) {
+        const Vec3 v = sim.gas().cell_velocity(i, j, k);
+        u->SetTuple3(vtkIdType(g.cell(i, j, k)), v[0], v[1], v[2]);
+      }
+  image->GetCellData()->AddArray(u);
+
+  const std::string name = "fields_" + label + ".vti";
+  const std::string path = dir + "/" + name, tmp = path + ".tmp.vti";
+  vtkNew<vtkXMLImageDataWriter> writer;
+  writer->SetFileName(tmp.c_str());
+  writer->SetInputData(image);
+  writer->SetDataModeToBinary();  // inline binary: readable by VTK 9.1 with current libexpat
+  writer->SetCompressorTypeToZLib();
+  if (writer->Write() != 1) throw std::runtime_error("cannot write " + path);
+  std::filesystem::rename(tmp, path);
+  return name;
+}
+
+void PvdSeries::add(double time_s, const std::string& file) {
+  entries_.emplace_back(time_s, file);
+  std::ostringstream o;
+  o.precision(12);
+  o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n";
+  for (const auto& [t, f] : entries_)
+    o << "    <DataSet timestep=\"" << t << "\" part=\"0\" file=\"" << f << "\"/>\n";
+  o << "  </Collection>\n</VTKFile>\n";
+  write_file_atomically(dir_ + "/" + name_ + ".pvd", o.str());
+}
+
+}  // namespace fictio::io

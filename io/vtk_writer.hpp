@@ -1,0 +1,30 @@
+// VTK output: gas fields as ImageData (.vti, inline binary so that VTK 9.1 / ParaView 5.11
+// read them with Debian 12's libexpat) indexed by a ParaView collection (.pvd).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "core/step/simulation.hpp"
+
+namespace fictio::io {
+
+// Writes DIR/fields_<label>.vti with cell arrays
+//   void_fraction ε [-], alpha_s α_s [-], eps_p ε_p [-], u interstitial gas velocity [m/s],
+//   p gauge pressure [Pa], beta β_FPM [kg m^-3 s^-1]. Returns the file name (relative).
+std::string write_gas_fields(const Simulation& sim, const std::string& dir, const std::string& label);
+
+// A .pvd collection rewritten (atomically) after each entry.
+class PvdSeries {
+ public:
+  PvdSeries(std::string dir, std::string name) : dir_(std::move(dir)), name_(std::move(name)) {}
+  void add(double time_s, const std::string& file);
+
+ private:
+  std::string dir_, name_;
+  std::vector<std::pair<double, std::string>> entries_;
+};
+
+// Writes text to path through a temporary file and a rename: never half-written.
+void write_file_atomically(const std::string& path, const std::string& text);
+
+}  // namespace fictio::io
