@@ -45,3 +45,8 @@ target_link_libraries(fictio PRIVATE fictio_io CLI11::CLI11)
 
 enable_testing()
 add_subdirectory(tests)
+
+# DEM engine (core/dem, its io, app command and tests) lives in its own folder
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/core/dem/CMakeLists.txt)
+  add_subdirectory(core/dem)
+endif()

@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <sstream>
+#include <cstdio>
+#include <cstdlib>
 
 namespace fictio {
 
@@ -190,6 +192,7 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
   });
   auto& gas = graph.add("gas SIMPLEC", [&] {
     last_iteration = gas_->iterate(void_fraction_, beta_, nullptr);
+    if (std::getenv("FICTIO_DEBUG")) std::fprintf(stderr, "pcg %d res %g\n", last_iteration.pressure_iterations, last_iteration.mass_residual);
   });
   flow::make_edge(graph.start, drag);
   flow::make_edge(drag, gas);
