@@ -64,6 +64,10 @@ std::string summary_json(const Scene& scene, const RunResult& r, const RunInfo& 
   o << "  \"trouble\": " << (r.trouble.empty() ? "null" : json_string(r.trouble)) << ",\n";
   o << "  \"bed_dpdz_Pa_per_m\": " << json_number(r.bed_dpdz_Pa_m) << ",\n";
   o << "  \"fields_pvd\": " << (info.fields_pvd.empty() ? "null" : json_string(info.fields_pvd)) << ",\n";
+  o << "  \"timings_s\": {";
+  for (std::size_t t = 0; t < r.timings_s.size(); ++t)
+    o << (t ? ", " : "") << json_string(r.timings_s[t].first) << ": " << json_number(r.timings_s[t].second);
+  o << "},\n";
   o << "  \"parameters\": {\n";
   std::size_t m = 0;
   for (const auto& k : scene_keys()) {

@@ -5,6 +5,7 @@
 #include <tbb/parallel_reduce.h>
 #include <tbb/partitioner.h>
 
+#include <Eigen/Cholesky>
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
 #include <cmath>
@@ -16,6 +17,7 @@ namespace fictio {
 PressureSolverKind pressure_solver_from_name(std::string_view name) {
   if (name == "pcg") return PressureSolverKind::Pcg;
   if (name == "eigen-cg") return PressureSolverKind::EigenCg;
+  if (name == "mg-pcg") return PressureSolverKind::MgPcg;
   throw std::invalid_argument("unknown pressure solver '" + std::string(name) + "'");
 }
 
@@ -78,12 +80,177 @@ void apply_pressure_operator(const PressureSystem& s, const Field& x, Field& y) 
   });
 }
 
+// ---- multigrid -------------------------------------------------------------------------
+
+struct MultigridLevel {
+  Grid grid;                 // cell counts only
+  std::array<Field, 3> coef;  // face coefficients (owned below the fine level)
+  Field inv_diag, x, b, r;
+  Eigen::LLT<Eigen::MatrixXd> coarsest;  // coarsest level only
+};
+
+namespace {
+
+// Gauss–Seidel on one colour: x_P = (b_P + Σ c_f x_nb) / Σ c_f
+void gs_colour(const Grid& g, const std::array<Field, 3>& coef, const Field& inv_diag,
+               const Field& b, Field& x, int colour) {
+  const int nx = g.n[0], ny = g.n[1], nz = g.n[2];
+  const std::size_t sz = std::size_t(nx) * ny;
+  for_planes(g, [&](int k) {
+    for (int j = 0; j < ny; ++j)
+      for (int i = ((j + k + colour) & 1); i < nx; i += 2) {
+        const std::size_t c = g.cell(i, j, k);
+        double acc = b[c];
+        if (i > 0) acc += coef[0][g.face(0, i, j, k)] * x[c - 1];
+        if (i + 1 < nx) acc += coef[0][g.face(0, i + 1, j, k)] * x[c + 1];
+        if (j > 0) acc += coef[1][g.face(1, i, j, k)] * x[c - nx];
+        if (j + 1 < ny) acc += coef[1][g.face(1, i, j + 1, k)] * x[c + nx];
+        if (k > 0) acc += coef[2][g.face(2, i, j, k)] * x[c - sz];
+        if (k + 1 < nz) acc += coef[2][g.face(2, i, j, k + 1)] * x[c + sz];
+        x[c] = acc * inv_diag[c];
+      }
+  });
+}
+
+void inverse_diagonal(const PressureSystem& sys, Field& inv_diag) {
+  const Grid& g = sys.grid;
+  for_planes(g, [&](int k) {
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int i = 0; i < g.n[0]; ++i) {
+        const double dg = diagonal(sys, i, j, k);
+        inv_diag[g.cell(i, j, k)] = dg > 0.0 ? 1.0 / dg : 1.0;
+      }
+  });
+}
+
+constexpr std::size_t kCoarsestCells = 64;
+
+}  // namespace
+
+void PressureSolver::setup_multigrid(const PressureSystem& sys) {
+  // level 0 borrows the fine system; coarse levels sum fine face coefficients
+  const Grid* fine_grid = &sys.grid;
+  const std::array<Field, 3>* fine_coef = &sys.coef;
+  std::size_t l = 0;
+  while (fine_grid->cell_count() > kCoarsestCells &&
+         (fine_grid->n[0] > 1 || fine_grid->n[1] > 1 || fine_grid->n[2] > 1)) {
+    if (levels_.size() <= l) levels_.push_back(std::make_unique<MultigridLevel>());
+    MultigridLevel& lv = *levels_[l];
+    Grid cg;
+    for (int d = 0; d < 3; ++d) cg.n[d] = (fine_grid->n[d] + 1) / 2;
+    cg.cell_size_m = 1.0;
+    const bool fresh = lv.grid.n != cg.n;
+    lv.grid = cg;
+    if (fresh) {
+      for (int d = 0; d < 3; ++d) lv.coef[d].assign(cg.face_count(d), 0.0);
+      for (Field* f : {&lv.inv_diag, &lv.x, &lv.b, &lv.r}) f->assign(cg.cell_count(), 0.0);
+    }
+    for (int d = 0; d < 3; ++d) {
+      std::fill(lv.coef[d].begin(), lv.coef[d].end(), 0.0);
+      const auto ffd = fine_grid->face_dims(d);
+      for (int k = 0; k < ffd[2]; ++k)
+        for (int j = 0; j < ffd[1]; ++j)
+          for (int i = 0; i < ffd[0]; ++i) {
+            int f[3] = {i, j, k}, c[3];
+            // only fine faces on coarse-cell boundaries survive
+            if (f[d] % 2 != 0 && f[d] != fine_grid->n[d]) continue;
+            for (int e = 0; e < 3; ++e) c[e] = (e == d) ? (f[d] + 1) / 2 : f[e] / 2;
+            if (f[d] == fine_grid->n[d]) c[d] = cg.n[d];
+            lv.coef[d][cg.face(d, c[0], c[1], c[2])] += (*fine_coef)[d][fine_grid->face(d, i, j, k)];
+          }
+    }
+    inverse_diagonal(PressureSystem{lv.grid, lv.coef}, lv.inv_diag);
+    fine_grid = &lv.grid;
+    fine_coef = &lv.coef;
+    ++l;
+  }
+  levels_.resize(l);
+  // dense Cholesky on the coarsest level (the fine grid itself if it is tiny)
+  if (!levels_.empty()) {
+    MultigridLevel& lv = *levels_.back();
+    const Grid& g = lv.grid;
+    const int n = int(g.cell_count());
+    Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
+    Field e(std::size_t(n), 0.0), col(std::size_t(n), 0.0);
+    for (int m = 0; m < n; ++m) {
+      e[std::size_t(m)] = 1.0;
+      apply_pressure_operator(PressureSystem{g, lv.coef}, e, col);
+      for (int q = 0; q < n; ++q) a(q, m) = col[std::size_t(q)];
+      e[std::size_t(m)] = 0.0;
+    }
+    lv.coarsest.compute(a);
+  }
+}
+
+namespace {
+
+struct LevelView {
+  const Grid* grid;
+  const std::array<Field, 3>* coef;
+  const Field* inv_diag;
+  Field* b;
+  Field* x;
+  Field* r;
+  const Eigen::LLT<Eigen::MatrixXd>* coarsest;  // set on the last level
+};
+
+constexpr int kSmoothingSweeps = 2;
+
+void v_cycle_on(std::vector<LevelView>& lv, std::size_t l) {
+  LevelView& v = lv[l];
+  const Grid& g = *v.grid;
+  if (v.coarsest) {
+    Eigen::Map<const Eigen::VectorXd> b(v.b->data(), Eigen::Index(v.b->size()));
+    Eigen::Map<Eigen::VectorXd> x(v.x->data(), Eigen::Index(v.x->size()));
+    x = v.coarsest->solve(b);
+    return;
+  }
+  std::fill(v.x->begin(), v.x->end(), 0.0);
+  for (int s = 0; s < kSmoothingSweeps; ++s) {
+    gs_colour(g, *v.coef, *v.inv_diag, *v.b, *v.x, 0);
+    gs_colour(g, *v.coef, *v.inv_diag, *v.b, *v.x, 1);
+  }
+  apply_pressure_operator(PressureSystem{g, *v.coef}, *v.x, *v.r);
+  // restriction: coarse right-hand side = Σ of the children's residuals
+  LevelView& c = lv[l + 1];
+  const Grid& cg = *c.grid;
+  tbb::parallel_for(0, cg.n[2], [&](int K) {
+    for (int J = 0; J < cg.n[1]; ++J)
+      for (int I = 0; I < cg.n[0]; ++I) {
+        double acc = 0.0;
+        for (int k = 2 * K; k < std::min(2 * K + 2, g.n[2]); ++k)
+          for (int j = 2 * J; j < std::min(2 * J + 2, g.n[1]); ++j)
+            for (int i = 2 * I; i < std::min(2 * I + 2, g.n[0]); ++i) {
+              const std::size_t f = g.cell(i, j, k);
+              acc += (*v.b)[f] - (*v.r)[f];
+            }
+        (*c.b)[cg.cell(I, J, K)] = acc;
+      }
+  });
+  v_cycle_on(lv, l + 1);
+  // prolongation: piecewise constant
+  tbb::parallel_for(0, g.n[2], [&](int k) {
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int i = 0; i < g.n[0]; ++i) (*v.x)[g.cell(i, j, k)] += (*c.x)[cg.cell(i / 2, j / 2, k / 2)];
+  });
+  for (int s = 0; s < kSmoothingSweeps; ++s) {
+    gs_colour(g, *v.coef, *v.inv_diag, *v.b, *v.x, 1);
+    gs_colour(g, *v.coef, *v.inv_diag, *v.b, *v.x, 0);
+  }
+}
+
+}  // namespace
+
+PressureSolver::~PressureSolver() = default;
+PressureSolver::PressureSolver(PressureSolver&&) noexcept = default;
+
 PressureSolver::PressureSolver(PressureSolverKind kind, std::size_t cells) : kind_(kind) {
-  if (kind_ == PressureSolverKind::Pcg) {
+  if (kind_ != PressureSolverKind::EigenCg) {
     r_.assign(cells, 0.0);
     z_.assign(cells, 0.0);
     s_.assign(cells, 0.0);
     q_.assign(cells, 0.0);
+    inv_diag_.assign(cells, 0.0);
   }
 }
 
@@ -133,18 +300,29 @@ LinearSolveReport PressureSolver::solve(const PressureSystem& sys, const Field& 
     return rep;
   }
 
-  // Jacobi-preconditioned CG, matrix-free.
+  // CG, matrix-free; Jacobi or multigrid preconditioner
   apply_pressure_operator(sys, x, q_);
   tbb::parallel_for(std::size_t(0), n, [&](std::size_t m) { r_[m] = rhs[m] - q_[m]; });
+  inverse_diagonal(sys, inv_diag_);
+  std::vector<LevelView> views;
+  if (kind_ == PressureSolverKind::MgPcg) {
+    setup_multigrid(sys);
+    if (!levels_.empty()) {
+      views.push_back(LevelView{&g, &sys.coef, &inv_diag_, &r_, &z_, &q_, nullptr});
+      for (auto& lv : levels_)
+        views.push_back(LevelView{&lv->grid, &lv->coef, &lv->inv_diag, &lv->b, &lv->x, &lv->r, nullptr});
+      views.back().coarsest = &levels_.back()->coarsest;
+    }
+  }
   auto precondition = [&]() {
-    for_planes(g, [&](int k) {
-      for (int j = 0; j < g.n[1]; ++j)
-        for (int i = 0; i < g.n[0]; ++i) {
-          const std::size_t c = g.cell(i, j, k);
-          const double dg = diagonal(sys, i, j, k);
-          z_[c] = dg > 0.0 ? r_[c] / dg : r_[c];
-        }
-    });
+    if (!views.empty()) {
+      v_cycle_on(views, 0);
+      return;
+    }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t m = r.begin(); m < r.end(); ++m) z_[m] = r_[m] * inv_diag_[m];
+                      });
   };
   precondition();
   s_ = z_;

@@ -4,16 +4,22 @@
 // Backends:
 //   Pcg      matrix-free conjugate gradients, Jacobi preconditioner, TBB-parallel and
 //            deterministic (fixed-grain reductions): no matrix is stored.
+//   MgPcg    CG preconditioned by one symmetric V-cycle of a cell-centred aggregation
+//            multigrid: 2×2×2 cells per coarse cell, coarse face coefficients the sums of
+//            the fine ones (the Galerkin product for piecewise-constant transfer),
+//            red–black Gauss–Seidel smoothing, dense Cholesky on the coarsest level.
 //   EigenCg  Eigen::ConjugateGradient with IncompleteCholesky on an assembled SparseMatrix.
 #pragma once
 #include <array>
+#include <memory>
 #include <string_view>
+#include <vector>
 
 #include "core/grid/grid.hpp"
 
 namespace fictio {
 
-enum class PressureSolverKind { Pcg, EigenCg };
+enum class PressureSolverKind { Pcg, MgPcg, EigenCg };
 PressureSolverKind pressure_solver_from_name(std::string_view name);  // throws
 
 struct PressureSystem {
@@ -26,16 +32,23 @@ struct LinearSolveReport {
   double relative_residual = 0.0;
 };
 
+struct MultigridLevel;
+
 class PressureSolver {
  public:
   PressureSolver(PressureSolverKind kind, std::size_t cells);
+  ~PressureSolver();
+  PressureSolver(PressureSolver&&) noexcept;
   // Solves A x = b to ‖r‖ ≤ rel_tol ‖b‖; x holds the initial guess on entry.
   LinearSolveReport solve(const PressureSystem& sys, const Field& rhs, Field& x, double rel_tol,
                           int max_iterations);
 
  private:
   PressureSolverKind kind_;
-  Field r_, z_, s_, q_;  // PCG work vectors (Pcg only)
+  void setup_multigrid(const PressureSystem& sys);
+
+  Field r_, z_, s_, q_, inv_diag_;  // CG work vectors
+  std::vector<std::unique_ptr<MultigridLevel>> levels_;  // MgPcg: levels below the fine grid
 };
 
 // y = A x (matrix-free); exposed for tests.

@@ -34,12 +34,6 @@ double face_mean(const Grid& g, int d, const Index& f, const Field& cells) {
   return has_lo ? cells[cell_of(g, lo)] : cells[cell_of(g, f)];
 }
 
-template <class Body>
-void for_face_planes(int nk, Body&& body) {
-  tbb::parallel_for(tbb::blocked_range<int>(0, nk), [&](const tbb::blocked_range<int>& r) {
-    for (int k = r.begin(); k < r.end(); ++k) body(k);
-  });
-}
 
 // Momentum coefficients of one face control volume.
 struct FaceEquation {
@@ -61,6 +55,8 @@ GasSolver::GasSolver(const Grid& grid, const GasParameters& params)
     state_.velocity[d].assign(grid_.face_count(d), 0.0);
     state_.velocity_prev[d].assign(grid_.face_count(d), 0.0);
     state_.coef[d].assign(grid_.face_count(d), 0.0);
+    state_.void_fraction_face[d].assign(grid_.face_count(d), 1.0);
+    state_.mass_flux[d].assign(grid_.face_count(d), 0.0);
     if (params_.transient) state_.velocity_old_step[d].assign(grid_.face_count(d), 0.0);
   }
   if (params_.transient) state_.void_fraction_old_step.assign(nc, 1.0);
@@ -116,7 +112,7 @@ Vec3 GasSolver::cell_velocity(int i, int j, int k) const {
           0.5 * (v[2][g.face(2, i, j, k)] + v[2][g.face(2, i, j, k + 1)])};
 }
 
-void GasSolver::momentum(int d, const Field& eps, const Field& beta,
+void GasSolver::momentum(int d, const Field& beta,
                          const SolidVelocityField* solid) {
   const Grid& g = grid_;
   const GasParameters& pp = params_;
@@ -130,102 +126,122 @@ void GasSolver::momentum(int d, const Field& eps, const Field& beta,
   const auto& uprev = state_.velocity_prev;
   const Field& p = state_.pressure_Pa;
 
-  // mass flux ρ A ε_f u through face f of direction e, from the previous iterate
-  auto flux = [&](int e, const Index& f) {
-    return rho * area * face_mean(g, e, f, eps) * uprev[e][face_of(g, e, f)];
-  };
+  const auto& eps_face = state_.void_fraction_face;
+  const auto& mass_flux = state_.mass_flux;
+  const Field& eps_d = eps_face[d];
+  const Field& flux_d = mass_flux[d];
+  // strides of d-faces, e-faces and cells
+  const std::size_t fs[3] = {1, std::size_t(fd[0]), std::size_t(fd[0]) * fd[1]};
+  std::size_t es[3][3];
+  for (int e = 0; e < 3; ++e) {
+    const auto fe = g.face_dims(e);
+    es[e][0] = 1, es[e][1] = std::size_t(fe[0]), es[e][2] = std::size_t(fe[0]) * fe[1];
+  }
+  const std::size_t cs[3] = {1, std::size_t(g.n[0]), std::size_t(g.n[0]) * g.n[1]};
+  const bool no_slip = pp.walls == WallKind::NoSlip;
+  const double relax_keep = (1.0 - alpha) / alpha;
 
-  auto equation = [&](const Index& f) {
+  auto equation = [&](int i, int j, int k) {
     FaceEquation eq;
-    const bool outlet = (d == 2 && f[2] == g.n[2]);
+    const int f[3] = {i, j, k};
+    const std::size_t fi = i + fs[1] * j + fs[2] * k;
+    const bool outlet = (d == 2 && k == g.n[2]);
     const double cv = outlet ? 0.5 : 1.0;  // the outlet face owns half a cell
-    const double eps_p = face_mean(g, d, f, eps);
+    const double eps_p = eps_d[fi];
+    const std::size_t cell_hi = i + cs[1] * j + cs[2] * k;  // cell f (not valid on the outlet)
+    const std::size_t cell_lo = cell_hi - cs[d];              // cell f − e_d
     double ap = 0.0, b = 0.0, sum_anb = 0.0;
-    auto neighbour = [&](double a_nb, double value) {
-      sum_anb += a_nb;
-      b += a_nb * value;
-    };
     // along d: neighbours are faces of the same direction, one cell away
     {
-      const Index fm = add(f, ed, -1);
-      const double f_in = 0.5 * (flux(d, fm) + flux(d, f));  // through the CV face at cell f − e_d
+      const std::size_t fm = fi - fs[d];
+      const double f_in = 0.5 * (flux_d[fm] + flux_d[fi]);  // through the CV face at cell f − e_d
       ap += std::max(-f_in, 0.0) + diff * eps_p;
-      neighbour(std::max(f_in, 0.0) + diff * face_mean(g, d, fm, eps), u[face_of(g, d, fm)]);
+      const double a_m = std::max(f_in, 0.0) + diff * eps_d[fm];
+      sum_anb += a_m;
+      b += a_m * u[fm];
       if (!outlet) {
-        const Index fp = add(f, ed);
-        const double f_out = 0.5 * (flux(d, f) + flux(d, fp));
+        const std::size_t fp = fi + fs[d];
+        const double f_out = 0.5 * (flux_d[fi] + flux_d[fp]);
         ap += std::max(f_out, 0.0) + diff * eps_p;
-        neighbour(std::max(-f_out, 0.0) + diff * face_mean(g, d, fp, eps), u[face_of(g, d, fp)]);
+        const double a_p = std::max(-f_out, 0.0) + diff * eps_d[fp];
+        sum_anb += a_p;
+        b += a_p * u[fp];
       } else {
-        ap += std::max(flux(d, f), 0.0);  // zero-gradient outflow carries u_P out
+        ap += std::max(flux_d[fi], 0.0);  // zero-gradient outflow carries u_P out
       }
     }
     // across: neighbours are faces of direction d displaced along e ≠ d
+    const double dcoef = diff * cv;
     for (int e = 0; e < 3; ++e) {
       if (e == d) continue;
-      const Index ee = unit(e);
-      const Index lo_cell = add(f, ed, -1);
+      const Field& flux_e = mass_flux[e];
+      const std::size_t ef = i + es[e][1] * j + es[e][2] * k;  // e-face with f's indices
+      const std::size_t ef_lo = ef - es[e][d];                  // ... of cell f − e_d
       for (int side = -1; side <= 1; side += 2) {
         // flux through this CV side: mean of the e-fluxes of the two cells sharing face f
-        const Index nb = add(f, ee, side);
-        const Index e_face_lo = side > 0 ? add(lo_cell, ee) : lo_cell;
-        const Index e_face_hi = side > 0 ? add(f, ee) : f;
-        double f_side = outlet ? flux(e, e_face_lo) * 0.5
-                               : 0.5 * (flux(e, e_face_lo) + flux(e, e_face_hi));
-        const double dcoef = diff * cv;
+        const std::size_t shift = side > 0 ? es[e][e] : 0;
+        const double f_side = outlet ? 0.5 * flux_e[ef_lo + shift]
+                                     : 0.5 * (flux_e[ef_lo + shift] + flux_e[ef + shift]);
         const double f_out = side * f_side;  // outward
-        if (nb[e] >= 0 && nb[e] < fd[e]) {
+        const int nb_index = f[e] + side;
+        if (nb_index >= 0 && nb_index < fd[e]) {
+          const std::size_t nb = side > 0 ? fi + fs[e] : fi - fs[e];
           ap += std::max(f_out, 0.0) + dcoef * eps_p;
-          neighbour(std::max(-f_out, 0.0) + dcoef * face_mean(g, d, nb, eps), u[face_of(g, d, nb)]);
+          const double a_nb = std::max(-f_out, 0.0) + dcoef * eps_d[nb];
+          sum_anb += a_nb;
+          b += a_nb * u[nb];
         } else if (e == 2 && side < 0) {
           ap += 2.0 * dcoef * eps_p;  // inlet: tangential velocity 0, inflow carries none
         } else if (e == 2 && side > 0) {
           ap += std::max(f_out, 0.0);  // outlet: zero gradient
-        } else if (pp.walls == WallKind::NoSlip) {
+        } else if (no_slip) {
           ap += 2.0 * dcoef * eps_p;  // ghost value −u_P
         }
       }
     }
     // pressure [−ε ∇p], drag [β (U − u)] implicit, time derivative
-    const Index lo = add(f, ed, -1);
-    const double p_hi = outlet ? 0.0 : p[cell_of(g, f)];
-    b += eps_p * area * (p[cell_of(g, lo)] - p_hi);
-    const double beta_f = face_mean(g, d, f, beta);
+    const double p_hi = outlet ? 0.0 : p[cell_hi];
+    b += eps_p * area * (p[cell_lo] - p_hi);
+    const double beta_f = outlet ? beta[cell_lo] : 0.5 * (beta[cell_lo] + beta[cell_hi]);
     ap += beta_f * volume * cv;
-    if (solid) b += beta_f * volume * cv * face_mean(g, d, f, solid->u[d]);
-    const std::size_t fi = face_of(g, d, f);
+    if (solid) {
+      const Field& us = solid->u[d];
+      b += beta_f * volume * cv * (outlet ? us[cell_lo] : 0.5 * (us[cell_lo] + us[cell_hi]));
+    }
     if (pp.transient) {
+      const Field& eo = state_.void_fraction_old_step;
       const double m = rho * volume * cv / pp.dt_s;
       ap += m * eps_p;
-      b += m * face_mean(g, d, f, state_.void_fraction_old_step) * state_.velocity_old_step[d][fi];
+      b += m * (outlet ? eo[cell_lo] : 0.5 * (eo[cell_lo] + eo[cell_hi])) *
+           state_.velocity_old_step[d][fi];
     }
     // under-relaxation
     eq.ap = ap / alpha;
-    eq.rhs = b + (1.0 - alpha) / alpha * ap * uprev[d][fi];
+    eq.rhs = b + relax_keep * ap * uprev[d][fi];
     eq.sum_anb = sum_anb;
     return eq;
   };
 
   // faces solved: interior ones, plus the outlet faces for w
   const int first = 1, last = (d == 2) ? fd[d] - 1 : fd[d] - 2;
+  int lo[3] = {0, 0, 0}, hi[3] = {fd[0] - 1, fd[1] - 1, fd[2] - 1};
+  lo[d] = first, hi[d] = last;
   for (int sweep = 0; sweep < pp.momentum_sweeps; ++sweep) {
     const bool final_sweep = (sweep + 1 == pp.momentum_sweeps);
     for (int colour = 0; colour < 2; ++colour) {
-      for_face_planes(fd[2], [&](int k) {
-        for (int j = 0; j < fd[1]; ++j)
-          for (int i = 0; i < fd[0]; ++i) {
-            if (((i + j + k) & 1) != colour) continue;
-            const Index f{i, j, k};
-            if (f[d] < first || f[d] > last) continue;
-            const FaceEquation eq = equation(f);
-            const std::size_t fi = face_of(g, d, f);
-            u[fi] = eq.rhs / eq.ap;
-            if (final_sweep) {
-              // SIMPLEC: d_f = ε_f A / (a_P/α − Σ a_nb)
-              const double denom = std::max(eq.ap - eq.sum_anb, 0.05 * eq.ap);
-              state_.coef[d][fi] = face_mean(g, d, f, eps) * area / denom;
+      tbb::parallel_for(tbb::blocked_range<int>(lo[2], hi[2] + 1), [&](const tbb::blocked_range<int>& r) {
+        for (int k = r.begin(); k < r.end(); ++k)
+          for (int j = lo[1]; j <= hi[1]; ++j)
+            for (int i = lo[0] + ((lo[0] + j + k + colour) & 1); i <= hi[0]; i += 2) {
+              const FaceEquation eq = equation(i, j, k);
+              const std::size_t fi = i + fs[1] * j + fs[2] * k;
+              u[fi] = eq.rhs / eq.ap;
+              if (final_sweep) {
+                // SIMPLEC: d_f = ε_f A / (a_P/α − Σ a_nb)
+                const double denom = std::max(eq.ap - eq.sum_anb, 0.05 * eq.ap);
+                state_.coef[d][fi] = eps_d[fi] * area / denom;
+              }
             }
-          }
       });
     }
   }
@@ -233,23 +249,22 @@ void GasSolver::momentum(int d, const Field& eps, const Field& beta,
 
 void GasSolver::mass_imbalance(const Field& eps, Field& out) const {
   const Grid& g = grid_;
-  const double rho = params_.gas.density_kg_m3, area = g.face_area();
+  const double rho_area = params_.gas.density_kg_m3 * g.face_area();
   const auto& v = state_.velocity;
+  const auto& ef = state_.void_fraction_face;
   tbb::parallel_for(tbb::blocked_range<int>(0, g.n[2]), [&](const tbb::blocked_range<int>& r) {
     for (int k = r.begin(); k < r.end(); ++k)
       for (int j = 0; j < g.n[1]; ++j)
         for (int i = 0; i < g.n[0]; ++i) {
-          double m = 0.0;
-          for (int d = 0; d < 3; ++d) {
-            Index lo{i, j, k};
-            Index hi = add(lo, unit(d));
-            m += face_mean(g, d, hi, eps) * v[d][face_of(g, d, hi)] -
-                 face_mean(g, d, lo, eps) * v[d][face_of(g, d, lo)];
-          }
-          m *= rho * area;
+          const std::size_t x0 = g.face(0, i, j, k), y0 = g.face(1, i, j, k), z0 = g.face(2, i, j, k);
+          const std::size_t x1 = x0 + 1, y1 = y0 + g.n[0], z1 = z0 + std::size_t(g.n[0]) * g.n[1];
+          double m = ef[0][x1] * v[0][x1] - ef[0][x0] * v[0][x0] + ef[1][y1] * v[1][y1] -
+                     ef[1][y0] * v[1][y0] + ef[2][z1] * v[2][z1] - ef[2][z0] * v[2][z0];
+          m *= rho_area;
           const std::size_t c = g.cell(i, j, k);
           if (params_.transient)
-            m += rho * g.cell_volume() * (eps[c] - state_.void_fraction_old_step[c]) / params_.dt_s;
+            m += params_.gas.density_kg_m3 * g.cell_volume() *
+                 (eps[c] - state_.void_fraction_old_step[c]) / params_.dt_s;
           out[c] = m;
         }
   });
@@ -263,6 +278,23 @@ double GasSolver::continuity_residual(const Field& eps) const {
   return s / inflow_mass_flux();
 }
 
+void GasSolver::update_face_fields(const Field& eps) {
+  const Grid& g = grid_;
+  const double rho_area = params_.gas.density_kg_m3 * g.face_area();
+  for (int d = 0; d < 3; ++d) {
+    const auto fd = g.face_dims(d);
+    tbb::parallel_for(0, fd[2], [&](int k) {
+      for (int j = 0; j < fd[1]; ++j)
+        for (int i = 0; i < fd[0]; ++i) {
+          const std::size_t fi = g.face(d, i, j, k);
+          const double ef = face_mean(g, d, {i, j, k}, eps);
+          state_.void_fraction_face[d][fi] = ef;
+          state_.mass_flux[d][fi] = rho_area * ef * state_.velocity_prev[d][fi];
+        }
+    });
+  }
+}
+
 GasIteration GasSolver::iterate(const Field& eps, const Field& beta,
                                 const SolidVelocityField* solid) {
   const Grid& g = grid_;
@@ -274,8 +306,9 @@ GasIteration GasSolver::iterate(const Field& eps, const Field& beta,
           params_.superficial_velocity_m_s / eps[g.cell(i, j, 0)];
   for (int d = 0; d < 3; ++d) state_.velocity_prev[d] = state_.velocity[d];
   state_.pressure_prev = state_.pressure_Pa;
+  update_face_fields(eps);
 
-  for (int d = 0; d < 3; ++d) momentum(d, eps, beta, solid);
+  for (int d = 0; d < 3; ++d) momentum(d, beta, solid);
 
   // continuity of the predicted velocities
   mass_imbalance(eps, state_.mass_imbalance);
@@ -294,7 +327,7 @@ GasIteration GasSolver::iterate(const Field& eps, const Field& beta,
           const Index f{i, j, k};
           const std::size_t fi = face_of(g, d, f);
           const bool solved = f[d] >= 1 && (f[d] <= g.n[d] - 1 || d == 2);
-          c[fi] = solved ? rho * face_mean(g, d, f, eps) * area * c[fi] : 0.0;
+          c[fi] = solved ? rho * state_.void_fraction_face[d][fi] * area * c[fi] : 0.0;
         }
     });
   }
@@ -319,7 +352,7 @@ GasIteration GasSolver::iterate(const Field& eps, const Field& beta,
           if (c == 0.0) continue;
           const double p_lo = pc[cell_of(g, add(f, unit(d), -1))];
           const double p_hi = f[d] < g.n[d] ? pc[cell_of(g, f)] : 0.0;
-          state_.velocity[d][fi] += c / (rho * face_mean(g, d, f, eps) * area) * (p_lo - p_hi);
+          state_.velocity[d][fi] += c / (rho * state_.void_fraction_face[d][fi] * area) * (p_lo - p_hi);
         }
     });
   }

@@ -33,8 +33,8 @@ struct GasParameters {
   double dt_s = 1e-5;
   double velocity_relaxation = 0.8;
   double pressure_relaxation = 1.0;  // SIMPLEC needs none
-  int momentum_sweeps = 2;
-  PressureSolverKind pressure_solver = PressureSolverKind::Pcg;
+  int momentum_sweeps = 1;
+  PressureSolverKind pressure_solver = PressureSolverKind::MgPcg;
   double pressure_rel_tol = 0.05;
   int pressure_max_iterations = 2000;
 };
@@ -56,6 +56,8 @@ struct GasState {
   std::array<Field, 3> velocity_old_step;  // transient only
   Field void_fraction_old_step;            // transient only
   std::array<Field, 3> coef;         // momentum d_f, then pressure-equation c_f
+  std::array<Field, 3> void_fraction_face;  // ε_f, mean of the cells sharing the face
+  std::array<Field, 3> mass_flux;           // ρ A ε_f u_f of the previous iterate
   Field pressure_prev;               // previous iterate, for a last good state
   Field pressure_correction, mass_imbalance;
 };
@@ -82,8 +84,9 @@ class GasSolver {
   void restore_previous_iterate();
 
  private:
-  void momentum(int d, const Field& eps, const Field& beta, const SolidVelocityField* solid);
+  void momentum(int d, const Field& beta, const SolidVelocityField* solid);
   void mass_imbalance(const Field& eps, Field& out) const;
+  void update_face_fields(const Field& eps);
 
   Grid grid_;
   GasParameters params_;

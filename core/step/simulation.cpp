@@ -5,10 +5,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cmath>
 #include <sstream>
-#include <cstdio>
-#include <cstdlib>
 
 namespace fictio {
 
@@ -57,11 +56,18 @@ struct Simulation::Graph {
   flow::broadcast_node<flow::continue_msg> start{graph};
   std::vector<std::unique_ptr<flow::continue_node<flow::continue_msg>>> nodes;
   std::vector<std::string> names;
+  std::vector<double> seconds;  // per node; each node writes only its own slot
 
   flow::continue_node<flow::continue_msg>& add(std::string name, std::function<void()> body) {
-    nodes.push_back(std::make_unique<flow::continue_node<flow::continue_msg>>(
-        graph, [body = std::move(body)](const flow::continue_msg&) { body(); }));
+    const std::size_t slot = names.size();
     names.push_back(std::move(name));
+    seconds.push_back(0.0);
+    nodes.push_back(std::make_unique<flow::continue_node<flow::continue_msg>>(
+        graph, [this, slot, body = std::move(body)](const flow::continue_msg&) {
+          const auto t = std::chrono::steady_clock::now();
+          body();
+          seconds[slot] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+        }));
     return *nodes.back();
   }
   void step() {
@@ -178,6 +184,8 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
   update_beta(*gas_, drag_law_, fpm_, eps_p, sphere_fraction_, nullptr, beta_);
   gas_->initialise(void_fraction_, beta_);
 
+  const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
   // ---- the step graph, from the active modules ----
   Graph graph;
   GasIteration last_iteration;
@@ -192,7 +200,6 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
   });
   auto& gas = graph.add("gas SIMPLEC", [&] {
     last_iteration = gas_->iterate(void_fraction_, beta_, nullptr);
-    if (std::getenv("FICTIO_DEBUG")) std::fprintf(stderr, "pcg %d res %g\n", last_iteration.pressure_iterations, last_iteration.mass_residual);
   });
   flow::make_edge(graph.start, drag);
   flow::make_edge(drag, gas);
@@ -209,7 +216,9 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
     flow::make_edge(*tail, forces);
     tail = &forces;
   }
+  std::size_t output_slot = SIZE_MAX;
   if (on_output && config_.output.fields) {
+    output_slot = graph.names.size();
     auto& output = graph.add("output", [&] {
       if (output_due) on_output(*this, step, time_s, output_label);
     });
@@ -320,8 +329,14 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
     if (k2 < g.n[2]) result.bed_dpdz_Pa_m = (plane_mean(k1) - plane_mean(k2)) / ((k2 - k1) * g.cell_size_m);
   }
 
-  if (result.trouble.empty() && on_output && config_.output.fields)
+  if (result.trouble.empty() && on_output && config_.output.fields) {
+    const auto t = std::chrono::steady_clock::now();
     on_output(*this, result.steps, time_s, "final");
+    graph.seconds[output_slot] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  }
+  result.timings_s.emplace_back("setup", setup_s);
+  for (std::size_t m = 0; m < graph.names.size(); ++m)
+    result.timings_s.emplace_back(graph.names[m], graph.seconds[m]);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }

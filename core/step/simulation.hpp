@@ -101,7 +101,8 @@ struct RunResult {
   std::vector<SphereResult> spheres;
   std::vector<double> monitor_history;  // F_D,z of the first sphere, or the inlet pressure
   std::string trouble;                  // non-empty when the run stopped on numerical trouble
-  double bed_dpdz_Pa_m = 0.0;           // mean −dp/dz in the bed's lower half, away from spheres
+  double bed_dpdz_Pa_m = 0.0;           // mean −dp/dz between 10% and 25% of the bed height
+  std::vector<std::pair<std::string, double>> timings_s;  // seconds per module (graph node)
 };
 
 struct Progress {

@@ -1,0 +1,96 @@
+#include "core/dem/bodies.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace fictio::dem {
+
+void ParticleStore::reserve(std::size_t n) {
+  position.reserve(n), velocity.reserve(n), omega.reserve(n), force.reserve(n), torque.reserve(n);
+  radius.reserve(n), inv_mass.reserve(n), inv_inertia.reserve(n), type.reserve(n), id.reserve(n);
+}
+
+std::size_t ParticleStore::add(const V3& x, double r, double rho, const V3& v, bool fixed,
+                               std::uint8_t t) {
+  const double m = rho * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  position.push_back(x);
+  velocity.push_back(v);
+  omega.push_back({});
+  force.push_back({});
+  torque.push_back({});
+  radius.push_back(r);
+  inv_mass.push_back(fixed ? 0.0 : 1.0 / m);
+  inv_inertia.push_back(fixed ? 0.0 : 1.0 / (0.4 * m * r * r));
+  type.push_back(t);
+  id.push_back(std::uint32_t(id.size()));
+  return position.size() - 1;
+}
+
+namespace {
+template <class T>
+void apply(std::vector<T>& a, const std::vector<std::uint32_t>& perm, std::vector<T>& tmp) {
+  tmp.resize(a.size());
+  for (std::size_t i = 0; i < perm.size(); ++i) tmp[i] = a[perm[i]];
+  a.swap(tmp);
+}
+}  // namespace
+
+void ParticleStore::permute(const std::vector<std::uint32_t>& perm) {
+  {
+    std::vector<V3> t;
+    apply(position, perm, t), apply(velocity, perm, t), apply(omega, perm, t);
+    apply(force, perm, t), apply(torque, perm, t);
+  }
+  {
+    std::vector<double> t;
+    apply(radius, perm, t), apply(inv_mass, perm, t), apply(inv_inertia, perm, t);
+  }
+  {
+    std::vector<std::uint8_t> t;
+    apply(type, perm, t);
+  }
+  std::vector<std::uint32_t> t;
+  apply(id, perm, t);
+}
+
+std::size_t ParticleStore::bytes() const {
+  return (position.capacity() + velocity.capacity() + omega.capacity() + force.capacity() +
+          torque.capacity()) * sizeof(V3) +
+         (radius.capacity() + inv_mass.capacity() + inv_inertia.capacity()) * sizeof(double) +
+         type.capacity() + id.capacity() * sizeof(std::uint32_t);
+}
+
+std::array<bool, kWalls> parse_walls(const std::string& text) {
+  std::array<bool, kWalls> on{};
+  std::istringstream in(text);
+  std::string w;
+  static const char* names[kWalls] = {"x0", "x1", "y0", "y1", "z0", "z1"};
+  while (in >> w) {
+    for (char& c : w)
+      if (c == ',') c = ' ';
+    std::istringstream parts(w);
+    std::string p;
+    while (parts >> p) {
+      if (p == "all") { on.fill(true); continue; }
+      if (p == "none") { on.fill(false); continue; }
+      bool found = false;
+      for (int k = 0; k < kWalls; ++k)
+        if (p == names[k]) on[k] = true, found = true;
+      if (!found) throw std::invalid_argument("unknown wall '" + p + "' (expected x0 x1 y0 y1 z0 z1, all or none)");
+    }
+  }
+  return on;
+}
+
+std::array<bool, 3> parse_periodic(const std::string& text) {
+  std::array<bool, 3> p{};
+  for (char c : text) {
+    if (c == 'x') p[0] = true;
+    else if (c == 'y') p[1] = true;
+    else if (c == 'z') p[2] = true;
+    else if (c != ' ' && c != ',') throw std::invalid_argument(std::string("unknown periodic direction '") + c + "' (expected x, y, z)");
+  }
+  return p;
+}
+
+}  // namespace fictio::dem

@@ -1,0 +1,105 @@
+// Linear spring–dash-pot–Coulomb contact law [FPM.md §7] (Cundall–Strack type), one function
+// for every pair of bodies (particle, sphere, wall). n points from body j to body i; δ > 0 is
+// the overlap; v_r = v_c,i − v_c,j is the relative velocity of the contact points.
+//
+//   m_eff = (1/m_i + 1/m_j)⁻¹            (a wall or a fixed body: 1/m = 0)
+//   γ     = 2 |ln e| sqrt(k_n m_eff) / sqrt(ln²e + π²)       damping from restitution e
+//   F_n   = (k_n δ − γ (v_r·n)) n                           (no clipping: e is exact when the
+//                                                            contact ends at δ = 0)
+//   ξ    ← |ξ| · unit(ξ − (ξ·n) n)    rotate the history into the current contact plane
+//   ξ    += v_t Δt,   v_t = v_r − (v_r·n) n                  tangential spring history
+//   sliding if k_t |ξ| > μ |F_n|:  ξ ← ξ μ|F_n| / (k_t |ξ|),  F_t = −k_t ξ
+//   else (sticking):                F_t = −k_t ξ − γ_t v_t,  γ_t = γ
+// The sliding test on the spring force and the tangential dash-pot acting only while the
+// contact sticks are those of LIGGGHTS `hooke/stiffness` + `tangential history`, the peer.
+// Half-period of the undamped-corrected oscillation (contact duration):
+//   t_c = π / sqrt(k_n/m_eff − (γ/(2 m_eff))²)
+#pragma once
+#include <cassert>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "core/dem/vec3.hpp"
+
+namespace fictio::dem {
+
+// Parameters of one pair of body kinds (MercuryDPM "Species"): plain values plus derived ones.
+struct ContactLaw {
+  double kn = 800.0;        // normal spring k_n [N/m]
+  double kt = 200.0;        // tangential spring k_t [N/m]
+  double restitution = 0.9; // e ∈ (0, 1]
+  double friction = 0.5;    // Coulomb μ ≥ 0
+  double damping_factor = 0.0;  // 2|ln e| / sqrt(ln²e + π²), so that γ = factor · sqrt(k_n m_eff)
+
+  static ContactLaw from(double kn, double kt, double e, double mu) {
+    if (!(kn > 0.0) || !(kt >= 0.0)) throw std::invalid_argument("contact law: k_n > 0, k_t >= 0 expected");
+    if (!(e > 0.0 && e <= 1.0)) throw std::invalid_argument("contact law: restitution in (0, 1] expected");
+    if (!(mu >= 0.0)) throw std::invalid_argument("contact law: friction >= 0 expected");
+    ContactLaw c{kn, kt, e, mu, 0.0};
+    const double le = std::log(e);
+    c.damping_factor = 2.0 * std::abs(le) / std::sqrt(le * le + std::numbers::pi * std::numbers::pi);
+    return c;
+  }
+  double damping(double m_eff) const { return damping_factor * std::sqrt(kn * m_eff); }
+  // Contact duration of a head-on collision of effective mass m_eff.
+  double contact_time(double m_eff) const {
+    const double g = damping(m_eff) / (2.0 * m_eff);
+    return std::numbers::pi / std::sqrt(kn / m_eff - g * g);
+  }
+};
+
+// Body kinds; a flat symmetric table of laws per pair of kinds (waLBerla-style).
+enum class BodyKind : int { Particle = 0, Sphere = 1, Wall = 2 };
+inline constexpr int kBodyKinds = 3;
+
+class ContactTable {
+ public:
+  ContactTable() {
+    for (auto& l : laws_) l = ContactLaw::from(800.0, 200.0, 0.9, 0.5);
+  }
+  void set(BodyKind a, BodyKind b, const ContactLaw& law) {
+    laws_[index(a, b)] = law;
+    laws_[index(b, a)] = law;
+  }
+  const ContactLaw& operator()(BodyKind a, BodyKind b) const { return laws_[index(a, b)]; }
+
+ private:
+  static int index(BodyKind a, BodyKind b) { return int(a) * kBodyKinds + int(b); }
+  ContactLaw laws_[kBodyKinds * kBodyKinds];
+};
+
+struct ContactForce {
+  double fn;  // normal force along n (positive: repulsive)
+  V3 ft;      // tangential force on body i
+};
+
+// The law above; updates the history ξ in place. Valid for δ > 0, |n| = 1, m_eff > 0.
+inline ContactForce linear_contact(const ContactLaw& p, const V3& n, double overlap, const V3& vr,
+                                   double m_eff, double dt, F3& history) {
+  const double vn = dot(vr, n);
+  const V3 vt = vr - vn * n;
+  const double gamma = p.damping_factor == 0.0 ? 0.0 : p.damping(m_eff);
+  const double fn = p.kn * overlap - gamma * vn;
+  V3 xi = history.v();
+  const double xi2 = norm2(xi);
+  if (xi2 > 0.0) {  // rotate into the contact plane, keep the magnitude
+    xi -= dot(xi, n) * n;
+    const double r2 = norm2(xi);
+    if (r2 > 0.0) xi *= std::sqrt(xi2 / r2);
+  }
+  xi += dt * vt;
+  V3 ft;
+  const double fs = p.kt * norm(xi), fmax = p.friction * std::abs(fn);
+  if (fs > fmax) {  // sliding: spring capped at μ|F_n|, no tangential damping
+    const double s = fs > 0.0 ? fmax / fs : 0.0;
+    xi *= s;
+    ft = -p.kt * xi;
+  } else {
+    ft = -p.kt * xi - gamma * vt;
+  }
+  history = F3::of(xi);
+  return {fn, ft};
+}
+
+}  // namespace fictio::dem

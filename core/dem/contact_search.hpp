@@ -1,0 +1,85 @@
+// Contact search with cell-linked lists and a Verlet neighbour list (skin s).
+//
+//   cells: the box [0, L] split into cells of edge h ≥ 2 r_max + s (about 1.5 d for s = d/2)
+//   sort:  particles are re-ordered by cell, c = i + n_x (j + n_y k): a z-layer of cells is one
+//          contiguous index range (what the race-free force phases use)
+//   list:  particle i owns pair (i, j) when j lies in i's cell with j > i or in one of the 13
+//          "forward" neighbour cells (half stencil), and |x_i − x_j| < r_i + r_j + s
+//          (minimum image across periodic directions); so i's pairs reach only layers k, k+1
+//   spheres: each large sphere visits only the cells its bounding box (R + r_max + s) covers,
+//          and registers itself there; a particle checks the spheres of its own cell
+//   walls: an entry per enabled wall plane closer than r_i + s
+//   rebuild when max |x − x_rebuild| > s/2 over all bodies (as LIGGGHTS `neighbor` with
+//          delay 0); tangential histories are carried from the old list to the new one
+//          (pair found under either owner; ξ_ji = −ξ_ij)
+#pragma once
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "core/dem/bodies.hpp"
+
+namespace fictio::dem {
+
+// Entry tags in a neighbour list: a particle index, or a sphere, or a wall.
+inline constexpr std::uint32_t kSphereTag = 0xF0000000u;
+inline constexpr std::uint32_t kWallTag = 0xFFFFFF00u;
+inline bool is_particle(std::uint32_t e) { return e < kSphereTag; }
+inline bool is_wall(std::uint32_t e) { return e >= kWallTag; }
+
+struct NeighbourList {
+  std::vector<std::uint32_t> offset;  // N + 1
+  std::vector<std::uint32_t> other;   // particle index, kSphereTag + s or kWallTag + w
+  std::vector<F3> history;            // tangential spring ξ per entry [m]
+  std::vector<std::uint32_t> layer_start;  // particle range of each z-layer of cells, n_z + 1
+  std::size_t bytes() const {
+    return offset.capacity() * 4 + other.capacity() * 4 + history.capacity() * sizeof(F3) +
+           layer_start.capacity() * 4;
+  }
+};
+
+struct Domain {
+  V3 box{0.15, 0.15, 0.6};         // [0, L]
+  std::array<bool, 3> periodic{};  // minimum image along these
+  std::array<bool, kWalls> walls{};
+  // minimum-image separation a − b
+  V3 separation(const V3& a, const V3& b) const {
+    V3 d = a - b;
+    for (int k = 0; k < 3; ++k)
+      if (periodic[k]) d[k] -= box[k] * std::nearbyint(d[k] / box[k]);
+    return d;
+  }
+  bool any_periodic() const { return periodic[0] || periodic[1] || periodic[2]; }
+};
+
+class ContactSearch {
+ public:
+  // h: cell edge (≥ 2 r_max + skin); throws when a periodic direction has < 3 cells.
+  void configure(const Domain& domain, double skin_m, double r_max_m);
+  // Wraps periodic positions, sorts `particles` by cell (perm: new i ← old perm[i]), builds the
+  // list with histories carried over from `list`, which it replaces.
+  void rebuild(ParticleStore& particles, const std::vector<SphereBody>& spheres, NeighbourList& list);
+  std::array<int, 3> cells() const { return n_; }
+  double cell_size(int d) const { return h_[d]; }
+  double skin() const { return skin_; }
+  std::size_t bytes() const { return (cell_start_.capacity() + sphere_start_.capacity() + sphere_ids_.capacity() + cell_of_.capacity()) * 4; }
+
+ private:
+  int cell_coord(double x, int d) const;
+  Domain domain_;
+  double skin_ = 0.0, r_max_ = 0.0;
+  std::array<int, 3> n_{1, 1, 1};
+  std::array<double, 3> h_{1, 1, 1};
+  std::vector<std::uint32_t> cell_start_, sphere_start_, sphere_ids_, cell_of_;
+};
+
+// Brute force (tests): every pair of bodies closer than r_a + r_b + gap, as (id_a, entry) with
+// particles named by ParticleStore::id, spheres and walls by their tags; sorted, a < b for pairs.
+std::vector<std::pair<std::uint64_t, std::uint64_t>> brute_force_pairs(
+    const ParticleStore& p, const std::vector<SphereBody>& spheres, const Domain& domain, double gap);
+// The same set read from a neighbour list, keeping entries closer than r_a + r_b + gap.
+std::vector<std::pair<std::uint64_t, std::uint64_t>> list_pairs(
+    const ParticleStore& p, const std::vector<SphereBody>& spheres, const Domain& domain,
+    const NeighbourList& list, double gap);
+
+}  // namespace fictio::dem
