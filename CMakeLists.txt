@@ -47,6 +47,7 @@ enable_testing()
 add_subdirectory(tests)
 
 # DEM engine (core/dem, its io, app command and tests) lives in its own folder
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/core/dem/CMakeLists.txt)
+option(FICTIO_WITH_DEM "build the DEM engine" ON)
+if(FICTIO_WITH_DEM AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/core/dem/CMakeLists.txt)
   add_subdirectory(core/dem)
 endif()

@@ -45,9 +45,13 @@ int main(int argc, char** argv) {
 
   try {
     cli.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return cli.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return cli.exit(e);
   } catch (const CLI::ParseError& e) {
-    const int rc = cli.exit(e);
-    return rc == 0 ? 0 : 2;
+    std::cerr << "error: " << e.what() << "\n  (fictio --help, fictio " << "<command> --help)\n";
+    return 2;
   }
 
   try {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <sstream>
@@ -102,15 +103,21 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
-std::string did_you_mean(const std::string& key) {
+std::string did_you_mean(const std::string& key, bool section = false) {
+  std::vector<std::string> names;
+  for (const auto& s : schema()) {
+    const std::string name = section ? s.key.substr(0, s.key.find('.')) : s.key;
+    if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  }
   std::string best;
   std::size_t best_d = 1000;
   const std::string leaf = key.substr(key.rfind('.') + 1);
-  for (const auto& s : schema()) {
-    std::size_t d = edit_distance(key, s.key);
-    const std::string sleaf = s.key.substr(s.key.rfind('.') + 1);
-    if (sleaf == leaf) d = std::min<std::size_t>(d, 1);  // right name, wrong section
-    if (d < best_d) best_d = d, best = s.key;
+  for (const auto& name : names) {
+    std::size_t d = edit_distance(key, name);
+    const std::string nleaf = name.substr(name.rfind('.') + 1);
+    if (nleaf == leaf) d = std::min<std::size_t>(d, 1);              // right name, wrong section
+    if (name.rfind(key, 0) == 0 || key.rfind(name, 0) == 0) d = std::min<std::size_t>(d, 2);  // truncated
+    if (d < best_d) best_d = d, best = name;
   }
   if (best_d <= std::max<std::size_t>(3, key.size() / 4)) return " (did you mean '" + best + "'?)";
   return "";
@@ -211,7 +218,7 @@ void walk(Scene& scene, const toml::table& table, const std::string& prefix) {
       bool is_section = false;
       for (const auto& s : schema())
         if (s.key.rfind(key + ".", 0) == 0) is_section = true;
-      if (!is_section) fail(where, key, "unknown section" + did_you_mean(key));
+      if (!is_section) fail(where, key, "unknown section" + did_you_mean(key, true));
       if (key == "sphere") scene.entries["sphere.enabled"] = SceneEntry{true, where};
       walk(scene, *t, key);
       continue;
@@ -340,6 +347,8 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   Scene scene;
   scene.path = path;
   for (const auto& s : schema()) scene.entries[s.key] = SceneEntry{s.fallback, "default"};
+  if (!std::filesystem::is_regular_file(path))
+    throw SceneError(path + ": cannot open the scene file (no such file)");
   toml::table table;
   try {
     table = toml::parse_file(path);

@@ -7,3 +7,14 @@ add_executable(fictio_tests
 )
 target_link_libraries(fictio_tests PRIVATE fictio_io doctest::doctest)
 target_compile_definitions(fictio_tests PRIVATE FICTIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# one ctest entry per doctest test-case prefix, labelled as STYLE.md suggests
+foreach(label unit physics stability)
+  add_test(NAME ${label} COMMAND fictio_tests --test-case=${label}:*)
+  set_tests_properties(${label} PROPERTIES LABELS ${label})
+endforeach()
+add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_bad_input PROPERTIES LABELS unit)
+add_test(NAME smoke_fixed_sphere COMMAND fictio run ${PROJECT_SOURCE_DIR}/cases/fixed_sphere_ideal.toml
+  --set grid.cell_size=0.01 --threads 2 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/smoke_fixed_sphere)
+set_tests_properties(smoke_fixed_sphere PROPERTIES LABELS regression)

@@ -1,1 +1,105 @@
+// Drag laws [Eqs. 10–14, 30] and the FPM mixture rule [Eqs. 8, 15, 22]: values by branch and limit.
 #include <doctest/doctest.h>
+
+#include <cmath>
+
+#include "core/drag/drag_law.hpp"
+#include "core/fpm/fpm.hpp"
+
+using namespace fictio;
+
+namespace {
+const GasProperties air{1.205, 1.81e-5};
+// Hand-written reference formulas, straight from FPM.md §5.
+double ergun_ref(double eps, double d, double slip) {
+  const double re = slip * air.density_kg_m3 * eps * d / air.viscosity_Pa_s;
+  return air.viscosity_Pa_s * (1 - eps) / (d * d * eps) * (150 * (1 - eps) + 1.75 * re);
+}
+double wen_yu_ref(double eps, double d, double slip) {
+  const double re = slip * air.density_kg_m3 * eps * d / air.viscosity_Pa_s;
+  const double cd = re > 1000 ? 0.43 : 24 * (1 + 0.15 * std::pow(re, 0.687)) / re;
+  return 0.75 * cd * air.viscosity_Pa_s * (1 - eps) / (d * d) * std::pow(eps, -2.7) * re;
+}
+}  // namespace
+
+TEST_CASE("unit: Ergun branch (eps <= 0.8) [Eq. 10]") {
+  const ErgunWenYu law;
+  for (double eps : {0.26, 0.4, 0.8})
+    for (double slip : {0.0, 0.01, 2.8})
+      CHECK(law.beta(eps, 2e-3, slip, air) == doctest::Approx(ergun_ref(eps, 2e-3, slip)).epsilon(1e-12));
+  // ε = 0.4, d = 2 mm, u0 = 1.127 m/s: ε dp/dz = β u0/ε gives Ergun's 16,858 Pa/m
+  const double u0 = 1.127, beta = law.beta(0.4, 2e-3, u0 / 0.4, air);
+  CHECK(beta * u0 / (0.4 * 0.4) == doctest::Approx(16857.8).epsilon(1e-4));
+}
+
+TEST_CASE("unit: Wen-Yu branch (eps > 0.8) with Schiller-Naumann and Newton [Eqs. 11-13]") {
+  const ErgunWenYu law;
+  // Re < 1000 (Schiller–Naumann) and Re > 1000 (Newton, C_D = 0.43)
+  for (double slip : {0.05, 1.0, 5.0, 20.0}) {
+    CAPTURE(slip);
+    CHECK(law.beta(0.9, 2e-3, slip, air) == doctest::Approx(wen_yu_ref(0.9, 2e-3, slip)).epsilon(1e-12));
+  }
+  CHECK(particle_reynolds(0.9, 2e-3, 20.0, air) > 1000.0);
+  CHECK(drag_cd_schiller_naumann(2000.0, 0.43) == 0.43);
+  // Re → 0: C_D Re → 24, β finite and equal to the Stokes limit
+  const double stokes = 0.75 * 24 * air.viscosity_Pa_s * 0.1 / (4e-6) * std::pow(0.9, -2.7);
+  CHECK(law.beta(0.9, 2e-3, 0.0, air) == doctest::Approx(stokes).epsilon(1e-12));
+  CHECK(law.beta(0.9, 2e-3, 1e-9, air) == doctest::Approx(stokes).epsilon(1e-5));  // 0.15 Re^0.687 ≈ 2e-6
+}
+
+TEST_CASE("unit: Di Felice law behind the same interface") {
+  const DragLaw law = make_drag_law("di-felice");
+  const double eps = 0.6, d = 2e-3, slip = 1.0;
+  const double re = particle_reynolds(eps, d, slip, air);
+  const double cd = std::pow(0.63 + 4.8 / std::sqrt(re), 2);
+  const double chi = 3.7 - 0.65 * std::exp(-std::pow(1.5 - std::log10(re), 2) / 2);
+  const double ref = 0.75 * cd * re * air.viscosity_Pa_s * (1 - eps) / (d * d) * std::pow(eps, -chi);
+  CHECK(drag_beta(law, eps, d, slip, air) == doctest::Approx(ref).epsilon(1e-12));
+  CHECK_THROWS_AS(make_drag_law("wen-yu-typo"), std::invalid_argument);
+}
+
+TEST_CASE("unit: FPM mixture, particles only, sphere only, mixed, and alpha_s = 1") {
+  const DragLaw law = ErgunWenYu{};
+  FpmParameters fpm;
+  fpm.particle_diameter_m = 2e-3;
+  fpm.fictitious_diameter_m = 1e-3;
+  fpm.fictitious_fraction = 0.74;
+  fpm.beta_inside = beta_inside_from_factor(1000.0, 2e-3, 1.127, air);
+  const double slip = 1.5;
+
+  SUBCASE("particles only: the classic DEM-CFD drag with d_p") {
+    CHECK(fpm_void_fraction(0.6, 0.0, 0.74) == doctest::Approx(0.4));
+    CHECK(fpm_mean_diameter(0.6, 0.0, fpm) == doctest::Approx(2e-3));
+    CHECK(fpm_beta(law, fpm, air, 0.6, 0.0, slip) == doctest::Approx(ergun_ref(0.4, 2e-3, slip)));
+  }
+  SUBCASE("sphere only, cut cell: fictitious particles of d_fic") {
+    const double eps = 1 - 0.5 * 0.74;  // [Eq. 8]
+    CHECK(fpm_mean_diameter(0.0, 0.5, fpm) == doctest::Approx(1e-3));
+    CHECK(fpm_beta(law, fpm, air, 0.0, 0.5, slip) == doctest::Approx(ergun_ref(eps, 1e-3, slip)));
+  }
+  SUBCASE("mixed cell: Sauter mean [Eq. 22]") {
+    const double ep = 0.3, as = 0.4, fic = as * 0.74, eps = 1 - ep - fic;
+    const double d = (ep + fic) / (ep / 2e-3 + fic / 1e-3);
+    CHECK(fpm_mean_diameter(ep, as, fpm) == doctest::Approx(d));
+    CHECK(d > 1e-3);
+    CHECK(d < 2e-3);
+    CHECK(fpm_beta(law, fpm, air, ep, as, slip) == doctest::Approx(ergun_ref(eps, d, slip)));
+  }
+  SUBCASE("dilute cut cell uses Wen-Yu") {
+    const double as = 0.1, eps = 1 - 0.074;
+    CHECK(fpm_beta(law, fpm, air, 0.0, as, slip) == doctest::Approx(wen_yu_ref(eps, 1e-3, slip)));
+  }
+  SUBCASE("alpha_s = 1: beta set directly, 10^3 x beta_Ergun(0.4, d_p) at Re = rho u0 d_p / mu [Eq. 30]") {
+    const double re = air.density_kg_m3 * 1.127 * 2e-3 / air.viscosity_Pa_s;
+    const double ref = 1000 * air.viscosity_Pa_s * 0.6 / (4e-6 * 0.4) * (90 + 1.75 * re);
+    CHECK(fpm.beta_inside == doctest::Approx(ref));
+    CHECK(fpm_beta(law, fpm, air, 0.0, 1.0, 0.0) == fpm.beta_inside);
+    CHECK(fpm_beta(law, fpm, air, 0.0, 1.0, 10.0) == fpm.beta_inside);
+  }
+  SUBCASE("gas only") { CHECK(fpm_beta(law, fpm, air, 0.0, 0.0, slip) == 0.0); }
+  SUBCASE("solid velocity of the mixture [Eq. 15]") {
+    const double ep = 0.3, as = 0.4;
+    const double u = fpm_solid_velocity(ep, 0.2, as, -0.5, 0.74);
+    CHECK(u == doctest::Approx((0.3 * 0.2 + 0.4 * 0.74 * -0.5) / (0.3 + 0.4 * 0.74)));
+  }
+}

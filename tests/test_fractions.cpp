@@ -1,1 +1,89 @@
+// Sphere volume fraction by subdivision [§3, Eq. 18].
 #include <doctest/doctest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/fractions/sphere_fraction.hpp"
+
+using namespace fictio;
+
+namespace {
+Grid cube_grid(int n, double h) {
+  Grid g;
+  g.n = {n, n, n};
+  g.cell_size_m = h;
+  return g;
+}
+double volume(const Grid& g, const SphereCells& sc) {
+  double v = 0.0;
+  for (double f : sc.fraction) v += f * g.cell_volume();
+  return v;
+}
+}  // namespace
+
+TEST_CASE("physics: sum of eps_sj V_cell matches pi d^3/6 and the error falls with subdivisions") {
+  // d_s/Δx = 8 as in §8.2; RMS relative error over 32 random centres.
+  const Grid g = cube_grid(30, 0.005);
+  const double d = 0.04, exact = M_PI / 6.0 * d * d * d;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> centre(0.07, 0.08);
+  std::vector<SphereShape> spheres;
+  for (int t = 0; t < 32; ++t) spheres.push_back({{centre(rng), centre(rng), centre(rng)}, 0.5 * d});
+  double previous = 1.0;
+  for (int n : {1, 2, 4, 8, 16}) {
+    double sum_sq = 0.0;
+    for (const auto& s : spheres) sum_sq += std::pow((volume(g, sphere_cells(g, s, n)) - exact) / exact, 2);
+    const double rms = std::sqrt(sum_sq / spheres.size());
+    CAPTURE(n);
+    CAPTURE(rms);
+    CHECK(rms < previous);  // falls monotonically (about n^-2: 1.5e-2, 3.9e-3, 1.0e-3, 2.1e-4, 5.4e-5)
+    previous = rms;
+  }
+  CHECK(previous < 1e-4);  // n = 16: within 0.01% of π d³/6
+}
+
+TEST_CASE("unit: cells fully inside are exactly 1, cells clear of the surface are absent") {
+  const Grid g = cube_grid(20, 0.005);
+  const SphereShape s{{0.0503, 0.0497, 0.0511}, 0.021};
+  const SphereCells sc = sphere_cells(g, s, 6);
+  const double h = g.cell_size_m;
+  int full = 0;
+  for (std::size_t m = 0; m < sc.size(); ++m) {
+    const std::size_t c = sc.cell[m];
+    const int i = int(c % 20), j = int((c / 20) % 20), k = int(c / 400);
+    bool all_in = true;
+    for (int corner = 0; corner < 8; ++corner) {
+      const double x = (i + (corner & 1)) * h - s.centre_m[0], y = (j + ((corner >> 1) & 1)) * h - s.centre_m[1],
+                   z = (k + ((corner >> 2) & 1)) * h - s.centre_m[2];
+      all_in &= x * x + y * y + z * z < s.radius_m * s.radius_m;
+    }
+    if (all_in) {
+      CHECK(sc.fraction[m] == 1.0);
+      ++full;
+    }
+    CHECK(sc.fraction[m] > 0.0);
+    CHECK(sc.fraction[m] <= 1.0);
+    // every listed cell's box meets the sphere
+    const Vec3 ctr = g.cell_centre(i, j, k);
+    const double dist = std::sqrt(std::pow(ctr[0] - s.centre_m[0], 2) + std::pow(ctr[1] - s.centre_m[1], 2) +
+                                  std::pow(ctr[2] - s.centre_m[2], 2));
+    CHECK(dist < s.radius_m + 0.5 * std::sqrt(3.0) * h);
+  }
+  CHECK(full > 0);
+}
+
+TEST_CASE("unit: several spheres may share a cell") {
+  const Grid g = cube_grid(4, 0.01);
+  Field alpha(g.cell_count(), 0.0);
+  // two small spheres inside cell (1,1,1), each 1/8 of... computed by subdivision
+  const SphereShape a{{0.013, 0.015, 0.015}, 0.002}, b{{0.017, 0.015, 0.015}, 0.0015};
+  const SphereCells ca = sphere_cells(g, a, 32), cb = sphere_cells(g, b, 32);
+  add_sphere_fraction(ca, alpha);
+  add_sphere_fraction(cb, alpha);
+  const std::size_t c = g.cell(1, 1, 1);
+  const double expected = (4.0 / 3.0 * M_PI * (std::pow(0.002, 3) + std::pow(0.0015, 3))) / g.cell_volume();
+  CHECK(ca.size() == 1);
+  CHECK(cb.size() == 1);
+  CHECK(alpha[c] == doctest::Approx(expected).epsilon(0.03));  // 32³ sub-cells resolve r = 0.15 h to ~3%
+}

@@ -1,0 +1,119 @@
+// Cell-linked-list contacts against brute force (waLBerla LinkedCellsVsBruteForce-style).
+#include <doctest/doctest.h>
+
+#include <random>
+
+#include "core/dem/dem_solver.hpp"
+#include "helpers.hpp"
+
+using namespace fictio::dem;
+using namespace fictio::dem::test;
+
+namespace {
+struct Config {
+  ParticleStore p;
+  std::vector<SphereBody> spheres;
+  Domain domain;
+};
+
+Config random_config(std::uint64_t seed, std::array<bool, 3> periodic, std::size_t n, int spheres) {
+  Config c;
+  c.domain.box = {20 * kD, 17 * kD, 23 * kD};
+  c.domain.periodic = periodic;
+  c.domain.walls.fill(true);
+  for (int d = 0; d < 3; ++d)
+    if (periodic[d]) c.domain.walls[2 * d] = c.domain.walls[2 * d + 1] = false;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = kR * (0.7 + 0.6 * u(rng));  // polydisperse
+    V3 x{u(rng) * c.domain.box.x, u(rng) * c.domain.box.y, u(rng) * c.domain.box.z};
+    c.p.add(x, r, kRho);
+  }
+  // particles in the eight corner cells, some touching two or three walls, one slightly out
+  for (int k = 0; k < 8; ++k) {
+    V3 x;
+    for (int d = 0; d < 3; ++d) x[d] = ((k >> d) & 1) ? c.domain.box[d] - 0.3 * kR : 0.4 * kR;
+    c.p.add(x, kR, kRho);
+    V3 y = x;
+    y.x = ((k & 1) ? c.domain.box.x + 0.1 * kR : -0.1 * kR);
+    c.p.add(y, kR, kRho);
+  }
+  for (int s = 0; s < spheres; ++s) {
+    const double R = 20 * kR * (s == 0 ? 1.0 : 0.5);
+    V3 x{u(rng) * c.domain.box.x, u(rng) * c.domain.box.y, u(rng) * c.domain.box.z};
+    if (s == 1) x = {0.5 * R, 0.5 * R, c.domain.box.z - 0.5 * R};  // across a corner (and a periodic seam)
+    c.spheres.push_back(SphereBody::make(x, R, kRho, s == 0));
+  }
+  return c;
+}
+
+void check_equal(Config c) {
+  const double skin = 0.5 * kD;
+  ContactSearch search;
+  search.configure(c.domain, skin, 0.65 * kD);
+  NeighbourList list;
+  search.rebuild(c.p, c.spheres, list);
+  // rebuild wraps periodic positions: brute force after it
+  for (double gap : {0.0, 0.5 * skin, 0.999 * skin}) {
+    CAPTURE(gap);
+    const auto brute = brute_force_pairs(c.p, c.spheres, c.domain, gap);
+    const auto cells = list_pairs(c.p, c.spheres, c.domain, list, gap);
+    CHECK(brute.size() == cells.size());
+    CHECK(brute == cells);
+  }
+  // each pair appears once
+  auto all = list_pairs(c.p, c.spheres, c.domain, list, 10.0);
+  CHECK(std::adjacent_find(all.begin(), all.end()) == all.end());
+  // moved by less than skin/2 without a rebuild: every contact still in the list
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double step = 0.49 * skin / std::sqrt(3.0);
+  for (std::size_t i = 0; i < c.p.size(); ++i) c.p.position[i] += V3{u(rng) * step, u(rng) * step, u(rng) * step};
+  for (auto& s : c.spheres) s.position += V3{step, -step, step};
+  // the sphere moved too: a relative displacement up to skin, still covered
+  CHECK(brute_force_pairs(c.p, c.spheres, c.domain, 0.0) == list_pairs(c.p, c.spheres, c.domain, list, 0.0));
+}
+}  // namespace
+
+TEST_SUITE("dem_contact_search") {
+  TEST_CASE("cell lists equal brute force: walls, corners, spheres 20x larger") {
+    check_equal(random_config(1, {false, false, false}, 2500, 2));
+    check_equal(random_config(2, {false, false, false}, 800, 0));
+  }
+  TEST_CASE("cell lists equal brute force: periodic x y, and x y z") {
+    check_equal(random_config(3, {true, true, false}, 2500, 2));
+    check_equal(random_config(4, {true, true, true}, 2500, 2));
+  }
+  TEST_CASE("tangential history survives a rebuild, with its sign") {
+    Config c = random_config(5, {true, false, false}, 3000, 1);
+    ContactSearch search;
+    search.configure(c.domain, 0.5 * kD, 0.65 * kD);
+    NeighbourList list;
+    search.rebuild(c.p, c.spheres, list);
+    // ξ antisymmetric in the pair: id_i − id_j (walls and spheres: id_i + tag offset)
+    auto value = [&](std::size_t i, std::uint32_t e) {
+      return is_particle(e) ? float(c.p.id[i]) - float(c.p.id[e]) : float(c.p.id[i]) + 0.5f;
+    };
+    std::size_t before = 0;
+    for (std::size_t i = 0; i < c.p.size(); ++i)
+      for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) list.history[k] = F3{value(i, list.other[k]), 1.f, 0.f}, ++before;
+    // move particles (so that cells, order and pair owners change) and rebuild
+    std::mt19937_64 rng(9);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (auto& x : c.p.position) x += V3{u(rng), u(rng), u(rng)} * (0.2 * kD);
+    search.rebuild(c.p, c.spheres, list);
+    std::size_t kept = 0, wrong = 0;
+    for (std::size_t i = 0; i < c.p.size(); ++i)
+      for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+        const F3 h = list.history[k];
+        if (h.y == 0.f && h.x == 0.f) continue;  // a new pair
+        ++kept;
+        const float sign = h.y;  // +1 when the owner is unchanged, −1 when swapped
+        if (h.x != sign * value(i, list.other[k]) && h.x != value(i, list.other[k])) ++wrong;
+        if (is_particle(list.other[k]) && h.x != value(i, list.other[k])) ++wrong;
+      }
+    CHECK(wrong == 0);
+    CHECK(kept > before / 2);
+  }
+}
