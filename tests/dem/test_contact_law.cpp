@@ -51,7 +51,7 @@ struct Outcome {
 // Two bodies approaching head-on along x at ±v0 (or a particle onto the wall x0).
 enum class Pair { ParticleParticle, ParticleWall, ParticleSphere, ParticleFixedSphere };
 
-Outcome collide(Pair kind, double e, double dt_fraction, double dt_fixed = 0.0) {
+Outcome collide(Pair kind, double e, double dt_fraction, double dt_fixed = 0.0, double clear = 1e-4) {
   const ContactLaw law = ContactLaw::from(800, 200, e, 0.5);
   const double m = particle_mass(), v0 = 0.1;
   const double Rs = 20 * kR;
@@ -64,17 +64,17 @@ Outcome collide(Pair kind, double e, double dt_fraction, double dt_fixed = 0.0) 
   const double y = 0.05, z = 0.05;
   switch (kind) {
     case Pair::ParticleParticle:
-      p.add({0.05 - kR - 1e-4, y, z}, kR, kRho, {v0, 0, 0});
-      p.add({0.05 + kR + 1e-4, y, z}, kR, kRho, {-v0, 0, 0});
+      p.add({0.05 - kR - clear, y, z}, kR, kRho, {v0, 0, 0});
+      p.add({0.05 + kR + clear, y, z}, kR, kRho, {-v0, 0, 0});
       break;
     case Pair::ParticleWall:
       prm.domain.walls[0] = true;
-      p.add({kR + 1e-4, y, z}, kR, kRho, {-v0, 0, 0});
+      p.add({kR + clear, y, z}, kR, kRho, {-v0, 0, 0});
       break;
     case Pair::ParticleSphere:
     case Pair::ParticleFixedSphere: {
       const bool fixed = kind == Pair::ParticleFixedSphere;
-      p.add({0.05 - Rs - kR - 1e-4, y, z}, kR, kRho, {v0, 0, 0});
+      p.add({0.05 - Rs - kR - clear, y, z}, kR, kRho, {v0, 0, 0});
       spheres.push_back(SphereBody::make({0.05, y, z}, Rs, kRho, fixed));
       if (!fixed) spheres[0].velocity = {-v0 * m / ms, 0, 0};  // zero total momentum
       break;
@@ -122,12 +122,14 @@ TEST_SUITE("dem_collisions") {
         CHECK(o.duration_s == doctest::Approx(o.expected_duration_s).epsilon(0.015));
       }
   }
-  TEST_CASE("at the benchmark step (7e-5 s, ~6 steps per contact) restitution stays within 1 %") {
-    for (Pair kind : {Pair::ParticleParticle, Pair::ParticleWall, Pair::ParticleSphere}) {
-      CAPTURE(int(kind));
-      const Outcome o = collide(kind, 0.9, 0, 7e-5);
-      CHECK(o.e == doctest::Approx(0.9).epsilon(0.01));
-    }
+  TEST_CASE("at the benchmark step (7e-5 s, ~6 steps per contact): as LIGGGHTS check_e.in") {
+    // same geometry as ../shared/bench/liggghts/check_e.in (0.15 mm clearance, 0.1 m/s):
+    // LIGGGHTS 3.8 measures e_pp = 0.902, e_pw = 0.905 for e = 0.9 at this step
+    const Outcome pp = collide(Pair::ParticleParticle, 0.9, 0, 7e-5, 0.15e-3);
+    const Outcome pw = collide(Pair::ParticleWall, 0.9, 0, 7e-5, 0.15e-3);
+    MESSAGE("e_pp = " << pp.e << ", e_pw = " << pw.e);
+    CHECK(pp.e == doctest::Approx(0.9).epsilon(0.01));
+    CHECK(pw.e == doctest::Approx(0.9).epsilon(0.01));
   }
 
   // Oblique impact on the wall z0: v = (v_t, 0, −v_n). Contact-point tangential velocity

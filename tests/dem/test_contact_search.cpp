@@ -1,6 +1,7 @@
 // Cell-linked-list contacts against brute force (waLBerla LinkedCellsVsBruteForce-style).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "core/dem/dem_solver.hpp"

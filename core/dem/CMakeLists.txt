@@ -1,0 +1,45 @@
+# DEM engine: physics (fictio_dem), its I/O (fictio_dem_io), the `pack` / DEM `run` commands
+# wired into the fictio executable, and the tests (fictio_dem_tests).
+set(FICTIO_ROOT ${PROJECT_SOURCE_DIR})
+
+add_library(fictio_dem STATIC
+  bodies.cpp
+  contact_search.cpp
+  dem_solver.cpp
+  dem_graph.cpp
+  packing.cpp
+)
+target_link_libraries(fictio_dem PUBLIC fictio_core TBB::tbb)
+
+add_library(fictio_dem_io STATIC
+  ${FICTIO_ROOT}/io/dem/dem_scene.cpp
+  ${FICTIO_ROOT}/io/dem/particle_vtp.cpp
+  ${FICTIO_ROOT}/io/dem/bed_file.cpp
+)
+target_link_libraries(fictio_dem_io PUBLIC fictio_dem fictio_io
+  VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+
+# fictio pack SCENE, and fictio run of a gas-free DEM scene
+target_sources(fictio PRIVATE ${FICTIO_ROOT}/app/dem/dem_commands.cpp)
+target_link_libraries(fictio PRIVATE fictio_dem_io)
+
+add_executable(fictio_dem_tests
+  ${FICTIO_ROOT}/tests/dem/test_main.cpp
+  ${FICTIO_ROOT}/tests/dem/test_contact_law.cpp
+  ${FICTIO_ROOT}/tests/dem/test_contact_search.cpp
+  ${FICTIO_ROOT}/tests/dem/test_energy.cpp
+  ${FICTIO_ROOT}/tests/dem/test_bed.cpp
+  ${FICTIO_ROOT}/tests/dem/test_dem_io.cpp
+)
+target_link_libraries(fictio_dem_tests PRIVATE fictio_dem_io doctest::doctest)
+target_compile_definitions(fictio_dem_tests PRIVATE FICTIO_SOURCE_DIR="${FICTIO_ROOT}")
+
+# one ctest entry per doctest test suite, labelled
+foreach(suite IN ITEMS contact_law contact_search graph io)
+  add_test(NAME dem_${suite} COMMAND fictio_dem_tests --test-suite=dem_${suite})
+  set_tests_properties(dem_${suite} PROPERTIES LABELS unit)
+endforeach()
+foreach(suite IN ITEMS collisions energy bed)
+  add_test(NAME dem_${suite} COMMAND fictio_dem_tests --test-suite=dem_${suite})
+  set_tests_properties(dem_${suite} PROPERTIES LABELS physics)
+endforeach()

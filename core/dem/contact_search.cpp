@@ -1,0 +1,254 @@
+#include "core/dem/contact_search.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+namespace fictio::dem {
+
+namespace {
+struct Offset {
+  int dx, dy, dz;
+};
+// the 13 forward neighbour cells of the half stencil
+constexpr std::array<Offset, 13> kForward = {{{1, 0, 0},
+                                              {-1, 1, 0}, {0, 1, 0}, {1, 1, 0},
+                                              {-1, -1, 1}, {0, -1, 1}, {1, -1, 1},
+                                              {-1, 0, 1}, {0, 0, 1}, {1, 0, 1},
+                                              {-1, 1, 1}, {0, 1, 1}, {1, 1, 1}}};
+
+double wall_distance(const V3& x, const V3& box, int w) {
+  const int d = w / 2;
+  return (w % 2 == 0) ? x[d] : box[d] - x[d];
+}
+}  // namespace
+
+void ContactSearch::configure(const Domain& domain, double skin_m, double r_max_m) {
+  if (!(skin_m > 0.0) || !(r_max_m > 0.0)) throw std::invalid_argument("contact search: skin and radius must be > 0");
+  domain_ = domain;
+  for (int d = 0; d < 3; ++d)
+    if (domain_.periodic[d]) domain_.walls[2 * d] = domain_.walls[2 * d + 1] = false;
+  skin_ = skin_m;
+  r_max_ = r_max_m;
+  const double h_min = 2.0 * r_max_m + skin_m;
+  for (int d = 0; d < 3; ++d) {
+    n_[d] = std::max(1, int(std::floor(domain_.box[d] / h_min)));
+    h_[d] = domain_.box[d] / n_[d];
+    if (domain_.periodic[d] && n_[d] < 3)
+      throw std::invalid_argument(std::string("periodic direction ") + "xyz"[d] +
+                                  " needs a box of at least 3 cells of " + std::to_string(h_min) + " m");
+  }
+}
+
+int ContactSearch::cell_coord(double x, int d) const {
+  const int c = int(std::floor(x / h_[d]));
+  return std::clamp(c, 0, n_[d] - 1);
+}
+
+void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& spheres, NeighbourList& list) {
+  const std::size_t N = p.size();
+  const std::size_t nxy = std::size_t(n_[0]) * n_[1], ncell = nxy * n_[2];
+  const V3 box = domain_.box;
+
+  // 1. wrap periodic positions, cell of each particle
+  cell_of_.resize(N);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, N, 4096), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+      V3& x = p.position[i];
+      for (int d = 0; d < 3; ++d)
+        if (domain_.periodic[d]) x[d] -= box[d] * std::floor(x[d] / box[d]);
+      cell_of_[i] = std::uint32_t(cell_coord(x.x, 0) + n_[0] * (cell_coord(x.y, 1) + std::size_t(n_[1]) * cell_coord(x.z, 2)));
+    }
+  });
+
+  // 2. counting sort by cell; perm: new i ← old perm[i]
+  cell_start_.assign(ncell + 1, 0);
+  for (std::size_t i = 0; i < N; ++i) ++cell_start_[cell_of_[i] + 1];
+  std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
+  std::vector<std::uint32_t> perm(N);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < N; ++i) perm[fill[cell_of_[i]]++] = std::uint32_t(i);
+  }
+  p.permute(perm);
+
+  // 3. spheres register in the cells their bounding box covers
+  sphere_start_.assign(ncell + 1, 0);
+  sphere_ids_.clear();
+  {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> marks;  // (cell, sphere)
+    for (std::size_t s = 0; s < spheres.size(); ++s) {
+      const double reach = spheres[s].radius + r_max_ + skin_;
+      std::array<int, 3> lo{}, hi{};
+      for (int d = 0; d < 3; ++d) {
+        const double a = spheres[s].position[d] - reach, b = spheres[s].position[d] + reach;
+        if (domain_.periodic[d]) {
+          lo[d] = int(std::floor(a / h_[d]));
+          hi[d] = int(std::floor(b / h_[d]));
+          if (hi[d] - lo[d] + 1 >= n_[d]) lo[d] = 0, hi[d] = n_[d] - 1;
+        } else {
+          lo[d] = cell_coord(a, d);
+          hi[d] = cell_coord(b, d);
+        }
+      }
+      for (int k = lo[2]; k <= hi[2]; ++k)
+        for (int j = lo[1]; j <= hi[1]; ++j)
+          for (int i = lo[0]; i <= hi[0]; ++i) {
+            const int ii = (i % n_[0] + n_[0]) % n_[0], jj = (j % n_[1] + n_[1]) % n_[1],
+                      kk = (k % n_[2] + n_[2]) % n_[2];
+            marks.emplace_back(std::uint32_t(ii + n_[0] * (jj + std::size_t(n_[1]) * kk)), std::uint32_t(s));
+          }
+    }
+    for (const auto& m : marks) ++sphere_start_[m.first + 1];
+    std::partial_sum(sphere_start_.begin(), sphere_start_.end(), sphere_start_.begin());
+    sphere_ids_.resize(marks.size());
+    std::vector<std::uint32_t> fill;
+    if (!marks.empty()) {
+      fill.assign(sphere_start_.begin(), sphere_start_.end() - 1);
+      for (const auto& m : marks) sphere_ids_[fill[m.first]++] = m.second;
+    }
+  }
+
+  // 4. candidates of particle i in cell c (i's own pairs only), calling f(entry)
+  auto visit = [&](std::size_t i, std::size_t c, auto&& f) {
+    const V3 xi = p.position[i];
+    const double ri = p.radius[i];
+    const int ci = int(c % n_[0]), cj = int((c / n_[0]) % n_[1]), ck = int(c / nxy);
+    auto test_cell = [&](std::size_t cc, std::size_t first) {
+      for (std::size_t j = std::max<std::size_t>(first, cell_start_[cc]); j < cell_start_[cc + 1]; ++j) {
+        const double cut = ri + p.radius[j] + skin_;
+        if (norm2(domain_.separation(xi, p.position[j])) < cut * cut) f(std::uint32_t(j));
+      }
+    };
+    test_cell(c, i + 1);
+    for (const Offset& o : kForward) {
+      int a = ci + o.dx, b = cj + o.dy, z = ck + o.dz;
+      const int q[3] = {a, b, z};
+      bool skip = false;
+      int w[3];
+      for (int d = 0; d < 3; ++d) {
+        w[d] = q[d];
+        if (q[d] < 0 || q[d] >= n_[d]) {
+          if (!domain_.periodic[d]) { skip = true; break; }
+          w[d] = (q[d] + n_[d]) % n_[d];
+        }
+      }
+      if (skip) continue;
+      test_cell(std::size_t(w[0]) + n_[0] * (std::size_t(w[1]) + std::size_t(n_[1]) * w[2]), 0);
+    }
+    for (std::uint32_t k = sphere_start_[c]; k < sphere_start_[c + 1]; ++k) {
+      const SphereBody& s = spheres[sphere_ids_[k]];
+      const double cut = ri + s.radius + skin_;
+      if (norm2(domain_.separation(xi, s.position)) < cut * cut) f(kSphereTag + sphere_ids_[k]);
+    }
+    for (int wl = 0; wl < kWalls; ++wl)
+      if (domain_.walls[wl] && wall_distance(xi, box, wl) < ri + skin_) f(kWallTag + std::uint32_t(wl));
+  };
+
+  // 5. count, scan, fill (parallel over cells)
+  NeighbourList fresh;
+  fresh.offset.assign(N + 1, 0);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ncell, 64), [&](const auto& r) {
+    for (std::size_t c = r.begin(); c < r.end(); ++c)
+      for (std::size_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i) {
+        std::uint32_t n = 0;
+        visit(i, c, [&](std::uint32_t) { ++n; });
+        fresh.offset[i + 1] = n;
+      }
+  });
+  std::partial_sum(fresh.offset.begin(), fresh.offset.end(), fresh.offset.begin());
+  fresh.other.resize(fresh.offset[N]);
+  fresh.history.assign(fresh.offset[N], F3{});
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ncell, 64), [&](const auto& r) {
+    for (std::size_t c = r.begin(); c < r.end(); ++c)
+      for (std::size_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i) {
+        std::uint32_t at = fresh.offset[i];
+        visit(i, c, [&](std::uint32_t e) { fresh.other[at++] = e; });
+      }
+  });
+  fresh.layer_start.resize(n_[2] + 1);
+  for (int k = 0; k <= n_[2]; ++k) fresh.layer_start[k] = cell_start_[std::size_t(k) * nxy];
+
+  // 6. carry the tangential histories over (old list is in the old numbering)
+  if (list.offset.size() == N + 1 && N > 0) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, N, 1024), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i) {
+        const std::uint32_t oi = perm[i];
+        for (std::uint32_t k = fresh.offset[i]; k < fresh.offset[i + 1]; ++k) {
+          const std::uint32_t e = fresh.other[k];
+          const std::uint32_t key = is_particle(e) ? perm[e] : e;
+          bool found = false;
+          for (std::uint32_t m = list.offset[oi]; m < list.offset[oi + 1]; ++m)
+            if (list.other[m] == key) {
+              fresh.history[k] = list.history[m];
+              found = true;
+              break;
+            }
+          if (!found && is_particle(e))
+            for (std::uint32_t m = list.offset[key]; m < list.offset[key + 1]; ++m)
+              if (list.other[m] == oi) {
+                const F3 h = list.history[m];
+                fresh.history[k] = F3{-h.x, -h.y, -h.z};
+                break;
+              }
+        }
+      }
+    });
+  }
+  list = std::move(fresh);
+  list.other.shrink_to_fit();
+}
+
+namespace {
+using Pairs = std::vector<std::pair<std::uint64_t, std::uint64_t>>;
+bool close(const Domain& dm, const V3& a, double ra, const V3& b, double rb, double gap) {
+  const double cut = ra + rb + gap;
+  return norm2(dm.separation(a, b)) < cut * cut;
+}
+bool wall_close(const Domain& dm, const V3& x, double r, int w, double gap) {
+  return dm.walls[w] && !dm.periodic[w / 2] && wall_distance(x, dm.box, w) < r + gap;
+}
+}  // namespace
+
+Pairs brute_force_pairs(const ParticleStore& p, const std::vector<SphereBody>& spheres, const Domain& dm, double gap) {
+  Pairs out;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t j = i + 1; j < p.size(); ++j)
+      if (close(dm, p.position[i], p.radius[i], p.position[j], p.radius[j], gap))
+        out.emplace_back(std::min(p.id[i], p.id[j]), std::max(p.id[i], p.id[j]));
+    for (std::size_t s = 0; s < spheres.size(); ++s)
+      if (close(dm, p.position[i], p.radius[i], spheres[s].position, spheres[s].radius, gap))
+        out.emplace_back(p.id[i], kSphereTag + s);
+    for (int w = 0; w < kWalls; ++w)
+      if (wall_close(dm, p.position[i], p.radius[i], w, gap)) out.emplace_back(p.id[i], kWallTag + w);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+Pairs list_pairs(const ParticleStore& p, const std::vector<SphereBody>& spheres, const Domain& dm,
+                 const NeighbourList& list, double gap) {
+  Pairs out;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+      const std::uint32_t e = list.other[k];
+      if (is_particle(e)) {
+        if (close(dm, p.position[i], p.radius[i], p.position[e], p.radius[e], gap))
+          out.emplace_back(std::min(p.id[i], p.id[e]), std::max(p.id[i], p.id[e]));
+      } else if (is_wall(e)) {
+        if (wall_close(dm, p.position[i], p.radius[i], int(e - kWallTag), gap)) out.emplace_back(p.id[i], e);
+      } else {
+        const SphereBody& s = spheres[e - kSphereTag];
+        if (close(dm, p.position[i], p.radius[i], s.position, s.radius, gap)) out.emplace_back(p.id[i], e);
+      }
+    }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace fictio::dem

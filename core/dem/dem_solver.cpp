@@ -1,0 +1,347 @@
+#include "core/dem/dem_solver.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+namespace fictio::dem {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+double wall_gap(const V3& x, const V3& box, int w) {
+  const int d = w / 2;
+  return (w % 2 == 0) ? x[d] : box[d] - x[d];
+}
+V3 wall_normal(int w) {  // from the wall into the box
+  V3 n;
+  n[w / 2] = (w % 2 == 0) ? 1.0 : -1.0;
+  return n;
+}
+}  // namespace
+
+DemSolver::DemSolver(DemParameters params, ParticleStore particles, std::vector<SphereBody> spheres)
+    : params_(std::move(params)), p_(std::move(particles)), spheres_(std::move(spheres)) {
+  if (!(params_.dt_s > 0.0)) throw std::invalid_argument("DEM: dt must be > 0");
+  double r_max = 0.0;
+  for (double r : p_.radius) r_max = std::max(r_max, r);
+  if (r_max <= 0.0) r_max = 1e-3;  // spheres only: any small cell will do
+  for (int d = 0; d < 3; ++d)
+    if (params_.domain.periodic[d]) params_.domain.walls[2 * d] = params_.domain.walls[2 * d + 1] = false;
+  search_.configure(params_.domain, params_.skin_m, r_max);
+  const std::size_t S = spheres_.size();
+  ss_history_.assign(S * S, F3{});
+  sw_history_.assign(S * kWalls, F3{});
+  rebuild();
+  contact_forces();
+}
+
+void DemSolver::set_laws(const ContactTable& laws, const WallSet& walls) {
+  params_.laws = laws;
+  params_.walls = walls;
+}
+
+void DemSolver::rebuild() {
+  search_.rebuild(p_, spheres_, list_);
+  x_ref_ = p_.position;
+  sphere_x_ref_.resize(spheres_.size());
+  for (std::size_t s = 0; s < spheres_.size(); ++s) sphere_x_ref_[s] = spheres_[s].position;
+  need_rebuild_ = false;
+  max_disp2_ = 0.0;
+  ++timings_.rebuilds;
+}
+
+void DemSolver::kick_drift() {
+  const auto t0 = Clock::now();
+  const double h = 0.5 * params_.dt_s, dt = params_.dt_s;
+  const V3 g = params_.gravity;
+  const std::size_t N = p_.size();
+  double m2 = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, N, 4096), 0.0,
+      [&](const auto& r, double acc) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+          const double im = p_.inv_mass[i];
+          if (im == 0.0) {
+            p_.force[i] = {}, p_.torque[i] = {};
+            continue;
+          }
+          V3& v = p_.velocity[i];
+          v += h * (im * p_.force[i] + g);                    // [Eq. 23]
+          p_.omega[i] += (h * p_.inv_inertia[i]) * p_.torque[i];  // [Eq. 24]
+          p_.position[i] += dt * v;
+          p_.force[i] = {}, p_.torque[i] = {};
+          acc = std::max(acc, norm2(p_.position[i] - x_ref_[i]));
+        }
+        return acc;
+      },
+      [](double a, double b) { return std::max(a, b); });
+  for (std::size_t s = 0; s < spheres_.size(); ++s) {
+    SphereBody& b = spheres_[s];
+    if (!b.fixed) {
+      b.velocity += h * (b.inv_mass() * b.force + g);       // [Eq. 26]
+      b.omega += (h * b.inv_inertia()) * b.torque;          // [Eq. 27]
+      b.position += dt * b.velocity;
+      m2 = std::max(m2, norm2(b.position - sphere_x_ref_[s]));
+    }
+    b.force = {}, b.torque = {};
+  }
+  max_disp2_ = m2;
+  time_s_ += dt;
+  timings_.integration += since(t0);
+}
+
+void DemSolver::search() {
+  const auto t0 = Clock::now();
+  const double half = 0.5 * params_.skin_m;
+  if (need_rebuild_ || max_disp2_ > half * half) rebuild();
+  timings_.contact_search += since(t0);
+}
+
+void DemSolver::kick() {
+  const auto t0 = Clock::now();
+  const double h = 0.5 * params_.dt_s;
+  const V3 g = params_.gravity;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, p_.size(), 4096), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+      const double im = p_.inv_mass[i];
+      if (im == 0.0) continue;
+      p_.velocity[i] += h * (im * p_.force[i] + g);
+      p_.omega[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
+    }
+  });
+  for (SphereBody& b : spheres_)
+    if (!b.fixed) {
+      b.velocity += h * (b.inv_mass() * b.force + g);
+      b.omega += (h * b.inv_inertia()) * b.torque;
+    }
+  ++timings_.steps;
+  timings_.integration += since(t0);
+}
+
+void DemSolver::step() {
+  kick_drift();
+  search();
+  contact_forces();
+  kick();
+}
+
+void DemSolver::contact_forces() {
+  const auto t0 = Clock::now();
+  const double dt = params_.dt_s;
+  const Domain& dm = params_.domain;
+  const bool periodic = dm.any_periodic();
+  const ContactLaw& lpp = params_.laws(BodyKind::Particle, BodyKind::Particle);
+  const ContactLaw& lps = params_.laws(BodyKind::Particle, BodyKind::Sphere);
+  const std::size_t S = spheres_.size();
+  const int layers = int(list_.layer_start.size()) - 1;
+  sphere_acc_.assign(std::size_t(std::max(layers, 0)) * S * 2, V3{});
+
+  V3* const x = p_.position.data();
+  V3* const v = p_.velocity.data();
+  V3* const w = p_.omega.data();
+  V3* const f = p_.force.data();
+  V3* const tq = p_.torque.data();
+  const double* const rad = p_.radius.data();
+  const double* const im = p_.inv_mass.data();
+
+  auto layer_task = [&](int k) {
+    V3* acc = S ? &sphere_acc_[std::size_t(k) * S * 2] : nullptr;
+    for (std::uint32_t i = list_.layer_start[k]; i < list_.layer_start[k + 1]; ++i) {
+      const V3 xi = x[i], vi = v[i], wi = w[i];
+      const double ri = rad[i], imi = im[i];
+      V3 fi{}, ti{};
+      for (std::uint32_t e = list_.offset[i]; e < list_.offset[i + 1]; ++e) {
+        const std::uint32_t j = list_.other[e];
+        F3& hist = list_.history[e];
+        if (is_particle(j)) {
+          const V3 d = periodic ? dm.separation(xi, x[j]) : xi - x[j];
+          const double R = ri + rad[j], r2 = norm2(d);
+          if (r2 >= R * R) {
+            hist = F3{};
+            continue;
+          }
+          const double inv_m = imi + im[j];
+          if (inv_m == 0.0) continue;
+          const double dist = std::sqrt(r2), delta = R - dist;
+          const V3 n = (1.0 / dist) * d;
+          const double ai = ri - 0.5 * delta, aj = rad[j] - 0.5 * delta;
+          const V3 vr = vi - v[j] - cross(ai * wi + aj * w[j], n);
+          const ContactForce c = linear_contact(lpp, n, delta, vr, 1.0 / inv_m, dt, hist);
+          const V3 F = c.fn * n + c.ft;
+          const V3 nxft = cross(n, c.ft);
+          fi += F;
+          ti -= ai * nxft;
+          f[j] -= F;
+          tq[j] -= aj * nxft;
+        } else if (is_wall(j)) {
+          const int wl = int(j - kWallTag);
+          const double gap = wall_gap(xi, dm.box, wl);
+          if (gap >= ri || imi == 0.0) {
+            hist = F3{};
+            continue;
+          }
+          const V3 n = wall_normal(wl);
+          const double delta = ri - gap, ai = ri - 0.5 * delta;
+          const V3 vr = vi - ai * cross(wi, n);
+          const ContactForce c = linear_contact(params_.walls[wl].particle_law, n, delta, vr, 1.0 / imi, dt, hist);
+          fi += c.fn * n + c.ft;
+          ti -= ai * cross(n, c.ft);
+        } else {  // a large sphere: exact geometry on its own radius
+          const std::uint32_t s = j - kSphereTag;
+          const SphereBody& b = spheres_[s];
+          const V3 d = periodic ? dm.separation(xi, b.position) : xi - b.position;
+          const double R = ri + b.radius, r2 = norm2(d);
+          if (r2 >= R * R) {
+            hist = F3{};
+            continue;
+          }
+          const double inv_m = imi + b.inv_mass();
+          if (inv_m == 0.0) continue;
+          const double dist = std::sqrt(r2), delta = R - dist;
+          const V3 n = (1.0 / dist) * d;  // from the sphere centre to the particle
+          const double ai = ri - 0.5 * delta, as = b.radius - 0.5 * delta;  // contact point on the line of centres
+          const V3 vr = vi - b.velocity - cross(ai * wi + as * b.omega, n);
+          const ContactForce c = linear_contact(lps, n, delta, vr, 1.0 / inv_m, dt, hist);
+          const V3 F = c.fn * n + c.ft;
+          const V3 nxft = cross(n, c.ft);
+          fi += F;
+          ti -= ai * nxft;
+          acc[2 * s] -= F;
+          acc[2 * s + 1] -= as * nxft;
+        }
+      }
+      f[i] += fi;
+      tq[i] += ti;
+    }
+  };
+
+  // phases of layers: writes of layer k reach k and k+1 only
+  const bool odd_periodic = dm.periodic[2] && layers > 1 && layers % 2 == 1;
+  const int phases = odd_periodic ? 3 : 2;
+  for (int ph = 0; ph < phases; ++ph) {
+    std::vector<int> ks;
+    for (int k = 0; k < layers; ++k) {
+      const bool last_alone = odd_periodic && k == layers - 1;
+      if ((ph == 2 && last_alone) || (ph < 2 && !last_alone && k % 2 == ph)) ks.push_back(k);
+    }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ks.size(), 1), [&](const auto& r) {
+      for (std::size_t q = r.begin(); q < r.end(); ++q) layer_task(ks[q]);
+    });
+  }
+  for (int k = 0; k < layers; ++k)
+    for (std::size_t s = 0; s < S; ++s) {
+      spheres_[s].force += sphere_acc_[(std::size_t(k) * S + s) * 2];
+      spheres_[s].torque += sphere_acc_[(std::size_t(k) * S + s) * 2 + 1];
+    }
+
+  // sphere–sphere and sphere–wall (few bodies: serial, dense history tables)
+  const ContactLaw& lss = params_.laws(BodyKind::Sphere, BodyKind::Sphere);
+  for (std::size_t a = 0; a < S; ++a) {
+    SphereBody& A = spheres_[a];
+    for (std::size_t bi = a + 1; bi < S; ++bi) {
+      SphereBody& B = spheres_[bi];
+      F3& hist = ss_history_[a * S + bi];
+      const V3 d = dm.separation(A.position, B.position);
+      const double R = A.radius + B.radius, r2 = norm2(d);
+      const double inv_m = A.inv_mass() + B.inv_mass();
+      if (r2 >= R * R || inv_m == 0.0) {
+        hist = F3{};
+        continue;
+      }
+      const double dist = std::sqrt(r2), delta = R - dist;
+      const V3 n = (1.0 / dist) * d;
+      const double aa = A.radius - 0.5 * delta, ab = B.radius - 0.5 * delta;
+      const V3 vr = A.velocity - B.velocity - cross(aa * A.omega + ab * B.omega, n);
+      const ContactForce c = linear_contact(lss, n, delta, vr, 1.0 / inv_m, dt, hist);
+      const V3 F = c.fn * n + c.ft, nxft = cross(n, c.ft);
+      A.force += F, A.torque -= aa * nxft;
+      B.force -= F, B.torque -= ab * nxft;
+    }
+    for (int wl = 0; wl < kWalls; ++wl) {
+      F3& hist = sw_history_[a * kWalls + wl];
+      const double gap = wall_gap(A.position, dm.box, wl);
+      if (!dm.walls[wl] || A.fixed || gap >= A.radius) {
+        hist = F3{};
+        continue;
+      }
+      const V3 n = wall_normal(wl);
+      const double delta = A.radius - gap, aa = A.radius - 0.5 * delta;
+      const V3 vr = A.velocity - aa * cross(A.omega, n);
+      const ContactForce c = linear_contact(params_.walls[wl].sphere_law, n, delta, vr, A.mass, dt, hist);
+      A.force += c.fn * n + c.ft;
+      A.torque -= aa * cross(n, c.ft);
+    }
+  }
+  timings_.contact_forces += since(t0);
+}
+
+double DemSolver::kinetic_energy() const {
+  double ke = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, p_.size(), 8192), 0.0,
+      [&](const auto& r, double acc) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i)
+          if (p_.inv_mass[i] > 0.0)
+            acc += 0.5 * (norm2(p_.velocity[i]) / p_.inv_mass[i] + norm2(p_.omega[i]) / p_.inv_inertia[i]);
+        return acc;
+      },
+      [](double a, double b) { return a + b; });
+  for (const SphereBody& b : spheres_)
+    if (!b.fixed) ke += 0.5 * (b.mass * norm2(b.velocity) + b.inertia * norm2(b.omega));
+  return ke;
+}
+
+Energies DemSolver::energies() const {
+  Energies e;
+  e.kinetic_J = kinetic_energy();
+  const Domain& dm = params_.domain;
+  const ContactLaw& lpp = params_.laws(BodyKind::Particle, BodyKind::Particle);
+  const ContactLaw& lps = params_.laws(BodyKind::Particle, BodyKind::Sphere);
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (p_.inv_mass[i] > 0.0) e.potential_J -= dot(params_.gravity, p_.position[i]) / p_.inv_mass[i];
+    for (std::uint32_t k = list_.offset[i]; k < list_.offset[i + 1]; ++k) {
+      const std::uint32_t j = list_.other[k];
+      double delta = 0.0;
+      const ContactLaw* law = &lpp;
+      if (is_particle(j)) {
+        delta = p_.radius[i] + p_.radius[j] - norm(dm.separation(p_.position[i], p_.position[j]));
+      } else if (is_wall(j)) {
+        delta = p_.radius[i] - wall_gap(p_.position[i], dm.box, int(j - kWallTag));
+        law = &params_.walls[j - kWallTag].particle_law;
+      } else {
+        const SphereBody& b = spheres_[j - kSphereTag];
+        delta = p_.radius[i] + b.radius - norm(dm.separation(p_.position[i], b.position));
+        law = &lps;
+      }
+      if (delta > 0.0) e.elastic_J += 0.5 * law->kn * delta * delta + 0.5 * law->kt * norm2(list_.history[k].v());
+    }
+  }
+  const std::size_t S = spheres_.size();
+  for (std::size_t a = 0; a < S; ++a) {
+    const SphereBody& A = spheres_[a];
+    if (!A.fixed) e.potential_J -= A.mass * dot(params_.gravity, A.position);
+    const ContactLaw& lss = params_.laws(BodyKind::Sphere, BodyKind::Sphere);
+    for (std::size_t b = a + 1; b < S; ++b) {
+      const double delta = A.radius + spheres_[b].radius - norm(dm.separation(A.position, spheres_[b].position));
+      if (delta > 0.0) e.elastic_J += 0.5 * lss.kn * delta * delta + 0.5 * lss.kt * norm2(ss_history_[a * S + b].v());
+    }
+    for (int wl = 0; wl < kWalls; ++wl) {
+      const double delta = A.radius - wall_gap(A.position, dm.box, wl);
+      const ContactLaw& l = params_.walls[wl].sphere_law;
+      if (dm.walls[wl] && !A.fixed && delta > 0.0)
+        e.elastic_J += 0.5 * l.kn * delta * delta + 0.5 * l.kt * norm2(sw_history_[a * kWalls + wl].v());
+    }
+  }
+  return e;
+}
+
+std::size_t DemSolver::bytes() const {
+  return p_.bytes() + list_.bytes() + search_.bytes() + x_ref_.capacity() * sizeof(V3) +
+         sphere_acc_.capacity() * sizeof(V3);
+}
+
+}  // namespace fictio::dem

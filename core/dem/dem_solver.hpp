@@ -1,0 +1,98 @@
+// The DEM step [FPM.md §7, Eqs. 23–24 for particles, 26–27 for spheres; gas forces f_D
+// (Eqs. 25, 28) enter through the external-force hook once the coupling exists].
+//
+// Velocity Verlet (kick–drift–kick, as LIGGGHTS `nve/sphere`), per body:
+//   v ← v + (Δt/2) (F/m + g)          ω ← ω + (Δt/2) T/I          [Eqs. 23–24 / 26–27]
+//   x ← x + Δt v                                                 (then F, T ← 0)
+//   contact search  (only when max |x − x_rebuild| > skin/2)
+//   contact forces  F, T from the linear spring–dash-pot–Coulomb law (contact_law.hpp)
+//   v ← v + (Δt/2) (F/m + g)          ω ← ω + (Δt/2) T/I
+// The dash-pot sees the half-step velocity, as in LIGGGHTS. The scheme is symplectic for
+// conservative forces (e = 1, μ = 0): the energy error stays bounded, O((ω_n Δt)²).
+// Fixed bodies (1/m = 0) do not move and feel no gravity.
+//
+// Race-free contact forces: the particle store is sorted by cell, so z-layer k of cells is
+// one index range, and a pair owned by a particle of layer k touches only layers k and k+1.
+// The layers run in two phases (even k, then odd k; a third for the last layer when z is
+// periodic with an odd layer count): within a phase no two tasks write the same particle.
+// Sphere forces from particle contacts go to per-layer accumulators, then are summed.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "core/dem/bodies.hpp"
+#include "core/dem/contact_law.hpp"
+#include "core/dem/contact_search.hpp"
+
+namespace fictio::dem {
+
+struct DemParameters {
+  Domain domain;
+  WallSet walls{};          // laws per wall (enabled flags are domain.walls)
+  ContactTable laws;        // particle–particle, particle–sphere, sphere–sphere
+  V3 gravity{0.0, 0.0, -9.81};  // m/s²
+  double dt_s = 7e-5;
+  double skin_m = 1.15e-3;  // neighbour skin (0.5 d for the §8.3 bed)
+};
+
+struct DemTimings {  // wall seconds per module
+  double contact_search = 0.0, contact_forces = 0.0, integration = 0.0;
+  long rebuilds = 0, steps = 0;
+};
+
+struct Energies {
+  double kinetic_J = 0.0;    // ½ m v² + ½ I ω², particles and spheres
+  double potential_J = 0.0;  // −m g·x
+  double elastic_J = 0.0;    // ½ k_n δ² + ½ k_t |ξ|², every contact
+  double total() const { return kinetic_J + potential_J + elastic_J; }
+};
+
+class DemSolver {
+ public:
+  DemSolver(DemParameters params, ParticleStore particles, std::vector<SphereBody> spheres = {});
+
+  void step();  // one full velocity-Verlet step
+  void run(long steps) {
+    for (long s = 0; s < steps; ++s) step();
+  }
+  // The step's parts, in order (what the flow-graph nodes call):
+  void kick_drift();     // first half kick, drift, zero F/T; tracks the displacement
+  void search();         // rebuild the lists when the skin is used up
+  void contact_forces(); // F, T of every contact
+  void kick();           // second half kick
+
+  const ParticleStore& particles() const { return p_; }
+  ParticleStore& particles() { return p_; }
+  const std::vector<SphereBody>& spheres() const { return spheres_; }
+  std::vector<SphereBody>& spheres() { return spheres_; }
+  const NeighbourList& neighbours() const { return list_; }
+  const DemParameters& parameters() const { return params_; }
+  const ContactSearch& contact_search() const { return search_; }
+  // Replace the laws (packing uses softer settling laws); walls keep enabled flags.
+  void set_laws(const ContactTable& laws, const WallSet& walls);
+  void force_rebuild() { need_rebuild_ = true; }
+
+  double time_s() const { return time_s_; }
+  const DemTimings& timings() const { return timings_; }
+  void reset_timings() { timings_ = {}; }
+  double kinetic_energy() const;
+  Energies energies() const;
+  std::size_t bytes() const;  // heap bytes of particles, lists and cells
+
+ private:
+  void rebuild();
+  DemParameters params_;
+  ParticleStore p_;
+  std::vector<SphereBody> spheres_;
+  ContactSearch search_;
+  NeighbourList list_;
+  std::vector<V3> x_ref_, sphere_x_ref_;
+  std::vector<V3> sphere_acc_;  // per layer × sphere: force, torque
+  std::vector<F3> ss_history_, sw_history_;  // sphere–sphere (S×S), sphere–wall (S×6)
+  bool need_rebuild_ = true;
+  double max_disp2_ = 0.0;
+  double time_s_ = 0.0;
+  DemTimings timings_;
+};
+
+}  // namespace fictio::dem

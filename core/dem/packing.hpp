@@ -1,0 +1,58 @@
+// Packing tool: rain N particles into the box and let them settle.
+//
+//   rain:   N non-overlapping positions drawn at random (std::mt19937_64 from the seed,
+//           random sequential addition) in a loose column of solid fraction φ_0 above the
+//           floor, velocities uniform in [−v0, v0]³; the column falls under gravity
+//   settle: stage A with the settling laws (default μ = 0, e = 0.3: dense and quick, as the
+//           LIGGGHTS deck of the peer) until KE/N < threshold; stage B with the scene's
+//           laws for `final_steps` steps and then until KE/N < threshold again
+//   metrics: bed height = 99.5th percentile of z + r; packing fraction = Σ V_p of the centres
+//           inside the slab [0.2 H, 0.7 H] × the box section inset by `inset` from side walls,
+//           over the slab volume (the bulk, away from floor and free surface)
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "core/dem/dem_solver.hpp"
+
+namespace fictio::dem {
+
+struct RainSpec {
+  std::size_t count = 0;
+  double radius_m = 1.15e-3, density_kg_m3 = 2500.0;
+  V3 box{0.15, 0.15, 0.6};
+  double loose_fraction = 0.3;  // φ_0 of the initial column
+  double speed_m_s = 0.05;      // v0
+  std::uint64_t seed = 1;
+};
+// Throws when the loose column does not fit in the box.
+ParticleStore rain(const RainSpec& spec);
+// Particle count for a bed of height H at packing fraction φ: φ A H / V_p.
+std::size_t count_for_height(double height_m, double radius_m, const V3& box, double phi = 0.62);
+
+struct BedMetrics {
+  double kinetic_energy_J = 0.0;
+  double bed_height_m = 0.0;
+  double packing_fraction = 0.0;
+  std::size_t outside_box = 0;  // particle centres outside [0, L] (non-periodic directions)
+};
+BedMetrics measure_bed(const DemSolver& solver, double inset_m = 0.0);
+
+struct PackSpec {
+  double ke_per_particle_J = 1e-10;
+  long max_steps = 200000;
+  long check_every = 200;
+  long final_steps = 1000;
+  ContactTable settle_laws;  // stage A
+  WallSet settle_walls{};
+};
+struct PackResult {
+  long steps_a = 0, steps_b = 0;
+  bool settled = false;
+  BedMetrics metrics;
+};
+using PackProgress = std::function<void(long step, double ke_J, char stage)>;
+PackResult pack(DemSolver& solver, const PackSpec& spec, const PackProgress& progress = {});
+
+}  // namespace fictio::dem
