@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "app/dem/dem_commands.hpp"
 #include "io/summary.hpp"
 
 using namespace fictio;
@@ -43,6 +44,13 @@ int main(int argc, char** argv) {
   sweep->add_option("--out", out_dir, "output folder (default runs/<scene name>_sweep)");
   sweep->add_flag("--quiet", quiet, "no progress output");
 
+  auto* pack = cli.add_subcommand("pack", "DEM: rain the scene's particles into the box and let them settle");
+  pack->add_option("scene", scene_path, "scene file (TOML, bed.kind = \"particles\")")->required();
+  pack->add_option("--set", sets, "override a scene key: key=value (repeatable)")->allow_extra_args(false);
+  pack->add_option("--threads", threads, "worker threads")->check(threads_check);
+  pack->add_option("--out", out_dir, "output folder (default runs/<scene name>_pack)");
+  pack->add_flag("--quiet", quiet, "no progress output");
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -63,9 +71,16 @@ int main(int argc, char** argv) {
     if (*run) {
       const io::Scene scene = io::load_scene(scene_path, sets);
       tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+      if (app::is_dem_scene(scene))  // gas-free DEM scene: DEM alone
+        return app::run_dem(scene, {out_dir.empty() ? app::default_out_dir(scene_path) : out_dir, threads, quiet});
       app::RunOptions opt{out_dir.empty() ? app::default_out_dir(scene_path) : out_dir, threads, quiet};
       const RunResult r = app::run_scene(scene, opt);
       return r.trouble.empty() ? 0 : 3;
+    }
+    if (*pack) {
+      const io::Scene scene = io::load_scene(scene_path, sets);
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+      return app::run_pack(scene, {out_dir.empty() ? app::default_out_dir(scene_path) + "_pack" : out_dir, threads, quiet});
     }
     if (*sweep) {
       tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));

@@ -57,7 +57,7 @@ const std::vector<KeySpec>& schema() {
       {"gas.momentum_sweeps", Type::Integer, 1LL, "", "red-black Gauss-Seidel sweeps per momentum solve", at_least(1)},
       {"gas.pressure_solver", Type::String, std::string("mg-pcg"), "", "pressure correction: mg-pcg (multigrid-preconditioned CG), pcg (Jacobi) or eigen-cg (incomplete Cholesky)", {}, {"mg-pcg", "pcg", "eigen-cg"}},
       {"gas.pressure_tolerance", Type::Number, 0.05, "", "relative residual of each pressure-correction solve", open_unit()},
-      {"bed.kind", Type::String, std::string("ideal"), "", "ideal (prescribed particle fraction) or none", {}, {"ideal", "none"}},
+      {"bed.kind", Type::String, std::string("ideal"), "", "ideal (prescribed particle fraction), none, or particles (DEM)", {}, {"ideal", "none", "particles"}},
       {"bed.particle_diameter", Type::Number, 2.0e-3, "m", "particle diameter d_p", positive()},
       {"bed.particle_fraction", Type::Number, 0.6, "", "particle volume fraction ε_p of the ideal bed", [](double x) { return (x >= 0.0 && x < 1.0) ? "" : "a value in [0, 1)"; }},
       {"bed.height", Type::Number, 0.0, "m", "bed top; 0 fills the box", non_negative()},
@@ -81,6 +81,45 @@ const std::vector<KeySpec>& schema() {
       {"output.fields", Type::Bool, true, "", "write gas fields as VTK"},
       {"output.every", Type::Integer, 0LL, "", "steady: snapshot every N iterations (0: final only)", at_least(0)},
       {"output.interval", Type::Number, 0.0, "s", "transient: snapshot interval (0: final only)", non_negative()},
+      // DEM (bed.kind = "particles"): particles, walls, contact laws, packing (core/dem)
+      {"bed.particle_count", Type::Integer, 0LL, "", "DEM: particles to rain; 0: as many as fill bed.height at packing 0.62", at_least(0)},
+      {"bed.particle_density", Type::Number, 2500.0, "kg/m3", "DEM: particle density", positive()},
+      {"bed.file", Type::String, std::string(""), "", "DEM: packed-bed file to load (written by fictio pack); empty: rain and settle"},
+      {"bed.seed", Type::Integer, 1LL, "", "DEM: random seed of the rain", at_least(0)},
+      {"dem.dt", Type::Number, 7.0e-5, "s", "DEM time step", positive()},
+      {"dem.gravity", Type::Vector, Vec3{0.0, 0.0, -9.81}, "m/s2", "gravity"},
+      {"dem.skin", Type::Number, 0.5, "", "neighbour-list skin / d_p (rebuild when a body moved skin/2)", positive()},
+      {"dem.walls", Type::String, std::string("x0 x1 y0 y1 z0"), "", "box planes that are walls: x0 x1 y0 y1 z0 z1, all or none"},
+      {"dem.periodic", Type::String, std::string(""), "", "periodic directions, e.g. \"xy\" (their walls are dropped)"},
+      {"dem.steps", Type::Integer, 1000LL, "", "DEM run: timed steps after loading or packing the bed", at_least(0)},
+      {"dem.output_every", Type::Integer, 0LL, "", "DEM run: write particles every N steps (0: first and last only)", at_least(0)},
+      {"contact.particle_particle.stiffness_normal", Type::Number, 800.0, "N/m", "particle–particle normal spring k_n", positive()},
+      {"contact.particle_particle.stiffness_tangential", Type::Number, 200.0, "N/m", "particle–particle tangential spring k_t", non_negative()},
+      {"contact.particle_particle.restitution", Type::Number, 0.9, "", "particle–particle restitution e (sets the dash-pot)", half_open_unit()},
+      {"contact.particle_particle.friction", Type::Number, 0.5, "", "particle–particle Coulomb friction μ", non_negative()},
+      {"contact.particle_sphere.stiffness_normal", Type::Number, 800.0, "N/m", "particle–sphere normal spring k_n", positive()},
+      {"contact.particle_sphere.stiffness_tangential", Type::Number, 200.0, "N/m", "particle–sphere tangential spring k_t", non_negative()},
+      {"contact.particle_sphere.restitution", Type::Number, 0.9, "", "particle–sphere restitution e (sets the dash-pot)", half_open_unit()},
+      {"contact.particle_sphere.friction", Type::Number, 0.5, "", "particle–sphere Coulomb friction μ", non_negative()},
+      {"contact.sphere_sphere.stiffness_normal", Type::Number, 800.0, "N/m", "sphere–sphere normal spring k_n", positive()},
+      {"contact.sphere_sphere.stiffness_tangential", Type::Number, 200.0, "N/m", "sphere–sphere tangential spring k_t", non_negative()},
+      {"contact.sphere_sphere.restitution", Type::Number, 0.9, "", "sphere–sphere restitution e (sets the dash-pot)", half_open_unit()},
+      {"contact.sphere_sphere.friction", Type::Number, 0.5, "", "sphere–sphere Coulomb friction μ", non_negative()},
+      {"contact.particle_wall.stiffness_normal", Type::Number, 800.0, "N/m", "particle–wall normal spring k_n", positive()},
+      {"contact.particle_wall.stiffness_tangential", Type::Number, 200.0, "N/m", "particle–wall tangential spring k_t", non_negative()},
+      {"contact.particle_wall.restitution", Type::Number, 0.9, "", "particle–wall restitution e (sets the dash-pot)", half_open_unit()},
+      {"contact.particle_wall.friction", Type::Number, 0.5, "", "particle–wall Coulomb friction μ", non_negative()},
+      {"contact.sphere_wall.stiffness_normal", Type::Number, 800.0, "N/m", "sphere–wall normal spring k_n", positive()},
+      {"contact.sphere_wall.stiffness_tangential", Type::Number, 200.0, "N/m", "sphere–wall tangential spring k_t", non_negative()},
+      {"contact.sphere_wall.restitution", Type::Number, 0.9, "", "sphere–wall restitution e (sets the dash-pot)", half_open_unit()},
+      {"contact.sphere_wall.friction", Type::Number, 0.5, "", "sphere–wall Coulomb friction μ", non_negative()},
+      {"pack.kinetic_energy_per_particle", Type::Number, 1.0e-10, "J", "pack: settled when KE / N falls below this", positive()},
+      {"pack.max_steps", Type::Integer, 200000LL, "", "pack: step cap of each settling stage", at_least(1)},
+      {"pack.final_steps", Type::Integer, 1000LL, "", "pack: minimum steps of stage B (the scene's own laws)", at_least(0)},
+      {"pack.check_every", Type::Integer, 200LL, "", "pack: steps between kinetic-energy checks", at_least(1)},
+      {"pack.settle_restitution", Type::Number, 0.9, "", "pack stage A restitution (all pairs)", half_open_unit()},
+      {"pack.settle_friction", Type::Number, 0.2, "", "pack stage A friction (all pairs)", non_negative()},
+      {"pack.loose_fraction", Type::Number, 0.3, "", "pack: solid fraction of the raining column", [](double x) { return (x > 0.0 && x < 0.4) ? "" : "a value in (0, 0.4)"; }},
   };
   return keys;
 }
@@ -294,10 +333,11 @@ void resolve(Scene& s) {
           << box[d] - r << " m";
         fail(entry(s, "sphere.position").origin, "sphere.position", o.str());
       }
-    if (!sc.fixed)
+    const bool dem_bed = str(s, "bed.kind") == "particles";  // DEM moves free spheres
+    if (!sc.fixed && !dem_bed)
       fail(entry(s, "sphere.fixed").origin, "sphere.fixed",
            "free spheres need the DEM coupling, which this build does not have yet; expected true");
-    if (c.bed.kind == BedKind::None)
+    if (c.bed.kind == BedKind::None && !dem_bed)
       fail(entry(s, "bed.kind").origin, "bed.kind",
            "a sphere needs a bed: β inside it is set from the bed's particle diameter [Eq. 30]");
     c.spheres.push_back(sc);

@@ -15,6 +15,7 @@ add_library(fictio_dem_io STATIC
   ${FICTIO_ROOT}/io/dem/dem_scene.cpp
   ${FICTIO_ROOT}/io/dem/particle_vtp.cpp
   ${FICTIO_ROOT}/io/dem/bed_file.cpp
+  ${FICTIO_ROOT}/io/dem/dem_summary.cpp
 )
 target_link_libraries(fictio_dem_io PUBLIC fictio_dem fictio_io
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML)

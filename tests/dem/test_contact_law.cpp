@@ -122,7 +122,7 @@ TEST_SUITE("dem_collisions") {
         CHECK(o.duration_s == doctest::Approx(o.expected_duration_s).epsilon(0.015));
       }
   }
-  TEST_CASE("at the benchmark step (7e-5 s, ~6 steps per contact): as LIGGGHTS check_e.in") {
+  TEST_CASE("at the benchmark step (7e-5 s, 4.5 steps per contact): as LIGGGHTS check_e.in") {
     // same geometry as ../shared/bench/liggghts/check_e.in (0.15 mm clearance, 0.1 m/s):
     // LIGGGHTS 3.8 measures e_pp = 0.902, e_pw = 0.905 for e = 0.9 at this step
     const Outcome pp = collide(Pair::ParticleParticle, 0.9, 0, 7e-5, 0.15e-3);

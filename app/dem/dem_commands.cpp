@@ -1,0 +1,160 @@
+// `fictio pack` and `fictio run` for DEM scenes (bed.kind = "particles", no gas).
+#include "app/dem/dem_commands.hpp"
+
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "io/dem/bed_file.hpp"
+#include "io/dem/dem_scene.hpp"
+#include "io/dem/dem_summary.hpp"
+#include "io/dem/particle_vtp.hpp"
+#include "io/vtk_writer.hpp"
+
+namespace fictio::app {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Particles of the scene: the bed file (minus particles inside a sphere) or a fresh rain.
+dem::ParticleStore initial_particles(const io::DemScene& d, bool& rained) {
+  rained = d.bed_file.empty();
+  if (rained) return dem::rain(d.rain);
+  io::BedFile b = io::read_bed_file(d.bed_file);
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(b.box[k] - d.params.domain.box[k]) > 1e-9)
+      throw io::SceneError(d.bed_file + ": packed in a box of " + std::to_string(b.box.x) + " x " +
+                           std::to_string(b.box.y) + " x " + std::to_string(b.box.z) +
+                           " m, the scene's grid.box differs");
+  if (d.spheres.empty()) return std::move(b.particles);
+  dem::ParticleStore kept;
+  kept.reserve(b.particles.size());
+  for (std::size_t i = 0; i < b.particles.size(); ++i) {
+    bool inside = false;
+    for (const auto& s : d.spheres)
+      inside = inside || dem::norm(b.particles.position[i] - s.position) < s.radius + b.particles.radius[i];
+    if (!inside) kept.add(b.particles.position[i], b.particles.radius[i], d.particle_density_kg_m3);
+  }
+  return kept;
+}
+
+struct Session {
+  const io::Scene& scene;
+  const DemOptions& opt;
+  io::DemScene d;
+  io::PvdSeries series;
+  io::DemRunInfo info;
+  Session(const io::Scene& s, const DemOptions& o, const char* command)
+      : scene(s), opt(o), d(io::dem_scene(s)), series(o.out_dir, "particles") {
+    info.command = command;
+    info.threads = o.threads;
+  }
+  void snapshot(const dem::DemSolver& solver, const std::string& label) {
+    const auto t0 = Clock::now();
+    series.add(solver.time_s(), io::write_particles_vtp(solver, opt.out_dir, label));
+    info.particles_pvd = "particles.pvd";
+    info.output_s += since(t0);
+  }
+  void pack(dem::DemSolver& solver) {
+    const auto t0 = Clock::now();
+    const double n = double(std::max<std::size_t>(1, solver.particles().size()));
+    auto last = Clock::now();
+    dem::PackResult r = dem::pack(solver, d.pack, [&](long step, double ke, char stage) {
+      if (opt.quiet || since(last) < 2.0) return;
+      last = Clock::now();
+      std::fprintf(stderr, "pack stage %c: step %ld  KE/N %.3e J (threshold %.1e)\n", stage, step, ke / n,
+                   d.pack.ke_per_particle_J);
+    });
+    info.pack_s += since(t0);
+    info.pack_steps_a = r.steps_a, info.pack_steps_b = r.steps_b;
+    info.settled = r.settled;
+    if (!opt.quiet)
+      std::fprintf(stderr, "packed: %ld + %ld steps in %.1f s, height %.4f m, packing fraction %.3f%s\n", r.steps_a,
+                   r.steps_b, info.pack_s, r.metrics.bed_height_m, r.metrics.packing_fraction,
+                   r.settled ? "" : " (NOT settled: raise pack.max_steps)");
+  }
+};
+}  // namespace
+
+bool is_dem_scene(const io::Scene& scene) { return io::is_dem_scene(scene); }
+
+int run_pack(const io::Scene& scene, const DemOptions& opt) {
+  std::filesystem::create_directories(opt.out_dir);
+  Session s(scene, opt, "pack");
+  int rc = 0;
+  tbb::task_arena arena(opt.threads);
+  arena.execute([&] {
+    io::DemScene d = s.d;
+    d.bed_file.clear();  // pack always rains
+    bool rained = true;
+    dem::DemSolver solver(d.params, initial_particles(d, rained), d.spheres);
+    if (!opt.quiet) std::fprintf(stderr, "raining %zu particles\n", solver.particles().size());
+    s.snapshot(solver, "rain");
+    s.pack(solver);
+    s.snapshot(solver, "packed");
+    const dem::BedMetrics m = dem::measure_bed(solver);
+    s.info.bed_file = "packed_bed.fbed";
+    io::write_bed_file(opt.out_dir + "/packed_bed.fbed", solver.particles(), d.params.domain.box,
+                       {{"seed", std::to_string(d.rain.seed)},
+                        {"bed_height_m", std::to_string(m.bed_height_m)},
+                        {"packing_fraction", std::to_string(m.packing_fraction)},
+                        {"scene", scene.path}});
+    s.info.steps = 0;
+    io::write_dem_summary(opt.out_dir, scene, solver, s.info);
+    if (!opt.quiet) std::fprintf(stderr, "  output: %s/packed_bed.fbed, summary.json\n", opt.out_dir.c_str());
+    rc = s.info.settled ? 0 : 4;
+  });
+  return rc;
+}
+
+int run_dem(const io::Scene& scene, const DemOptions& opt) {
+  std::filesystem::create_directories(opt.out_dir);
+  Session s(scene, opt, "run");
+  tbb::task_arena arena(opt.threads);
+  arena.execute([&] {
+    const auto t_load = Clock::now();
+    bool rained = false;
+    dem::DemSolver solver(s.d.params, initial_particles(s.d, rained), s.d.spheres);
+    s.info.load_s = since(t_load);
+    if (rained) s.pack(solver);
+    solver.reset_timings();
+    s.snapshot(solver, "initial");
+    const long every = s.d.output_every, total = s.d.steps;
+    long done = 0;
+    double wall = 0.0;
+    auto last = Clock::now();
+    while (done < total) {
+      const long chunk = every > 0 ? std::min(every, total - done) : std::min<long>(100, total - done);
+      const auto t0 = Clock::now();
+      solver.run(chunk);
+      wall += since(t0);
+      done += chunk;
+      if (every > 0 && done < total) s.snapshot(solver, "step_" + std::to_string(done));
+      if (!opt.quiet && since(last) > 2.0) {
+        last = Clock::now();
+        std::fprintf(stderr, "step %ld / %ld  %.3g particle-steps/s\n", done, total,
+                     double(solver.particles().size()) * done / std::max(wall, 1e-9));
+      }
+    }
+    s.snapshot(solver, "final");
+    s.info.steps = done;
+    s.info.wall_time_s = wall;
+    s.info.bed_file = s.d.bed_file;
+    io::write_dem_summary(opt.out_dir, scene, solver, s.info);
+    if (!opt.quiet) {
+      const auto& t = solver.timings();
+      std::fprintf(stderr,
+                   "%ld steps of %zu particles in %.3f s: %.4g particle-steps/s (search %.3f s, forces %.3f s, "
+                   "integration %.3f s, %ld rebuilds)\n  output: %s/summary.json\n",
+                   done, solver.particles().size(), wall, double(solver.particles().size()) * done / std::max(wall, 1e-9),
+                   t.contact_search, t.contact_forces, t.integration, t.rebuilds, opt.out_dir.c_str());
+    }
+  });
+  return 0;
+}
+
+}  // namespace fictio::app

@@ -1,0 +1,89 @@
+#include "io/dem/particle_vtp.hpp"
+
+#include <vtkCellArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkIdTypeArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include <filesystem>
+#include <stdexcept>
+
+namespace fictio::io {
+
+std::string write_particles_vtp(const dem::DemSolver& solver, const std::string& dir, const std::string& label) {
+  const dem::ParticleStore& p = solver.particles();
+  const auto& spheres = solver.spheres();
+  const vtkIdType n = vtkIdType(p.size()), ns = vtkIdType(spheres.size()), total = n + ns;
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(total);
+  vtkNew<vtkDoubleArray> radius, velocity, omega;
+  radius->SetName("radius");
+  velocity->SetName("velocity");
+  omega->SetName("angular_velocity");
+  velocity->SetNumberOfComponents(3);
+  omega->SetNumberOfComponents(3);
+  radius->SetNumberOfTuples(total);
+  velocity->SetNumberOfTuples(total);
+  omega->SetNumberOfTuples(total);
+  vtkNew<vtkUnsignedCharArray> kind;
+  kind->SetName("kind");
+  kind->SetNumberOfTuples(total);
+  vtkNew<vtkIdTypeArray> id;
+  id->SetName("id");
+  id->SetNumberOfTuples(total);
+  for (vtkIdType i = 0; i < n; ++i) {
+    const auto& x = p.position[i];
+    points->SetPoint(i, x.x, x.y, x.z);
+    radius->SetValue(i, p.radius[i]);
+    velocity->SetTuple3(i, p.velocity[i].x, p.velocity[i].y, p.velocity[i].z);
+    omega->SetTuple3(i, p.omega[i].x, p.omega[i].y, p.omega[i].z);
+    kind->SetValue(i, 0);
+    id->SetValue(i, p.id[i]);
+  }
+  for (vtkIdType s = 0; s < ns; ++s) {
+    const auto& b = spheres[s];
+    const vtkIdType k = n + s;
+    points->SetPoint(k, b.position.x, b.position.y, b.position.z);
+    radius->SetValue(k, b.radius);
+    velocity->SetTuple3(k, b.velocity.x, b.velocity.y, b.velocity.z);
+    omega->SetTuple3(k, b.omega.x, b.omega.y, b.omega.z);
+    kind->SetValue(k, 1);
+    id->SetValue(k, s);
+  }
+  vtkNew<vtkCellArray> verts;
+  {
+    vtkNew<vtkIdTypeArray> offsets, conn;
+    offsets->SetNumberOfTuples(total + 1);
+    conn->SetNumberOfTuples(total);
+    for (vtkIdType i = 0; i <= total; ++i) offsets->SetValue(i, i);
+    for (vtkIdType i = 0; i < total; ++i) conn->SetValue(i, i);
+    verts->SetData(offsets, conn);
+  }
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(points);
+  poly->SetVerts(verts);
+  poly->GetPointData()->AddArray(radius);
+  poly->GetPointData()->AddArray(velocity);
+  poly->GetPointData()->AddArray(omega);
+  poly->GetPointData()->AddArray(kind);
+  poly->GetPointData()->AddArray(id);
+
+  const std::string name = "particles_" + label + ".vtp";
+  const std::string path = dir + "/" + name, tmp = path + ".tmp.vtp";
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  writer->SetFileName(tmp.c_str());
+  writer->SetInputData(poly);
+  writer->SetDataModeToBinary();  // inline binary: appended mode is unreadable by ParaView 5.11 on Debian 12
+  writer->SetCompressorTypeToZLib();
+  if (writer->Write() != 1) throw std::runtime_error("cannot write " + path);
+  std::filesystem::rename(tmp, path);
+  return name;
+}
+
+}  // namespace fictio::io
