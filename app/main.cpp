@@ -25,19 +25,19 @@ int main(int argc, char** argv) {
 
   auto* run = cli.add_subcommand("run", "run a scene");
   run->add_option("scene", scene_path, "scene file (TOML)")->required();
-  run->add_option("--set", sets, "override a scene key: key=value (repeatable)");
+  run->add_option("--set", sets, "override a scene key: key=value (repeatable)")->allow_extra_args(false);
   run->add_option("--threads", threads, "worker threads")->check(threads_check);
   run->add_option("--out", out_dir, "output folder (default runs/<scene name>)");
   run->add_flag("--quiet", quiet, "no progress output");
 
   auto* check = cli.add_subcommand("check", "validate a scene and print its resolved parameters");
   check->add_option("scene", scene_path, "scene file (TOML)")->required();
-  check->add_option("--set", sets, "override a scene key: key=value (repeatable)");
+  check->add_option("--set", sets, "override a scene key: key=value (repeatable)")->allow_extra_args(false);
 
   auto* sweep = cli.add_subcommand("sweep", "run the Cartesian product of varied keys");
   sweep->add_option("scene", scene_path, "scene file (TOML)")->required();
-  sweep->add_option("--vary", varies, "key=v1,v2,... (repeatable)")->required();
-  sweep->add_option("--set", sets, "override a scene key for every member (repeatable)");
+  sweep->add_option("--vary", varies, "key=v1,v2,... (repeatable)")->required()->allow_extra_args(false);
+  sweep->add_option("--set", sets, "override a scene key for every member (repeatable)")->allow_extra_args(false);
   sweep->add_option("--repeats", repeats, "runs per member")->check(CLI::Range(1, 1000));
   sweep->add_option("--threads", threads, "thread budget shared by the members")->check(threads_check);
   sweep->add_option("--jobs", jobs, "members run at once (default: one per thread)")->check(CLI::Range(0, 1024));

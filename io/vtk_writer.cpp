@@ -33,11 +33,16 @@ std::string write_gas_fields(const Simulation& sim, const std::string& dir, cons
   image->SetOrigin(g.origin_m[0], g.origin_m[1], g.origin_m[2]);
   const vtkIdType nc = vtkIdType(g.cell_count());
 
+  // scalar cell fields are handed to VTK without a copy (save = 1: VTK never frees them)
+  Field zeros;
   auto scalar = [&](const char* name, const Field* f) {
+    if (!f) {
+      zeros.assign(std::size_t(nc), 0.0);
+      f = &zeros;
+    }
     vtkNew<vtkDoubleArray> a;
     a->SetName(name);
-    a->SetNumberOfTuples(nc);
-    for (vtkIdType c = 0; c < nc; ++c) a->SetValue(c, f ? (*f)[std::size_t(c)] : 0.0);
+    a->SetArray(const_cast<double*>(f->data()), nc, 1);
     image->GetCellData()->AddArray(a);
   };
   scalar("void_fraction", &sim.void_fraction());

@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -100,4 +101,26 @@ TEST_CASE("unit: pressure solvers agree") {
   // converged to run.force_tolerance = 1e-3: answers agree to that
   CHECK(forces[1] == doctest::Approx(forces[0]).epsilon(2e-3));
   CHECK(forces[2] == doctest::Approx(forces[0]).epsilon(2e-3));
+}
+
+TEST_CASE("stability: NaN and runaway velocity are reported with where and why") {
+  Grid g;
+  g.n = {4, 3, 5};
+  g.cell_size_m = 0.01;
+  GasParameters params;
+  GasSolver solver(g, params);
+  GasState st = solver.state();
+  CHECK(numerical_trouble(g, st, 100.0, 7).empty());
+  st.velocity[1][g.face(1, 2, 3, 4)] = std::nan("");
+  const std::string nan = numerical_trouble(g, st, 100.0, 7);
+  CHECK(nan.find("iteration 7") != std::string::npos);
+  CHECK(nan.find("component y") != std::string::npos);
+  CHECK(nan.find("face (2, 3, 4)") != std::string::npos);
+  CHECK(nan.find("Not a number") != std::string::npos);
+  st.velocity[1][g.face(1, 2, 3, 4)] = 0.0;
+  st.velocity[2][g.face(2, 0, 0, 5)] = 1e4;
+  CHECK(numerical_trouble(g, st, 100.0, 8).find("Runaway velocity") != std::string::npos);
+  st.velocity[2][g.face(2, 0, 0, 5)] = 0.0;
+  st.pressure_Pa[3] = std::numeric_limits<double>::infinity();
+  CHECK(numerical_trouble(g, st, 100.0, 9).find("pressure is not a number in cell 3") != std::string::npos);
 }

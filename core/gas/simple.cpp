@@ -331,12 +331,14 @@ GasIteration GasSolver::iterate(const Field& eps, const Field& beta,
         }
     });
   }
-  Field rhs(state_.mass_imbalance.size());
-  for (std::size_t m = 0; m < rhs.size(); ++m) rhs[m] = -state_.mass_imbalance[m];
+  // A p' = −ṁ, solved in place of ṁ (negated) to save a cell field
+  Field& rhs = state_.mass_imbalance;
+  for (double& m : rhs) m = -m;
   std::fill(state_.pressure_correction.begin(), state_.pressure_correction.end(), 0.0);
   const LinearSolveReport lin =
       pressure_solver_.solve(PressureSystem{g, state_.coef}, rhs, state_.pressure_correction,
                              params_.pressure_rel_tol, params_.pressure_max_iterations);
+  for (double& m : rhs) m = -m;
   rep.pressure_iterations = lin.iterations;
 
   // velocity and pressure correction: u_f += d_f (p'_lo − p'_hi), d_f = c_f / (ρ ε_f A)

@@ -126,16 +126,12 @@ void Simulation::setup_fractions() {
                        sphere_fraction_, fpm_.fictitious_fraction, void_fraction_);
 }
 
-std::string Simulation::check_fields(int step) const {
-  const Grid& g = config_.grid;
-  const double limit = 1e3 * config_.gas.superficial_velocity_m_s /
-                       *std::min_element(void_fraction_.begin(), void_fraction_.end());
-  const auto& st = gas_->state();
+std::string numerical_trouble(const Grid& g, const GasState& st, double velocity_limit, int step) {
   for (int d = 0; d < 3; ++d) {
     const auto fd = g.face_dims(d);
     for (std::size_t f = 0; f < st.velocity[d].size(); ++f) {
       const double v = st.velocity[d][f];
-      if (std::isfinite(v) && std::abs(v) < limit) continue;
+      if (std::isfinite(v) && std::abs(v) < velocity_limit) continue;
       const int i = int(f % fd[0]), j = int((f / fd[0]) % fd[1]), k = int(f / (std::size_t(fd[0]) * fd[1]));
       std::ostringstream o;
       o << "numerical trouble at iteration " << step << ": velocity component " << "xyz"[d]
@@ -233,6 +229,9 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
     return s / (double(g.n[0]) * g.n[1]);
   };
 
+  // runaway: 10³ × the largest plug-flow interstitial velocity
+  const double velocity_limit = 1e3 * config_.gas.superficial_velocity_m_s /
+                                *std::min_element(void_fraction_.begin(), void_fraction_.end());
   const int max_steps = transient ? int(std::ceil(rc.end_time_s / config_.gas.dt_s - 1e-9))
                                   : rc.max_iterations;
   double next_output_time = config_.output.interval_s;
@@ -268,7 +267,7 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
     result.simulated_time_s = time_s;
     result.continuity_residual = last_iteration.mass_residual;
 
-    result.trouble = check_fields(step);
+    result.trouble = numerical_trouble(g, gas_->state(), velocity_limit, step);
     if (!result.trouble.empty()) {
       gas_->restore_previous_iterate();
       if (on_output && config_.output.fields) on_output(*this, step - 1, time_s, "last_good");
@@ -287,7 +286,10 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
       double change = 0.0;
       for (std::size_t m = h.size() - std::min(window, h.size()); m < h.size(); ++m)
         change = std::max(change, std::abs(h[m] - ref));
-      const double scale = std::max(std::abs(ref), 1e-30);
+      // relative change; without a sphere the monitor is a pressure, scaled by at least ρu0²
+      const double u0 = config_.gas.superficial_velocity_m_s;
+      const double floor = config_.spheres.empty() ? config_.gas.gas.density_kg_m3 * u0 * u0 : 1e-30;
+      const double scale = std::max(std::abs(ref), floor);
       if (change <= rc.force_tolerance * scale) {
         result.converged = true;
         break;

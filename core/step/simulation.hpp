@@ -136,7 +136,6 @@ class Simulation {
  private:
   struct Graph;
   void setup_fractions();
-  std::string check_fields(int step) const;
 
   SimulationConfig config_;
   FpmParameters fpm_;
@@ -145,6 +144,11 @@ class Simulation {
   Field particle_fraction_, sphere_fraction_, void_fraction_, beta_;
   std::vector<SphereCells> sphere_cells_;
 };
+
+// "" when the gas fields are sound; otherwise where (face, position) and the probable cause of
+// NaN or runaway velocity (|u| ≥ velocity_limit).
+std::string numerical_trouble(const Grid& grid, const GasState& state, double velocity_limit,
+                              int step);
 
 // Prescribed ideal bed [§8.2]: ε_p = fraction × (1 − α_s) × (part of the cell below the bed top).
 void ideal_bed_fraction(const Grid& grid, const BedConfig& bed, const Field& sphere_fraction,
