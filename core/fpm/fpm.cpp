@@ -38,7 +38,8 @@ void update_void_fraction(const Field& particle_fraction, const Field& sphere_fr
                           double fictitious_fraction, Field& void_fraction) {
   tbb::parallel_for(std::size_t(0), void_fraction.size(), [&](std::size_t c) {
     void_fraction[c] =
-        fpm_void_fraction(particle_fraction[c], sphere_fraction[c], fictitious_fraction);
+        fpm_void_fraction(particle_fraction.empty() ? 0.0 : particle_fraction[c], sphere_fraction[c],
+                          fictitious_fraction);
   });
 }
 
@@ -56,7 +57,8 @@ void update_beta(const GasSolver& gas_solver, const DragLaw& law, const FpmParam
           if (solid)
             for (int d = 0; d < 3; ++d) slip[d] -= solid->u[d][c];
           const double speed = std::sqrt(slip[0] * slip[0] + slip[1] * slip[1] + slip[2] * slip[2]);
-          beta[c] = fpm_beta(law, fpm, gas, particle_fraction[c], sphere_fraction[c], speed);
+          const double ep = particle_fraction.empty() ? 0.0 : particle_fraction[c];
+          beta[c] = fpm_beta(law, fpm, gas, ep, sphere_fraction[c], speed);
         }
   });
 }

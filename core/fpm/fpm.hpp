@@ -50,11 +50,12 @@ double fpm_mean_diameter(double particle_fraction, double sphere_fraction,
 double fpm_beta(const DragLaw& law, const FpmParameters& fpm, const GasProperties& gas,
                 double particle_fraction, double sphere_fraction, double slip_m_s);
 
-// Cell fields ε from ε_p and α_s [Eq. 8].
+// Cell fields ε from ε_p and α_s [Eq. 8]. An empty particle field means no particles.
 void update_void_fraction(const Field& particle_fraction, const Field& sphere_fraction,
                           double fictitious_fraction, Field& void_fraction);
 
-// Cell field β from the current gas velocity (solid at rest where `solid` is null).
+// Cell field β from the current gas velocity (solid at rest where `solid` is null; an empty
+// particle field means no particles).
 void update_beta(const GasSolver& gas_solver, const DragLaw& law, const FpmParameters& fpm,
                  const Field& particle_fraction, const Field& sphere_fraction,
                  const SolidVelocityField* solid, Field& beta);

@@ -121,9 +121,7 @@ void Simulation::setup_fractions() {
   for (double& a : sphere_fraction_) a = std::min(a, 1.0);  // overlapping spheres
   if (config_.bed.kind == BedKind::Ideal)
     ideal_bed_fraction(g, config_.bed, sphere_fraction_, particle_fraction_);
-  const Field zero_particles = particle_fraction_.empty() ? Field(g.cell_count(), 0.0) : Field{};
-  update_void_fraction(particle_fraction_.empty() ? zero_particles : particle_fraction_,
-                       sphere_fraction_, fpm_.fictitious_fraction, void_fraction_);
+  update_void_fraction(particle_fraction_, sphere_fraction_, fpm_.fictitious_fraction, void_fraction_);
 }
 
 std::string numerical_trouble(const Grid& g, const GasState& st, double velocity_limit, int step) {
@@ -156,8 +154,7 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
   const Grid& g = config_.grid;
   const RunConfig& rc = config_.run;
   const bool transient = config_.gas.transient;
-  const Field zero_particles = particle_fraction_.empty() ? Field(g.cell_count(), 0.0) : Field{};
-  const Field& eps_p = particle_fraction_.empty() ? zero_particles : particle_fraction_;
+  const Field& eps_p = particle_fraction_;  // empty: no particles
 
   // ε must lie in (0, 1] before any flow is computed
   for (std::size_t c = 0; c < void_fraction_.size(); ++c)
