@@ -162,7 +162,7 @@ void DemSolver::contact_forces() {
           const V3 d = periodic ? dm.separation(xi, x[j]) : xi - x[j];
           const double R = ri + rad[j], r2 = norm2(d);
           if (r2 >= R * R) {
-            hist = F3{};
+            if (hist.x != 0.f || hist.y != 0.f || hist.z != 0.f) hist = F3{};  // no needless stores
             continue;
           }
           const double inv_m = imi + im[j];
