@@ -70,8 +70,16 @@ struct Simulation::Graph {
         }));
     return *nodes.back();
   }
+  flow::continue_node<flow::continue_msg>* output = nullptr;
+
   void step() {
     start.try_put(flow::continue_msg());
+    graph.wait_for_all();
+  }
+  // runs the output node on its own (transient snapshots after the last outer iteration)
+  void fire_output() {
+    if (!output) return;
+    output->try_put(flow::continue_msg());
     graph.wait_for_all();
   }
 };
@@ -186,6 +194,7 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
   int step = 0;
   double time_s = 0.0;
   bool output_due = false;
+  int last_written_step = -1;
   std::string output_label;
 
   auto& drag = graph.add("drag coefficients", [&] {
@@ -213,9 +222,12 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
   if (on_output && config_.output.fields) {
     output_slot = graph.names.size();
     auto& output = graph.add("output", [&] {
-      if (output_due) on_output(*this, step, time_s, output_label);
+      if (!output_due) return;
+      on_output(*this, step, time_s, output_label);
+      last_written_step = step;
     });
     flow::make_edge(*tail, output);
+    graph.output = &output;
   }
 
   auto monitor_value = [&]() {
@@ -237,22 +249,17 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
     if (transient) {
       gas_->begin_time_step(void_fraction_);
       time_s = step * config_.gas.dt_s;
-      // outer SIMPLE iterations; the last one also runs forces and output
+      // outer SIMPLE iterations until continuity holds; forces keep the last one's value
       for (int outer = 0; outer < rc.outer_iterations; ++outer) {
-        if (outer > 0) {
+        if (outer > 0)
           for (auto& f : force_history) f.pop_back();
-        }
-        const bool last_outer = outer + 1 == rc.outer_iterations;
-        if (config_.output.interval_s > 0.0 && time_s + 1e-12 >= next_output_time && last_outer) {
-          output_due = true;
-          output_label = "step_" + std::to_string(step);
-        }
         graph.step();
         if (last_iteration.mass_residual < rc.tolerance) break;
       }
       if (config_.output.interval_s > 0.0 && time_s + 1e-12 >= next_output_time) {
-        if (!output_due && on_output && config_.output.fields)
-          on_output(*this, step, time_s, "step_" + std::to_string(step));
+        output_due = true;
+        output_label = "step_" + std::to_string(step);
+        graph.fire_output();
         next_output_time += config_.output.interval_s;
       }
     } else {
@@ -328,7 +335,8 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
     if (k2 < g.n[2]) result.bed_dpdz_Pa_m = (plane_mean(k1) - plane_mean(k2)) / ((k2 - k1) * g.cell_size_m);
   }
 
-  if (result.trouble.empty() && on_output && config_.output.fields) {
+  if (result.trouble.empty() && on_output && config_.output.fields &&
+      last_written_step != result.steps) {
     const auto t = std::chrono::steady_clock::now();
     on_output(*this, result.steps, time_s, "final");
     graph.seconds[output_slot] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
