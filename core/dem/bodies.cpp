@@ -1,5 +1,8 @@
 #include "core/dem/bodies.hpp"
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include <sstream>
 #include <stdexcept>
 
@@ -30,7 +33,9 @@ namespace {
 template <class T>
 void apply(std::vector<T>& a, const std::vector<std::uint32_t>& perm, std::vector<T>& tmp) {
   tmp.resize(a.size());
-  for (std::size_t i = 0; i < perm.size(); ++i) tmp[i] = a[perm[i]];
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, perm.size(), 8192), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) tmp[i] = a[perm[i]];
+  });
   a.swap(tmp);
 }
 }  // namespace
