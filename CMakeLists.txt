@@ -14,7 +14,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(doctest REQUIRED)
 find_package(tomlplusplus REQUIRED)
-find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOXML)
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel FiltersCore IOXML)
 
 add_compile_options(-Wall -Wextra)
 
@@ -37,7 +37,7 @@ add_library(fictio_io STATIC
   io/summary.cpp
 )
 target_link_libraries(fictio_io PUBLIC fictio_core tomlplusplus::tomlplusplus
-  VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+  VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOXML)
 
 # app: the fictio command line
 add_executable(fictio app/main.cpp app/run.cpp app/sweep.cpp)

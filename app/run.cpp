@@ -19,11 +19,13 @@ std::string default_out_dir(const std::string& scene_path) {
 
 RunResult run_scene(const io::Scene& scene, const RunOptions& options) {
   std::filesystem::create_directories(options.out_dir);
-  io::PvdSeries series(options.out_dir, "fields");
+  io::PvdSeries series(options.out_dir, "fields"), iso_series(options.out_dir, "void_iso");
   std::string pvd;
   auto on_output = [&](const Simulation& sim, int step, double time_s, const std::string& label) {
-    const std::string file = io::write_gas_fields(sim, options.out_dir, label);
-    series.add(sim.config().gas.transient ? time_s : double(step), file);
+    const auto files = io::write_gas_output(sim, options.out_dir, label, sim.config().output.isosurface_level);
+    const double t = sim.config().gas.transient ? time_s : double(step);
+    series.add(t, files.fields);
+    if (!files.isosurface.empty()) iso_series.add(t, files.isosurface);
     pvd = "fields.pvd";
   };
 

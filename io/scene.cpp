@@ -81,6 +81,7 @@ const std::vector<KeySpec>& schema() {
       {"output.fields", Type::Bool, true, "", "write gas fields as VTK"},
       {"output.every", Type::Integer, 0LL, "", "steady: snapshot every N iterations (0: final only)", at_least(0)},
       {"output.interval", Type::Number, 0.0, "s", "transient: snapshot interval (0: final only)", non_negative()},
+      {"output.isosurface", Type::Number, 0.8, "", "ε of the void-fraction isosurface written with the fields (0: none)", [](double x) { return (x >= 0.0 && x < 1.0) ? "" : "a value in [0, 1)"; }},
       // DEM (bed.kind = "particles"): particles, walls, contact laws, packing (core/dem)
       {"bed.particle_count", Type::Integer, 0LL, "", "DEM: particles to rain; 0: as many as fill bed.height at packing 0.62", at_least(0)},
       {"bed.particle_density", Type::Number, 2500.0, "kg/m3", "DEM: particle density", positive()},
@@ -357,6 +358,7 @@ void resolve(Scene& s) {
   c.output.fields = flag(s, "output.fields");
   c.output.every = int(integer(s, "output.every"));
   c.output.interval_s = num(s, "output.interval");
+  c.output.isosurface_level = num(s, "output.isosurface");
   s.config = c;
 }
 

@@ -1,6 +1,9 @@
 #include "io/vtk_writer.hpp"
 
 #include <vtkCellData.h>
+#include <vtkCellDataToPointData.h>
+#include <vtkFlyingEdges3D.h>
+#include <vtkXMLPolyDataWriter.h>
 #include <vtkDoubleArray.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
@@ -25,7 +28,8 @@ void write_file_atomically(const std::string& path, const std::string& text) {
   std::filesystem::rename(tmp, path);
 }
 
-std::string write_gas_fields(const Simulation& sim, const std::string& dir, const std::string& label) {
+GasOutputFiles write_gas_output(const Simulation& sim, const std::string& dir,
+                                const std::string& label, double iso_level) {
   const Grid& g = sim.config().grid;
   vtkNew<vtkImageData> image;
   image->SetDimensions(g.n[0] + 1, g.n[1] + 1, g.n[2] + 1);
@@ -62,8 +66,9 @@ std::string write_gas_fields(const Simulation& sim, const std::string& dir, cons
       }
   image->GetCellData()->AddArray(u);
 
-  const std::string name = "fields_" + label + ".vti";
-  const std::string path = dir + "/" + name, tmp = path + ".tmp.vti";
+  GasOutputFiles files;
+  files.fields = "fields_" + label + ".vti";
+  const std::string path = dir + "/" + files.fields, tmp = path + ".tmp.vti";
   vtkNew<vtkXMLImageDataWriter> writer;
   writer->SetFileName(tmp.c_str());
   writer->SetInputData(image);
@@ -71,7 +76,29 @@ std::string write_gas_fields(const Simulation& sim, const std::string& dir, cons
   writer->SetCompressorTypeToZLib();
   if (writer->Write() != 1) throw std::runtime_error("cannot write " + path);
   std::filesystem::rename(tmp, path);
-  return name;
+
+  if (iso_level > 0.0) {
+    vtkNew<vtkCellDataToPointData> to_points;
+    to_points->SetInputData(image);
+    to_points->PassCellDataOff();
+    vtkNew<vtkFlyingEdges3D> iso;
+    iso->SetInputConnection(to_points->GetOutputPort());
+    iso->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "void_fraction");
+    iso->SetValue(0, iso_level);
+    iso->ComputeNormalsOn();
+    iso->ComputeScalarsOff();
+    iso->InterpolateAttributesOn();
+    files.isosurface = "void_iso_" + label + ".vtp";
+    const std::string ipath = dir + "/" + files.isosurface, itmp = ipath + ".tmp.vtp";
+    vtkNew<vtkXMLPolyDataWriter> iwriter;
+    iwriter->SetFileName(itmp.c_str());
+    iwriter->SetInputConnection(iso->GetOutputPort());
+    iwriter->SetDataModeToBinary();
+    iwriter->SetCompressorTypeToZLib();
+    if (iwriter->Write() != 1) throw std::runtime_error("cannot write " + ipath);
+    std::filesystem::rename(itmp, ipath);
+  }
+  return files;
 }
 
 void PvdSeries::add(double time_s, const std::string& file) {

@@ -10,8 +10,15 @@ namespace fictio::io {
 
 // Writes DIR/fields_<label>.vti with cell arrays
 //   void_fraction ε [-], alpha_s α_s [-], eps_p ε_p [-], u interstitial gas velocity [m/s],
-//   p gauge pressure [Pa], beta β_FPM [kg m^-3 s^-1]. Returns the file name (relative).
-std::string write_gas_fields(const Simulation& sim, const std::string& dir, const std::string& label);
+//   p gauge pressure [Pa], beta β_FPM [kg m^-3 s^-1]
+// and, when iso_level > 0, DIR/void_iso_<label>.vtp: the ε = iso_level isosurface (VTK's
+// flying edges on ε averaged to the grid points; bubbles and the bed's free surface), with u.
+// Returns the file names (relative; isosurface "" when not written).
+struct GasOutputFiles {
+  std::string fields, isosurface;
+};
+GasOutputFiles write_gas_output(const Simulation& sim, const std::string& dir,
+                                const std::string& label, double iso_level);
 
 // A .pvd collection rewritten (atomically) after each entry.
 class PvdSeries {

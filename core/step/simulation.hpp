@@ -58,6 +58,7 @@ struct OutputConfig {
   bool fields = true;
   int every = 0;                // steady: snapshot every N iterations (0: final only)
   double interval_s = 0.0;      // transient: snapshot interval (0: final only)
+  double isosurface_level = 0.8;  // ε of the void-fraction isosurface written with fields (0: none)
 };
 
 struct SimulationConfig {
