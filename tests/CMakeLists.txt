@@ -18,3 +18,5 @@ set_tests_properties(cli_bad_input PROPERTIES LABELS unit)
 add_test(NAME smoke_fixed_sphere COMMAND fictio run ${PROJECT_SOURCE_DIR}/cases/fixed_sphere_ideal.toml
   --set grid.cell_size=0.01 --threads 2 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/smoke_fixed_sphere)
 set_tests_properties(smoke_fixed_sphere PROPERTIES LABELS regression)
+add_test(NAME cli_sweep_check COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_sweep_check PROPERTIES LABELS regression)

@@ -21,17 +21,18 @@ for cs in "${sizes[@]}"; do
     echo "run $r  $line"
     echo "$line" | sed -E 's/.*wall_s=([0-9.e+-]+).*sphere_force_z_N=([0-9.e+-]+).*/\1 \2/' >> "$out/foam_$cs"
     start=$(date +%s.%N)
-    build/bin/fictio run cases/fixed_sphere_ideal.toml --set grid.cell_size="$cs" \
-      --threads "$THREADS" --quiet --out "$out/fictio_run_$cs"
+    /usr/bin/time -f "%M" -o "$out/rss" build/bin/fictio run cases/fixed_sphere_ideal.toml \
+      --set grid.cell_size="$cs" --threads "$THREADS" --quiet --out "$out/fictio_run_$cs"
     end=$(date +%s.%N)
-    read -r steps force peak < <(/usr/bin/python3 - "$out/fictio_run_$cs/summary.json" <<'PY'
+    read -r steps force cells < <(/usr/bin/python3 - "$out/fictio_run_$cs/summary.json" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
-print(d["steps"], d["spheres"][0]["fluid_force_N"][2], 0)
+print(d["steps"], d["spheres"][0]["fluid_force_N"][2], d["derived"]["cell_count"])
 PY
 )
     wall=$(echo "$end - $start" | bc -l)
-    echo "run $r  fictio cells_size=$cs iterations=$steps wall_s=$wall sphere_force_z_N=$force"
+    rss_kb=$(cat "$out/rss")
+    echo "run $r  fictio cell_size=$cs cells=$cells iterations=$steps wall_s=$wall sphere_force_z_N=$force peak_rss_MB=$((rss_kb / 1024)) bytes_per_cell=$((rss_kb * 1024 / cells))"
     echo "$wall $force" >> "$out/fictio_$cs"
   done
   fw=$(cut -d' ' -f1 "$out/foam_$cs" | median); ff=$(cut -d' ' -f2 "$out/foam_$cs" | median)

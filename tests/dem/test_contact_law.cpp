@@ -186,3 +186,33 @@ TEST_SUITE("dem_collisions") {
     CHECK(std::abs(vt - o.vx) < 100.0 * 2 * vn);
   }
 }
+
+TEST_SUITE("dem_collisions") {
+  TEST_CASE("a particle at rest on a sphere 10x and 100x larger: exact contact geometry") {
+    // on a fixed sphere of radius R at polar angle θ (tan θ < μ: it sticks), the equilibrium has
+    // overlap δ = m g cos θ / k_n along the line of centres and a tangential force m g sin θ
+    for (double ratio : {10.0, 100.0})
+      for (double theta_deg : {0.0, 10.0}) {
+        CAPTURE(ratio);
+        CAPTURE(theta_deg);
+        const double R = 0.5 * ratio * kD, th = theta_deg * 3.14159265358979323846 / 180.0;
+        const ContactLaw law = ContactLaw::from(800, 200, 0.3, 0.5);
+        const double m = particle_mass();
+        DemParameters prm = free_space(law, law.contact_time(m) / 40, {2.5 * R + 0.01, 2.5 * R + 0.01, 2.5 * R + 0.01});
+        prm.gravity = {0, 0, -9.81};
+        const V3 c{1.25 * R, 1.25 * R, 1.0 * R};
+        ParticleStore p;
+        const V3 n0{std::sin(th), 0.0, std::cos(th)};
+        p.add(c + (R + kR) * n0, kR, kRho);
+        DemSolver s(prm, std::move(p), {SphereBody::make(c, R, kRho, true)});
+        s.run(20000);
+        const V3 d = s.particles().position[0] - c;
+        const double delta = R + kR - norm(d);
+        CHECK(delta == doctest::Approx(m * 9.81 * std::cos(th) / 800).epsilon(0.01));
+        CHECK(std::acos(d.z / norm(d)) == doctest::Approx(th).epsilon(0.02).scale(1e-3));
+        CHECK(norm(s.particles().velocity[0]) < 1e-6);
+        // the sphere takes the particle's weight (force on a fixed body is still accumulated)
+        CHECK(s.spheres()[0].force.z == doctest::Approx(-m * 9.81).epsilon(0.01));
+      }
+  }
+}

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# `fictio sweep`: Cartesian product, one folder per member, sweep.csv with the varied keys,
+# headline results and wall times; `fictio check` prints resolved and derived parameters.
+set -eu
+FICTIO=$1; SRC=$2
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+"$FICTIO" sweep "$SRC/cases/fixed_sphere_ideal.toml" --vary grid.cell_size=0.01 \
+  --vary fpm.d_fic_over_dp=1,0.5 --repeats 2 --threads 2 --quiet \
+  --set output.fields=false --out "$tmp/sw"
+csv="$tmp/sw/sweep.csv"
+[ "$(wc -l < "$csv")" -eq 5 ] || { echo "FAIL: expected header + 4 rows"; cat "$csv"; exit 1; }
+head -1 "$csv" | grep -q "grid.cell_size,fpm.d_fic_over_dp" || { echo "FAIL: varied keys missing"; exit 1; }
+head -1 "$csv" | grep -q "wall_time_s" || { echo "FAIL: wall time missing"; exit 1; }
+for m in 000 001 002 003; do [ -f "$tmp/sw/member_$m/summary.json" ] || { echo "FAIL: member_$m"; exit 1; }; done
+# repeats of one member give the same force (deterministic reductions)
+f1=$(awk -F, 'NR==2 {print $11}' "$csv"); f2=$(awk -F, 'NR==3 {print $11}' "$csv")
+[ "$f1" = "$f2" ] || { echo "FAIL: repeats differ: $f1 vs $f2"; exit 1; }
+# d_fic = d_p/2 gives more drag than d_fic = d_p (FPM.md §6)
+f3=$(awk -F, 'NR==4 {print $11}' "$csv")
+awk -v a="$f1" -v b="$f3" 'BEGIN { exit !(b > a) }' || { echo "FAIL: F(d_p/2)=$f3 <= F(d_p)=$f1"; exit 1; }
+out=$("$FICTIO" check "$SRC/cases/fixed_sphere_ideal.toml" --set grid.cell_size=0.01)
+echo "$out" | grep -q "cells = 15 x 15 x 60 = 13500" || { echo "FAIL: check cells"; exit 1; }
+echo "$out" | grep -q "Re_s = u0 d_s / nu = 3001" || { echo "FAIL: check Re_s"; exit 1; }
+echo "$out" | grep -q "(--set grid.cell_size=0.01)" || { echo "FAIL: check origin"; exit 1; }
+echo "$out" | grep -q "gas SIMPLEC (steady)" || { echo "FAIL: check modules"; exit 1; }
+echo "ok: sweep.csv and check"
