@@ -90,6 +90,7 @@ std::string summary_json(const Scene& scene, const RunResult& r, const RunInfo& 
     const SphereResult& sr = r.spheres[s];
     const double vol = M_PI / 6.0 * std::pow(scene.config.spheres[s].diameter_m, 3);
     o << (s ? ",\n" : "\n") << "    {\"fluid_force_N\": " << json_vec(sr.fluid_force_N)
+      << ", \"fluid_torque_Nm\": " << json_vec(sr.fluid_torque_Nm)
       << ", \"last_fluid_force_N\": " << json_vec(sr.last_force_N)
       << ", \"max_uz_inside_over_u0\": " << json_number(sr.max_uz_inside_over_u0)
       << ", \"volume_from_fractions_over_exact\": " << json_number(sr.volume_from_fractions_m3 / vol) << "}";

@@ -52,6 +52,8 @@ TEST_CASE("physics: converged fixed-sphere field satisfies continuity") {
   CHECK(r.spheres[0].fluid_force_N[2] > 0.0);  // drag along the flow
   // symmetric set-up: no side force beyond round-off
   CHECK(std::abs(r.spheres[0].fluid_force_N[0]) < 1e-6 * r.spheres[0].fluid_force_N[2]);
+  // ... and no torque: |T| ≪ F R
+  for (int d = 0; d < 3; ++d) CHECK(std::abs(r.spheres[0].fluid_torque_Nm[d]) < 1e-6 * r.spheres[0].fluid_force_N[2] * 0.02);
 }
 
 TEST_CASE("stability: beta_inside_factor 10..1e5, max u_z inside falls monotonically, runs stay finite") {

@@ -66,8 +66,13 @@ struct SphereMotion {
   Vec3 centre_m{0, 0, 0};
 };
 
-// Fluid force on one sphere [Eq. 28]: sum over the cells it touches, weight ε_sj V_cell.
-Vec3 sphere_fluid_force(const GasSolver& gas_solver, const SphereCells& cells,
+// Fluid force on one sphere [Eq. 28]: sum over the cells it touches, weight ε_sj V_cell;
+// the fluid torque of [Eq. 27] about its centre, Σ (x_cell − x_s) × (cell force).
+struct FluidLoad {
+  Vec3 force_N{0, 0, 0};
+  Vec3 torque_Nm{0, 0, 0};
+};
+FluidLoad sphere_fluid_load(const GasSolver& gas_solver, const SphereCells& cells,
                         const SphereMotion& motion, const FpmParameters& fpm,
                         const Field& void_fraction, const Field& beta);
 

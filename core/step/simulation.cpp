@@ -190,7 +190,7 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
   // ---- the step graph, from the active modules ----
   Graph graph;
   GasIteration last_iteration;
-  std::vector<std::vector<Vec3>> force_history(config_.spheres.size());
+  std::vector<std::vector<FluidLoad>> force_history(config_.spheres.size());
   int step = 0;
   double time_s = 0.0;
   bool output_due = false;
@@ -212,7 +212,7 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
         SphereMotion motion;
         motion.centre_m = config_.spheres[s].position_m;
         force_history[s].push_back(
-            sphere_fluid_force(*gas_, sphere_cells_[s], motion, fpm_, void_fraction_, beta_));
+            sphere_fluid_load(*gas_, sphere_cells_[s], motion, fpm_, void_fraction_, beta_));
       });
     });
     flow::make_edge(*tail, forces);
@@ -231,7 +231,7 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
   }
 
   auto monitor_value = [&]() {
-    if (!config_.spheres.empty()) return force_history[0].back()[2];
+    if (!config_.spheres.empty()) return force_history[0].back().force_N[2];
     double s = 0.0;
     for (int j = 0; j < g.n[1]; ++j)
       for (int i = 0; i < g.n[0]; ++i) s += gas_->state().pressure_Pa[g.cell(i, j, 0)];
@@ -313,11 +313,15 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
     std::size_t count = std::max<std::size_t>(h.size() / 10, 1);
     if (transient && rc.average_window_s > 0.0)
       count = std::clamp<std::size_t>(std::size_t(rc.average_window_s / config_.gas.dt_s), 1, h.size());
-    Vec3 mean{0, 0, 0};
+    Vec3 mean{0, 0, 0}, mean_torque{0, 0, 0};
     for (std::size_t m = h.size() - count; m < h.size(); ++m)
-      for (int d = 0; d < 3; ++d) mean[d] += h[m][d] / double(count);
+      for (int d = 0; d < 3; ++d) {
+        mean[d] += h[m].force_N[d] / double(count);
+        mean_torque[d] += h[m].torque_Nm[d] / double(count);
+      }
     result.spheres[s].fluid_force_N = mean;
-    result.spheres[s].last_force_N = h.back();
+    result.spheres[s].fluid_torque_Nm = mean_torque;
+    result.spheres[s].last_force_N = h.back().force_N;
     result.spheres[s].max_uz_inside_over_u0 = max_uz_fully_inside(*gas_, sphere_cells_[s]) / u0;
   }
 

@@ -88,6 +88,7 @@ std::vector<std::string> active_modules(const SimulationConfig& config);
 
 struct SphereResult {
   Vec3 fluid_force_N{0, 0, 0};  // time-averaged [Eq. 28]
+  Vec3 fluid_torque_Nm{0, 0, 0};  // time-averaged, about the centre
   Vec3 last_force_N{0, 0, 0};
   double max_uz_inside_over_u0 = 0.0;
   double volume_from_fractions_m3 = 0.0;  // Σ ε_sj V_cell
