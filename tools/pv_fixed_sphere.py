@@ -26,7 +26,7 @@ cut.SliceType.Origin = [0.5 * (bounds[0] + bounds[1]), centre_y, 0.5 * (bounds[4
 cut.SliceType.Normal = [0, 1, 0]
 
 view = CreateRenderView()
-view.ViewSize = [700, 1100]
+view.ViewSize = [800, 900]
 view.OrientationAxesVisibility = 0
 shown = Show(cut, view)
 ColorBy(shown, ("CELLS", "u", "Z"))
@@ -38,12 +38,13 @@ bar.Title = "u_z (m/s)"
 bar.ComponentTitle = ""
 surf = Show(sphere, view)
 surf.DiffuseColor = [0.1, 0.1, 0.1]
-surf.Opacity = 0.35
+surf.Representation = "Wireframe"
+Render(view)
 view.CameraPosition = [0.075, -0.9, 0.2]
 view.CameraFocalPoint = [0.075, 0.075, 0.2]
 view.CameraViewUp = [0, 0, 1]
 view.CameraParallelProjection = 1
-view.CameraParallelScale = 0.12
+view.CameraParallelScale = 0.06
 Render(view)
-SaveScreenshot(f"/data/{name}", view, ImageResolution=[700, 1100])
+SaveScreenshot(f"/data/{name}", view, ImageResolution=[800, 900])
 print("wrote", name)
