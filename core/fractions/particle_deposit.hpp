@@ -1,0 +1,144 @@
+// Particles → cells: the particle volume fraction ε_p and mean particle velocity U_p of each
+// cell (FPM.md §9: "choose a smooth, mass-conserving method"), and cells → particles: the gas
+// quantities at a particle (for the force of [Eq. 25]), with the same weights.
+//
+// Kernel: cloud-in-cell (trilinear) on the cell centres. A particle's volume V_p goes to the 8
+// cells whose centres surround its centre with weights w = Π_d (1 − |x_d − c_d|/Δx), so that
+//   ε_p(c) = Σ_i w_ic V_i / V_cell,   U_p(c) = Σ_i w_ic V_i u_i / Σ_i w_ic V_i
+// Why: Σ_c w_ic = 1 (solids volume is conserved exactly), ε_p moves continuously as a particle
+// crosses a cell face (the centroid rule jumps by V_p/V_cell, which for d_p = 2.3 mm in 5.56 mm
+// cells is 0.05 per particle and shows up as pressure noise), and the kernel is one cell wide
+// so a bed surface stays sharp. Near a wall the weight that would fall outside goes to the wall
+// cell (still conservative). Using the same weights to interpolate the gas to the particle and
+// to spread the particle's drag back makes the exchanged momentum sum to zero to round-off.
+//
+// Parallel and deterministic: particles are bucketed by the lower z-plane of their stencil
+// (stable counting sort); even planes, then odd planes, run in parallel (a bucket writes only
+// its plane and the next), each bucket in particle order.
+#pragma once
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "core/grid/grid.hpp"
+
+namespace fictio {
+
+struct CicStencil {
+  std::array<std::uint32_t, 8> cell{};
+  std::array<double, 8> weight{};
+};
+
+// Cloud-in-cell stencil of a point (clamped at the walls); weights sum to 1.
+template <class Point>
+CicStencil cic_stencil(const Grid& g, const Point& x) {
+  int lo[3];
+  double t[3];
+  for (int d = 0; d < 3; ++d) {
+    const double s = (x[d] - g.origin_m[d]) / g.cell_size_m - 0.5;
+    int i0 = int(std::floor(s));
+    double f = s - i0;
+    if (i0 < 0) i0 = 0, f = 0.0;                            // below the first centre
+    if (i0 >= g.n[d] - 1) i0 = std::max(g.n[d] - 2, 0), f = (g.n[d] > 1 ? 1.0 : 0.0);  // above the last
+    lo[d] = i0;
+    t[d] = f;
+  }
+  CicStencil st;
+  for (int corner = 0; corner < 8; ++corner) {
+    int idx[3];
+    double w = 1.0;
+    for (int d = 0; d < 3; ++d) {
+      const int up = (corner >> d) & 1;
+      idx[d] = std::min(lo[d] + up, g.n[d] - 1);
+      w *= up ? t[d] : 1.0 - t[d];
+    }
+    st.cell[corner] = std::uint32_t(g.cell(idx[0], idx[1], idx[2]));
+    st.weight[corner] = w;
+  }
+  return st;
+}
+
+// Work arrays of the deterministic parallel scatter (kept between steps).
+struct DepositWork {
+  std::vector<std::uint32_t> order;         // particle indices bucketed by stencil plane
+  std::vector<std::uint32_t> plane_start;   // n_z + 1 offsets into order
+};
+
+// Buckets particles by the lower z-plane of their stencil.
+template <class Position>
+void bucket_by_plane(const Grid& g, std::size_t count, Position position, DepositWork& work) {
+  const int nz = g.n[2];
+  std::vector<std::uint32_t> plane(count);
+  work.plane_start.assign(std::size_t(nz) + 1, 0);
+  for (std::size_t i = 0; i < count; ++i) {
+    const double s = (position(i)[2] - g.origin_m[2]) / g.cell_size_m - 0.5;
+    const int k = std::clamp(int(std::floor(s)), 0, std::max(nz - 2, 0));
+    plane[i] = std::uint32_t(k);
+    ++work.plane_start[std::size_t(k) + 1];
+  }
+  for (int k = 0; k < nz; ++k) work.plane_start[std::size_t(k) + 1] += work.plane_start[std::size_t(k)];
+  work.order.resize(count);
+  std::vector<std::uint32_t> fill(work.plane_start.begin(), work.plane_start.end() - 1);
+  for (std::size_t i = 0; i < count; ++i) work.order[fill[plane[i]]++] = std::uint32_t(i);
+}
+
+// Scatters value(i) (a scalar or any fixed set of scalars through `add`) of every particle to
+// cells: add(cell, weight, i) is called once per stencil corner, race-free.
+template <class Position, class Add>
+void scatter_particles(const Grid& g, std::size_t count, Position position, DepositWork& work,
+                       Add add) {
+  bucket_by_plane(g, count, position, work);
+  const int nz = g.n[2];
+  for (int parity = 0; parity < 2; ++parity) {
+    tbb::parallel_for(0, (nz + 1 - parity) / 2, [&](int b) {
+      const int k = 2 * b + parity;
+      if (k >= nz) return;
+      for (std::uint32_t m = work.plane_start[std::size_t(k)]; m < work.plane_start[std::size_t(k) + 1]; ++m) {
+        const std::uint32_t i = work.order[m];
+        const CicStencil st = cic_stencil(g, position(i));
+        for (int c = 0; c < 8; ++c)
+          if (st.weight[c] != 0.0) add(st.cell[c], st.weight[c], i);
+      }
+    });
+  }
+}
+
+// ε_p and (when particle_velocity is given) U_p of every cell.
+template <class Position, class Volume, class Velocity>
+void deposit_particles(const Grid& g, std::size_t count, Position position, Volume volume,
+                       Velocity velocity, DepositWork& work, Field& particle_fraction,
+                       std::array<Field, 3>* particle_velocity) {
+  std::fill(particle_fraction.begin(), particle_fraction.end(), 0.0);
+  if (particle_velocity)
+    for (auto& f : *particle_velocity) std::fill(f.begin(), f.end(), 0.0);
+  scatter_particles(g, count, position, work, [&](std::uint32_t c, double w, std::uint32_t i) {
+    const double wv = w * volume(i);
+    particle_fraction[c] += wv;
+    if (particle_velocity) {
+      const auto& u = velocity(i);
+      for (int d = 0; d < 3; ++d) (*particle_velocity)[d][c] += wv * u[d];
+    }
+  });
+  const double inv_cell = 1.0 / g.cell_volume();
+  tbb::parallel_for(std::size_t(0), particle_fraction.size(), [&](std::size_t c) {
+    const double v = particle_fraction[c];
+    if (particle_velocity)
+      for (int d = 0; d < 3; ++d) (*particle_velocity)[d][c] = v > 0.0 ? (*particle_velocity)[d][c] / v : 0.0;
+    particle_fraction[c] = v * inv_cell;
+  });
+}
+
+// A cell field at a point, with the deposit's weights (the adjoint of the scatter).
+template <class Point>
+double interpolate_cells(const Grid& g, const Field& cells, const Point& x) {
+  const CicStencil st = cic_stencil(g, x);
+  double v = 0.0;
+  for (int c = 0; c < 8; ++c) v += st.weight[c] * cells[st.cell[c]];
+  return v;
+}
+
+}  // namespace fictio
