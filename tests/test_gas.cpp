@@ -126,3 +126,27 @@ TEST_CASE("stability: NaN and runaway velocity are reported with where and why")
   st.pressure_Pa[3] = std::numeric_limits<double>::infinity();
   CHECK(numerical_trouble(g, st, 100.0, 9).find("pressure is not a number in cell 3") != std::string::npos);
 }
+
+TEST_CASE("physics: no-slip square duct, laminar pressure gradient converges to Shah-London") {
+  // Fully developed laminar flow in a square duct: f_D Re = 56.91 (Shah & London 1978), i.e.
+  // dp/dz = 28.45 μ U / D_h². No bed, four no-slip walls, Re = ρ U D_h / μ ≈ 1.
+  // Second-order central diffusion: the error must fall ~4× from 8 to 16 cells across, and the
+  // Richardson extrapolation must land within 0.5% of the analytic value.
+  const double side = 0.016, u = 1e-3, mu = 1.81e-5;
+  const double analytic = 56.91 / 2.0 * mu * u / (side * side);
+  std::vector<double> grad;
+  for (const char* h : {"0.002", "0.001"}) {
+    const RunResult r = run_case({"sphere.enabled=false", "bed.kind=none", "gas.walls=no-slip",
+                                  "grid.box=[0.016, 0.016, 0.12]", std::string("grid.cell_size=") + h,
+                                  "gas.superficial_velocity=1e-3", "run.max_iterations=5000"});
+    CHECK(r.converged);
+    grad.push_back(r.bed_dpdz_Pa_m);
+  }
+  const double e8 = std::abs(grad[0] - analytic), e16 = std::abs(grad[1] - analytic);
+  CAPTURE(grad[0]);
+  CAPTURE(grad[1]);
+  CHECK(e16 < e8 / 3.0);
+  CHECK(e16 / analytic < 0.02);
+  const double extrapolated = grad[1] + (grad[1] - grad[0]) / 3.0;
+  CHECK(extrapolated == doctest::Approx(analytic).epsilon(0.005));
+}
