@@ -104,3 +104,37 @@ if __name__ == "__main__":
         sys.exit(__doc__)
     resolution_plots(sys.argv[1], sys.argv[3])
     beta_plots(sys.argv[2], sys.argv[3])
+
+
+def tables(res_folder, beta_folder):
+    """Markdown tables of both sweeps (printed; docs/accuracy-vs-time.md quotes them)."""
+    data = rows(res_folder)
+    by = defaultdict(dict)
+    res_values = sorted({round(D_S / float(r["grid.cell_size"])) for r in data})
+    for r in data:
+        re = int(float(f"{float(r['gas.superficial_velocity']) * D_S / NU:.2g}"))
+        by[(re, float(r["fpm.d_fic_over_dp"]))][round(D_S / float(r["grid.cell_size"]))] = r
+    out = ["| Re_s | d_fic | " + " | ".join(f"d_s/Δx = {v}: F_D (N), wall (s), iterations" for v in res_values)
+           + " | spread of F_D |",
+           "|---|---|" + "---|" * len(res_values) + "---|"]
+    for (re, fic) in sorted(by, key=lambda k: (-k[0], -k[1])):
+        cells = by[(re, fic)]
+        forces = [float(cells[v]["fluid_force_z_N"]) for v in res_values]
+        spread = (max(forces) - min(forces)) / forces[-1] * 100
+        out.append(f"| {re} | {fic_label(fic)} | " + " | ".join(
+            f"{float(cells[v]['fluid_force_z_N']):.4g}, {float(cells[v]['wall_time_s']):.3g}, {cells[v]['steps']}"
+            for v in res_values) + f" | {spread:.1f} % |")
+    out.append("")
+    out.append("| β(α_s = 1) / β_Ergun(0.4, d_p) | F_D (N) | max u_z inside / u0 | iterations | wall (s) |")
+    out.append("|---|---|---|---|---|")
+    for r in sorted(rows(beta_folder), key=lambda r: float(r["fpm.beta_inside_factor"])):
+        out.append(f"| {float(r['fpm.beta_inside_factor']):g} | {float(r['fluid_force_z_N']):.4f} | "
+                   f"{float(r['max_uz_inside_over_u0']):.3g} | {r['steps']} | {float(r['wall_time_s']):.3g} |")
+    return "\n".join(out)
+
+
+if __name__ == "__main__" and len(sys.argv) == 4:
+    text = tables(sys.argv[1], sys.argv[2])
+    with open(f"{sys.argv[3]}/data/tables.md", "w") as f:
+        f.write(text + "\n")
+    print(text)
