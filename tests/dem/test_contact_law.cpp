@@ -189,30 +189,30 @@ TEST_SUITE("dem_collisions") {
 
 TEST_SUITE("dem_collisions") {
   TEST_CASE("a particle at rest on a sphere 10x and 100x larger: exact contact geometry") {
-    // on a fixed sphere of radius R at polar angle θ (tan θ < μ: it sticks), the equilibrium has
-    // overlap δ = m g cos θ / k_n along the line of centres and a tangential force m g sin θ
+    // pressed onto a fixed sphere of radius R by a body force g along −n0 (n0 at polar angle θ):
+    // equilibrium overlap δ = m g / k_n along the line of centres, which stays at θ
     for (double ratio : {10.0, 100.0})
-      for (double theta_deg : {0.0, 10.0}) {
+      for (double theta_deg : {0.0, 37.0, 120.0}) {
         CAPTURE(ratio);
         CAPTURE(theta_deg);
         const double R = 0.5 * ratio * kD, th = theta_deg * 3.14159265358979323846 / 180.0;
         const ContactLaw law = ContactLaw::from(800, 200, 0.3, 0.5);
         const double m = particle_mass();
         DemParameters prm = free_space(law, law.contact_time(m) / 40, {2.5 * R + 0.01, 2.5 * R + 0.01, 2.5 * R + 0.01});
-        prm.gravity = {0, 0, -9.81};
-        const V3 c{1.25 * R, 1.25 * R, 1.0 * R};
+        const V3 c{1.25 * R, 1.25 * R, 1.25 * R};
         ParticleStore p;
-        const V3 n0{std::sin(th), 0.0, std::cos(th)};
+        const V3 n0{std::sin(th) * 0.6, std::sin(th) * 0.8, std::cos(th)};
+        prm.gravity = -9.81 * n0;
         p.add(c + (R + kR) * n0, kR, kRho);
         DemSolver s(prm, std::move(p), {SphereBody::make(c, R, kRho, true)});
         s.run(20000);
         const V3 d = s.particles().position[0] - c;
         const double delta = R + kR - norm(d);
-        CHECK(delta == doctest::Approx(m * 9.81 * std::cos(th) / 800).epsilon(0.01));
-        CHECK(std::acos(d.z / norm(d)) == doctest::Approx(th).epsilon(0.02).scale(1e-3));
+        CHECK(delta == doctest::Approx(m * 9.81 / 800).epsilon(0.01));
+        CHECK(norm(d - (norm(d) * n0)) < 1e-9);  // still on the line through n0
         CHECK(norm(s.particles().velocity[0]) < 1e-6);
         // the sphere takes the particle's weight (force on a fixed body is still accumulated)
-        CHECK(s.spheres()[0].force.z == doctest::Approx(-m * 9.81).epsilon(0.01));
+        CHECK(s.spheres()[0].force.z == doctest::Approx(-m * 9.81 * std::cos(th)).epsilon(0.01));
       }
   }
 }
