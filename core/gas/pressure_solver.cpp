@@ -56,27 +56,30 @@ double dot(const Field& a, const Field& b) {
 void apply_pressure_operator(const PressureSystem& s, const Field& x, Field& y) {
   const Grid& g = s.grid;
   const int nx = g.n[0], ny = g.n[1], nz = g.n[2];
+  const std::size_t sz = std::size_t(nx) * ny;
+  const double* cx = s.coef[0].data();
+  const double* cy = s.coef[1].data();
+  const double* cz = s.coef[2].data();
   for_planes(g, [&](int k) {
-    for (int j = 0; j < ny; ++j)
+    const bool has_zm = k > 0, has_zp = k + 1 < nz;
+    for (int j = 0; j < ny; ++j) {
+      const bool has_ym = j > 0, has_yp = j + 1 < ny;
+      const std::size_t c0 = std::size_t(nx) * (j + std::size_t(ny) * k);
+      const std::size_t fx0 = std::size_t(nx + 1) * (j + std::size_t(ny) * k);
+      const std::size_t fy0 = std::size_t(nx) * (j + std::size_t(ny + 1) * k);
       for (int i = 0; i < nx; ++i) {
-        const std::size_t c = g.cell(i, j, k);
+        const std::size_t c = c0 + i;
         const double xc = x[c];
-        double acc = 0.0;
-        double cf;
-        cf = s.coef[0][g.face(0, i, j, k)];
-        acc += cf * (xc - (i > 0 ? x[c - 1] : 0.0));
-        cf = s.coef[0][g.face(0, i + 1, j, k)];
-        acc += cf * (xc - (i + 1 < nx ? x[c + 1] : 0.0));
-        cf = s.coef[1][g.face(1, i, j, k)];
-        acc += cf * (xc - (j > 0 ? x[c - nx] : 0.0));
-        cf = s.coef[1][g.face(1, i, j + 1, k)];
-        acc += cf * (xc - (j + 1 < ny ? x[c + nx] : 0.0));
-        cf = s.coef[2][g.face(2, i, j, k)];
-        acc += cf * (xc - (k > 0 ? x[c - std::size_t(nx) * ny] : 0.0));
-        cf = s.coef[2][g.face(2, i, j, k + 1)];
-        acc += cf * (xc - (k + 1 < nz ? x[c + std::size_t(nx) * ny] : 0.0));
+        // a neighbour outside the domain is 0 (Dirichlet outlet; walls have c_f = 0)
+        double acc = cx[fx0 + i] * (xc - (i > 0 ? x[c - 1] : 0.0));
+        acc += cx[fx0 + i + 1] * (xc - (i + 1 < nx ? x[c + 1] : 0.0));
+        acc += cy[fy0 + i] * (xc - (has_ym ? x[c - nx] : 0.0));
+        acc += cy[fy0 + nx + i] * (xc - (has_yp ? x[c + nx] : 0.0));
+        acc += cz[c] * (xc - (has_zm ? x[c - sz] : 0.0));
+        acc += cz[c + sz] * (xc - (has_zp ? x[c + sz] : 0.0));
         y[c] = acc;
       }
+    }
   });
 }
 
@@ -96,19 +99,29 @@ void gs_colour(const Grid& g, const std::array<Field, 3>& coef, const Field& inv
                const Field& b, Field& x, int colour) {
   const int nx = g.n[0], ny = g.n[1], nz = g.n[2];
   const std::size_t sz = std::size_t(nx) * ny;
+  const double* cx = coef[0].data();
+  const double* cy = coef[1].data();
+  const double* cz = coef[2].data();
   for_planes(g, [&](int k) {
-    for (int j = 0; j < ny; ++j)
+    const bool has_zm = k > 0, has_zp = k + 1 < nz;
+    for (int j = 0; j < ny; ++j) {
+      const bool has_ym = j > 0, has_yp = j + 1 < ny;
+      // row bases: cells, x-faces, y-faces (z-faces share the cell index)
+      const std::size_t c0 = std::size_t(nx) * (j + std::size_t(ny) * k);
+      const std::size_t fx0 = std::size_t(nx + 1) * (j + std::size_t(ny) * k);
+      const std::size_t fy0 = std::size_t(nx) * (j + std::size_t(ny + 1) * k);
       for (int i = ((j + k + colour) & 1); i < nx; i += 2) {
-        const std::size_t c = g.cell(i, j, k);
+        const std::size_t c = c0 + i;
         double acc = b[c];
-        if (i > 0) acc += coef[0][g.face(0, i, j, k)] * x[c - 1];
-        if (i + 1 < nx) acc += coef[0][g.face(0, i + 1, j, k)] * x[c + 1];
-        if (j > 0) acc += coef[1][g.face(1, i, j, k)] * x[c - nx];
-        if (j + 1 < ny) acc += coef[1][g.face(1, i, j + 1, k)] * x[c + nx];
-        if (k > 0) acc += coef[2][g.face(2, i, j, k)] * x[c - sz];
-        if (k + 1 < nz) acc += coef[2][g.face(2, i, j, k + 1)] * x[c + sz];
+        if (i > 0) acc += cx[fx0 + i] * x[c - 1];
+        if (i + 1 < nx) acc += cx[fx0 + i + 1] * x[c + 1];
+        if (has_ym) acc += cy[fy0 + i] * x[c - nx];
+        if (has_yp) acc += cy[fy0 + nx + i] * x[c + nx];
+        if (has_zm) acc += cz[c] * x[c - sz];
+        if (has_zp) acc += cz[c + sz] * x[c + sz];
         x[c] = acc * inv_diag[c];
       }
+    }
   });
 }
 
