@@ -224,14 +224,16 @@ void DemSolver::contact_forces() {
   const bool odd_periodic = dm.periodic[2] && layers > 1 && layers % 2 == 1;
   const int phases = odd_periodic ? 3 : 2;
   for (int ph = 0; ph < phases; ++ph) {
-    std::vector<int> ks;
+    std::vector<int> ks;  // the non-empty layers of this phase (a bed fills few of the box's)
     for (int k = 0; k < layers; ++k) {
       const bool last_alone = odd_periodic && k == layers - 1;
-      if ((ph == 2 && last_alone) || (ph < 2 && !last_alone && k % 2 == ph)) ks.push_back(k);
+      const bool empty = list_.layer_start[k] == list_.layer_start[k + 1];
+      if (!empty && ((ph == 2 && last_alone) || (ph < 2 && !last_alone && k % 2 == ph))) ks.push_back(k);
     }
+    // one task per layer (simple_partitioner): balanced by work stealing, not by index halves
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ks.size(), 1), [&](const auto& r) {
       for (std::size_t q = r.begin(); q < r.end(); ++q) layer_task(ks[q]);
-    });
+    }, tbb::simple_partitioner());
   }
   for (int k = 0; k < layers; ++k)
     for (std::size_t s = 0; s < S; ++s) {
