@@ -5,6 +5,7 @@
 #include <vtkFlyingEdges3D.h>
 #include <vtkXMLPolyDataWriter.h>
 #include <vtkDoubleArray.h>
+#include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkXMLImageDataWriter.h>
@@ -54,7 +55,7 @@ GasOutputFiles write_gas_output(const Simulation& sim, const std::string& dir,
   scalar("eps_p", sim.particle_fraction().empty() ? nullptr : &sim.particle_fraction());
   scalar("p", &sim.gas().state().pressure_Pa);
   scalar("beta", &sim.beta());
-  vtkNew<vtkDoubleArray> u;
+  vtkNew<vtkFloatArray> u;  // single precision: a viewing copy, 12 bytes per cell
   u->SetName("u");
   u->SetNumberOfComponents(3);
   u->SetNumberOfTuples(nc);
@@ -78,8 +79,12 @@ GasOutputFiles write_gas_output(const Simulation& sim, const std::string& dir,
   std::filesystem::rename(tmp, path);
 
   if (iso_level > 0.0) {
+    // only ε goes to the points (the other arrays would cost ~50 bytes per cell)
+    vtkNew<vtkImageData> eps_image;
+    eps_image->CopyStructure(image);
+    eps_image->GetCellData()->AddArray(image->GetCellData()->GetArray("void_fraction"));
     vtkNew<vtkCellDataToPointData> to_points;
-    to_points->SetInputData(image);
+    to_points->SetInputData(eps_image);
     to_points->PassCellDataOff();
     vtkNew<vtkFlyingEdges3D> iso;
     iso->SetInputConnection(to_points->GetOutputPort());

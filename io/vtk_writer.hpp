@@ -12,7 +12,7 @@ namespace fictio::io {
 //   void_fraction ε [-], alpha_s α_s [-], eps_p ε_p [-], u interstitial gas velocity [m/s],
 //   p gauge pressure [Pa], beta β_FPM [kg m^-3 s^-1]
 // and, when iso_level > 0, DIR/void_iso_<label>.vtp: the ε = iso_level isosurface (VTK's
-// flying edges on ε averaged to the grid points; bubbles and the bed's free surface), with u.
+// flying edges on ε averaged to the grid points; bubbles and the bed's free surface).
 // Returns the file names (relative; isosurface "" when not written).
 struct GasOutputFiles {
   std::string fields, isosurface;
