@@ -46,8 +46,5 @@ target_link_libraries(fictio PRIVATE fictio_io CLI11::CLI11)
 enable_testing()
 add_subdirectory(tests)
 
-# DEM engine (core/dem, its io, app command and tests) lives in its own folder
-option(FICTIO_WITH_DEM "build the DEM engine" ON)
-if(FICTIO_WITH_DEM AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/core/dem/CMakeLists.txt)
-  add_subdirectory(core/dem)
-endif()
+# DEM engine (core/dem, its io, app commands and tests) lives in its own folder
+add_subdirectory(core/dem)

@@ -3,12 +3,14 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 
 #include "app/commands.hpp"
 #include "io/summary.hpp"
+#include "io/dem/bed_file.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace fictio::app {
@@ -17,7 +19,40 @@ std::string default_out_dir(const std::string& scene_path) {
   return "runs/" + std::filesystem::path(scene_path).stem().string();
 }
 
+// The scene's config, with a frozen bed's particles loaded from its file (before anything is
+// written: a bad file is bad input).
+SimulationConfig prepared_config(const io::Scene& scene) {
+  SimulationConfig config = scene.config;
+  BedConfig& bed = config.bed;
+  if (bed.kind != BedKind::Frozen) return config;
+  const std::string where = scene.entries.at("bed.file").origin + ": key 'bed.file'";
+  io::BedFile file;
+  try {
+    file = io::read_bed_file(bed.file);
+  } catch (const std::exception& e) {
+    throw io::SceneError(where + ": " + e.what());
+  }
+  const Vec3 box = config.grid.box_m();
+  for (int d = 0; d < 3; ++d)
+    if (std::abs(file.box[d] - box[d]) > 1e-9 * box[d])
+      throw io::SceneError(where + ": the bed was packed in a box of " + std::to_string(file.box[0]) + " x " +
+                           std::to_string(file.box[1]) + " x " + std::to_string(file.box[2]) +
+                           " m; grid.box must be the same");
+  const auto& p = file.particles;
+  double mean_d = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    bed.frozen_centres_m.push_back(p.position[i].array());
+    bed.frozen_radii_m.push_back(p.radius[i]);
+    mean_d += 2.0 * p.radius[i] / double(p.size());
+  }
+  if (p.size() == 0 || std::abs(mean_d - bed.particle_diameter_m) > 0.01 * bed.particle_diameter_m)
+    throw io::SceneError(where + ": its particles have a mean diameter of " + std::to_string(mean_d) +
+                         " m; expected bed.particle_diameter = " + std::to_string(bed.particle_diameter_m) + " m");
+  return config;
+}
+
 RunResult run_scene(const io::Scene& scene, const RunOptions& options) {
+  const SimulationConfig config = prepared_config(scene);
   std::filesystem::create_directories(options.out_dir);
   io::PvdSeries series(options.out_dir, "fields"), iso_series(options.out_dir, "void_iso");
   std::string pvd;
@@ -54,7 +89,7 @@ RunResult run_scene(const io::Scene& scene, const RunOptions& options) {
   RunResult result;
   tbb::task_arena arena(options.threads);
   arena.execute([&] {
-    Simulation sim(scene.config);
+    Simulation sim(config);
     result = sim.run(on_output, options.quiet ? Simulation::ProgressHook{} : Simulation::ProgressHook(on_progress));
   });
   if (!options.quiet && tty) std::fprintf(stderr, "\n");

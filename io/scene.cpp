@@ -57,7 +57,7 @@ const std::vector<KeySpec>& schema() {
       {"gas.momentum_sweeps", Type::Integer, 1LL, "", "red-black Gauss-Seidel sweeps per momentum solve", at_least(1)},
       {"gas.pressure_solver", Type::String, std::string("mg-pcg"), "", "pressure correction: mg-pcg (multigrid-preconditioned CG), pcg (Jacobi) or eigen-cg (incomplete Cholesky)", {}, {"mg-pcg", "pcg", "eigen-cg"}},
       {"gas.pressure_tolerance", Type::Number, 0.05, "", "relative residual of each pressure-correction solve", open_unit()},
-      {"bed.kind", Type::String, std::string("ideal"), "", "ideal (prescribed particle fraction), none, or particles (DEM)", {}, {"ideal", "none", "particles"}},
+      {"bed.kind", Type::String, std::string("ideal"), "", "ideal (prescribed particle fraction), frozen (a packed bed from bed.file, held still), none, or particles (DEM)", {}, {"ideal", "frozen", "none", "particles"}},
       {"bed.particle_diameter", Type::Number, 2.0e-3, "m", "particle diameter d_p", positive()},
       {"bed.particle_fraction", Type::Number, 0.6, "", "particle volume fraction ε_p of the ideal bed", [](double x) { return (x >= 0.0 && x < 1.0) ? "" : "a value in [0, 1)"; }},
       {"bed.height", Type::Number, 0.0, "m", "bed top; 0 fills the box", non_negative()},
@@ -306,7 +306,15 @@ void resolve(Scene& s) {
   c.gas.pressure_rel_tol = num(s, "gas.pressure_tolerance");
   c.drag_law = str(s, "gas.drag_law");
 
-  c.bed.kind = str(s, "bed.kind") == "ideal" ? BedKind::Ideal : BedKind::None;
+  const std::string bed_kind = str(s, "bed.kind");
+  c.bed.kind = bed_kind == "ideal" ? BedKind::Ideal : (bed_kind == "frozen" ? BedKind::Frozen : BedKind::None);
+  if (c.bed.kind == BedKind::Frozen) {
+    c.bed.file = str(s, "bed.file");
+    if (c.bed.file.empty())
+      fail(entry(s, "bed.kind").origin, "bed.file", "a frozen bed needs bed.file (a packed bed written by fictio pack)");
+    if (!std::filesystem::is_regular_file(c.bed.file))
+      fail(entry(s, "bed.file").origin, "bed.file", "no such file: " + c.bed.file);
+  }
   c.bed.particle_diameter_m = num(s, "bed.particle_diameter");
   c.bed.particle_fraction = num(s, "bed.particle_fraction");
   c.bed.height_m = num(s, "bed.height");

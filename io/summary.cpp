@@ -63,6 +63,9 @@ std::string summary_json(const Scene& scene, const RunResult& r, const RunInfo& 
   o << "  \"continuity_residual\": " << json_number(r.continuity_residual) << ",\n";
   o << "  \"trouble\": " << (r.trouble.empty() ? "null" : json_string(r.trouble)) << ",\n";
   o << "  \"bed_dpdz_Pa_per_m\": " << json_number(r.bed_dpdz_Pa_m) << ",\n";
+  if (scene.config.bed.kind == BedKind::Frozen)
+    o << "  \"frozen_bed\": {\"particles_carved_out\": " << r.frozen_particles_removed
+      << ", \"solids_volume_clipped\": " << json_number(r.frozen_volume_clipped) << "},\n";
   o << "  \"fields_pvd\": " << (info.fields_pvd.empty() ? "null" : json_string(info.fields_pvd)) << ",\n";
   o << "  \"timings_s\": {";
   for (std::size_t t = 0; t < r.timings_s.size(); ++t)

@@ -1,5 +1,7 @@
 #include "core/step/simulation.hpp"
 
+#include "core/fractions/particle_deposit.hpp"
+
 #include <tbb/flow_graph.h>
 #include <tbb/parallel_for.h>
 
@@ -108,6 +110,7 @@ std::vector<std::string> active_modules(const SimulationConfig& config_) {
   std::vector<std::string> m;
   if (!config_.spheres.empty()) m.push_back("sphere subdivision (" + std::to_string(config_.spheres.size()) + " fixed)");
   if (config_.bed.kind == BedKind::Ideal) m.push_back("ideal bed (prescribed particle fraction)");
+  if (config_.bed.kind == BedKind::Frozen) m.push_back("frozen packed bed (" + config_.bed.file + ", cloud-in-cell deposit)");
   m.push_back("drag coefficients (" + config_.drag_law + ")");
   m.push_back(std::string("gas SIMPLEC (") + (config_.gas.transient ? "transient" : "steady") + ")");
   if (!config_.spheres.empty()) m.push_back("sphere fluid force [Eq. 28]");
@@ -129,7 +132,47 @@ void Simulation::setup_fractions() {
   for (double& a : sphere_fraction_) a = std::min(a, 1.0);  // overlapping spheres
   if (config_.bed.kind == BedKind::Ideal)
     ideal_bed_fraction(g, config_.bed, sphere_fraction_, particle_fraction_);
+  if (config_.bed.kind == BedKind::Frozen) frozen_bed_fraction();
   update_void_fraction(particle_fraction_, sphere_fraction_, fpm_.fictitious_fraction, void_fraction_);
+}
+
+// Frozen bed: particles whose centre lies inside a sphere (grown by the particle radius) are
+// carved out; the rest are deposited by cloud-in-cell. Where the kernel spreads particle
+// volume into a cell the sphere fills, ε_p is clipped to ε_p,max (1 − α_s) with ε_p,max = 1 − ε_fic
+// so that ε [Eq. 8] stays ≥ 1 − ε_fic − ε_p,max(1 − α_s) > 0; the clipped share is reported.
+void Simulation::frozen_bed_fraction() {
+  const Grid& g = config_.grid;
+  const auto& centres = config_.bed.frozen_centres_m;
+  const auto& radii = config_.bed.frozen_radii_m;
+  std::vector<std::uint32_t> kept;
+  kept.reserve(centres.size());
+  for (std::size_t i = 0; i < centres.size(); ++i) {
+    bool inside = false;
+    for (const auto& sp : config_.spheres) {
+      double d2 = 0.0;
+      for (int d = 0; d < 3; ++d) d2 += std::pow(centres[i][d] - sp.position_m[d], 2);
+      inside |= d2 < std::pow(0.5 * sp.diameter_m + radii[i], 2);
+    }
+    if (!inside) kept.push_back(std::uint32_t(i));
+  }
+  frozen_removed_ = centres.size() - kept.size();
+  DepositWork work;
+  deposit_particles(
+      g, kept.size(), [&](std::size_t m) { return centres[kept[m]]; },
+      [&](std::size_t m) { return 4.0 / 3.0 * M_PI * std::pow(radii[kept[m]], 3); },
+      [](std::size_t) { return Vec3{0, 0, 0}; }, work, particle_fraction_, nullptr);
+  const double max_fraction = 1.0 - config_.fpm.eps_fic;
+  double total = 0.0, clipped = 0.0;
+  for (std::size_t c = 0; c < particle_fraction_.size(); ++c) {
+    total += particle_fraction_[c];
+    if (sphere_fraction_[c] <= 0.0) continue;
+    const double limit = max_fraction * (1.0 - sphere_fraction_[c]);
+    if (particle_fraction_[c] > limit) {
+      clipped += particle_fraction_[c] - limit;
+      particle_fraction_[c] = limit;
+    }
+  }
+  frozen_clipped_ = total > 0.0 ? clipped / total : 0.0;
 }
 
 std::string numerical_trouble(const Grid& g, const GasState& st, double velocity_limit, int step) {
@@ -174,6 +217,8 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
     }
 
   RunResult result;
+  result.frozen_particles_removed = frozen_removed_;
+  result.frozen_volume_clipped = frozen_clipped_;
   result.spheres.resize(config_.spheres.size());
   for (std::size_t s = 0; s < sphere_cells_.size(); ++s) {
     double v = 0.0;

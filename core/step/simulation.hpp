@@ -21,13 +21,17 @@
 
 namespace fictio {
 
-enum class BedKind { None, Ideal };
+enum class BedKind { None, Ideal, Frozen };
 
 struct BedConfig {
   BedKind kind = BedKind::Ideal;
   double particle_diameter_m = 2e-3;
   double particle_fraction = 0.6;  // ε_p outside spheres
   double height_m = 0.0;           // bed top; 0 = fills the box
+  // Frozen: a packed bed (from `fictio pack`) held still and deposited onto the cells
+  std::string file;
+  std::vector<Vec3> frozen_centres_m;
+  std::vector<double> frozen_radii_m;
 };
 
 struct FpmConfig {
@@ -105,6 +109,8 @@ struct RunResult {
   std::string trouble;                  // non-empty when the run stopped on numerical trouble
   double bed_dpdz_Pa_m = 0.0;           // mean −dp/dz between 10% and 25% of the bed height
   std::vector<std::pair<std::string, double>> timings_s;  // seconds per module (graph node)
+  std::size_t frozen_particles_removed = 0;  // frozen bed: particles inside a sphere, carved out
+  double frozen_volume_clipped = 0.0;        // frozen bed: fraction of solids volume clipped
 };
 
 struct Progress {
@@ -138,6 +144,7 @@ class Simulation {
  private:
   struct Graph;
   void setup_fractions();
+  void frozen_bed_fraction();
 
   SimulationConfig config_;
   FpmParameters fpm_;
@@ -145,6 +152,8 @@ class Simulation {
   std::unique_ptr<GasSolver> gas_;
   Field particle_fraction_, sphere_fraction_, void_fraction_, beta_;
   std::vector<SphereCells> sphere_cells_;
+  std::size_t frozen_removed_ = 0;
+  double frozen_clipped_ = 0.0;
 };
 
 // "" when the gas fields are sound; otherwise where (face, position) and the probable cause of
