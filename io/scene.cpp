@@ -307,7 +307,10 @@ void resolve(Scene& s) {
   c.drag_law = str(s, "gas.drag_law");
 
   const std::string bed_kind = str(s, "bed.kind");
-  c.bed.kind = bed_kind == "ideal" ? BedKind::Ideal : (bed_kind == "frozen" ? BedKind::Frozen : BedKind::None);
+  c.bed.kind = bed_kind == "ideal"    ? BedKind::Ideal
+               : bed_kind == "frozen"   ? BedKind::Frozen
+               : bed_kind == "particles" ? BedKind::Particles
+                                         : BedKind::None;
   if (c.bed.kind == BedKind::Frozen) {
     c.bed.file = str(s, "bed.file");
     if (c.bed.file.empty())

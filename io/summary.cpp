@@ -131,7 +131,7 @@ std::string describe_scene(const Scene& scene) {
     o << "  Re_s = u0 d_s / nu = " << d.sphere_reynolds << "   [Eq. 29]\n";
     o << "  d_s / dx = " << d.sphere_cells_across << "\n";
   }
-  if (scene.config.bed.kind != BedKind::None) {
+  if (scene.config.bed.kind == BedKind::Ideal || scene.config.bed.kind == BedKind::Frozen) {
     o << "  Re_p = rho u0 d_p / mu = " << d.particle_reynolds << "\n";
     o << "  d_fic = " << d.d_fic_m << " m\n";
     o << "  beta at alpha_s = 1 = " << d.beta_inside << " kg/(m3 s)   ["

@@ -97,7 +97,8 @@ Simulation::Simulation(SimulationConfig config)
                                              config_.bed.particle_diameter_m,
                                              config_.gas.superficial_velocity_m_s, config_.gas.gas);
   sphere_fraction_.assign(nc, 0.0);
-  if (config_.bed.kind != BedKind::None) particle_fraction_.assign(nc, 0.0);
+  if (config_.bed.kind == BedKind::Ideal || config_.bed.kind == BedKind::Frozen)
+    particle_fraction_.assign(nc, 0.0);
   void_fraction_.assign(nc, 1.0);
   beta_.assign(nc, 0.0);
   gas_ = std::make_unique<GasSolver>(g, config_.gas);
@@ -108,13 +109,21 @@ Simulation::~Simulation() = default;
 
 std::vector<std::string> active_modules(const SimulationConfig& config_) {
   std::vector<std::string> m;
+  if (config_.bed.kind == BedKind::Particles) {  // DEM alone: the gas is not coupled yet
+    m.push_back("DEM contact search (cell-linked lists, neighbour lists with skin)");
+    m.push_back("DEM contact forces (linear spring, dash-pot, Coulomb slider)");
+    m.push_back("DEM integration (velocity Verlet, gravity)");
+    if (config_.output.fields) m.push_back("output (particles as VTK PolyData)");
+    return m;
+  }
   if (!config_.spheres.empty()) m.push_back("sphere subdivision (" + std::to_string(config_.spheres.size()) + " fixed)");
   if (config_.bed.kind == BedKind::Ideal) m.push_back("ideal bed (prescribed particle fraction)");
   if (config_.bed.kind == BedKind::Frozen) m.push_back("frozen packed bed (" + config_.bed.file + ", cloud-in-cell deposit)");
   m.push_back("drag coefficients (" + config_.drag_law + ")");
   m.push_back(std::string("gas SIMPLEC (") + (config_.gas.transient ? "transient" : "steady") + ")");
-  if (!config_.spheres.empty()) m.push_back("sphere fluid force [Eq. 28]");
-  if (config_.output.fields) m.push_back("output (VTK fields)");
+  if (!config_.spheres.empty()) m.push_back("sphere fluid force and torque [Eq. 28]");
+  if (config_.output.fields)
+    m.push_back(config_.output.isosurface_level > 0.0 ? "output (VTK fields, void-fraction isosurface)" : "output (VTK fields)");
   return m;
 }
 

@@ -21,7 +21,8 @@
 
 namespace fictio {
 
-enum class BedKind { None, Ideal, Frozen };
+// Particles: a DEM bed (core/dem); the gas coupling to it is not built yet (issue 4).
+enum class BedKind { None, Ideal, Frozen, Particles };
 
 struct BedConfig {
   BedKind kind = BedKind::Ideal;
