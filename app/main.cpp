@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
   try {
     if (*check) {
       const io::Scene scene = io::load_scene(scene_path, sets);
+      if (app::is_dem_scene(scene)) app::check_dem(scene);  // DEM keys resolved: errors now, not at run
       std::cout << io::describe_scene(scene);
       return 0;
     }

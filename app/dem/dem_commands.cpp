@@ -81,6 +81,7 @@ struct Session {
 }  // namespace
 
 bool is_dem_scene(const io::Scene& scene) { return io::is_dem_scene(scene); }
+void check_dem(const io::Scene& scene) { (void)io::dem_scene(scene); }
 
 int run_pack(const io::Scene& scene, const DemOptions& opt) {
   std::filesystem::create_directories(opt.out_dir);

@@ -13,6 +13,8 @@ struct DemOptions {
 };
 
 bool is_dem_scene(const io::Scene& scene);
+// Resolves the DEM keys (throws SceneError naming the key), as `fictio check` does.
+void check_dem(const io::Scene& scene);
 // Rains and settles the bed; writes OUT/packed_bed.fbed, particles_*.vtp, particles.pvd,
 // summary.json. Exit status 0, or 4 when the bed did not settle within pack.max_steps.
 int run_pack(const io::Scene& scene, const DemOptions& options);
