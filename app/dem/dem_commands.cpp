@@ -20,16 +20,20 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// Particles of the scene: the bed file (minus particles inside a sphere) or a fresh rain.
+// Particles of the scene: the bed file or a fresh rain, minus the particles overlapping a sphere.
 dem::ParticleStore initial_particles(const io::DemScene& d, bool& rained) {
   rained = d.bed_file.empty();
-  if (rained) return dem::rain(d.rain);
-  io::BedFile b = io::read_bed_file(d.bed_file);
-  for (int k = 0; k < 3; ++k)
-    if (std::abs(b.box[k] - d.params.domain.box[k]) > 1e-9)
-      throw io::SceneError(d.bed_file + ": packed in a box of " + std::to_string(b.box.x) + " x " +
-                           std::to_string(b.box.y) + " x " + std::to_string(b.box.z) +
-                           " m, the scene's grid.box differs");
+  io::BedFile b;
+  if (rained) {
+    b.particles = dem::rain(d.rain);
+  } else {
+    b = io::read_bed_file(d.bed_file);
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(b.box[k] - d.params.domain.box[k]) > 1e-9)
+        throw io::SceneError(d.bed_file + ": packed in a box of " + std::to_string(b.box.x) + " x " +
+                             std::to_string(b.box.y) + " x " + std::to_string(b.box.z) +
+                             " m, the scene's grid.box differs");
+  }
   if (d.spheres.empty()) return std::move(b.particles);
   dem::ParticleStore kept;
   kept.reserve(b.particles.size());
