@@ -4,36 +4,12 @@
 #include <iomanip>
 #include <sstream>
 
+#include "io/json.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace fictio::io {
 
 namespace {
-
-std::string json_string(const std::string& s) {
-  std::ostringstream o;
-  o << '"';
-  for (char c : s) {
-    if (c == '"' || c == '\\') o << '\\' << c;
-    else if (c == '\n') o << "\\n";
-    else if (static_cast<unsigned char>(c) < 0x20) o << "\\u" << std::hex << std::setw(4) << std::setfill('0') << int(c) << std::dec;
-    else o << c;
-  }
-  o << '"';
-  return o.str();
-}
-
-std::string json_number(double x) {
-  if (!std::isfinite(x)) return "null";
-  std::ostringstream o;
-  o.precision(10);
-  o << x;
-  return o.str();
-}
-
-std::string json_vec(const Vec3& v) {
-  return "[" + json_number(v[0]) + ", " + json_number(v[1]) + ", " + json_number(v[2]) + "]";
-}
 
 std::string json_value(const SceneValue& v) {
   return std::visit(

@@ -40,6 +40,15 @@ void for_planes(const Grid& g, Body&& body) {
   });
 }
 
+// Index bases of row (j, k): its first cell, x-face and y-face (z-faces share the cell index).
+struct RowBases {
+  std::size_t cell, x_face, y_face;
+  RowBases(int nx, int ny, int j, int k)
+      : cell(std::size_t(nx) * (j + std::size_t(ny) * k)),
+        x_face(std::size_t(nx + 1) * (j + std::size_t(ny) * k)),
+        y_face(std::size_t(nx) * (j + std::size_t(ny + 1) * k)) {}
+};
+
 // Deterministic (thread-count independent) dot product.
 double dot(const Field& a, const Field& b) {
   return tbb::parallel_deterministic_reduce(
@@ -64,9 +73,8 @@ void apply_pressure_operator(const PressureSystem& s, const Field& x, Field& y) 
     const bool has_zm = k > 0, has_zp = k + 1 < nz;
     for (int j = 0; j < ny; ++j) {
       const bool has_ym = j > 0, has_yp = j + 1 < ny;
-      const std::size_t c0 = std::size_t(nx) * (j + std::size_t(ny) * k);
-      const std::size_t fx0 = std::size_t(nx + 1) * (j + std::size_t(ny) * k);
-      const std::size_t fy0 = std::size_t(nx) * (j + std::size_t(ny + 1) * k);
+      const RowBases row(nx, ny, j, k);
+      const std::size_t c0 = row.cell, fx0 = row.x_face, fy0 = row.y_face;
       for (int i = 0; i < nx; ++i) {
         const std::size_t c = c0 + i;
         const double xc = x[c];
@@ -106,10 +114,8 @@ void gs_colour(const Grid& g, const std::array<Field, 3>& coef, const Field& inv
     const bool has_zm = k > 0, has_zp = k + 1 < nz;
     for (int j = 0; j < ny; ++j) {
       const bool has_ym = j > 0, has_yp = j + 1 < ny;
-      // row bases: cells, x-faces, y-faces (z-faces share the cell index)
-      const std::size_t c0 = std::size_t(nx) * (j + std::size_t(ny) * k);
-      const std::size_t fx0 = std::size_t(nx + 1) * (j + std::size_t(ny) * k);
-      const std::size_t fy0 = std::size_t(nx) * (j + std::size_t(ny + 1) * k);
+      const RowBases row(nx, ny, j, k);
+      const std::size_t c0 = row.cell, fx0 = row.x_face, fy0 = row.y_face;
       for (int i = ((j + k + colour) & 1); i < nx; i += 2) {
         const std::size_t c = c0 + i;
         double acc = b[c];

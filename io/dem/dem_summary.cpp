@@ -4,27 +4,14 @@
 #include <fstream>
 #include <sstream>
 
+#include "io/json.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace fictio::io {
 
 namespace {
-std::string jnum(double x) {
-  if (!std::isfinite(x)) return "null";
-  std::ostringstream o;
-  o.precision(10);
-  o << x;
-  return o.str();
-}
-std::string jstr(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\', o += c;
-    else if (static_cast<unsigned char>(c) < 0x20) o += ' ';
-    else o += c;
-  }
-  return o + "\"";
-}
+std::string jnum(double x) { return json_number(x); }
+std::string jstr(const std::string& s) { return json_string(s); }
 }  // namespace
 
 double contacts_per_particle(const dem::DemSolver& solver) {
