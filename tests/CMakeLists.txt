@@ -6,12 +6,13 @@ add_executable(fictio_tests
   test_scene.cpp
   test_deposit.cpp
   test_frozen_bed.cpp
+  test_output.cpp
 )
 target_link_libraries(fictio_tests PRIVATE fictio_io fictio_dem_io doctest::doctest)
 target_compile_definitions(fictio_tests PRIVATE FICTIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # one ctest entry per doctest test-case prefix, labelled as STYLE.md suggests
-foreach(label unit physics stability)
+foreach(label unit physics stability regression)
   add_test(NAME ${label} COMMAND fictio_tests --test-case=${label}:*)
   set_tests_properties(${label} PROPERTIES LABELS ${label})
 endforeach()
