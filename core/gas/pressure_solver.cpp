@@ -40,14 +40,26 @@ void for_planes(const Grid& g, Body&& body) {
   });
 }
 
-// Index bases of row (j, k): its first cell, x-face and y-face (z-faces share the cell index).
-struct RowBases {
+// One row (j, k) of the 7-point stencil: index bases of its cells, x-faces and y-faces
+// (z-faces share the cell index) and which neighbour rows exist.
+struct StencilRow {
+  int j, k;
   std::size_t cell, x_face, y_face;
-  RowBases(int nx, int ny, int j, int k)
-      : cell(std::size_t(nx) * (j + std::size_t(ny) * k)),
-        x_face(std::size_t(nx + 1) * (j + std::size_t(ny) * k)),
-        y_face(std::size_t(nx) * (j + std::size_t(ny + 1) * k)) {}
+  bool has_ym, has_yp, has_zm, has_zp;
 };
+
+// Calls body(row) for every row, z-planes in parallel.
+template <class Body>
+void for_each_row(const Grid& g, Body&& body) {
+  const int nx = g.n[0], ny = g.n[1], nz = g.n[2];
+  for_planes(g, [&](int k) {
+    for (int j = 0; j < ny; ++j)
+      body(StencilRow{j, k, std::size_t(nx) * (j + std::size_t(ny) * k),
+                      std::size_t(nx + 1) * (j + std::size_t(ny) * k),
+                      std::size_t(nx) * (j + std::size_t(ny + 1) * k), j > 0, j + 1 < ny, k > 0,
+                      k + 1 < nz});
+  });
+}
 
 // Deterministic (thread-count independent) dot product.
 double dot(const Field& a, const Field& b) {
@@ -64,29 +76,23 @@ double dot(const Field& a, const Field& b) {
 
 void apply_pressure_operator(const PressureSystem& s, const Field& x, Field& y) {
   const Grid& g = s.grid;
-  const int nx = g.n[0], ny = g.n[1], nz = g.n[2];
-  const std::size_t sz = std::size_t(nx) * ny;
+  const int nx = g.n[0];
+  const std::size_t sz = std::size_t(nx) * g.n[1];
   const double* cx = s.coef[0].data();
   const double* cy = s.coef[1].data();
   const double* cz = s.coef[2].data();
-  for_planes(g, [&](int k) {
-    const bool has_zm = k > 0, has_zp = k + 1 < nz;
-    for (int j = 0; j < ny; ++j) {
-      const bool has_ym = j > 0, has_yp = j + 1 < ny;
-      const RowBases row(nx, ny, j, k);
-      const std::size_t c0 = row.cell, fx0 = row.x_face, fy0 = row.y_face;
-      for (int i = 0; i < nx; ++i) {
-        const std::size_t c = c0 + i;
-        const double xc = x[c];
-        // a neighbour outside the domain is 0 (Dirichlet outlet; walls have c_f = 0)
-        double acc = cx[fx0 + i] * (xc - (i > 0 ? x[c - 1] : 0.0));
-        acc += cx[fx0 + i + 1] * (xc - (i + 1 < nx ? x[c + 1] : 0.0));
-        acc += cy[fy0 + i] * (xc - (has_ym ? x[c - nx] : 0.0));
-        acc += cy[fy0 + nx + i] * (xc - (has_yp ? x[c + nx] : 0.0));
-        acc += cz[c] * (xc - (has_zm ? x[c - sz] : 0.0));
-        acc += cz[c + sz] * (xc - (has_zp ? x[c + sz] : 0.0));
-        y[c] = acc;
-      }
+  for_each_row(g, [&](const StencilRow& row) {
+    for (int i = 0; i < nx; ++i) {
+      const std::size_t c = row.cell + i;
+      const double xc = x[c];
+      // a neighbour outside the domain is 0 (Dirichlet outlet; walls have c_f = 0)
+      double acc = cx[row.x_face + i] * (xc - (i > 0 ? x[c - 1] : 0.0));
+      acc += cx[row.x_face + i + 1] * (xc - (i + 1 < nx ? x[c + 1] : 0.0));
+      acc += cy[row.y_face + i] * (xc - (row.has_ym ? x[c - nx] : 0.0));
+      acc += cy[row.y_face + nx + i] * (xc - (row.has_yp ? x[c + nx] : 0.0));
+      acc += cz[c] * (xc - (row.has_zm ? x[c - sz] : 0.0));
+      acc += cz[c + sz] * (xc - (row.has_zp ? x[c + sz] : 0.0));
+      y[c] = acc;
     }
   });
 }
@@ -105,28 +111,22 @@ namespace {
 // Gauss–Seidel on one colour: x_P = (b_P + Σ c_f x_nb) / Σ c_f
 void gs_colour(const Grid& g, const std::array<Field, 3>& coef, const Field& inv_diag,
                const Field& b, Field& x, int colour) {
-  const int nx = g.n[0], ny = g.n[1], nz = g.n[2];
-  const std::size_t sz = std::size_t(nx) * ny;
+  const int nx = g.n[0];
+  const std::size_t sz = std::size_t(nx) * g.n[1];
   const double* cx = coef[0].data();
   const double* cy = coef[1].data();
   const double* cz = coef[2].data();
-  for_planes(g, [&](int k) {
-    const bool has_zm = k > 0, has_zp = k + 1 < nz;
-    for (int j = 0; j < ny; ++j) {
-      const bool has_ym = j > 0, has_yp = j + 1 < ny;
-      const RowBases row(nx, ny, j, k);
-      const std::size_t c0 = row.cell, fx0 = row.x_face, fy0 = row.y_face;
-      for (int i = ((j + k + colour) & 1); i < nx; i += 2) {
-        const std::size_t c = c0 + i;
-        double acc = b[c];
-        if (i > 0) acc += cx[fx0 + i] * x[c - 1];
-        if (i + 1 < nx) acc += cx[fx0 + i + 1] * x[c + 1];
-        if (has_ym) acc += cy[fy0 + i] * x[c - nx];
-        if (has_yp) acc += cy[fy0 + nx + i] * x[c + nx];
-        if (has_zm) acc += cz[c] * x[c - sz];
-        if (has_zp) acc += cz[c + sz] * x[c + sz];
-        x[c] = acc * inv_diag[c];
-      }
+  for_each_row(g, [&](const StencilRow& row) {
+    for (int i = ((row.j + row.k + colour) & 1); i < nx; i += 2) {
+      const std::size_t c = row.cell + i;
+      double acc = b[c];
+      if (i > 0) acc += cx[row.x_face + i] * x[c - 1];
+      if (i + 1 < nx) acc += cx[row.x_face + i + 1] * x[c + 1];
+      if (row.has_ym) acc += cy[row.y_face + i] * x[c - nx];
+      if (row.has_yp) acc += cy[row.y_face + nx + i] * x[c + nx];
+      if (row.has_zm) acc += cz[c] * x[c - sz];
+      if (row.has_zp) acc += cz[c + sz] * x[c + sz];
+      x[c] = acc * inv_diag[c];
     }
   });
 }
