@@ -45,6 +45,7 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& perm) {
     std::vector<V3> t;
     apply(position, perm, t), apply(velocity, perm, t), apply(omega, perm, t);
     apply(force, perm, t), apply(torque, perm, t);
+    if (!external_force.empty()) apply(external_force, perm, t);
   }
   {
     std::vector<double> t;
@@ -60,7 +61,7 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& perm) {
 
 std::size_t ParticleStore::bytes() const {
   return (position.capacity() + velocity.capacity() + omega.capacity() + force.capacity() +
-          torque.capacity()) * sizeof(V3) +
+          torque.capacity() + external_force.capacity()) * sizeof(V3) +
          (radius.capacity() + inv_mass.capacity() + inv_inertia.capacity()) * sizeof(double) +
          type.capacity() + id.capacity() * sizeof(std::uint32_t);
 }

@@ -19,6 +19,8 @@ struct ParticleStore {
   std::vector<double> radius, inv_mass, inv_inertia;        // m, 1/kg, 1/(kg m²)
   std::vector<std::uint8_t> type;                            // material / size class
   std::vector<std::uint32_t> id;                             // stable identity (storage is re-sorted)
+  // Gas force [Eq. 25] held over the DEM sub-steps of one gas step; empty when uncoupled.
+  std::vector<V3> external_force;
 
   std::size_t size() const { return position.size(); }
   void reserve(std::size_t n);
@@ -34,6 +36,7 @@ struct ParticleStore {
 
 struct SphereBody {
   V3 position, velocity, omega, force, torque;
+  V3 external_force, external_torque;  // gas load [Eqs. 27–28] held over the DEM sub-steps
   double radius = 0.0, mass = 0.0, inertia = 0.0;
   bool fixed = false;
   static SphereBody make(const V3& x, double r, double rho, bool fixed) {

@@ -61,6 +61,7 @@ void DemSolver::kick_drift() {
   const double h = 0.5 * params_.dt_s, dt = params_.dt_s;
   const V3 g = params_.gravity;
   const std::size_t N = p_.size();
+  const V3* const ext = p_.external_force.empty() ? nullptr : p_.external_force.data();
   double m2 = tbb::parallel_reduce(
       tbb::blocked_range<std::size_t>(0, N, 4096), 0.0,
       [&](const auto& r, double acc) {
@@ -71,7 +72,8 @@ void DemSolver::kick_drift() {
             continue;
           }
           V3& v = p_.velocity[i];
-          v += h * (im * p_.force[i] + g);                    // [Eq. 23]
+          const V3 f = ext ? p_.force[i] + ext[i] : p_.force[i];  // contacts + gas [Eq. 25]
+          v += h * (im * f + g);                              // [Eq. 23]
           p_.omega[i] += (h * p_.inv_inertia[i]) * p_.torque[i];  // [Eq. 24]
           p_.position[i] += dt * v;
           p_.force[i] = {}, p_.torque[i] = {};
@@ -83,8 +85,8 @@ void DemSolver::kick_drift() {
   for (std::size_t s = 0; s < spheres_.size(); ++s) {
     SphereBody& b = spheres_[s];
     if (!b.fixed) {
-      b.velocity += h * (b.inv_mass() * b.force + g);       // [Eq. 26]
-      b.omega += (h * b.inv_inertia()) * b.torque;          // [Eq. 27]
+      b.velocity += h * (b.inv_mass() * (b.force + b.external_force) + g);  // [Eq. 26]
+      b.omega += (h * b.inv_inertia()) * (b.torque + b.external_torque);   // [Eq. 27]
       b.position += dt * b.velocity;
       m2 = std::max(m2, norm2(b.position - sphere_x_ref_[s]));
     }
@@ -106,18 +108,20 @@ void DemSolver::kick() {
   const auto t0 = Clock::now();
   const double h = 0.5 * params_.dt_s;
   const V3 g = params_.gravity;
+  const V3* const ext = p_.external_force.empty() ? nullptr : p_.external_force.data();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, p_.size(), 4096), [&](const auto& r) {
     for (std::size_t i = r.begin(); i < r.end(); ++i) {
       const double im = p_.inv_mass[i];
       if (im == 0.0) continue;
-      p_.velocity[i] += h * (im * p_.force[i] + g);
+      const V3 f = ext ? p_.force[i] + ext[i] : p_.force[i];
+      p_.velocity[i] += h * (im * f + g);
       p_.omega[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
     }
   });
   for (SphereBody& b : spheres_)
     if (!b.fixed) {
-      b.velocity += h * (b.inv_mass() * b.force + g);
-      b.omega += (h * b.inv_inertia()) * b.torque;
+      b.velocity += h * (b.inv_mass() * (b.force + b.external_force) + g);
+      b.omega += (h * b.inv_inertia()) * (b.torque + b.external_torque);
     }
   ++timings_.steps;
   timings_.integration += since(t0);
