@@ -74,32 +74,36 @@ struct ContactForce {
   V3 ft;      // tangential force on body i
 };
 
-// The law above; updates the history ξ in place. Valid for δ > 0, |n| = 1, m_eff > 0.
-inline ContactForce linear_contact(const ContactLaw& p, const V3& n, double overlap, const V3& vr,
-                                   double m_eff, double dt, F3& history) {
+// The law above with the normal damping γ given (the kernels hoist it when every particle has
+// the same mass); updates the history ξ in place. Valid for δ > 0, |n| = 1. Branch-free: the
+// rotation and the sliding cap are selects; the sliding test k_t|ξ| > μ|F_n| is done on squares
+// (the same test up to rounding; no square root while the contact sticks).
+inline ContactForce linear_contact_g(const ContactLaw& p, double gamma, const V3& n, double overlap,
+                                     const V3& vr, double dt, F3& history) {
   const double vn = dot(vr, n);
   const V3 vt = vr - vn * n;
-  const double gamma = p.damping_factor == 0.0 ? 0.0 : p.damping(m_eff);
   const double fn = p.kn * overlap - gamma * vn;
   V3 xi = history.v();
   const double xi2 = norm2(xi);
-  if (xi2 > 0.0) {  // rotate into the contact plane, keep the magnitude
-    xi -= dot(xi, n) * n;
-    const double r2 = norm2(xi);
-    if (r2 > 0.0) xi *= std::sqrt(xi2 / r2);
-  }
+  xi -= dot(xi, n) * n;  // rotate into the contact plane, keep the magnitude
+  const double r2 = norm2(xi);
+  xi *= std::sqrt(r2 > 0.0 ? xi2 / r2 : 1.0);
   xi += dt * vt;
-  V3 ft;
-  const double fs = p.kt * norm(xi), fmax = p.friction * std::abs(fn);
-  if (fs > fmax) {  // sliding: spring capped at μ|F_n|, no tangential damping
-    const double s = fs > 0.0 ? fmax / fs : 0.0;
-    xi *= s;
-    ft = -p.kt * xi;
-  } else {
-    ft = -p.kt * xi - gamma * vt;
-  }
+  const double fmax = p.friction * std::abs(fn), q2 = norm2(xi);
+  const bool slide = p.kt * p.kt * q2 > fmax * fmax;  // sliding: spring capped at μ|F_n|
+  const double s = slide ? fmax / (p.kt * std::sqrt(q2)) : 1.0;
+  xi *= s;
+  const double gt = slide ? 0.0 : gamma;  // no tangential damping while sliding
+  const V3 ft = -p.kt * xi - gt * vt;
   history = F3::of(xi);
   return {fn, ft};
+}
+
+// The law above; updates the history ξ in place. Valid for δ > 0, |n| = 1, m_eff > 0.
+inline ContactForce linear_contact(const ContactLaw& p, const V3& n, double overlap, const V3& vr,
+                                   double m_eff, double dt, F3& history) {
+  const double gamma = p.damping_factor == 0.0 ? 0.0 : p.damping(m_eff);
+  return linear_contact_g(p, gamma, n, overlap, vr, dt, history);
 }
 
 }  // namespace fictio::dem

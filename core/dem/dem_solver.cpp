@@ -23,6 +23,128 @@ V3 wall_normal(int w) {  // from the wall into the box
   n[w / 2] = (w % 2 == 0) ? 1.0 : -1.0;
   return n;
 }
+
+// The contact-force kernel over a particle range [i0, i1). Per particle i, its list entries are
+// taken in chunks: pass 1 tests every particle entry for overlap without branching and
+// compacts the touching ones (with their separation) into a small buffer; pass 2 evaluates the
+// law on the touching ones only. Branch mispredictions on "touching or not" (about a third of
+// the entries touch in a dense bed) were most of the cost of the one-pass loop.
+// Uniform: every particle has the same mass, so m_eff and γ of particle pairs are constants.
+struct Kernel {
+  V3 *x, *v, *w, *f, *tq;
+  const double *rad, *im;
+  const std::uint32_t *offset, *other;
+  F3* history;
+  const Domain* dm;
+  const ContactLaw *lpp, *lps;
+  const WallSet* walls;
+  const SphereBody* spheres;
+  double dt, gamma_pp;
+
+  static constexpr int kChunk = 64;
+
+  template <bool Periodic, bool Uniform>
+  void run(std::uint32_t i0, std::uint32_t i1, V3* acc) const {
+    std::uint32_t touch[kChunk];
+    V3 sep[kChunk];
+    double dist2[kChunk];
+    std::uint32_t apart[kChunk];
+    const ContactLaw& law = *lpp;
+    for (std::uint32_t i = i0; i < i1; ++i) {
+      const V3 xi = x[i], vi = v[i], wi = w[i];
+      const double ri = rad[i], imi = im[i];
+      V3 fi{}, ti{};
+      std::uint32_t e = offset[i];
+      const std::uint32_t e_end = offset[i + 1];
+      while (e < e_end) {
+        const std::uint32_t e_stop = std::min<std::uint32_t>(e_end, e + kChunk);
+        int nt = 0, na = 0;
+        // pass 1: particle entries (they come first in an entry list), branch-free compaction
+        for (; e < e_stop; ++e) {
+          const std::uint32_t j = other[e];
+          if (!is_particle(j)) break;
+          const V3 d = Periodic ? dm->separation(xi, x[j]) : xi - x[j];
+          const double R = ri + rad[j], r2 = norm2(d);
+          const bool t = r2 < R * R;
+          touch[nt] = e, sep[nt] = d, dist2[nt] = r2;
+          apart[na] = e;
+          nt += t, na += !t;
+        }
+        for (int q = 0; q < na; ++q) {  // separated: forget the history (no needless stores)
+          F3& h = history[apart[q]];
+          if (h.x != 0.f || h.y != 0.f || h.z != 0.f) h = F3{};
+        }
+        // pass 2: the touching particle pairs
+        for (int q = 0; q < nt; ++q) {
+          const std::uint32_t ee = touch[q], j = other[ee];
+          double gamma;
+          if constexpr (Uniform) {
+            gamma = gamma_pp;
+          } else {
+            const double inv_m = imi + im[j];
+            if (inv_m == 0.0) continue;
+            gamma = law.damping_factor == 0.0 ? 0.0 : law.damping(1.0 / inv_m);
+          }
+          const double rj = rad[j], dist = std::sqrt(dist2[q]), delta = ri + rj - dist;
+          const V3 n = (1.0 / dist) * sep[q];
+          const double ai = ri - 0.5 * delta, aj = rj - 0.5 * delta;
+          const V3 vr = vi - v[j] - cross(ai * wi + aj * w[j], n);
+          const ContactForce c = linear_contact_g(law, gamma, n, delta, vr, dt, history[ee]);
+          const V3 F = c.fn * n + c.ft;
+          const V3 nxft = cross(n, c.ft);
+          fi += F;
+          ti -= ai * nxft;
+          f[j] -= F;
+          tq[j] -= aj * nxft;
+        }
+        // spheres and walls (the tail of the entry list)
+        for (; e < e_stop; ++e) {
+          const std::uint32_t j = other[e];
+          F3& hist = history[e];
+          if (is_particle(j)) break;  // not reached: particles come first
+          if (is_wall(j)) {
+            const int wl = int(j - kWallTag);
+            const double gap = wall_gap(xi, dm->box, wl);
+            if (gap >= ri || imi == 0.0) {
+              hist = F3{};
+              continue;
+            }
+            const V3 n = wall_normal(wl);
+            const double delta = ri - gap, ai = ri - 0.5 * delta;
+            const V3 vr = vi - ai * cross(wi, n);
+            const ContactForce c = linear_contact((*walls)[wl].particle_law, n, delta, vr, 1.0 / imi, dt, hist);
+            fi += c.fn * n + c.ft;
+            ti -= ai * cross(n, c.ft);
+          } else {  // a large sphere: exact geometry on its own radius
+            const std::uint32_t s = j - kSphereTag;
+            const SphereBody& b = spheres[s];
+            const V3 d = Periodic ? dm->separation(xi, b.position) : xi - b.position;
+            const double R = ri + b.radius, r2 = norm2(d);
+            if (r2 >= R * R) {
+              hist = F3{};
+              continue;
+            }
+            const double inv_m = imi + b.inv_mass();
+            if (inv_m == 0.0) continue;
+            const double dist = std::sqrt(r2), delta = R - dist;
+            const V3 n = (1.0 / dist) * d;  // from the sphere centre to the particle
+            const double ai = ri - 0.5 * delta, as = b.radius - 0.5 * delta;  // contact point on the line of centres
+            const V3 vr = vi - b.velocity - cross(ai * wi + as * b.omega, n);
+            const ContactForce c = linear_contact(*lps, n, delta, vr, 1.0 / inv_m, dt, hist);
+            const V3 F = c.fn * n + c.ft;
+            const V3 nxft = cross(n, c.ft);
+            fi += F;
+            ti -= ai * nxft;
+            acc[2 * s] -= F;
+            acc[2 * s + 1] -= as * nxft;
+          }
+        }
+      }
+      f[i] += fi;
+      tq[i] += ti;
+    }
+  }
+};
 }  // namespace
 
 DemSolver::DemSolver(DemParameters params, ParticleStore particles, std::vector<SphereBody> spheres)
@@ -53,6 +175,12 @@ void DemSolver::rebuild() {
   for (std::size_t s = 0; s < spheres_.size(); ++s) sphere_x_ref_[s] = spheres_[s].position;
   need_rebuild_ = false;
   max_disp2_ = 0.0;
+  uniform_inv_mass_ = p_.size() ? p_.inv_mass[0] : 0.0;  // > 0: every particle has this 1/m
+  for (double m : p_.inv_mass)
+    if (m != uniform_inv_mass_) {
+      uniform_inv_mass_ = 0.0;
+      break;
+    }
   ++timings_.rebuilds;
 }
 
@@ -145,82 +273,21 @@ void DemSolver::contact_forces() {
   const int layers = int(list_.layer_start.size()) - 1;
   sphere_acc_.assign(std::size_t(std::max(layers, 0)) * S * 2, V3{});
 
-  V3* const x = p_.position.data();
-  V3* const v = p_.velocity.data();
-  V3* const w = p_.omega.data();
-  V3* const f = p_.force.data();
-  V3* const tq = p_.torque.data();
-  const double* const rad = p_.radius.data();
-  const double* const im = p_.inv_mass.data();
-
+  Kernel kern{p_.position.data(), p_.velocity.data(), p_.omega.data(), p_.force.data(), p_.torque.data(),
+              p_.radius.data(), p_.inv_mass.data(), list_.offset.data(), list_.other.data(),
+              list_.history.data(), &dm, &lpp, &lps, &params_.walls, spheres_.data(), dt,
+              uniform_inv_mass_ > 0.0 ? lpp.damping(1.0 / (uniform_inv_mass_ + uniform_inv_mass_)) : 0.0};
+  if (lpp.damping_factor == 0.0) kern.gamma_pp = 0.0;
   auto layer_task = [&](int k) {
     V3* acc = S ? &sphere_acc_[std::size_t(k) * S * 2] : nullptr;
-    for (std::uint32_t i = list_.layer_start[k]; i < list_.layer_start[k + 1]; ++i) {
-      const V3 xi = x[i], vi = v[i], wi = w[i];
-      const double ri = rad[i], imi = im[i];
-      V3 fi{}, ti{};
-      for (std::uint32_t e = list_.offset[i]; e < list_.offset[i + 1]; ++e) {
-        const std::uint32_t j = list_.other[e];
-        F3& hist = list_.history[e];
-        if (is_particle(j)) {
-          const V3 d = periodic ? dm.separation(xi, x[j]) : xi - x[j];
-          const double R = ri + rad[j], r2 = norm2(d);
-          if (r2 >= R * R) {
-            if (hist.x != 0.f || hist.y != 0.f || hist.z != 0.f) hist = F3{};  // no needless stores
-            continue;
-          }
-          const double inv_m = imi + im[j];
-          if (inv_m == 0.0) continue;
-          const double dist = std::sqrt(r2), delta = R - dist;
-          const V3 n = (1.0 / dist) * d;
-          const double ai = ri - 0.5 * delta, aj = rad[j] - 0.5 * delta;
-          const V3 vr = vi - v[j] - cross(ai * wi + aj * w[j], n);
-          const ContactForce c = linear_contact(lpp, n, delta, vr, 1.0 / inv_m, dt, hist);
-          const V3 F = c.fn * n + c.ft;
-          const V3 nxft = cross(n, c.ft);
-          fi += F;
-          ti -= ai * nxft;
-          f[j] -= F;
-          tq[j] -= aj * nxft;
-        } else if (is_wall(j)) {
-          const int wl = int(j - kWallTag);
-          const double gap = wall_gap(xi, dm.box, wl);
-          if (gap >= ri || imi == 0.0) {
-            hist = F3{};
-            continue;
-          }
-          const V3 n = wall_normal(wl);
-          const double delta = ri - gap, ai = ri - 0.5 * delta;
-          const V3 vr = vi - ai * cross(wi, n);
-          const ContactForce c = linear_contact(params_.walls[wl].particle_law, n, delta, vr, 1.0 / imi, dt, hist);
-          fi += c.fn * n + c.ft;
-          ti -= ai * cross(n, c.ft);
-        } else {  // a large sphere: exact geometry on its own radius
-          const std::uint32_t s = j - kSphereTag;
-          const SphereBody& b = spheres_[s];
-          const V3 d = periodic ? dm.separation(xi, b.position) : xi - b.position;
-          const double R = ri + b.radius, r2 = norm2(d);
-          if (r2 >= R * R) {
-            hist = F3{};
-            continue;
-          }
-          const double inv_m = imi + b.inv_mass();
-          if (inv_m == 0.0) continue;
-          const double dist = std::sqrt(r2), delta = R - dist;
-          const V3 n = (1.0 / dist) * d;  // from the sphere centre to the particle
-          const double ai = ri - 0.5 * delta, as = b.radius - 0.5 * delta;  // contact point on the line of centres
-          const V3 vr = vi - b.velocity - cross(ai * wi + as * b.omega, n);
-          const ContactForce c = linear_contact(lps, n, delta, vr, 1.0 / inv_m, dt, hist);
-          const V3 F = c.fn * n + c.ft;
-          const V3 nxft = cross(n, c.ft);
-          fi += F;
-          ti -= ai * nxft;
-          acc[2 * s] -= F;
-          acc[2 * s + 1] -= as * nxft;
-        }
-      }
-      f[i] += fi;
-      tq[i] += ti;
+    const std::uint32_t i0 = list_.layer_start[k], i1 = list_.layer_start[k + 1];
+    const bool uniform = uniform_inv_mass_ > 0.0;
+    if (periodic) {
+      if (uniform) kern.run<true, true>(i0, i1, acc);
+      else kern.run<true, false>(i0, i1, acc);
+    } else {
+      if (uniform) kern.run<false, true>(i0, i1, acc);
+      else kern.run<false, false>(i0, i1, acc);
     }
   };
 

@@ -91,6 +91,7 @@ class DemSolver {
   std::vector<F3> ss_history_, sw_history_;  // sphere–sphere (S×S), sphere–wall (S×6)
   bool need_rebuild_ = true;
   double max_disp2_ = 0.0;
+  double uniform_inv_mass_ = 0.0;  // > 0 when every particle has this 1/m (set at rebuild)
   double time_s_ = 0.0;
   DemTimings timings_;
 };
