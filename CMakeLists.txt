@@ -48,3 +48,12 @@ add_subdirectory(tests)
 
 # DEM engine (core/dem, its io, app commands and tests) lives in its own folder
 add_subdirectory(core/dem)
+
+# the coupled DEM–CFD–FPM step, its scene reader and output, and `fictio run` of coupled scenes
+add_library(fictio_coupled STATIC core/step/coupled.cpp)
+target_link_libraries(fictio_coupled PUBLIC fictio_dem fictio_core)
+add_library(fictio_coupled_io STATIC io/coupled_scene.cpp io/coupled_output.cpp)
+target_link_libraries(fictio_coupled_io PUBLIC fictio_coupled fictio_dem_io fictio_io
+  VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+target_sources(fictio PRIVATE app/coupled_run.cpp)
+target_link_libraries(fictio PRIVATE fictio_coupled_io)

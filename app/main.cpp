@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "app/coupled_run.hpp"
 #include "app/dem/dem_commands.hpp"
 #include "io/summary.hpp"
 
@@ -66,12 +67,17 @@ int main(int argc, char** argv) {
     if (*check) {
       const io::Scene scene = io::load_scene(scene_path, sets);
       if (app::is_dem_scene(scene)) app::check_dem(scene);  // DEM keys resolved: errors now, not at run
+      if (app::is_coupled_scene(scene)) app::check_coupled(scene);
       std::cout << io::describe_scene(scene);
       return 0;
     }
     if (*run) {
       const io::Scene scene = io::load_scene(scene_path, sets);
       tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+      if (app::is_coupled_scene(scene)) {  // DEM + gas + FPM
+        const auto r = app::run_coupled(scene, {out_dir.empty() ? app::default_out_dir(scene_path) : out_dir, threads, quiet});
+        return r.trouble.empty() ? 0 : 3;
+      }
       if (app::is_dem_scene(scene))  // gas-free DEM scene: DEM alone
         return app::run_dem(scene, {out_dir.empty() ? app::default_out_dir(scene_path) : out_dir, threads, quiet});
       app::RunOptions opt{out_dir.empty() ? app::default_out_dir(scene_path) : out_dir, threads, quiet};

@@ -114,6 +114,18 @@ const std::vector<KeySpec>& schema() {
       {"contact.sphere_wall.stiffness_tangential", Type::Number, 200.0, "N/m", "sphere–wall tangential spring k_t", non_negative()},
       {"contact.sphere_wall.restitution", Type::Number, 0.9, "", "sphere–wall restitution e (sets the dash-pot)", half_open_unit()},
       {"contact.sphere_wall.friction", Type::Number, 0.5, "", "sphere–wall Coulomb friction μ", non_negative()},
+      // DEM–CFD coupling (bed.kind = "particles" and coupling.enabled): phases of §8.3
+      {"coupling.enabled", Type::Bool, false, "", "DEM particles and free spheres in the transient gas (two-way FPM coupling)"},
+      {"coupling.max_particle_fraction", Type::Number, 0.64, "", "cap of the deposited ε_p in sphere cells, × (1 − α_s)", open_unit()},
+      {"time.dem_substeps", Type::Integer, 1LL, "", "DEM steps per gas step (gas Δt = dem.dt × this)", at_least(1)},
+      {"phases.fluidize", Type::Number, 3.0, "s", "fluidization time at gas.superficial_velocity", non_negative()},
+      {"phases.ramp_to", Type::Number, 0.0, "m/s", "> 0: u0 ramps linearly from gas.superficial_velocity to this over phases.fluidize", non_negative()},
+      {"phases.settle", Type::Number, 1.0, "s", "after the gas is stopped (inflow 0): settle at most this long (0: no settling phase)", non_negative()},
+      {"phases.settle_kinetic_energy", Type::Number, 1.0e-9, "J", "settled when the particles' KE / N falls below this", positive()},
+      {"sphere.place", Type::String, std::string("position"), "", "position (sphere.position) or bed-surface (x, y of sphere.position, resting on the loaded bed's top)", {}, {"position", "bed-surface"}},
+      {"run.seed", Type::Integer, 0LL, "", "coupled runs: > 0 perturbs the start (sphere x, y within ±d_p/2, particle velocities ±1 mm/s); fictio sweep --repeats sets it", at_least(0)},
+      {"bed.pack_cache", Type::String, std::string(""), "", "DEM: packed-bed file reused between runs; packed and written there when missing"},
+      {"output.particles", Type::Bool, true, "", "coupled runs: write particles (.vtp) with the fields"},
       {"pack.kinetic_energy_per_particle", Type::Number, 1.0e-10, "J", "pack: settled when KE / N falls below this", positive()},
       {"pack.max_steps", Type::Integer, 200000LL, "", "pack: step cap of each settling stage", at_least(1)},
       {"pack.final_steps", Type::Integer, 1000LL, "", "pack: minimum steps of stage B (the scene's own laws)", at_least(0)},
@@ -348,7 +360,7 @@ void resolve(Scene& s) {
     const bool dem_bed = str(s, "bed.kind") == "particles";  // DEM moves free spheres
     if (!sc.fixed && !dem_bed)
       fail(entry(s, "sphere.fixed").origin, "sphere.fixed",
-           "free spheres need the DEM coupling, which this build does not have yet; expected true");
+           "a free sphere needs a DEM bed (bed.kind = \"particles\", coupling.enabled = true); expected true");
     if (c.bed.kind == BedKind::None && !dem_bed)
       fail(entry(s, "bed.kind").origin, "bed.kind",
            "a sphere needs a bed: β inside it is set from the bed's particle diameter [Eq. 30]");

@@ -31,7 +31,15 @@ void write_file_atomically(const std::string& path, const std::string& text) {
 
 GasOutputFiles write_gas_output(const Simulation& sim, const std::string& dir,
                                 const std::string& label, double iso_level) {
-  const Grid& g = sim.config().grid;
+  return write_gas_output(GasFieldsView{sim.config().grid, sim.gas(), sim.void_fraction(), sim.sphere_fraction(),
+                                        sim.particle_fraction().empty() ? nullptr : &sim.particle_fraction(),
+                                        sim.beta()},
+                          dir, label, iso_level);
+}
+
+GasOutputFiles write_gas_output(const GasFieldsView& sim, const std::string& dir,
+                                const std::string& label, double iso_level) {
+  const Grid& g = sim.grid;
   vtkNew<vtkImageData> image;
   image->SetDimensions(g.n[0] + 1, g.n[1] + 1, g.n[2] + 1);
   image->SetSpacing(g.cell_size_m, g.cell_size_m, g.cell_size_m);
@@ -50,11 +58,11 @@ GasOutputFiles write_gas_output(const Simulation& sim, const std::string& dir,
     a->SetArray(const_cast<double*>(f->data()), nc, 1);
     image->GetCellData()->AddArray(a);
   };
-  scalar("void_fraction", &sim.void_fraction());
-  scalar("alpha_s", &sim.sphere_fraction());
-  scalar("eps_p", sim.particle_fraction().empty() ? nullptr : &sim.particle_fraction());
-  scalar("p", &sim.gas().state().pressure_Pa);
-  scalar("beta", &sim.beta());
+  scalar("void_fraction", &sim.void_fraction);
+  scalar("alpha_s", &sim.sphere_fraction);
+  scalar("eps_p", sim.particle_fraction);
+  scalar("p", &sim.gas.state().pressure_Pa);
+  scalar("beta", &sim.beta);
   vtkNew<vtkFloatArray> u;  // single precision: a viewing copy, 12 bytes per cell
   u->SetName("u");
   u->SetNumberOfComponents(3);
@@ -62,7 +70,7 @@ GasOutputFiles write_gas_output(const Simulation& sim, const std::string& dir,
   for (int k = 0; k < g.n[2]; ++k)
     for (int j = 0; j < g.n[1]; ++j)
       for (int i = 0; i < g.n[0]; ++i) {
-        const Vec3 v = sim.gas().cell_velocity(i, j, k);
+        const Vec3 v = sim.gas.cell_velocity(i, j, k);
         u->SetTuple3(vtkIdType(g.cell(i, j, k)), v[0], v[1], v[2]);
       }
   image->GetCellData()->AddArray(u);

@@ -19,6 +19,17 @@ struct GasOutputFiles {
 };
 GasOutputFiles write_gas_output(const Simulation& sim, const std::string& dir,
                                 const std::string& label, double iso_level);
+// The same from the fields themselves (the coupled solver's); particle_fraction may be null.
+struct GasFieldsView {
+  const Grid& grid;
+  const GasSolver& gas;
+  const Field& void_fraction;
+  const Field& sphere_fraction;
+  const Field* particle_fraction;
+  const Field& beta;
+};
+GasOutputFiles write_gas_output(const GasFieldsView& view, const std::string& dir,
+                                const std::string& label, double iso_level);
 
 // A .pvd collection rewritten (atomically) after each entry.
 class PvdSeries {

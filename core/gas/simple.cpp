@@ -46,6 +46,7 @@ struct FaceEquation {
 
 GasSolver::GasSolver(const Grid& grid, const GasParameters& params)
     : grid_(grid), params_(params), pressure_solver_(params.pressure_solver, grid.cell_count()) {
+  reference_flux_ = inflow_mass_flux();
   const std::size_t nc = grid_.cell_count();
   state_.pressure_Pa.assign(nc, 0.0);
   state_.pressure_prev.assign(nc, 0.0);
@@ -204,9 +205,10 @@ void GasSolver::momentum(int d, const Field& beta,
     b += eps_p * area * (p[cell_lo] - p_hi);
     const double beta_f = outlet ? beta[cell_lo] : 0.5 * (beta[cell_lo] + beta[cell_hi]);
     ap += beta_f * volume * cv;
-    if (solid) {
+    if (solid) {  // Σ_c ½V β_c U_c over the cells sharing the face: the solids' share is its negative
       const Field& us = solid->u[d];
-      b += beta_f * volume * cv * (outlet ? us[cell_lo] : 0.5 * (us[cell_lo] + us[cell_hi]));
+      b += volume * cv *
+           (outlet ? beta[cell_lo] * us[cell_lo] : 0.5 * (beta[cell_lo] * us[cell_lo] + beta[cell_hi] * us[cell_hi]));
     }
     if (pp.transient) {
       const Field& eo = state_.void_fraction_old_step;
@@ -275,7 +277,7 @@ double GasSolver::continuity_residual(const Field& eps) const {
   mass_imbalance(eps, m);
   double s = 0.0;
   for (double x : m) s += std::abs(x);
-  return s / inflow_mass_flux();
+  return s / reference_flux_;
 }
 
 void GasSolver::update_face_fields(const Field& eps) {
@@ -314,7 +316,7 @@ GasIteration GasSolver::iterate(const Field& eps, const Field& beta,
   mass_imbalance(eps, state_.mass_imbalance);
   double sum = 0.0;
   for (double x : state_.mass_imbalance) sum += std::abs(x);
-  rep.mass_residual = sum / inflow_mass_flux();
+  rep.mass_residual = sum / reference_flux_;
 
   // pressure-equation coefficients c_f = ρ ε_f A d_f (0 on walls and the inlet)
   const double rho = params_.gas.density_kg_m3, area = g.face_area();

@@ -80,6 +80,10 @@ class GasSolver {
   // Interstitial gas velocity at a cell centre (mean of its two faces per direction).
   Vec3 cell_velocity(int i, int j, int k) const;
   double inflow_mass_flux() const;
+  // Residuals are normalised by this: the inflow of the initial u0 (so that u0 may reach 0).
+  double reference_mass_flux() const { return reference_flux_; }
+  // Changes the inflow (a ramp, or stopping the gas); the old time level is kept.
+  void set_superficial_velocity(double u0_m_s) { params_.superficial_velocity_m_s = u0_m_s; }
   // Back to the fields before the last iterate() (after numerical trouble).
   void restore_previous_iterate();
 
@@ -92,6 +96,7 @@ class GasSolver {
   GasParameters params_;
   GasState state_;
   PressureSolver pressure_solver_;
+  double reference_flux_ = 0.0;
 };
 
 }  // namespace fictio

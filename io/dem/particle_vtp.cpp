@@ -22,8 +22,10 @@ std::string write_particles_vtp(const dem::DemSolver& solver, const std::string&
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
   points->SetNumberOfPoints(total);
-  vtkNew<vtkDoubleArray> radius, velocity, omega;
+  vtkNew<vtkDoubleArray> radius, diameter, velocity, omega;
   radius->SetName("radius");
+  diameter->SetName("diameter");
+  diameter->SetNumberOfTuples(total);
   velocity->SetName("velocity");
   omega->SetName("angular_velocity");
   velocity->SetNumberOfComponents(3);
@@ -41,6 +43,7 @@ std::string write_particles_vtp(const dem::DemSolver& solver, const std::string&
     const auto& x = p.position[i];
     points->SetPoint(i, x.x, x.y, x.z);
     radius->SetValue(i, p.radius[i]);
+    diameter->SetValue(i, 2.0 * p.radius[i]);
     velocity->SetTuple3(i, p.velocity[i].x, p.velocity[i].y, p.velocity[i].z);
     omega->SetTuple3(i, p.omega[i].x, p.omega[i].y, p.omega[i].z);
     kind->SetValue(i, 0);
@@ -51,6 +54,7 @@ std::string write_particles_vtp(const dem::DemSolver& solver, const std::string&
     const vtkIdType k = n + s;
     points->SetPoint(k, b.position.x, b.position.y, b.position.z);
     radius->SetValue(k, b.radius);
+    diameter->SetValue(k, 2.0 * b.radius);
     velocity->SetTuple3(k, b.velocity.x, b.velocity.y, b.velocity.z);
     omega->SetTuple3(k, b.omega.x, b.omega.y, b.omega.z);
     kind->SetValue(k, 1);
@@ -69,6 +73,7 @@ std::string write_particles_vtp(const dem::DemSolver& solver, const std::string&
   poly->SetPoints(points);
   poly->SetVerts(verts);
   poly->GetPointData()->AddArray(radius);
+  poly->GetPointData()->AddArray(diameter);
   poly->GetPointData()->AddArray(velocity);
   poly->GetPointData()->AddArray(omega);
   poly->GetPointData()->AddArray(kind);

@@ -1,6 +1,6 @@
 // Particles and spheres as VTK PolyData (.vtp, inline binary + zlib: readable by ParaView
 // 5.11 / VTK 9.1 on Debian 12), one vertex per body, with point arrays
-//   radius [m], velocity [m/s], angular_velocity [rad/s], kind (0 particle, 1 sphere), id.
+//   radius [m], diameter [m], velocity [m/s], angular_velocity [rad/s], kind (0 particle, 1 sphere), id.
 // Show them in ParaView with the Point Gaussian representation, scale array "radius".
 #pragma once
 #include <string>

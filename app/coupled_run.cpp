@@ -1,0 +1,229 @@
+#include "app/coupled_run.hpp"
+
+#include <tbb/task_arena.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <random>
+
+#include "core/dem/packing.hpp"
+#include "core/step/min_fluidization.hpp"
+#include "io/coupled_output.hpp"
+#include "io/coupled_scene.hpp"
+#include "io/dem/bed_file.hpp"
+#include "io/dem/particle_vtp.hpp"
+#include "io/vtk_writer.hpp"
+
+namespace fictio::app {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+dem::ParticleStore load_bed(const std::string& path, const io::CoupledScene& cs, const std::string& key_origin) {
+  io::BedFile b;
+  try {
+    b = io::read_bed_file(path);
+  } catch (const std::exception& e) {
+    throw io::SceneError(key_origin + ": " + e.what());
+  }
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(b.box[k] - cs.dem.params.domain.box[k]) > 1e-9)
+      throw io::SceneError(key_origin + ": " + path + " was packed in a box of " + std::to_string(b.box.x) + " x " +
+                           std::to_string(b.box.y) + " x " + std::to_string(b.box.z) + " m; grid.box differs");
+  return std::move(b.particles);
+}
+
+// The bed: bed.file, else bed.pack_cache when present, else rain and pack (and fill the cache).
+dem::ParticleStore obtain_bed(const io::Scene& scene, const io::CoupledScene& cs, bool quiet, std::string& source,
+                              double& pack_s) {
+  if (!cs.dem.bed_file.empty()) {
+    source = cs.dem.bed_file;
+    return load_bed(cs.dem.bed_file, cs, scene.entries.at("bed.file").origin + ": key 'bed.file'");
+  }
+  if (!cs.pack_cache.empty() && std::filesystem::exists(cs.pack_cache)) {
+    source = cs.pack_cache;
+    return load_bed(cs.pack_cache, cs, scene.entries.at("bed.pack_cache").origin + ": key 'bed.pack_cache'");
+  }
+  const auto t0 = Clock::now();
+  dem::DemSolver packer(cs.dem.params, dem::rain(cs.dem.rain), {});
+  if (!quiet) std::fprintf(stderr, "packing %zu particles (seed %llu)...\n", packer.particles().size(),
+                           static_cast<unsigned long long>(cs.dem.rain.seed));
+  auto last = Clock::now();
+  const double n = double(std::max<std::size_t>(1, packer.particles().size()));
+  const dem::PackResult r = dem::pack(packer, cs.dem.pack, [&](long step, double ke, char stage) {
+    if (quiet || since(last) < 5.0) return;
+    last = Clock::now();
+    std::fprintf(stderr, "  pack stage %c: step %ld  KE/N %.3e J\n", stage, step, ke / n);
+  });
+  pack_s = since(t0);
+  if (!quiet)
+    std::fprintf(stderr, "packed in %.1f s: height %.4f m, packing fraction %.3f%s\n", pack_s, r.metrics.bed_height_m,
+                 r.metrics.packing_fraction, r.settled ? "" : " (not settled: raise pack.max_steps)");
+  source = "rained and packed (seed " + std::to_string(cs.dem.rain.seed) + ")";
+  if (!cs.pack_cache.empty()) {
+    const auto parent = std::filesystem::path(cs.pack_cache).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent);
+    io::write_bed_file(cs.pack_cache, packer.particles(), cs.dem.params.domain.box,
+                       {{"seed", std::to_string(cs.dem.rain.seed)},
+                        {"bed_height_m", std::to_string(r.metrics.bed_height_m)},
+                        {"packing_fraction", std::to_string(r.metrics.packing_fraction)},
+                        {"scene", scene.path}});
+    source += ", cached in " + cs.pack_cache;
+  }
+  // a fresh store at rest (the packer's sort order and velocities are not kept)
+  dem::ParticleStore out;
+  const auto& p = packer.particles();
+  out.reserve(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) out.add(p.position[i], p.radius[i], cs.dem.particle_density_kg_m3);
+  return out;
+}
+
+double bed_top(const dem::ParticleStore& p) {
+  if (p.size() == 0) return 0.0;
+  std::vector<double> top(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) top[i] = p.position[i].z + p.radius[i];
+  const std::size_t q = std::min(p.size() - 1, std::size_t(0.995 * double(p.size())));
+  std::nth_element(top.begin(), top.begin() + long(q), top.end());
+  return top[q];
+}
+}  // namespace
+
+bool is_coupled_scene(const io::Scene& scene) { return io::is_coupled_scene(scene); }
+void check_coupled(const io::Scene& scene) { (void)io::coupled_scene(scene); }
+
+CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
+  io::CoupledScene cs = io::coupled_scene(scene);  // bad input: before anything is written
+  CoupledOutcome outcome;
+  io::CoupledRunInfo info;
+  info.scene_path = scene.path;
+  info.threads = opt.threads;
+  const bool tty = isatty(fileno(stderr));
+
+  tbb::task_arena arena(opt.threads);
+  arena.execute([&] {
+    dem::ParticleStore bed = obtain_bed(scene, cs, opt.quiet, info.bed_source, info.pack_s);
+    std::filesystem::create_directories(opt.out_dir);
+    // the run's start: place the sphere, perturb (run.seed), carve particles out of the sphere
+    std::mt19937_64 rng(cs.seed);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    const double dp = cs.dem.particle_diameter_m;
+    for (dem::SphereBody& s : cs.dem.spheres) {
+      if (cs.place_on_bed) s.position.z = bed_top(bed) + s.radius;
+      if (cs.seed > 0) s.position.x += 0.5 * dp * unit(rng), s.position.y += 0.5 * dp * unit(rng);
+    }
+    dem::ParticleStore particles;
+    particles.reserve(bed.size());
+    for (std::size_t i = 0; i < bed.size(); ++i) {
+      bool inside = false;
+      for (const auto& s : cs.dem.spheres) inside = inside || dem::norm(bed.position[i] - s.position) < s.radius + bed.radius[i];
+      if (inside) {
+        ++info.particles_carved;
+        continue;
+      }
+      dem::V3 v = bed.velocity[i];
+      if (cs.seed > 0) v += 1e-3 * dem::V3{unit(rng), unit(rng), unit(rng)};
+      particles.add(bed.position[i], bed.radius[i], cs.dem.particle_density_kg_m3, v);
+    }
+    bed = {};
+
+    CoupledSimulation sim(cs.config, std::move(particles), cs.dem.spheres);
+    info.solids_volume_start_m3 = sim.particle_volume_m3();
+    io::PvdSeries fields(opt.out_dir, "fields"), iso(opt.out_dir, "void_iso"), parts(opt.out_dir, "particles"),
+        sph(opt.out_dir, "spheres");
+    std::vector<StepRecord> rows;
+    int snapshot = 0;
+    auto write_snapshot = [&](const std::string& label, const StepRecord& last) {
+      const auto t0 = Clock::now();
+      const double t = sim.time_s();
+      if (cs.write_fields) {
+        const auto files = io::write_gas_output(
+            io::GasFieldsView{sim.grid(), sim.gas(), sim.void_fraction(), sim.sphere_fraction(), &sim.particle_fraction(),
+                              sim.beta()},
+            opt.out_dir, label, cs.iso_level);
+        fields.add(t, files.fields);
+        info.fields_pvd = "fields.pvd";
+        if (!files.isosurface.empty()) iso.add(t, files.isosurface), info.iso_pvd = "void_iso.pvd";
+      }
+      if (cs.write_particles) parts.add(t, io::write_particles_vtp(sim.dem(), opt.out_dir, label)), info.particles_pvd = "particles.pvd";
+      if (!sim.dem().spheres().empty()) sph.add(t, io::write_spheres_vtp(sim, last, opt.out_dir, label)), info.spheres_pvd = "spheres.pvd";
+      info.output_s += since(t0);
+    };
+    auto label_of = [](int n) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%04d", n);
+      return std::string(b);
+    };
+    write_snapshot(label_of(snapshot++), StepRecord{});
+    double next_output = cs.output_interval_s > 0 ? cs.output_interval_s : 1e300;
+
+    const double t_end = cs.config.phases.fluidize_s + cs.config.phases.settle_s;
+    const auto start = Clock::now();
+    auto last_print = start - std::chrono::seconds(10);
+    std::vector<double> ramp_u, ramp_dp;
+    while (!sim.done()) {
+      const StepRecord rec = sim.step();
+      if (!sim.trouble().empty()) break;
+      rows.push_back(rec);
+      const ExchangeBalance& ex = sim.exchange();
+      for (int d = 0; d < 3; ++d) {
+        info.max_exchange_N = std::max(info.max_exchange_N, std::abs(ex.gas_gain[d]));
+        info.max_exchange_imbalance_N = std::max(info.max_exchange_imbalance_N, std::abs(ex.gas_gain[d] + ex.solids_gain[d]));
+      }
+      if (sim.time_s() <= cs.config.phases.fluidize_s + 1e-12) {  // the pressure-drop curve
+        ramp_u.push_back(rec.superficial_velocity_m_s);
+        ramp_dp.push_back(rec.inlet_pressure_Pa);
+      }
+      if (sim.time_s() >= next_output - 1e-12) {
+        write_snapshot(label_of(snapshot++), rec);
+        next_output += cs.output_interval_s;
+      }
+      if (!opt.quiet && since(last_print) >= (tty ? 0.5 : 10.0)) {
+        last_print = Clock::now();
+        const double el = since(start), t = sim.time_s();
+        const double eta = t > 0 ? el * (t_end - t) / t : 0.0;
+        char line[256];
+        std::snprintf(line, sizeof line, "t = %.3f / %.3f s (%s)  %.1f gas steps/s  %.3g s wall per s  ETA %.0f s%s",
+                      t, t_end, rec.phase.c_str(), sim.steps() / std::max(el, 1e-9), el / std::max(t, 1e-12), eta,
+                      rec.spheres.empty() ? "" : ("  sphere z/H_i " + std::to_string(rec.spheres[0].position.z / sim.initial_bed_height_m()).substr(0, 5)).c_str());
+        if (tty) std::fprintf(stderr, "\r%-110s", line);
+        else std::fprintf(stderr, "%s\n", line);
+      }
+    }
+    if (!opt.quiet && tty) std::fprintf(stderr, "\n");
+    info.wall_time_s = since(start);
+    const StepRecord last = rows.empty() ? StepRecord{} : rows.back();
+    write_snapshot(sim.trouble().empty() ? "final" : "last_good", last);
+    info.solids_volume_end_m3 = sim.particle_volume_m3();
+    for (std::size_t s = 0; s < sim.dem().spheres().size(); ++s)
+      info.trajectory_files.push_back(io::write_trajectory(rows, s, opt.out_dir));
+    io::write_coupled_history(rows, opt.out_dir);
+    if (cs.config.phases.ramp_to_m_s > 0.0) info.u_mf_m_per_s = minimum_fluidization_velocity(ramp_u, ramp_dp);
+    io::write_file_atomically(opt.out_dir + "/summary.json", io::coupled_summary_json(scene, sim, rows, info));
+
+    outcome.trouble = sim.trouble();
+    outcome.wall_time_s = info.wall_time_s;
+    outcome.simulated_time_s = sim.time_s();
+    outcome.gas_steps = sim.steps();
+    outcome.final_phase = sim.phase();
+    outcome.u_mf_m_per_s = info.u_mf_m_per_s;
+    for (const auto& b : sim.dem().spheres()) outcome.settled_height_over_Hi.push_back(b.position.z / sim.initial_bed_height_m());
+    if (!opt.quiet) {
+      if (!outcome.trouble.empty())
+        std::cerr << "error: " << outcome.trouble << "\n  last good state: " << opt.out_dir << "/fields_last_good.vti, particles_last_good.vtp\n";
+      std::cerr << sim.steps() << " gas steps (" << sim.dem().timings().steps << " DEM steps) to t = " << sim.time_s()
+                << " s in " << info.wall_time_s << " s";
+      for (std::size_t s = 0; s < outcome.settled_height_over_Hi.size(); ++s)
+        std::cerr << "; sphere " << s << " height / H_i = " << outcome.settled_height_over_Hi[s];
+      if (outcome.u_mf_m_per_s > 0) std::cerr << "; u_mf = " << outcome.u_mf_m_per_s << " m/s";
+      std::cerr << "\n  output: " << opt.out_dir << "/summary.json\n";
+    }
+  });
+  return outcome;
+}
+
+}  // namespace fictio::app

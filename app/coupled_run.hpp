@@ -1,0 +1,26 @@
+// `fictio run` of a coupled scene (bed.kind = "particles", coupling.enabled): load or pack the
+// bed, place the sphere, run the phases, write fields, isosurfaces, particles, spheres,
+// trajectories, history.csv and summary.json.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "io/scene.hpp"
+
+namespace fictio::app {
+
+struct CoupledOutcome {
+  std::string trouble;
+  double wall_time_s = 0.0, simulated_time_s = 0.0;
+  long gas_steps = 0;
+  std::vector<double> settled_height_over_Hi;  // per sphere
+  double u_mf_m_per_s = -1.0;
+  std::string final_phase;
+};
+
+bool is_coupled_scene(const io::Scene& scene);
+void check_coupled(const io::Scene& scene);  // resolves the coupled keys (throws SceneError)
+CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& options);
+
+}  // namespace fictio::app

@@ -1,0 +1,157 @@
+// The coupled step: DEM particles and free spheres in a transient gas [FPM.md §2–§7].
+//
+// One gas step of Δt_gas = dem_substeps × Δt_DEM is a tbb::flow::graph built from the modules
+// the scene activates:
+//
+//   [deposit ε_p, U_p (CIC)] ──┐
+//                              ├─► [ε, U_FPM, β_FPM] ─► [SIMPLE outer iterations] ─► [gas → solids forces] ─► [DEM sub-steps] ─► [monitor]
+//   [sphere subdivision]* ─────┘
+//   * only where a sphere exists; it runs beside the deposit.
+//
+// Momentum exchange, exactly conservative: the gas face f receives, from each cell c it borders,
+//   ½ V β_c (U_FPM,c − u_f)                                         [Eq. 9], implicit in u_f
+// so cell c hands the gas β_c Σ_f ½V (U_FPM,c − u_f) over its solved faces f. The solids of c get
+// the opposite, split per unit solids volume with κ_c = β_c W_c / (V (1 − ε_c)), W_c = Σ_f ½V:
+//   particle i:  f_i = Σ_c w_ic V_p r_c κ_c (ũ_c − U_i) − V_p ∇p(x_i)          [Eq. 25]
+//   sphere j:    F_j = Σ_c ε_sj,c ε_fic V κ_c (ũ_c − U_sj,c) − ε_fic ε_sj,c V ∇p_c   [Eq. 28]
+// (w_ic: cloud-in-cell weights, r_c: the share of ε_p kept after clipping, ũ_c: mean gas
+// velocity over the solved faces). Σ_i w_ic V_p r_c = ε_p V and Eq. 15 make the two sums equal,
+// so the momentum the gas gains equals the momentum the solids lose, to round-off.
+// The forces are held over the DEM sub-steps (explicit coupling; the particle relaxation time
+// m_p (1 − ε) / (β V_p) ≈ 0.6 s in the §8.3 bed is far longer than Δt_gas).
+#pragma once
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/dem/dem_solver.hpp"
+#include "core/drag/drag_law.hpp"
+#include "core/fpm/fpm.hpp"
+#include "core/fractions/particle_deposit.hpp"
+#include "core/fractions/sphere_fraction.hpp"
+#include "core/gas/simple.hpp"
+#include "core/grid/grid.hpp"
+
+namespace fictio {
+
+// Phases of a run [§8.3]: fluidize at u0 (or ramp u0 linearly to ramp_to over the phase), then
+// stop the gas (inflow 0) and let everything settle.
+struct PhaseConfig {
+  double fluidize_s = 3.0;
+  double ramp_to_m_s = 0.0;       // > 0: u0 ramps from gas.superficial_velocity to this
+  double settle_s = 1.0;          // cap of the settling phase (0: no settling phase)
+  double settle_ke_per_particle_J = 1e-9;  // settled when KE / N falls below this
+  double settle_min_s = 0.1;      // settle at least this long after the gas stops
+};
+
+struct CoupledConfig {
+  Grid grid;
+  GasParameters gas;               // transient; gas.dt_s is set to dem_substeps × dem.dt_s
+  std::string drag_law = "ergun-wen-yu";
+  FpmParameters fpm;
+  int subdivisions = 10;
+  dem::DemParameters dem;
+  int dem_substeps = 1;            // DEM steps per gas step (time.dem_substeps)
+  int outer_iterations = 8;        // SIMPLE iterations per gas step (cap)
+  double tolerance = 1e-4;         // continuity residual that ends the outer iterations
+  double max_particle_fraction = 0.64;  // ε_p ≤ this × (1 − α_s): the deposit's cap in sphere cells
+  double velocity_limit_m_s = 50.0;     // |u| or |U_p| above this is numerical trouble
+  PhaseConfig phases;
+};
+
+// What one gas step did (the trajectory and history rows).
+struct SphereState {
+  dem::V3 position, velocity, omega;
+  dem::V3 fluid_force, fluid_torque;  // [Eqs. 27–28] of this gas step
+  dem::V3 contact_force;              // mean over the DEM sub-steps
+  double weight_N = 0.0;              // |m_s g|
+};
+struct StepRecord {
+  long step = 0;
+  double time_s = 0.0;
+  std::string phase;
+  double superficial_velocity_m_s = 0.0;
+  double inlet_pressure_Pa = 0.0;  // mean pressure of the bottom cell layer (bed Δp, outlet p = 0)
+  double continuity_residual = 0.0;
+  int outer_iterations = 0;
+  double kinetic_energy_J = 0.0;
+  double min_void_fraction = 1.0;
+  std::vector<SphereState> spheres;
+};
+
+// Momentum balance of the last exchange [N]: what the gas equations received, what the
+// solids were given.
+struct ExchangeBalance {
+  dem::V3 gas_gain, solids_gain;  // drag parts (pressure-gradient terms excluded)
+};
+
+struct CoupledTimings {  // wall seconds per graph node
+  double deposit = 0.0, subdivision = 0.0, fractions = 0.0, gas = 0.0, forces = 0.0, dem = 0.0,
+         monitor = 0.0;
+};
+
+class CoupledSimulation {
+ public:
+  CoupledSimulation(CoupledConfig config, dem::ParticleStore particles,
+                    std::vector<dem::SphereBody> spheres);
+  ~CoupledSimulation();
+
+  // One gas step (the graph once); returns its record. Sets trouble() instead of advancing the
+  // solids when the gas or the particles went bad.
+  StepRecord step();
+  // The phase at the current time and its inflow; "done" once the settling phase ended.
+  std::string phase() const;
+  bool done() const { return phase() == "done"; }
+
+  const std::string& trouble() const { return trouble_; }
+  double time_s() const { return time_s_; }
+  long steps() const { return steps_; }
+  double initial_bed_height_m() const { return initial_bed_height_m_; }
+  double particle_volume_m3() const;  // Σ V_p (solids mass / ρ_p is constant)
+
+  const CoupledConfig& config() const { return config_; }
+  const Grid& grid() const { return config_.grid; }
+  const GasSolver& gas() const { return *gas_; }
+  const dem::DemSolver& dem() const { return *dem_; }
+  const Field& void_fraction() const { return void_fraction_; }
+  const Field& sphere_fraction() const { return sphere_fraction_; }
+  const Field& particle_fraction() const { return particle_fraction_; }
+  const Field& beta() const { return beta_; }
+  const SolidVelocityField& solid_velocity() const { return solid_; }
+  const ExchangeBalance& exchange() const { return exchange_; }
+  const CoupledTimings& timings() const { return timings_; }
+  std::vector<std::string> modules() const;  // graph nodes, in order
+
+ private:
+  struct Graph;
+  void deposit();
+  void subdivide();
+  void fractions();
+  void gas_step();
+  void forces();
+  void dem_substeps();
+  void monitor();
+  double inflow_now() const;
+
+  CoupledConfig config_;
+  DragLaw drag_law_;
+  std::unique_ptr<GasSolver> gas_;
+  std::unique_ptr<dem::DemSolver> dem_;
+  std::unique_ptr<Graph> graph_;
+  Field particle_fraction_, particle_fraction_raw_, sphere_fraction_, void_fraction_, beta_;
+  std::array<Field, 3> particle_velocity_;
+  SolidVelocityField solid_;
+  std::vector<SphereCells> sphere_cells_;
+  DepositWork deposit_work_;
+  ExchangeBalance exchange_;
+  CoupledTimings timings_;
+  StepRecord record_;
+  std::vector<dem::V3> contact_sum_;  // per sphere, over the sub-steps
+  std::string trouble_;
+  double time_s_ = 0.0, initial_bed_height_m_ = 0.0, settle_start_s_ = -1.0;
+  long steps_ = 0;
+  bool settled_ = false;
+};
+
+}  // namespace fictio

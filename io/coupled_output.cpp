@@ -1,0 +1,228 @@
+#include "io/coupled_output.hpp"
+
+#include <vtkCellArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkIdTypeArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyLine.h>
+#include <vtkXMLPolyDataWriter.h>
+
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/dem/dem_summary.hpp"
+#include "io/json.hpp"
+#include "io/vtk_writer.hpp"
+
+namespace fictio::io {
+
+namespace {
+vtkNew<vtkDoubleArray> vector_array(const char* name, vtkIdType n) {
+  vtkNew<vtkDoubleArray> a;
+  a->SetName(name);
+  a->SetNumberOfComponents(3);
+  a->SetNumberOfTuples(n);
+  return a;
+}
+void write_poly(vtkPolyData* poly, const std::string& path) {
+  const std::string tmp = path + ".tmp.vtp";
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  writer->SetFileName(tmp.c_str());
+  writer->SetInputData(poly);
+  writer->SetDataModeToBinary();
+  writer->SetCompressorTypeToZLib();
+  if (writer->Write() != 1) throw std::runtime_error("cannot write " + path);
+  std::filesystem::rename(tmp, path);
+}
+std::string json_v3(const dem::V3& v) { return json_vec(v.array()); }
+}  // namespace
+
+std::string write_spheres_vtp(const CoupledSimulation& sim, const StepRecord& last, const std::string& dir,
+                              const std::string& label) {
+  const auto& spheres = sim.dem().spheres();
+  const vtkIdType n = vtkIdType(spheres.size());
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(n);
+  vtkNew<vtkDoubleArray> radius, diameter;
+  radius->SetName("radius");
+  diameter->SetName("diameter");
+  radius->SetNumberOfTuples(n);
+  diameter->SetNumberOfTuples(n);
+  auto velocity = vector_array("velocity", n), omega = vector_array("angular_velocity", n);
+  auto fluid = vector_array("fluid_force", n), contact = vector_array("contact_force", n);
+  vtkNew<vtkCellArray> verts;
+  for (vtkIdType s = 0; s < n; ++s) {
+    const auto& b = spheres[std::size_t(s)];
+    points->SetPoint(s, b.position.x, b.position.y, b.position.z);
+    radius->SetValue(s, b.radius);
+    diameter->SetValue(s, 2.0 * b.radius);
+    velocity->SetTuple3(s, b.velocity.x, b.velocity.y, b.velocity.z);
+    omega->SetTuple3(s, b.omega.x, b.omega.y, b.omega.z);
+    const bool have = std::size_t(s) < last.spheres.size();
+    const dem::V3 f = have ? last.spheres[std::size_t(s)].fluid_force : dem::V3{};
+    const dem::V3 c = have ? last.spheres[std::size_t(s)].contact_force : dem::V3{};
+    fluid->SetTuple3(s, f.x, f.y, f.z);
+    contact->SetTuple3(s, c.x, c.y, c.z);
+    verts->InsertNextCell(1);
+    verts->InsertCellPoint(s);
+  }
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(points);
+  poly->SetVerts(verts);
+  for (vtkDataArray* a : {static_cast<vtkDataArray*>(radius), static_cast<vtkDataArray*>(diameter),
+                          static_cast<vtkDataArray*>(velocity), static_cast<vtkDataArray*>(omega),
+                          static_cast<vtkDataArray*>(fluid), static_cast<vtkDataArray*>(contact)})
+    poly->GetPointData()->AddArray(a);
+  const std::string name = "spheres_" + label + ".vtp";
+  write_poly(poly, dir + "/" + name);
+  return name;
+}
+
+std::string write_trajectory(const std::vector<StepRecord>& rows, std::size_t sphere, const std::string& dir) {
+  const std::string stem = "trajectory_sphere" + std::to_string(sphere);
+  std::ostringstream csv;
+  csv.precision(9);
+  csv << "t_s,phase,x_m,y_m,z_m,vx_m_per_s,vy_m_per_s,vz_m_per_s,wx_rad_per_s,wy_rad_per_s,wz_rad_per_s,"
+         "fluid_fx_N,fluid_fy_N,fluid_fz_N,contact_fx_N,contact_fy_N,contact_fz_N,weight_N\n";
+  std::vector<const StepRecord*> used;
+  for (const StepRecord& r : rows) {
+    if (sphere >= r.spheres.size()) continue;
+    const SphereState& s = r.spheres[sphere];
+    csv << r.time_s << "," << r.phase << "," << s.position.x << "," << s.position.y << "," << s.position.z << ","
+        << s.velocity.x << "," << s.velocity.y << "," << s.velocity.z << "," << s.omega.x << "," << s.omega.y << ","
+        << s.omega.z << "," << s.fluid_force.x << "," << s.fluid_force.y << "," << s.fluid_force.z << ","
+        << s.contact_force.x << "," << s.contact_force.y << "," << s.contact_force.z << "," << s.weight_N << "\n";
+    used.push_back(&r);
+  }
+  write_file_atomically(dir + "/" + stem + ".csv", csv.str());
+
+  // polyline through the centres
+  const vtkIdType n = vtkIdType(used.size());
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(n);
+  vtkNew<vtkDoubleArray> time;
+  time->SetName("time");
+  time->SetNumberOfTuples(n);
+  auto velocity = vector_array("velocity", n), fluid = vector_array("fluid_force", n),
+       contact = vector_array("contact_force", n);
+  vtkNew<vtkCellArray> lines;
+  lines->InsertNextCell(n);
+  for (vtkIdType m = 0; m < n; ++m) {
+    const StepRecord& r = *used[std::size_t(m)];
+    const SphereState& s = r.spheres[sphere];
+    points->SetPoint(m, s.position.x, s.position.y, s.position.z);
+    time->SetValue(m, r.time_s);
+    velocity->SetTuple3(m, s.velocity.x, s.velocity.y, s.velocity.z);
+    fluid->SetTuple3(m, s.fluid_force.x, s.fluid_force.y, s.fluid_force.z);
+    contact->SetTuple3(m, s.contact_force.x, s.contact_force.y, s.contact_force.z);
+    lines->InsertCellPoint(m);
+  }
+  vtkNew<vtkPolyData> poly;
+  poly->SetPoints(points);
+  if (n > 0) poly->SetLines(lines);
+  poly->GetPointData()->AddArray(time);
+  poly->GetPointData()->AddArray(velocity);
+  poly->GetPointData()->AddArray(fluid);
+  poly->GetPointData()->AddArray(contact);
+  write_poly(poly, dir + "/" + stem + ".vtp");
+  return stem + ".csv";
+}
+
+void write_coupled_history(const std::vector<StepRecord>& rows, const std::string& dir) {
+  std::ostringstream csv;
+  csv.precision(9);
+  csv << "step,t_s,phase,superficial_velocity_m_per_s,inlet_pressure_Pa,kinetic_energy_J,min_void_fraction,"
+         "continuity_residual,outer_iterations\n";
+  for (const StepRecord& r : rows)
+    csv << r.step << "," << r.time_s << "," << r.phase << "," << r.superficial_velocity_m_s << ","
+        << r.inlet_pressure_Pa << "," << r.kinetic_energy_J << "," << r.min_void_fraction << ","
+        << r.continuity_residual << "," << r.outer_iterations << "\n";
+  write_file_atomically(dir + "/history.csv", csv.str());
+}
+
+std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& sim,
+                                 const std::vector<StepRecord>& rows, const CoupledRunInfo& info) {
+  const CoupledTimings& t = sim.timings();
+  const auto& dt = sim.dem().timings();
+  const double coupling = t.deposit + t.subdivision + t.fractions + t.forces + t.monitor;
+  const double simulated = sim.time_s();
+  std::ostringstream o;
+  o << "{\n";
+  o << "  \"scene\": " << json_string(info.scene_path) << ",\n";
+  o << "  \"command\": \"run\",\n";
+  o << "  \"coupled\": true,\n";
+  o << "  \"threads\": " << info.threads << ",\n";
+  o << "  \"gas_steps\": " << sim.steps() << ",\n";
+  o << "  \"dem_steps\": " << dt.steps << ",\n";
+  o << "  \"simulated_time_s\": " << json_number(simulated) << ",\n";
+  o << "  \"final_phase\": " << json_string(sim.phase()) << ",\n";
+  o << "  \"wall_time_s\": " << json_number(info.wall_time_s) << ",\n";
+  o << "  \"wall_s_per_simulated_s\": " << json_number(simulated > 0 ? info.wall_time_s / simulated : 0.0) << ",\n";
+  o << "  \"trouble\": " << (sim.trouble().empty() ? "null" : json_string(sim.trouble())) << ",\n";
+  o << "  \"particles\": " << sim.dem().particles().size() << ",\n";
+  o << "  \"particles_carved_for_spheres\": " << info.particles_carved << ",\n";
+  o << "  \"bed_source\": " << json_string(info.bed_source) << ",\n";
+  o << "  \"initial_bed_height_m\": " << json_number(sim.initial_bed_height_m()) << ",\n";
+  o << "  \"solids_volume_m3\": {\"start\": " << json_number(info.solids_volume_start_m3)
+    << ", \"end\": " << json_number(info.solids_volume_end_m3) << "},\n";
+  o << "  \"momentum_exchange\": {\"max_abs_N\": " << json_number(info.max_exchange_N)
+    << ", \"max_imbalance_N\": " << json_number(info.max_exchange_imbalance_N) << "},\n";
+  o << "  \"kinetic_energy_J\": " << json_number(rows.empty() ? 0.0 : rows.back().kinetic_energy_J) << ",\n";
+  if (info.u_mf_m_per_s >= 0.0) o << "  \"u_mf_m_per_s\": " << json_number(info.u_mf_m_per_s) << ",\n";
+  o << "  \"spheres\": [";
+  const auto& spheres = sim.dem().spheres();
+  for (std::size_t s = 0; s < spheres.size(); ++s) {
+    const auto& b = spheres[s];
+    o << (s ? ", " : "") << "{\n    \"diameter_m\": " << json_number(2 * b.radius)
+      << ", \"density_kg_m3\": " << json_number(b.mass / (4.0 / 3.0 * 3.14159265358979323846 * b.radius * b.radius * b.radius))
+      << ",\n    \"settled_height_over_Hi\": " << json_number(b.position.z / sim.initial_bed_height_m())
+      << ",\n    \"final_position_m\": " << json_v3(b.position)
+      << ",\n    \"final_velocity_m_per_s\": " << json_v3(b.velocity)
+      << ",\n    \"trajectory_file\": " << json_string(s < info.trajectory_files.size() ? info.trajectory_files[s] : "")
+      << "\n  }";
+  }
+  o << "],\n";
+  o << "  \"timings_s\": {\"dem\": " << json_number(t.dem) << ", \"dem_contact_search\": " << json_number(dt.contact_search)
+    << ", \"dem_contact_forces\": " << json_number(dt.contact_forces) << ", \"dem_integration\": " << json_number(dt.integration)
+    << ", \"gas\": " << json_number(t.gas) << ", \"coupling\": " << json_number(coupling)
+    << ", \"deposit\": " << json_number(t.deposit) << ", \"subdivision\": " << json_number(t.subdivision)
+    << ", \"fractions_beta\": " << json_number(t.fractions) << ", \"forces\": " << json_number(t.forces)
+    << ", \"monitor\": " << json_number(t.monitor) << ", \"output\": " << json_number(info.output_s)
+    << ", \"pack\": " << json_number(info.pack_s) << "},\n";
+  o << "  \"graph\": [";
+  const auto mods = sim.modules();
+  for (std::size_t m = 0; m < mods.size(); ++m) o << (m ? ", " : "") << json_string(mods[m]);
+  o << "],\n";
+  o << "  \"peak_memory_bytes\": " << peak_memory_bytes() << ",\n";
+  o << "  \"fields_pvd\": " << json_string(info.fields_pvd) << ",\n";
+  o << "  \"void_iso_pvd\": " << json_string(info.iso_pvd) << ",\n";
+  o << "  \"particles_pvd\": " << json_string(info.particles_pvd) << ",\n";
+  o << "  \"spheres_pvd\": " << json_string(info.spheres_pvd) << ",\n";
+  o << "  \"parameters\": {\n";
+  std::size_t m = 0;
+  const auto keys = scene_keys();
+  for (const auto& k : keys) {
+    const SceneValue& v = scene.entries.at(k.key).value;
+    std::string js = std::visit(
+        [](const auto& x) -> std::string {
+          using T = std::decay_t<decltype(x)>;
+          if constexpr (std::is_same_v<T, bool>) return x ? "true" : "false";
+          else if constexpr (std::is_same_v<T, std::string>) return json_string(x);
+          else if constexpr (std::is_same_v<T, Vec3>) return json_vec(x);
+          else if constexpr (std::is_same_v<T, double>) return json_number(x);
+          else return std::to_string(x);
+        },
+        v);
+    o << "    " << json_string(k.key) << ": " << js << (++m < keys.size() ? ",\n" : "\n");
+  }
+  o << "  }\n}\n";
+  return o.str();
+}
+
+}  // namespace fictio::io

@@ -1,0 +1,40 @@
+// Output of a coupled run: spheres (.vtp points with their loads), the sphere trajectory as CSV
+// and as a .vtp polyline, history.csv and summary.json. VTK XML in inline binary (ParaView 5.11
+// on Debian 12 cannot read appended data).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "core/step/coupled.hpp"
+#include "io/scene.hpp"
+
+namespace fictio::io {
+
+// DIR/spheres_<label>.vtp: one vertex per sphere with radius, diameter, velocity,
+// angular_velocity, fluid_force, contact_force; returns the file name.
+std::string write_spheres_vtp(const CoupledSimulation& sim, const StepRecord& last, const std::string& dir,
+                              const std::string& label);
+
+// DIR/trajectory_sphere<j>.csv and .vtp (polyline through the centres, point arrays time,
+// velocity, fluid_force, contact_force). Returns the CSV name.
+std::string write_trajectory(const std::vector<StepRecord>& rows, std::size_t sphere, const std::string& dir);
+
+// DIR/history.csv: one row per gas step (time, phase, u0, inlet pressure, KE, residual, ...).
+void write_coupled_history(const std::vector<StepRecord>& rows, const std::string& dir);
+
+struct CoupledRunInfo {
+  std::string scene_path, fields_pvd, particles_pvd, spheres_pvd, iso_pvd;
+  int threads = 1;
+  double wall_time_s = 0.0, output_s = 0.0, pack_s = 0.0;
+  double solids_volume_start_m3 = 0.0, solids_volume_end_m3 = 0.0;
+  double max_exchange_imbalance_N = 0.0, max_exchange_N = 0.0;
+  double u_mf_m_per_s = -1.0;  // < 0: not measured
+  std::vector<std::string> trajectory_files;
+  std::string bed_source;      // file loaded or "rained and packed"
+  std::size_t particles_carved = 0;
+};
+
+std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& sim,
+                                 const std::vector<StepRecord>& rows, const CoupledRunInfo& info);
+
+}  // namespace fictio::io
