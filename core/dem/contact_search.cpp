@@ -173,6 +173,9 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
   });
   fresh.layer_start.resize(n_[2] + 1);
   for (int k = 0; k <= n_[2]; ++k) fresh.layer_start[k] = cell_start_[std::size_t(k) * nxy];
+  fresh.rows_per_layer = n_[1];
+  fresh.row_start.resize(std::size_t(n_[1]) * n_[2] + 1);
+  for (std::size_t r = 0; r < fresh.row_start.size(); ++r) fresh.row_start[r] = cell_start_[r * n_[0]];
 
   // 6. carry the tangential histories over (old list is in the old numbering)
   if (list.offset.size() == N + 1 && N > 0) {

@@ -32,9 +32,11 @@ struct NeighbourList {
   std::vector<std::uint32_t> other;   // particle index, kSphereTag + s or kWallTag + w
   std::vector<F3> history;            // tangential spring ξ per entry [m]
   std::vector<std::uint32_t> layer_start;  // particle range of each z-layer of cells, n_z + 1
+  std::vector<std::uint32_t> row_start;    // particle range of each row (y, z) of cells, n_y n_z + 1
+  int rows_per_layer = 1;                  // n_y
   std::size_t bytes() const {
     return offset.capacity() * 4 + other.capacity() * 4 + history.capacity() * sizeof(F3) +
-           layer_start.capacity() * 4;
+           layer_start.capacity() * 4 + row_start.capacity() * 4;
   }
 };
 

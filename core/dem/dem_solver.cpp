@@ -271,17 +271,35 @@ void DemSolver::contact_forces() {
   const ContactLaw& lps = params_.laws(BodyKind::Particle, BodyKind::Sphere);
   const std::size_t S = spheres_.size();
   const int layers = int(list_.layer_start.size()) - 1;
-  sphere_acc_.assign(std::size_t(std::max(layers, 0)) * S * 2, V3{});
+  const int ny = list_.rows_per_layer;
+  // Blocks: z-layer k × a strip of rows [y0, y1) of cells, one contiguous index range. A pair
+  // owned in cell (x, y, k) reaches cells (·, y−1…y+1, k…k+1) only (half stencil), so block
+  // (k, m) writes layers k, k+1 and rows [y0 − 1, y1]. With strips at least 2 rows wide, blocks
+  // of equal (k mod 2, m mod 2) never write the same particle: four phases (z periodic with an
+  // odd layer count: the last layer runs alone; y periodic: an even number of strips).
+  int strips = 1;
+  if (ny >= 4) {
+    strips = std::clamp(ny / 5, 2, ny / 2);  // about 8 strips of 5 rows in the §8.3 box
+    if (dm.periodic[1] && strips % 2 == 1) --strips;
+  }
+  const auto strip_row = [&](int m) { return int((long(ny) * m) / strips); };  // widths ≥ 2
+  const int nblocks = std::max(layers, 0) * strips;
+  sphere_acc_.assign(std::size_t(nblocks) * S * 2, V3{});
 
   Kernel kern{p_.position.data(), p_.velocity.data(), p_.omega.data(), p_.force.data(), p_.torque.data(),
               p_.radius.data(), p_.inv_mass.data(), list_.offset.data(), list_.other.data(),
               list_.history.data(), &dm, &lpp, &lps, &params_.walls, spheres_.data(), dt,
               uniform_inv_mass_ > 0.0 ? lpp.damping(1.0 / (uniform_inv_mass_ + uniform_inv_mass_)) : 0.0};
   if (lpp.damping_factor == 0.0) kern.gamma_pp = 0.0;
-  auto layer_task = [&](int k) {
-    V3* acc = S ? &sphere_acc_[std::size_t(k) * S * 2] : nullptr;
-    const std::uint32_t i0 = list_.layer_start[k], i1 = list_.layer_start[k + 1];
-    const bool uniform = uniform_inv_mass_ > 0.0;
+  const bool uniform = uniform_inv_mass_ > 0.0;
+  auto block_range = [&](int blk) {
+    const int k = blk / strips, m = blk % strips;
+    return std::pair<std::uint32_t, std::uint32_t>{list_.row_start[std::size_t(k) * ny + strip_row(m)],
+                                                   list_.row_start[std::size_t(k) * ny + strip_row(m + 1)]};
+  };
+  auto block_task = [&](int blk) {
+    V3* acc = S ? &sphere_acc_[std::size_t(blk) * S * 2] : nullptr;
+    const auto [i0, i1] = block_range(blk);
     if (periodic) {
       if (uniform) kern.run<true, true>(i0, i1, acc);
       else kern.run<true, false>(i0, i1, acc);
@@ -291,25 +309,28 @@ void DemSolver::contact_forces() {
     }
   };
 
-  // phases of layers: writes of layer k reach k and k+1 only
   const bool odd_periodic = dm.periodic[2] && layers > 1 && layers % 2 == 1;
-  const int phases = odd_periodic ? 3 : 2;
-  for (int ph = 0; ph < phases; ++ph) {
-    std::vector<int> ks;  // the non-empty layers of this phase (a bed fills few of the box's)
-    for (int k = 0; k < layers; ++k) {
-      const bool last_alone = odd_periodic && k == layers - 1;
-      const bool empty = list_.layer_start[k] == list_.layer_start[k + 1];
-      if (!empty && ((ph == 2 && last_alone) || (ph < 2 && !last_alone && k % 2 == ph))) ks.push_back(k);
+  const int zphases = odd_periodic ? 3 : 2;
+  for (int zp = 0; zp < zphases; ++zp)
+    for (int yp = 0; yp < std::min(strips, 2); ++yp) {
+      std::vector<int> blocks;  // the non-empty blocks of this phase (a bed fills few layers)
+      for (int k = 0; k < layers; ++k) {
+        const bool last_alone = odd_periodic && k == layers - 1;
+        if (!((zp == 2 && last_alone) || (zp < 2 && !last_alone && k % 2 == zp))) continue;
+        for (int m = yp; m < strips; m += 2) {
+          const auto [i0, i1] = block_range(k * strips + m);
+          if (i0 != i1) blocks.push_back(k * strips + m);
+        }
+      }
+      // one task per block (simple_partitioner): balanced by work stealing
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks.size(), 1), [&](const auto& r) {
+        for (std::size_t q = r.begin(); q < r.end(); ++q) block_task(blocks[q]);
+      }, tbb::simple_partitioner());
     }
-    // one task per layer (simple_partitioner): balanced by work stealing, not by index halves
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ks.size(), 1), [&](const auto& r) {
-      for (std::size_t q = r.begin(); q < r.end(); ++q) layer_task(ks[q]);
-    }, tbb::simple_partitioner());
-  }
-  for (int k = 0; k < layers; ++k)
+  for (int blk = 0; blk < nblocks; ++blk)
     for (std::size_t s = 0; s < S; ++s) {
-      spheres_[s].force += sphere_acc_[(std::size_t(k) * S + s) * 2];
-      spheres_[s].torque += sphere_acc_[(std::size_t(k) * S + s) * 2 + 1];
+      spheres_[s].force += sphere_acc_[(std::size_t(blk) * S + s) * 2];
+      spheres_[s].torque += sphere_acc_[(std::size_t(blk) * S + s) * 2 + 1];
     }
 
   // sphere–sphere and sphere–wall (few bodies: serial, dense history tables)
