@@ -75,8 +75,8 @@ struct ContactForce {
 };
 
 // The law above with the normal damping γ given (the kernels hoist it when every particle has
-// the same mass); updates the history ξ in place. Valid for δ > 0, |n| = 1. Branch-free: the
-// rotation and the sliding cap are selects; the sliding test k_t|ξ| > μ|F_n| is done on squares
+// the same mass); updates the history ξ in place. Valid for δ > 0, |n| = 1. The
+// rotation is a select; the sliding test k_t|ξ| > μ|F_n| is done on squares
 // (the same test up to rounding; no square root while the contact sticks).
 inline ContactForce linear_contact_g(const ContactLaw& p, double gamma, const V3& n, double overlap,
                                      const V3& vr, double dt, F3& history) {
@@ -91,10 +91,14 @@ inline ContactForce linear_contact_g(const ContactLaw& p, double gamma, const V3
   xi += dt * vt;
   const double fmax = p.friction * std::abs(fn), q2 = norm2(xi);
   const bool slide = p.kt * p.kt * q2 > fmax * fmax;  // sliding: spring capped at μ|F_n|
-  const double s = slide ? fmax / (p.kt * std::sqrt(q2)) : 1.0;
-  xi *= s;
-  const double gt = slide ? 0.0 : gamma;  // no tangential damping while sliding
-  const V3 ft = -p.kt * xi - gt * vt;
+  V3 ft;
+  if (slide) {  // a branch, not a select: sticking is the common case in a dense bed, and the
+                // predicted branch lets the next contact start before this one's sqrt and divide
+    xi *= fmax / (p.kt * std::sqrt(q2));
+    ft = -p.kt * xi;
+  } else {
+    ft = -p.kt * xi - gamma * vt;
+  }
   history = F3::of(xi);
   return {fn, ft};
 }
