@@ -74,20 +74,25 @@ struct ContactForce {
   V3 ft;      // tangential force on body i
 };
 
+// The history rotated into the plane normal to a (any length, |a|² = a2 > 0), magnitude kept:
+// ξ ← |ξ| unit(ξ − (ξ·a) a / |a|²). Given the separation d itself (not n = d/|d|), it needs no
+// square root of |d|², so it runs beside the normal's sqrt and divide instead of after them.
+inline V3 rotate_history(const V3& xi, const V3& a, double a2) {
+  const double xi2 = norm2(xi);
+  const V3 r = xi - (dot(xi, a) / a2) * a;
+  const double r2 = norm2(r);
+  return std::sqrt(r2 > 0.0 ? xi2 / r2 : 1.0) * r;
+}
+
 // The law above with the normal damping γ given (the kernels hoist it when every particle has
-// the same mass); updates the history ξ in place. Valid for δ > 0, |n| = 1. The
-// rotation is a select; the sliding test k_t|ξ| > μ|F_n| is done on squares
-// (the same test up to rounding; no square root while the contact sticks).
-inline ContactForce linear_contact_g(const ContactLaw& p, double gamma, const V3& n, double overlap,
-                                     const V3& vr, double dt, F3& history) {
+// the same mass) and the history already rotated (xi); writes the new history. Valid for δ > 0,
+// |n| = 1. The sliding test k_t|ξ| > μ|F_n| is done on squares (the same test up to rounding;
+// no square root while the contact sticks).
+inline ContactForce linear_contact_rotated(const ContactLaw& p, double gamma, const V3& n, double overlap,
+                                           const V3& vr, double dt, V3 xi, F3& history) {
   const double vn = dot(vr, n);
   const V3 vt = vr - vn * n;
   const double fn = p.kn * overlap - gamma * vn;
-  V3 xi = history.v();
-  const double xi2 = norm2(xi);
-  xi -= dot(xi, n) * n;  // rotate into the contact plane, keep the magnitude
-  const double r2 = norm2(xi);
-  xi *= std::sqrt(r2 > 0.0 ? xi2 / r2 : 1.0);
   xi += dt * vt;
   const double fmax = p.friction * std::abs(fn), q2 = norm2(xi);
   const bool slide = p.kt * p.kt * q2 > fmax * fmax;  // sliding: spring capped at μ|F_n|
@@ -101,6 +106,12 @@ inline ContactForce linear_contact_g(const ContactLaw& p, double gamma, const V3
   }
   history = F3::of(xi);
   return {fn, ft};
+}
+
+// The same with the history rotated here (by n).
+inline ContactForce linear_contact_g(const ContactLaw& p, double gamma, const V3& n, double overlap,
+                                     const V3& vr, double dt, F3& history) {
+  return linear_contact_rotated(p, gamma, n, overlap, vr, dt, rotate_history(history.v(), n, 1.0), history);
 }
 
 // The law above; updates the history ξ in place. Valid for δ > 0, |n| = 1, m_eff > 0.

@@ -85,11 +85,12 @@ struct Kernel {
             if (inv_m == 0.0) continue;
             gamma = law.damping_factor == 0.0 ? 0.0 : law.damping(1.0 / inv_m);
           }
+          const V3 xi = rotate_history(history[ee].v(), sep[q], dist2[q]);  // beside the sqrt below
           const double rj = rad[j], dist = std::sqrt(dist2[q]), delta = ri + rj - dist;
           const V3 n = (1.0 / dist) * sep[q];
           const double ai = ri - 0.5 * delta, aj = rj - 0.5 * delta;
           const V3 vr = vi - v[j] - cross(ai * wi + aj * w[j], n);
-          const ContactForce c = linear_contact_g(law, gamma, n, delta, vr, dt, history[ee]);
+          const ContactForce c = linear_contact_rotated(law, gamma, n, delta, vr, dt, xi, history[ee]);
           const V3 F = c.fn * n + c.ft;
           const V3 nxft = cross(n, c.ft);
           fi += F;
