@@ -56,4 +56,5 @@ add_library(fictio_coupled_io STATIC io/coupled_scene.cpp io/coupled_output.cpp)
 target_link_libraries(fictio_coupled_io PUBLIC fictio_coupled fictio_dem_io fictio_io
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_sources(fictio PRIVATE app/coupled_run.cpp)
+target_compile_definitions(fictio PRIVATE FICTIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(fictio PRIVATE fictio_coupled_io)

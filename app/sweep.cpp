@@ -9,7 +9,12 @@
 #include <sstream>
 #include <thread>
 
+#include <cmath>
+#include <cstdlib>
+#include <map>
+
 #include "app/commands.hpp"
+#include "app/coupled_run.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace fictio::app {
@@ -40,11 +45,68 @@ struct Member {
   io::Scene scene;
   std::string dir;
   RunResult result;
+  CoupledOutcome coupled;
   int threads = 1;
+  long long seed = 0;
 };
 
 std::string csv_escape(const std::string& s) {
   return s.find(',') == std::string::npos ? s : "\"" + s + "\"";
+}
+
+// Coupled sweeps: sweep.csv (one row per run) and series.csv (mean and sample standard
+// deviation of the settled height / H_i per combination of varied values), then the plots.
+int write_coupled_sweep(const SweepOptions& o, const std::vector<Axis>& axes, const std::vector<Member>& members) {
+  constexpr double kPaperBedDensity = 1530.0;  // ρ_b of FPM.md §8.3, the paper's ratio labels
+  std::ostringstream csv;
+  csv.precision(10);
+  csv << "member,repeat,seed";
+  for (const auto& a : axes) csv << "," << a.key;
+  csv << ",settled_height_over_Hi,final_phase,simulated_time_s,gas_steps,wall_time_s,threads,trouble\n";
+  std::map<std::vector<std::string>, std::vector<double>> groups;
+  std::vector<std::vector<std::string>> order;
+  int failures = 0;
+  for (const auto& m : members) {
+    const CoupledOutcome& r = m.coupled;
+    const double h = r.settled_height_over_Hi.empty() ? NAN : r.settled_height_over_Hi[0];
+    csv << std::filesystem::path(m.dir).filename().string() << "," << m.repeat << "," << m.seed;
+    for (const auto& v : m.values) csv << "," << csv_escape(v);
+    csv << "," << h << "," << r.final_phase << "," << r.simulated_time_s << "," << r.gas_steps << "," << r.wall_time_s
+        << "," << m.threads << "," << csv_escape(r.trouble) << "\n";
+    if (!groups.count(m.values)) order.push_back(m.values);
+    auto& g = groups[m.values];
+    if (r.trouble.empty() && std::isfinite(h)) g.push_back(h);
+    failures += !r.trouble.empty();
+  }
+  io::write_file_atomically(o.out_dir + "/sweep.csv", csv.str());
+  std::ostringstream series;
+  series.precision(6);
+  for (const auto& a : axes) series << a.key << ",";
+  const bool density = axes.size() == 1 && axes[0].key == "sphere.density";
+  if (density) series << "rho_s_over_rho_b,";
+  series << "runs,settled_height_over_Hi_mean,settled_height_over_Hi_std,settled_height_over_Hi_min,settled_height_over_Hi_max\n";
+  for (const auto& values : order) {
+    const auto& g = groups[values];
+    double mean = 0.0, var = 0.0, lo = NAN, hi = NAN;
+    for (double x : g) mean += x / double(g.size());
+    for (double x : g) var += (x - mean) * (x - mean);
+    const double sd = g.size() > 1 ? std::sqrt(var / double(g.size() - 1)) : 0.0;
+    if (!g.empty()) lo = *std::min_element(g.begin(), g.end()), hi = *std::max_element(g.begin(), g.end());
+    for (const auto& v : values) series << csv_escape(v) << ",";
+    if (density) series << std::stod(values[0]) / kPaperBedDensity << ",";
+    series << g.size() << "," << (g.empty() ? NAN : mean) << "," << sd << "," << lo << "," << hi << "\n";
+  }
+  io::write_file_atomically(o.out_dir + "/series.csv", series.str());
+  if (!o.quiet) std::cerr << "sweep.csv, series.csv: " << o.out_dir << "\n";
+  // plots (Debian's python3-matplotlib); the sweep's results stand without them
+  const std::string script = std::string(FICTIO_SOURCE_DIR) + "/tools/plot_series.py";
+  if (std::filesystem::exists(script) && std::filesystem::exists("/usr/bin/python3")) {
+    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + o.out_dir + "'" + (o.quiet ? " >/dev/null 2>&1" : "");
+    if (std::system(cmd.c_str()) != 0 && !o.quiet) std::cerr << "plots not made: " << cmd << " failed\n";
+  } else if (!o.quiet) {
+    std::cerr << "plots: python3 tools/plot_series.py " << o.out_dir << "\n";
+  }
+  return failures ? 3 : 0;
 }
 
 }  // namespace
@@ -72,7 +134,15 @@ int run_sweep(const SweepOptions& o) {
     for (int r = 0; r < o.repeats; ++r) {
       char name[32];
       std::snprintf(name, sizeof name, "member_%03d", serial++);
-      members.push_back(Member{values, r, scene, o.out_dir + "/" + name, {}, 1});
+      Member m{values, r, scene, o.out_dir + "/" + name, {}, {}, 1, 0};
+      if (o.repeats > 1 && is_coupled_scene(scene)) {  // repeats differ by the start's perturbation
+        auto seeded = sets;
+        seeded.push_back("run.seed=" + std::to_string(r + 1));
+        m.scene = io::load_scene(o.scene_path, seeded);
+        m.seed = r + 1;
+      }
+      if (is_coupled_scene(m.scene)) check_coupled(m.scene);
+      members.push_back(std::move(m));
     }
     std::size_t a = 0;
     for (; a < axes.size(); ++a) {
@@ -98,6 +168,20 @@ int run_sweep(const SweepOptions& o) {
       for (std::size_t m; (m = next++) < members.size();) {
         Member& mem = members[m];
         mem.threads = per_member;
+        if (is_coupled_scene(mem.scene)) {
+          mem.coupled = run_coupled(mem.scene, RunOptions{mem.dir, per_member, true});
+          std::lock_guard<std::mutex> lock(print);
+          if (!o.quiet) {
+            std::cerr << "[" << ++done << "/" << members.size() << "] " << mem.dir;
+            for (std::size_t a = 0; a < axes.size(); ++a) std::cerr << " " << axes[a].key << "=" << mem.values[a];
+            std::cerr << " seed " << mem.seed << ": ";
+            if (!mem.coupled.trouble.empty()) std::cerr << "TROUBLE " << mem.coupled.trouble;
+            else if (!mem.coupled.settled_height_over_Hi.empty())
+              std::cerr << "height/H_i " << mem.coupled.settled_height_over_Hi[0];
+            std::cerr << " (" << mem.coupled.wall_time_s << " s)\n";
+          }
+          continue;
+        }
         mem.result = run_scene(mem.scene, RunOptions{mem.dir, per_member, true});
         std::lock_guard<std::mutex> lock(print);
         if (!o.quiet) {
@@ -109,6 +193,8 @@ int run_sweep(const SweepOptions& o) {
       }
     });
   for (auto& t : workers) t.join();
+
+  if (!members.empty() && is_coupled_scene(members[0].scene)) return write_coupled_sweep(o, axes, members);
 
   std::ostringstream csv;
   csv.precision(10);

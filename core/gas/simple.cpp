@@ -47,6 +47,8 @@ struct FaceEquation {
 GasSolver::GasSolver(const Grid& grid, const GasParameters& params)
     : grid_(grid), params_(params), pressure_solver_(params.pressure_solver, grid.cell_count()) {
   reference_flux_ = inflow_mass_flux();
+  if (!(reference_flux_ > 0.0))  // no inflow at the start: residuals relative to 1 m/s
+    reference_flux_ = params_.gas.density_kg_m3 * grid_.box_m()[0] * grid_.box_m()[1];
   const std::size_t nc = grid_.cell_count();
   state_.pressure_Pa.assign(nc, 0.0);
   state_.pressure_prev.assign(nc, 0.0);

@@ -59,6 +59,7 @@ CoupledSimulation::CoupledSimulation(CoupledConfig config, dem::ParticleStore pa
   initial_bed_height_m_ = dem::measure_bed(*dem_).bed_height_m;
   particle_fraction_.assign(nc, 0.0);
   particle_fraction_raw_.assign(nc, 0.0);
+  deposit_share_.assign(nc, 0.0);
   sphere_fraction_.assign(nc, 0.0);
   void_fraction_.assign(nc, 1.0);
   beta_.assign(nc, 0.0);
@@ -173,9 +174,12 @@ void CoupledSimulation::fractions() {
     sphere_fraction_[c] = alpha;
     double ep = particle_fraction_raw_[c];
     if (alpha > 0.0) ep = std::min(ep, cap * (1.0 - alpha));  // the kernel spreads particles into the sphere
-    particle_fraction_[c] = ep;
-    void_fraction_[c] = fpm_void_fraction(ep, alpha, eps_fic);
-    const double fic = alpha * eps_fic, solid = ep + fic;
+    const double ideal = config_.ideal_bed_fraction > 0.0 && g.cell_centre(0, 0, int(c / (std::size_t(g.n[0]) * g.n[1])))[2] < config_.ideal_bed_height_m
+                             ? config_.ideal_bed_fraction * (1.0 - alpha) : 0.0;  // at rest: U_p = 0
+    deposit_share_[c] = particle_fraction_raw_[c] > 0.0 ? ep / particle_fraction_raw_[c] : 0.0;
+    particle_fraction_[c] = ep + ideal;
+    void_fraction_[c] = fpm_void_fraction(ep + ideal, alpha, eps_fic);
+    const double fic = alpha * eps_fic, solid = ep + ideal + fic;
     for (int d = 0; d < 3; ++d) {
       const double u_sphere = raw_alpha > 0.0 ? us[d][c] / raw_alpha : 0.0;
       us[d][c] = solid > 0.0 ? (ep * particle_velocity_[d][c] + fic * u_sphere) / solid : 0.0;  // [Eq. 15]
@@ -276,8 +280,7 @@ void CoupledSimulation::forces() {
             const double w = st.weight[m];
             if (w == 0.0) continue;
             const std::size_t c = st.cell[m];
-            const double raw = particle_fraction_raw_[c];
-            const double share = raw > 0.0 ? particle_fraction_[c] / raw : 0.0;  // r_c
+            const double share = deposit_share_[c];  // r_c
             for (int d = 0; d < 3; ++d) {
               drag[d] += w * share * vp * kappa[d][c] * (gas_u[d][c] - ps.velocity[i][d]);
               pressure[d] -= w * vp * grad_p[d][c];

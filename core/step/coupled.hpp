@@ -57,6 +57,10 @@ struct CoupledConfig {
   double tolerance = 1e-4;         // continuity residual that ends the outer iterations
   double max_particle_fraction = 0.64;  // ε_p ≤ this × (1 − α_s): the deposit's cap in sphere cells
   double velocity_limit_m_s = 50.0;     // |u| or |U_p| above this is numerical trouble
+  // Prescribed particles at rest, as the ideal bed of §8.2: ε_p += this × (1 − α_s) below
+  // ideal_bed_height_m (0: none). For tests of a free sphere without DEM particles.
+  double ideal_bed_fraction = 0.0;
+  double ideal_bed_height_m = 1e300;
   PhaseConfig phases;
 };
 
@@ -139,7 +143,7 @@ class CoupledSimulation {
   std::unique_ptr<GasSolver> gas_;
   std::unique_ptr<dem::DemSolver> dem_;
   std::unique_ptr<Graph> graph_;
-  Field particle_fraction_, particle_fraction_raw_, sphere_fraction_, void_fraction_, beta_;
+  Field particle_fraction_, particle_fraction_raw_, deposit_share_, sphere_fraction_, void_fraction_, beta_;
   std::array<Field, 3> particle_velocity_;
   SolidVelocityField solid_;
   std::vector<SphereCells> sphere_cells_;
