@@ -46,8 +46,9 @@ struct Kernel {
   template <bool Periodic, bool Uniform>
   void run(std::uint32_t i0, std::uint32_t i1, V3* acc) const {
     std::uint32_t touch[kChunk];
-    V3 sep[kChunk];
-    double dist2[kChunk];
+    // separations as scalar slots: a V3 temporary stored as 8-byte halves and reloaded as one
+    // 16-byte copy stalled store forwarding (a fifth of the kernel's time, perf annotate)
+    double sx[kChunk], sy[kChunk], sz[kChunk], dist2[kChunk];
     std::uint32_t apart[kChunk];
     const ContactLaw& law = *lpp;
     for (std::uint32_t i = i0; i < i1; ++i) {
@@ -66,7 +67,7 @@ struct Kernel {
           const V3 d = Periodic ? dm->separation(xi, x[j]) : xi - x[j];
           const double R = ri + rad[j], r2 = norm2(d);
           const bool t = r2 < R * R;
-          touch[nt] = e, sep[nt] = d, dist2[nt] = r2;
+          touch[nt] = e, sx[nt] = d.x, sy[nt] = d.y, sz[nt] = d.z, dist2[nt] = r2;
           apart[na] = e;
           nt += t, na += !t;
         }
@@ -85,9 +86,10 @@ struct Kernel {
             if (inv_m == 0.0) continue;
             gamma = law.damping_factor == 0.0 ? 0.0 : law.damping(1.0 / inv_m);
           }
-          const V3 xi = rotate_history(history[ee].v(), sep[q], dist2[q]);  // beside the sqrt below
+          const V3 sep{sx[q], sy[q], sz[q]};
+          const V3 xi = rotate_history(history[ee].v(), sep, dist2[q]);  // beside the sqrt below
           const double rj = rad[j], dist = std::sqrt(dist2[q]), delta = ri + rj - dist;
-          const V3 n = (1.0 / dist) * sep[q];
+          const V3 n = (1.0 / dist) * sep;
           const double ai = ri - 0.5 * delta, aj = rj - 0.5 * delta;
           const V3 vr = vi - v[j] - cross(ai * wi + aj * w[j], n);
           const ContactForce c = linear_contact_rotated(law, gamma, n, delta, vr, dt, xi, history[ee]);
