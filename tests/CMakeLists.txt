@@ -24,3 +24,5 @@ add_test(NAME smoke_fixed_sphere COMMAND fictio run ${PROJECT_SOURCE_DIR}/cases/
 set_tests_properties(smoke_fixed_sphere PROPERTIES LABELS regression)
 add_test(NAME cli_sweep_check COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_sweep_check PROPERTIES LABELS regression)
+add_test(NAME smoke_bubbling_bed COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_coupled_smoke.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
+set_tests_properties(smoke_bubbling_bed PROPERTIES LABELS regression)

@@ -83,16 +83,16 @@ CoupledSimulation::CoupledSimulation(CoupledConfig config, dem::ParticleStore pa
       slot += since(t0);
     };
   };
-  auto& n_deposit = G.add("deposit ε_p, U_p", timed(timings_.deposit, [this] { deposit(); }));
-  auto& n_fractions = G.add("ε, U_FPM, β_FPM", timed(timings_.fractions, [this] { fractions(); }));
-  auto& n_gas = G.add("SIMPLE outer iterations", timed(timings_.gas, [this] { gas_step(); }));
-  auto& n_forces = G.add("gas → solids forces [Eqs. 25, 28]", timed(timings_.forces, [this] { forces(); }));
-  auto& n_dem = G.add("DEM sub-steps", timed(timings_.dem, [this] { dem_substeps(); }));
-  auto& n_monitor = G.add("monitor", timed(timings_.monitor, [this] { monitor(); }));
+  auto& n_deposit = G.add(node::deposit, timed(timings_.deposit, [this] { deposit(); }));
+  auto& n_fractions = G.add(node::fractions, timed(timings_.fractions, [this] { fractions(); }));
+  auto& n_gas = G.add(node::gas, timed(timings_.gas, [this] { gas_step(); }));
+  auto& n_forces = G.add(node::forces, timed(timings_.forces, [this] { forces(); }));
+  auto& n_dem = G.add(node::dem, timed(timings_.dem, [this] { dem_substeps(); }));
+  auto& n_monitor = G.add(node::monitor, timed(timings_.monitor, [this] { monitor(); }));
   tbb::flow::make_edge(G.start, n_deposit);
   tbb::flow::make_edge(n_deposit, n_fractions);
   if (!dem_->spheres().empty()) {
-    auto& n_sub = G.add("sphere subdivision", timed(timings_.subdivision, [this] { subdivide(); }));
+    auto& n_sub = G.add(node::subdivision, timed(timings_.subdivision, [this] { subdivide(); }));
     tbb::flow::make_edge(G.start, n_sub);
     tbb::flow::make_edge(n_sub, n_fractions);
   }
@@ -104,7 +104,7 @@ CoupledSimulation::CoupledSimulation(CoupledConfig config, dem::ParticleStore pa
 
 CoupledSimulation::~CoupledSimulation() = default;
 
-std::vector<std::string> CoupledSimulation::modules() const { return graph_->names; }
+std::vector<std::string> CoupledSimulation::modules() const { return coupled_modules(!dem_->spheres().empty()); }
 
 double CoupledSimulation::particle_volume_m3() const {
   const auto& r = dem_->particles().radius;

@@ -95,6 +95,25 @@ struct CoupledTimings {  // wall seconds per graph node
          monitor = 0.0;
 };
 
+// The graph's nodes a coupled scene activates, in order (what `fictio check` lists).
+namespace node {
+inline constexpr const char* deposit = "deposit ε_p, U_p (cloud-in-cell)";
+inline constexpr const char* subdivision = "sphere subdivision ε_sj [Eq. 18] (beside the deposit)";
+inline constexpr const char* fractions = "ε [Eq. 8], U_FPM [Eq. 15], β_FPM [Eqs. 10-14]";
+inline constexpr const char* gas = "gas: SIMPLEC outer iterations (transient)";
+inline constexpr const char* forces = "gas -> solids forces [Eqs. 25, 28], fluid torque";
+inline constexpr const char* dem = "DEM sub-steps: contact search, contact forces, integration [Eqs. 23-27]";
+inline constexpr const char* monitor = "monitor: trajectory, trouble, phase";
+}  // namespace node
+
+inline std::vector<std::string> coupled_modules(bool has_spheres) {
+  std::vector<std::string> m{node::deposit};
+  if (has_spheres) m.push_back(node::subdivision);
+  for (const char* n : {node::fractions, node::gas, node::forces, node::dem, node::monitor}) m.push_back(n);
+  return m;
+}
+
+
 class CoupledSimulation {
  public:
   CoupledSimulation(CoupledConfig config, dem::ParticleStore particles,
