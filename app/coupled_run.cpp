@@ -197,7 +197,11 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     if (!opt.quiet && tty) std::fprintf(stderr, "\n");
     info.wall_time_s = since(start);
     const StepRecord last = rows.empty() ? StepRecord{} : rows.back();
-    write_snapshot(sim.trouble().empty() ? "final" : "last_good", last);
+    // after trouble: the restored state when the gas failed, else the bad state (the last good
+    // one is the previous snapshot)
+    const std::string final_label =
+        sim.trouble().empty() ? "final" : (sim.holds_last_good_state() ? "last_good" : "at_trouble");
+    write_snapshot(final_label, last);
     info.solids_volume_end_m3 = sim.particle_volume_m3();
     for (std::size_t s = 0; s < sim.dem().spheres().size(); ++s)
       info.trajectory_files.push_back(io::write_trajectory(rows, s, opt.out_dir));
@@ -214,7 +218,11 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     for (const auto& b : sim.dem().spheres()) outcome.settled_height_over_Hi.push_back(b.position.z / sim.initial_bed_height_m());
     if (!opt.quiet) {
       if (!outcome.trouble.empty())
-        std::cerr << "error: " << outcome.trouble << "\n  last good state: " << opt.out_dir << "/fields_last_good.vti, particles_last_good.vtp\n";
+        std::cerr << "error: " << outcome.trouble << "\n  "
+                  << (sim.holds_last_good_state() ? "last good state: " + opt.out_dir + "/*_last_good.*"
+                                                  : "state at the trouble: " + opt.out_dir +
+                                                        "/*_at_trouble.*; the last good one is the previous snapshot in fields.pvd")
+                  << "\n";
       std::cerr << sim.steps() << " gas steps (" << sim.dem().timings().steps << " DEM steps) to t = " << sim.time_s()
                 << " s in " << info.wall_time_s << " s";
       for (std::size_t s = 0; s < outcome.settled_height_over_Hi.size(); ++s)

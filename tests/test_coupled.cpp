@@ -105,12 +105,14 @@ TEST_CASE("physics: one particle held in an upward gas stream reaches the Schill
   CHECK(std::abs(v.x) < 1e-6);
 }
 
-TEST_CASE("physics: coupled bed, the momentum exchanged sums to zero and the solids mass is constant") {
+namespace {
+// A small fluidized bed: particles on a jittered lattice moving at random, and a free sphere.
+CoupledSimulation small_bed(double beta_factor, std::size_t& count) {
   const double h = 5.56e-3, dp = 2.3e-3;
   CoupledConfig c = base_config({6, 6, 14}, h, 1.4);
   c.fpm.particle_diameter_m = dp;
   c.fpm.fictitious_diameter_m = dp / 2;
-  c.fpm.beta_inside = beta_inside_from_factor(1000.0, dp, 1.4, c.gas.gas);
+  c.fpm.beta_inside = beta_inside_from_factor(beta_factor, dp, 1.4, c.gas.gas);
   c.dem.dt_s = 7e-5;
   c.dem.skin_m = 0.5 * dp;
   c.dem_substeps = 4;
@@ -128,12 +130,19 @@ TEST_CASE("physics: coupled bed, the momentum exchanged sums to zero and the sol
         if (dem::norm(at - centre) < rs + dp) continue;
         p.add(at, dp / 2, 2500.0, {speed(rng), speed(rng), speed(rng)});
       }
-  const std::size_t n = p.size();
-  REQUIRE(n > 500);
+  count = p.size();
   std::vector<dem::SphereBody> spheres{dem::SphereBody::make(centre, rs, 1530.0, false)};
   spheres[0].velocity = {0.05, -0.02, -0.1};
   spheres[0].omega = {0.0, 3.0, 1.0};
-  CoupledSimulation sim(c, std::move(p), spheres);
+  return CoupledSimulation(c, std::move(p), spheres);
+}
+}  // namespace
+
+TEST_CASE("physics: coupled bed, the momentum exchanged sums to zero and the solids mass is constant") {
+  std::size_t n = 0;
+  CoupledSimulation sim = small_bed(1000.0, n);
+  REQUIRE(n > 500);
+  const CoupledConfig& c = sim.config();
   const double volume0 = sim.particle_volume_m3();
   for (int s = 0; s < 25; ++s) {
     sim.step();
@@ -194,4 +203,24 @@ TEST_CASE("physics: a free sphere in a fixed ideal bed at Re_s = 10 feels the fi
   MESSAGE("fixed-sphere F_D = " << fd_fixed << " N, free sphere " << fd_free << " N");
   CHECK(fd_free == doctest::Approx(fd_fixed).epsilon(0.01));
   CHECK(std::abs(sim.dem().spheres()[0].velocity.z) < 1e-9);  // heavy: still at rest
+}
+
+TEST_CASE("stability: coupled bed with beta at alpha_s = 1 up to 1e5 x Ergun stays finite and conservative") {
+  // FPM.md §6: the paper's explicit scheme went unstable at large factors; the implicit drag
+  // and the exact exchange keep the moving sphere's load bounded (|F| within 10 weights).
+  for (double factor : {1e3, 1e5}) {
+    std::size_t n = 0;
+    CoupledSimulation sim = small_bed(factor, n);
+    const double weight = sim.dem().spheres()[0].mass * 9.81;
+    double worst = 0.0;
+    for (int s = 0; s < 40; ++s) {
+      const StepRecord r = sim.step();
+      REQUIRE(sim.trouble().empty());
+      worst = std::max(worst, dem::norm(r.spheres[0].fluid_force));
+      const ExchangeBalance& ex = sim.exchange();
+      for (int d = 0; d < 3; ++d) CHECK(std::abs(ex.gas_gain[d] + ex.solids_gain[d]) <= 1e-11 * (1 + std::abs(ex.gas_gain[d])));
+    }
+    MESSAGE("factor " << factor << ": max |F_fluid| = " << worst << " N, weight " << weight << " N");
+    CHECK(worst < 10 * weight);
+  }
 }

@@ -206,6 +206,7 @@ void CoupledSimulation::gas_step() {
   const std::string t = numerical_trouble(grid(), gas_->state(), config_.velocity_limit_m_s, int(steps_ + 1));
   if (!t.empty()) {
     gas_->restore_previous_iterate();
+    trouble_in_gas_ = true;
     trouble_ = t + " (gas step " + std::to_string(steps_ + 1) + ", t = " + std::to_string(time_s_) + " s)";
   }
 }

@@ -119,6 +119,8 @@ class CoupledSimulation {
   CoupledSimulation(CoupledConfig config, dem::ParticleStore particles,
                     std::vector<dem::SphereBody> spheres);
   ~CoupledSimulation();
+  CoupledSimulation(const CoupledSimulation&) = delete;  // the graph's nodes hold `this`
+  CoupledSimulation& operator=(const CoupledSimulation&) = delete;
 
   // One gas step (the graph once); returns its record. Sets trouble() instead of advancing the
   // solids when the gas or the particles went bad.
@@ -128,6 +130,9 @@ class CoupledSimulation {
   bool done() const { return phase() == "done"; }
 
   const std::string& trouble() const { return trouble_; }
+  // After trouble: true when the fields and solids are still those of the last good step (the
+  // gas failed and was restored before the solids moved), false when the solids went bad.
+  bool holds_last_good_state() const { return trouble_in_gas_; }
   double time_s() const { return time_s_; }
   long steps() const { return steps_; }
   double initial_bed_height_m() const { return initial_bed_height_m_; }
@@ -175,6 +180,7 @@ class CoupledSimulation {
   double time_s_ = 0.0, initial_bed_height_m_ = 0.0, settle_start_s_ = -1.0;
   long steps_ = 0;
   bool settled_ = false;
+  bool trouble_in_gas_ = false;
 };
 
 }  // namespace fictio
