@@ -87,9 +87,9 @@ struct Kernel {
             gamma = law.damping_factor == 0.0 ? 0.0 : law.damping(1.0 / inv_m);
           }
           const V3 sep{sx[q], sy[q], sz[q]};
-          const V3 xi = rotate_history(history[ee].v(), sep, dist2[q]);  // beside the sqrt below
           const double rj = rad[j], dist = std::sqrt(dist2[q]), delta = ri + rj - dist;
           const V3 n = (1.0 / dist) * sep;
+          const V3 xi = rotate_history(history[ee].v(), n, 1.0);  // one divide fewer than by sep
           const double ai = ri - 0.5 * delta, aj = rj - 0.5 * delta;
           const V3 vr = vi - v[j] - cross(ai * wi + aj * w[j], n);
           const ContactForce c = linear_contact_rotated(law, gamma, n, delta, vr, dt, xi, history[ee]);
