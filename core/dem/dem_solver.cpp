@@ -29,7 +29,8 @@ V3 wall_normal(int w) {  // from the wall into the box
 // compacts the touching ones (with their separation) into a small buffer; pass 2 evaluates the
 // law on the touching ones only. Branch mispredictions on "touching or not" (about a third of
 // the entries touch in a dense bed) were most of the cost of the one-pass loop.
-// Uniform: every particle has the same mass, so m_eff and γ of particle pairs are constants.
+// Uniform: every particle has the same mass and radius, so m_eff, γ and r_i + r_j of particle
+// pairs are constants, and both contact-point lever arms are equal.
 struct Kernel {
   V3 *x, *v, *w, *f, *tq;
   const double *rad, *im;
@@ -65,7 +66,7 @@ struct Kernel {
           const std::uint32_t j = other[e];
           if (!is_particle(j)) break;
           const V3 d = Periodic ? dm->separation(xi, x[j]) : xi - x[j];
-          const double R = ri + rad[j], r2 = norm2(d);
+          const double R = Uniform ? ri + ri : ri + rad[j], r2 = norm2(d);
           const bool t = r2 < R * R;
           touch[nt] = e, sx[nt] = d.x, sy[nt] = d.y, sz[nt] = d.z, dist2[nt] = r2;
           apart[na] = e;
@@ -87,11 +88,11 @@ struct Kernel {
             gamma = law.damping_factor == 0.0 ? 0.0 : law.damping(1.0 / inv_m);
           }
           const V3 sep{sx[q], sy[q], sz[q]};
-          const double rj = rad[j], dist = std::sqrt(dist2[q]), delta = ri + rj - dist;
+          const double rj = Uniform ? ri : rad[j], dist = std::sqrt(dist2[q]), delta = ri + rj - dist;
           const V3 n = (1.0 / dist) * sep;
           const V3 xi = rotate_history(history[ee].v(), n, 1.0);  // one divide fewer than by sep
-          const double ai = ri - 0.5 * delta, aj = rj - 0.5 * delta;
-          const V3 vr = vi - v[j] - cross(ai * wi + aj * w[j], n);
+          const double ai = ri - 0.5 * delta, aj = Uniform ? ai : rj - 0.5 * delta;
+          const V3 vr = Uniform ? vi - v[j] - cross(ai * (wi + w[j]), n) : vi - v[j] - cross(ai * wi + aj * w[j], n);
           const ContactForce c = linear_contact_rotated(law, gamma, n, delta, vr, dt, xi, history[ee]);
           const V3 F = c.fn * n + c.ft;
           const V3 nxft = cross(n, c.ft);
@@ -178,9 +179,10 @@ void DemSolver::rebuild() {
   for (std::size_t s = 0; s < spheres_.size(); ++s) sphere_x_ref_[s] = spheres_[s].position;
   need_rebuild_ = false;
   max_disp2_ = 0.0;
-  uniform_inv_mass_ = p_.size() ? p_.inv_mass[0] : 0.0;  // > 0: every particle has this 1/m
-  for (double m : p_.inv_mass)
-    if (m != uniform_inv_mass_) {
+  // > 0: every particle has this 1/m and the same radius (a monodisperse bed)
+  uniform_inv_mass_ = p_.size() ? p_.inv_mass[0] : 0.0;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    if (p_.inv_mass[i] != uniform_inv_mass_ || p_.radius[i] != p_.radius[0]) {
       uniform_inv_mass_ = 0.0;
       break;
     }
