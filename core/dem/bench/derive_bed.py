@@ -5,8 +5,8 @@
 
 N <= n_in: keeps the N lowest particles (a packed bed with its top layers removed).
 N >  n_in: stacks copies of the bed on top of each other (each shifted up by the bed top plus
-           one diameter) and keeps the N lowest particles; the stacked copies settle onto each
-           other in the first dense-bed steps (a dense bed, not a re-packed one).
+           1 µm, so that no two overlap) and keeps the N lowest particles; the copies settle
+           onto each other in the first dense-bed steps (a dense bed, not a re-packed one).
 """
 import sys
 from array import array
@@ -25,10 +25,9 @@ with open(src, "rb") as f:
 rec = [flat[5 * i:5 * i + 5] for i in range(count)]
 box = [float(v) for v in next(l for l in header if l.startswith("box")).split()[1:]]
 top = max(r[2] + r[3] for r in rec)
-d = 2.0 * max(r[3] for r in rec)
 out, k = [], 0
 while len(out) < n:
-    out += [array("d", (r[0], r[1], r[2] + k * (top + d), r[3], r[4])) for r in rec]
+    out += [array("d", (r[0], r[1], r[2] + k * (top + 1e-6), r[3], r[4])) for r in rec]
     k += 1
 out.sort(key=lambda r: r[2])
 out = out[:n]
