@@ -1,5 +1,6 @@
 // A settled small bed: rained, packed; KE below the threshold, random packing, nobody lost.
 #include <doctest/doctest.h>
+#include <tbb/global_control.h>
 
 #include "core/dem/packing.hpp"
 #include "helpers.hpp"
@@ -40,5 +41,48 @@ TEST_SUITE("dem_bed") {
     // same seed, same bed
     ParticleStore q = rain(rs);
     CHECK(q.position[1234].z == rain(rs).position[1234].z);
+  }
+
+  // The contact forces run in race-free phases of blocks (z-layer × strip of cell rows): a
+  // particle's force is summed in the same order whatever the thread count, so 1 and 2 threads
+  // give the same bed bit for bit (a race would show as a difference). Equal particles (the
+  // hoisted-constant kernel) and two sizes (the general one).
+  TEST_CASE("contact forces: the same bed bit for bit on 1 and 2 threads") {
+    for (const bool two_sizes : {false, true}) {
+      CAPTURE(two_sizes);
+      auto run = [&](int threads) {
+        tbb::global_control gc(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+        const ContactLaw law = ContactLaw::from(800, 200, 0.9, 0.5);
+        DemParameters prm = free_space(law, 7e-5, {0.035, 0.035, 0.08});
+        prm.gravity = {0, 0, -9.81};
+        prm.domain.walls = {true, true, true, true, true, false};
+        RainSpec rs;
+        rs.count = 2500;
+        rs.box = prm.domain.box;
+        rs.loose_fraction = 0.35;
+        rs.seed = 7;
+        ParticleStore p = rain(rs);
+        if (two_sizes)
+          for (std::size_t i = 0; i < p.size(); i += 3) {  // every third particle 0.8 d, same density
+            p.radius[i] *= 0.8;
+            p.inv_mass[i] /= 0.512;
+            p.inv_inertia[i] /= 0.512 * 0.64;
+          }
+        DemSolver s(prm, std::move(p));
+        s.run(1500);
+        return s;
+      };
+      const DemSolver a = run(1), b = run(2);
+      REQUIRE(a.particles().size() == b.particles().size());
+      std::size_t same = 0;
+      for (std::size_t i = 0; i < a.particles().size(); ++i)
+        same += a.particles().id[i] == b.particles().id[i] &&
+                norm(a.particles().position[i] - b.particles().position[i]) == 0.0 &&
+                norm(a.particles().omega[i] - b.particles().omega[i]) == 0.0;
+      CHECK(same == a.particles().size());
+      const Energies e = a.energies();
+      MESSAGE("elastic energy " << e.elastic_J << " J, KE " << e.kinetic_J << " J, rebuilds " << a.timings().rebuilds);
+      CHECK(e.elastic_J > 0.0);  // the bed has formed: contacts were computed
+    }
   }
 }
