@@ -267,6 +267,68 @@ void DemSolver::step() {
   kick();
 }
 
+void DemSolver::run(long steps) {
+  if (steps <= 0) return;
+  kick_drift();
+  search();
+  contact_forces();
+  for (long s = 1; s < steps; ++s) {
+    kick_kick_drift();
+    search();
+    contact_forces();
+  }
+  kick();
+}
+
+void DemSolver::kick_kick_drift() {
+  // kick() then kick_drift() with the same operations in the same order per particle (the
+  // forces do not change in between), so the result is that of the two passes bit for bit.
+  const auto t0 = Clock::now();
+  const double h = 0.5 * params_.dt_s, dt = params_.dt_s;
+  const V3 g = params_.gravity;
+  const std::size_t N = p_.size();
+  const V3* const ext = p_.external_force.empty() ? nullptr : p_.external_force.data();
+  double m2 = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, N, 4096), 0.0,
+      [&](const auto& r, double acc) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+          const double im = p_.inv_mass[i];
+          if (im == 0.0) {
+            p_.force[i] = {}, p_.torque[i] = {};
+            continue;
+          }
+          V3 v = p_.velocity[i], w = p_.omega[i];
+          const V3 f = ext ? p_.force[i] + ext[i] : p_.force[i];
+          const V3 dv = h * (im * f + g);                      // [Eq. 23]
+          const V3 dw = (h * p_.inv_inertia[i]) * p_.torque[i];  // [Eq. 24]
+          v += dv, w += dw;  // second half kick of this step
+          v += dv, w += dw;  // first half kick of the next
+          p_.velocity[i] = v, p_.omega[i] = w;
+          p_.position[i] += dt * v;
+          p_.force[i] = {}, p_.torque[i] = {};
+          acc = std::max(acc, norm2(p_.position[i] - x_ref_[i]));
+        }
+        return acc;
+      },
+      [](double a, double b) { return std::max(a, b); });
+  for (std::size_t s = 0; s < spheres_.size(); ++s) {
+    SphereBody& b = spheres_[s];
+    if (!b.fixed) {
+      for (int k = 0; k < 2; ++k) {
+        b.velocity += h * (b.inv_mass() * (b.force + b.external_force) + g);  // [Eq. 26]
+        b.omega += (h * b.inv_inertia()) * (b.torque + b.external_torque);   // [Eq. 27]
+      }
+      b.position += dt * b.velocity;
+      m2 = std::max(m2, norm2(b.position - sphere_x_ref_[s]));
+    }
+    b.force = {}, b.torque = {};
+  }
+  max_disp2_ = m2;
+  time_s_ += dt;
+  ++timings_.steps;
+  timings_.integration += since(t0);
+}
+
 void DemSolver::contact_forces() {
   const auto t0 = Clock::now();
   const double dt = params_.dt_s;

@@ -52,9 +52,9 @@ class DemSolver {
   DemSolver(DemParameters params, ParticleStore particles, std::vector<SphereBody> spheres = {});
 
   void step();  // one full velocity-Verlet step
-  void run(long steps) {
-    for (long s = 0; s < steps; ++s) step();
-  }
+  // `steps` steps; the same as calling step() that often (bit for bit), but each second half
+  // kick is fused with the next first half kick and drift: one pass over the particles, not two.
+  void run(long steps);
   // The step's parts, in order (what the flow-graph nodes call):
   void kick_drift();     // first half kick, drift, zero F/T; tracks the displacement
   void search();         // rebuild the lists when the skin is used up
@@ -81,6 +81,7 @@ class DemSolver {
 
  private:
   void rebuild();
+  void kick_kick_drift();  // kick() then kick_drift(), in one pass (run())
   DemParameters params_;
   ParticleStore p_;
   std::vector<SphereBody> spheres_;

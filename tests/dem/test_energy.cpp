@@ -68,4 +68,20 @@ TEST_SUITE("dem_graph") {
       CHECK(norm(a.particles().position[i] - b.particles().position[i]) == 0.0);
     CHECK(a.timings().steps == b.timings().steps);
   }
+
+  TEST_CASE("run(n), with its fused kicks, is n times step() bit for bit") {
+    DemSolver a = gas_of_particles(80, 1.0 / 20, 5, true);
+    DemSolver b = gas_of_particles(80, 1.0 / 20, 5, true);
+    a.run(300);
+    for (int k = 0; k < 300; ++k) b.step();
+    for (std::size_t i = 0; i < a.particles().size(); ++i) {
+      CHECK(norm(a.particles().position[i] - b.particles().position[i]) == 0.0);
+      CHECK(norm(a.particles().velocity[i] - b.particles().velocity[i]) == 0.0);
+      CHECK(norm(a.particles().omega[i] - b.particles().omega[i]) == 0.0);
+    }
+    CHECK(norm(a.spheres()[0].position - b.spheres()[0].position) == 0.0);
+    CHECK(norm(a.spheres()[0].velocity - b.spheres()[0].velocity) == 0.0);
+    CHECK(a.timings().steps == b.timings().steps);
+    CHECK(a.time_s() == b.time_s());
+  }
 }
