@@ -6,7 +6,8 @@
 #
 # Environment: N=50000 STEPS=1000 (the side-by-side bed), SCALING="50000:1000 150000:500
 # 333775:500 1000000:200" (N:steps, fictio only, beds under $WORKDIR/bed_N<N>/packed_bed.fbed,
-# see derive_bed.py), THREADS=2, WORKDIR=/tmp/dem_wd_bench, FICTIO=build-dem/bin/fictio.
+# see derive_bed.py), THREADS=2, WORKDIR=/tmp/dem_wd_bench, FICTIO=build-dem/bin/fictio,
+# BASE_FICTIO=<an older fictio> (optional: run in the same alternation, for a before/after).
 set -uo pipefail
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 ROOT=$(cd "$HERE/../../.." && pwd)
@@ -25,11 +26,19 @@ for r in $(seq "$ROUNDS"); do
     V[f$P]+="$(pss <<<"$f") "
     l=$(REPEATS=1 WORKDIR=/tmp/liggghts_bench "$LIG" "$N" "$STEPS" "$P" | grep 'run=1'); echo "$l"
     V[l$P]+="$(pss <<<"$l") "
+    if [ -n "${BASE_FICTIO:-}" ]; then
+      b=$(FICTIO=$BASE_FICTIO REPEATS=1 "$HERE/bench_dense_bed.sh" "$N" "$STEPS" "$P" | grep 'run=1'); echo "base $b"
+      V[b$P]+="$(pss <<<"$b") "
+    fi
   done
 done
 for P in 1 "$THREADS"; do
   fm=$(tr ' ' '\n' <<<"${V[f$P]}" | grep . | med); lm=$(tr ' ' '\n' <<<"${V[l$P]}" | grep . | med)
   echo "SUMMARY N=$N P=$P fictio_median=$fm liggghts_median=$lm ratio=$(python3 -c "print('%.2f' % ($fm/$lm))") fictio=[${V[f$P]}] liggghts=[${V[l$P]}]"
+  if [ -n "${BASE_FICTIO:-}" ]; then
+    bm=$(tr ' ' '\n' <<<"${V[b$P]}" | grep . | med)
+    echo "SUMMARY N=$N P=$P base_median=$bm new/base=$(python3 -c "print('%.2f' % ($fm/$bm))") base_ratio_to_liggghts=$(python3 -c "print('%.2f' % ($bm/$lm))") base=[${V[b$P]}]"
+  fi
 done
 echo "# scaling, fictio, $THREADS threads, $(uptime)"
 for item in $SCALING; do
