@@ -30,6 +30,7 @@ CoupledScene coupled_scene(const Scene& s) {
   c.drag_law = sc.drag_law;
   c.dem = cs.dem.params;
   c.dem_substeps = int(integer(s, "time.dem_substeps"));
+  c.overlap_dem_with_gas = flag(s, "time.overlap");
   c.outer_iterations = sc.run.outer_iterations;
   c.tolerance = sc.run.tolerance;
   c.max_particle_fraction = num(s, "coupling.max_particle_fraction");

@@ -118,6 +118,7 @@ const std::vector<KeySpec>& schema() {
       {"coupling.enabled", Type::Bool, false, "", "DEM particles and free spheres in the transient gas (two-way FPM coupling)"},
       {"coupling.max_particle_fraction", Type::Number, 0.64, "", "cap of the deposited ε_p in sphere cells, × (1 − α_s)", open_unit()},
       {"time.dem_substeps", Type::Integer, 1LL, "", "DEM steps per gas step (gas Δt = dem.dt × this)", at_least(1)},
+      {"time.overlap", Type::Bool, false, "", "run each gas step's DEM sub-steps beside its SIMPLE iterations (gas forces lagged one gas step)"},
       {"phases.fluidize", Type::Number, 3.0, "s", "fluidization time at gas.superficial_velocity", non_negative()},
       {"phases.ramp_to", Type::Number, 0.0, "m/s", "> 0: u0 ramps linearly from gas.superficial_velocity to this over phases.fluidize", non_negative()},
       {"phases.settle", Type::Number, 1.0, "s", "after the gas is stopped (inflow 0): settle at most this long (0: no settling phase)", non_negative()},

@@ -107,7 +107,7 @@ TEST_CASE("physics: one particle held in an upward gas stream reaches the Schill
 
 namespace {
 // A small fluidized bed: particles on a jittered lattice moving at random, and a free sphere.
-CoupledSimulation small_bed(double beta_factor, std::size_t& count) {
+CoupledSimulation small_bed(double beta_factor, std::size_t& count, bool overlap = false) {
   const double h = 5.56e-3, dp = 2.3e-3;
   CoupledConfig c = base_config({6, 6, 14}, h, 1.4);
   c.fpm.particle_diameter_m = dp;
@@ -116,6 +116,7 @@ CoupledSimulation small_bed(double beta_factor, std::size_t& count) {
   c.dem.dt_s = 7e-5;
   c.dem.skin_m = 0.5 * dp;
   c.dem_substeps = 4;
+  c.overlap_dem_with_gas = overlap;
   // particles on a jittered lattice in the lower half, moving at random, and a free sphere
   dem::ParticleStore p;
   std::mt19937_64 rng(3);
@@ -139,8 +140,10 @@ CoupledSimulation small_bed(double beta_factor, std::size_t& count) {
 }  // namespace
 
 TEST_CASE("physics: coupled bed, the momentum exchanged sums to zero and the solids mass is constant") {
+  for (const bool overlap : {false, true}) {  // DEM after the gas, or beside it (forces lagged)
+  CAPTURE(overlap);
   std::size_t n = 0;
-  CoupledSimulation sim = small_bed(1000.0, n);
+  CoupledSimulation sim = small_bed(1000.0, n, overlap);
   REQUIRE(n > 500);
   const CoupledConfig& c = sim.config();
   const double volume0 = sim.particle_volume_m3();
@@ -164,6 +167,7 @@ TEST_CASE("physics: coupled bed, the momentum exchanged sums to zero and the sol
   for (double e : sim.particle_fraction()) deposited += e * c.grid.cell_volume();
   CHECK(deposited <= volume0 * (1 + 1e-12));
   CHECK(deposited > 0.97 * volume0);
+  }
 }
 
 TEST_CASE("physics: a free sphere in a fixed ideal bed at Re_s = 10 feels the fixed-sphere drag") {

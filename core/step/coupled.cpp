@@ -97,9 +97,28 @@ CoupledSimulation::CoupledSimulation(CoupledConfig config, dem::ParticleStore pa
     tbb::flow::make_edge(n_sub, n_fractions);
   }
   tbb::flow::make_edge(n_fractions, n_gas);
-  tbb::flow::make_edge(n_gas, n_forces);
-  tbb::flow::make_edge(n_forces, n_dem);
-  tbb::flow::make_edge(n_dem, n_monitor);
+  if (config_.overlap_dem_with_gas) {  // DEM beside the gas; forces once both are done
+    tbb::flow::make_edge(n_fractions, n_dem);
+    tbb::flow::make_edge(n_gas, n_forces);
+    tbb::flow::make_edge(n_dem, n_forces);
+    tbb::flow::make_edge(n_forces, n_monitor);
+  } else {
+    tbb::flow::make_edge(n_gas, n_forces);
+    tbb::flow::make_edge(n_forces, n_dem);
+    tbb::flow::make_edge(n_dem, n_monitor);
+  }
+  if (config_.overlap_dem_with_gas) {  // forces of the initial gas field for the first sub-steps
+    snapshot_solids();
+    forces();
+  }
+}
+
+void CoupledSimulation::snapshot_solids() {
+  const dem::ParticleStore& p = dem_->particles();
+  snap_position_ = p.position;
+  snap_velocity_ = p.velocity;
+  snap_id_ = p.id;
+  snap_spheres_ = dem_->spheres();
 }
 
 CoupledSimulation::~CoupledSimulation() = default;
@@ -186,6 +205,7 @@ void CoupledSimulation::fractions() {
     }
   });
   update_beta(*gas_, drag_law_, config_.fpm, particle_fraction_, sphere_fraction_, &solid_, beta_);
+  if (config_.overlap_dem_with_gas && graph_) snapshot_solids();
 }
 
 void CoupledSimulation::gas_step() {
@@ -206,7 +226,7 @@ void CoupledSimulation::gas_step() {
   const std::string t = numerical_trouble(grid(), gas_->state(), config_.velocity_limit_m_s, int(steps_ + 1));
   if (!t.empty()) {
     gas_->restore_previous_iterate();
-    trouble_in_gas_ = true;
+    trouble_in_gas_ = !config_.overlap_dem_with_gas;  // overlapped, the solids have moved on
     trouble_ = t + " (gas step " + std::to_string(steps_ + 1) + ", t = " + std::to_string(time_s_) + " s)";
   }
 }
@@ -267,15 +287,23 @@ void CoupledSimulation::forces() {
     gas_gain[d] = s;
   }
 
-  // particles [Eq. 25]
+  // particles [Eq. 25], at the state the gas step saw (overlap: the snapshot, mapped by id)
   dem::ParticleStore& ps = dem_->particles();
   const std::size_t N = ps.size();
+  const bool lagged = config_.overlap_dem_with_gas;
+  const dem::V3* const pos = lagged ? snap_position_.data() : ps.position.data();
+  const dem::V3* const pvel = lagged ? snap_velocity_.data() : ps.velocity.data();
+  if (lagged) {
+    index_of_id_.resize(N);
+    for (std::size_t i = 0; i < N; ++i) index_of_id_[ps.id[i]] = std::uint32_t(i);
+  }
   dem::V3 solids_gain = tbb::parallel_reduce(
       tbb::blocked_range<std::size_t>(0, N, 2048), dem::V3{},
       [&](const auto& r, dem::V3 acc) {
-        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+        for (std::size_t q = r.begin(); q < r.end(); ++q) {
+          const std::size_t i = lagged ? index_of_id_[snap_id_[q]] : q;  // where the particle is now
           const double vp = 4.0 / 3.0 * kPi * ps.radius[i] * ps.radius[i] * ps.radius[i];
-          const CicStencil st = cic_stencil(g, ps.position[i]);
+          const CicStencil st = cic_stencil(g, pos[q]);
           dem::V3 drag, pressure;
           for (int m = 0; m < 8; ++m) {
             const double w = st.weight[m];
@@ -283,7 +311,7 @@ void CoupledSimulation::forces() {
             const std::size_t c = st.cell[m];
             const double share = deposit_share_[c];  // r_c
             for (int d = 0; d < 3; ++d) {
-              drag[d] += w * share * vp * kappa[d][c] * (gas_u[d][c] - ps.velocity[i][d]);
+              drag[d] += w * share * vp * kappa[d][c] * (gas_u[d][c] - pvel[q][d]);
               pressure[d] -= w * vp * grad_p[d][c];
             }
           }
@@ -298,7 +326,8 @@ void CoupledSimulation::forces() {
   auto& spheres = dem_->spheres();
   record_.spheres.resize(spheres.size());
   for (std::size_t s = 0; s < spheres.size(); ++s) {
-    dem::SphereBody& b = spheres[s];
+    dem::SphereBody& live = spheres[s];
+    const dem::SphereBody& b = lagged ? snap_spheres_[s] : live;
     const SphereCells& sc = sphere_cells_[s];
     dem::V3 force, torque, drag_total;
     for (std::size_t m = 0; m < sc.size(); ++m) {
@@ -318,15 +347,15 @@ void CoupledSimulation::forces() {
     }
     record_.spheres[s].fluid_force = force;
     record_.spheres[s].fluid_torque = torque;
-    b.external_force = b.fixed ? dem::V3{} : force;  // a fixed sphere takes the load into its holder
-    b.external_torque = b.fixed ? dem::V3{} : torque;
+    live.external_force = b.fixed ? dem::V3{} : force;  // a fixed sphere takes the load into its holder
+    live.external_torque = b.fixed ? dem::V3{} : torque;
     solids_gain += drag_total;
   }
   exchange_ = {gas_gain, solids_gain};
 }
 
 void CoupledSimulation::dem_substeps() {
-  if (!trouble_.empty()) return;
+  if (!config_.overlap_dem_with_gas && !trouble_.empty()) return;  // (overlapped it runs beside the gas)
   std::fill(contact_sum_.begin(), contact_sum_.end(), dem::V3{});
   for (int s = 0; s < config_.dem_substeps; ++s) {
     dem_->kick_drift();

@@ -62,6 +62,9 @@ struct CoupledConfig {
   double ideal_bed_fraction = 0.0;
   double ideal_bed_height_m = 1e300;
   PhaseConfig phases;
+  // true: the DEM sub-steps of a gas step run beside its SIMPLE iterations, with the gas forces
+  // of the step before (lagged one gas step; the exchange stays exact, one step late)
+  bool overlap_dem_with_gas = false;
 };
 
 // What one gas step did (the trajectory and history rows).
@@ -176,6 +179,11 @@ class CoupledSimulation {
   CoupledTimings timings_;
   StepRecord record_;
   std::vector<dem::V3> contact_sum_;  // per sphere, over the sub-steps
+  // overlap: the solids as the gas step saw them (the DEM moves on meanwhile)
+  std::vector<dem::V3> snap_position_, snap_velocity_;
+  std::vector<std::uint32_t> snap_id_, index_of_id_;
+  std::vector<dem::SphereBody> snap_spheres_;
+  void snapshot_solids();
   std::string trouble_;
   double time_s_ = 0.0, initial_bed_height_m_ = 0.0, settle_start_s_ = -1.0;
   long steps_ = 0;
