@@ -8,7 +8,9 @@
 # then runs STEPS timed dense-bed steps REPEATS times per thread count and prints one line
 # per run and, per thread count, the median:
 #   fictio N=.. threads=.. particle_steps_per_s=<median> (search/forces/integration s of that run)
-# Environment: REPEATS=3, WORKDIR=/tmp/fictio_bench, FICTIO=build-dem/bin/fictio
+# Environment: REPEATS=3, WORKDIR=/tmp/fictio_bench, FICTIO=build-dem/bin/fictio,
+#   SET="key=value ..." extra --set options of the timed runs (e.g. grid.box=[0.45,0.15,0.6]
+#   for a bed tiled by derive_bed.py --tile-x 3)
 set -euo pipefail
 if [ $# -lt 3 ]; then echo "usage: $0 N STEPS THREADS [THREADS...]" >&2; exit 2; fi
 N=$1; STEPS=$2; shift 2
@@ -30,7 +32,9 @@ for T in "$@"; do
   for r in $(seq 1 "$REPEATS"); do
     out="$WORKDIR/run_N${N}_T${T}_r$r"
     load0=$(cut -d' ' -f1 /proc/loadavg)
-    "$FICTIO" run "$SCENE" --set bed.file="$BED" --set dem.steps="$STEPS" --threads "$T" --out "$out" --quiet
+    extra=()
+    for kv in ${SET:-}; do extra+=(--set "$kv"); done
+    "$FICTIO" run "$SCENE" --set bed.file="$BED" --set dem.steps="$STEPS" "${extra[@]}" --threads "$T" --out "$out" --quiet
     line=$(python3 -c "
 import json,sys
 s=json.load(open(sys.argv[1])); t=s['timings_s']
