@@ -189,7 +189,11 @@ void DemSolver::rebuild() {
   ++timings_.rebuilds;
 }
 
-void DemSolver::kick_drift() {
+// `kicks` half kicks with the current forces [Eqs. 23–24, 26–27], then (drift) the drift and the
+// zeroing of F, T. kick() = (1, no drift), kick_drift() = (1, drift), kick_kick_drift() =
+// (2, drift): the second half kick of a step fused with the first of the next, the same
+// operations in the same order per body as the two passes, so bit for bit the same result.
+void DemSolver::integrate(int kicks, bool drift) {
   const auto t0 = Clock::now();
   const double h = 0.5 * params_.dt_s, dt = params_.dt_s;
   const V3 g = params_.gravity;
@@ -201,13 +205,16 @@ void DemSolver::kick_drift() {
         for (std::size_t i = r.begin(); i < r.end(); ++i) {
           const double im = p_.inv_mass[i];
           if (im == 0.0) {
-            p_.force[i] = {}, p_.torque[i] = {};
+            if (drift) p_.force[i] = {}, p_.torque[i] = {};
             continue;
           }
-          V3& v = p_.velocity[i];
+          V3 v = p_.velocity[i], w = p_.omega[i];
           const V3 f = ext ? p_.force[i] + ext[i] : p_.force[i];  // contacts + gas [Eq. 25]
-          v += h * (im * f + g);                              // [Eq. 23]
-          p_.omega[i] += (h * p_.inv_inertia[i]) * p_.torque[i];  // [Eq. 24]
+          const V3 dv = h * (im * f + g);                        // [Eq. 23]
+          const V3 dw = (h * p_.inv_inertia[i]) * p_.torque[i];  // [Eq. 24]
+          for (int k = 0; k < kicks; ++k) v += dv, w += dw;
+          p_.velocity[i] = v, p_.omega[i] = w;
+          if (!drift) continue;
           p_.position[i] += dt * v;
           p_.force[i] = {}, p_.torque[i] = {};
           acc = std::max(acc, norm2(p_.position[i] - x_ref_[i]));
@@ -218,16 +225,32 @@ void DemSolver::kick_drift() {
   for (std::size_t s = 0; s < spheres_.size(); ++s) {
     SphereBody& b = spheres_[s];
     if (!b.fixed) {
-      b.velocity += h * (b.inv_mass() * (b.force + b.external_force) + g);  // [Eq. 26]
-      b.omega += (h * b.inv_inertia()) * (b.torque + b.external_torque);   // [Eq. 27]
-      b.position += dt * b.velocity;
-      m2 = std::max(m2, norm2(b.position - sphere_x_ref_[s]));
+      for (int k = 0; k < kicks; ++k) {
+        b.velocity += h * (b.inv_mass() * (b.force + b.external_force) + g);  // [Eq. 26]
+        b.omega += (h * b.inv_inertia()) * (b.torque + b.external_torque);   // [Eq. 27]
+      }
+      if (drift) {
+        b.position += dt * b.velocity;
+        m2 = std::max(m2, norm2(b.position - sphere_x_ref_[s]));
+      }
     }
-    b.force = {}, b.torque = {};
+    if (drift) b.force = {}, b.torque = {};
   }
-  max_disp2_ = m2;
-  time_s_ += dt;
+  if (drift) {
+    max_disp2_ = m2;
+    time_s_ += dt;
+  }
   timings_.integration += since(t0);
+}
+
+void DemSolver::kick_drift() { integrate(1, true); }
+void DemSolver::kick() {
+  integrate(1, false);
+  ++timings_.steps;
+}
+void DemSolver::kick_kick_drift() {
+  integrate(2, true);
+  ++timings_.steps;
 }
 
 void DemSolver::search() {
@@ -235,29 +258,6 @@ void DemSolver::search() {
   const double half = 0.5 * params_.skin_m;
   if (need_rebuild_ || max_disp2_ > half * half) rebuild();
   timings_.contact_search += since(t0);
-}
-
-void DemSolver::kick() {
-  const auto t0 = Clock::now();
-  const double h = 0.5 * params_.dt_s;
-  const V3 g = params_.gravity;
-  const V3* const ext = p_.external_force.empty() ? nullptr : p_.external_force.data();
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, p_.size(), 4096), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i < r.end(); ++i) {
-      const double im = p_.inv_mass[i];
-      if (im == 0.0) continue;
-      const V3 f = ext ? p_.force[i] + ext[i] : p_.force[i];
-      p_.velocity[i] += h * (im * f + g);
-      p_.omega[i] += (h * p_.inv_inertia[i]) * p_.torque[i];
-    }
-  });
-  for (SphereBody& b : spheres_)
-    if (!b.fixed) {
-      b.velocity += h * (b.inv_mass() * (b.force + b.external_force) + g);
-      b.omega += (h * b.inv_inertia()) * (b.torque + b.external_torque);
-    }
-  ++timings_.steps;
-  timings_.integration += since(t0);
 }
 
 void DemSolver::step() {
@@ -278,55 +278,6 @@ void DemSolver::run(long steps) {
     contact_forces();
   }
   kick();
-}
-
-void DemSolver::kick_kick_drift() {
-  // kick() then kick_drift() with the same operations in the same order per particle (the
-  // forces do not change in between), so the result is that of the two passes bit for bit.
-  const auto t0 = Clock::now();
-  const double h = 0.5 * params_.dt_s, dt = params_.dt_s;
-  const V3 g = params_.gravity;
-  const std::size_t N = p_.size();
-  const V3* const ext = p_.external_force.empty() ? nullptr : p_.external_force.data();
-  double m2 = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, N, 4096), 0.0,
-      [&](const auto& r, double acc) {
-        for (std::size_t i = r.begin(); i < r.end(); ++i) {
-          const double im = p_.inv_mass[i];
-          if (im == 0.0) {
-            p_.force[i] = {}, p_.torque[i] = {};
-            continue;
-          }
-          V3 v = p_.velocity[i], w = p_.omega[i];
-          const V3 f = ext ? p_.force[i] + ext[i] : p_.force[i];
-          const V3 dv = h * (im * f + g);                      // [Eq. 23]
-          const V3 dw = (h * p_.inv_inertia[i]) * p_.torque[i];  // [Eq. 24]
-          v += dv, w += dw;  // second half kick of this step
-          v += dv, w += dw;  // first half kick of the next
-          p_.velocity[i] = v, p_.omega[i] = w;
-          p_.position[i] += dt * v;
-          p_.force[i] = {}, p_.torque[i] = {};
-          acc = std::max(acc, norm2(p_.position[i] - x_ref_[i]));
-        }
-        return acc;
-      },
-      [](double a, double b) { return std::max(a, b); });
-  for (std::size_t s = 0; s < spheres_.size(); ++s) {
-    SphereBody& b = spheres_[s];
-    if (!b.fixed) {
-      for (int k = 0; k < 2; ++k) {
-        b.velocity += h * (b.inv_mass() * (b.force + b.external_force) + g);  // [Eq. 26]
-        b.omega += (h * b.inv_inertia()) * (b.torque + b.external_torque);   // [Eq. 27]
-      }
-      b.position += dt * b.velocity;
-      m2 = std::max(m2, norm2(b.position - sphere_x_ref_[s]));
-    }
-    b.force = {}, b.torque = {};
-  }
-  max_disp2_ = m2;
-  time_s_ += dt;
-  ++timings_.steps;
-  timings_.integration += since(t0);
 }
 
 void DemSolver::contact_forces() {

@@ -82,6 +82,7 @@ class DemSolver {
  private:
   void rebuild();
   void kick_kick_drift();  // kick() then kick_drift(), in one pass (run())
+  void integrate(int kicks, bool drift);  // the three above
   DemParameters params_;
   ParticleStore p_;
   std::vector<SphereBody> spheres_;
