@@ -16,6 +16,7 @@
 
 #include "io/dem/dem_summary.hpp"
 #include "io/json.hpp"
+#include "io/summary.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace fictio::io {
@@ -204,24 +205,7 @@ std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& si
   o << "  \"void_iso_pvd\": " << json_string(info.iso_pvd) << ",\n";
   o << "  \"particles_pvd\": " << json_string(info.particles_pvd) << ",\n";
   o << "  \"spheres_pvd\": " << json_string(info.spheres_pvd) << ",\n";
-  o << "  \"parameters\": {\n";
-  std::size_t m = 0;
-  const auto keys = scene_keys();
-  for (const auto& k : keys) {
-    const SceneValue& v = scene.entries.at(k.key).value;
-    std::string js = std::visit(
-        [](const auto& x) -> std::string {
-          using T = std::decay_t<decltype(x)>;
-          if constexpr (std::is_same_v<T, bool>) return x ? "true" : "false";
-          else if constexpr (std::is_same_v<T, std::string>) return json_string(x);
-          else if constexpr (std::is_same_v<T, Vec3>) return json_vec(x);
-          else if constexpr (std::is_same_v<T, double>) return json_number(x);
-          else return std::to_string(x);
-        },
-        v);
-    o << "    " << json_string(k.key) << ": " << js << (++m < keys.size() ? ",\n" : "\n");
-  }
-  o << "  }\n}\n";
+  o << "  \"parameters\": " << parameters_json(scene) << "\n}\n";
   return o.str();
 }
 

@@ -27,6 +27,17 @@ std::string json_value(const SceneValue& v) {
 
 }  // namespace
 
+std::string parameters_json(const Scene& scene) {
+  std::ostringstream o;
+  o << "{\n";
+  const auto keys = scene_keys();
+  for (std::size_t m = 0; m < keys.size(); ++m)
+    o << "    " << json_string(keys[m].key) << ": " << json_value(scene.entries.at(keys[m].key).value)
+      << (m + 1 < keys.size() ? ",\n" : "\n");
+  o << "  }";
+  return o.str();
+}
+
 std::string summary_json(const Scene& scene, const RunResult& r, const RunInfo& info) {
   const DerivedParameters d = derive(scene.config);
   std::ostringstream o;
@@ -48,13 +59,7 @@ std::string summary_json(const Scene& scene, const RunResult& r, const RunInfo& 
   for (std::size_t t = 0; t < r.timings_s.size(); ++t)
     o << (t ? ", " : "") << json_string(r.timings_s[t].first) << ": " << json_number(r.timings_s[t].second);
   o << "},\n";
-  o << "  \"parameters\": {\n";
-  std::size_t m = 0;
-  for (const auto& k : scene_keys()) {
-    o << "    " << json_string(k.key) << ": " << json_value(scene.entries.at(k.key).value)
-      << (++m < scene.entries.size() ? ",\n" : "\n");
-  }
-  o << "  },\n";
+  o << "  \"parameters\": " << parameters_json(scene) << ",\n";
   o << "  \"derived\": {\n";
   o << "    \"cells\": [" << scene.config.grid.n[0] << ", " << scene.config.grid.n[1] << ", " << scene.config.grid.n[2] << "],\n";
   o << "    \"cell_count\": " << d.cells << ",\n";

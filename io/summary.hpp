@@ -14,6 +14,8 @@ struct RunInfo {
 };
 
 std::string summary_json(const Scene& scene, const RunResult& result, const RunInfo& info);
+// Every resolved scene key as a JSON object (the "parameters" of every summary.json).
+std::string parameters_json(const Scene& scene);
 void write_summary(const std::string& dir, const Scene& scene, const RunResult& result,
                    const RunInfo& info);
 
