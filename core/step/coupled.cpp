@@ -63,7 +63,10 @@ CoupledSimulation::CoupledSimulation(CoupledConfig config, dem::ParticleStore pa
   sphere_fraction_.assign(nc, 0.0);
   void_fraction_.assign(nc, 1.0);
   beta_.assign(nc, 0.0);
-  for (int d = 0; d < 3; ++d) particle_velocity_[d].assign(nc, 0.0), solid_.u[d].assign(nc, 0.0);
+  for (int d = 0; d < 3; ++d) {
+    particle_velocity_[d].assign(nc, 0.0), solid_.u[d].assign(nc, 0.0);
+    kappa_[d].assign(nc, 0.0), cell_gas_velocity_[d].assign(nc, 0.0), cell_pressure_gradient_[d].assign(nc, 0.0);
+  }
   contact_sum_.assign(dem_->spheres().size(), dem::V3{});
 
   // initial state: fractions of the loaded solids, uniform inflow, 1-D pressure estimate
@@ -240,9 +243,11 @@ void CoupledSimulation::forces() {
   const auto& vel = gas_->state().velocity;
   const Field& p = gas_->state().pressure_Pa;
   const double eps_fic = config_.fpm.fictitious_fraction;
-  // per cell and direction: κ (per unit solids volume), ũ, ∇p
-  std::array<Field, 3> kappa, gas_u, grad_p;
-  for (int d = 0; d < 3; ++d) kappa[d].assign(nc, 0.0), gas_u[d].assign(nc, 0.0), grad_p[d].assign(nc, 0.0);
+  // per cell and direction: κ (per unit solids volume), ũ, ∇p (cells without a solved face in a
+  // direction keep the 0 they were sized with: that set depends only on the grid)
+  auto& kappa = kappa_;
+  auto& gas_u = cell_gas_velocity_;
+  auto& grad_p = cell_pressure_gradient_;
   tbb::parallel_for(0, g.n[2], [&](int k) {
     for (int j = 0; j < g.n[1]; ++j)
       for (int i = 0; i < g.n[0]; ++i) {

@@ -172,6 +172,7 @@ class CoupledSimulation {
   std::unique_ptr<Graph> graph_;
   Field particle_fraction_, particle_fraction_raw_, deposit_share_, sphere_fraction_, void_fraction_, beta_;
   std::array<Field, 3> particle_velocity_;
+  std::array<Field, 3> kappa_, cell_gas_velocity_, cell_pressure_gradient_;  // forces(): per cell, per direction
   SolidVelocityField solid_;
   std::vector<SphereCells> sphere_cells_;
   DepositWork deposit_work_;
