@@ -83,14 +83,6 @@ dem::ParticleStore obtain_bed(const io::Scene& scene, const io::CoupledScene& cs
   return out;
 }
 
-double bed_top(const dem::ParticleStore& p) {
-  if (p.size() == 0) return 0.0;
-  std::vector<double> top(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) top[i] = p.position[i].z + p.radius[i];
-  const std::size_t q = std::min(p.size() - 1, std::size_t(0.995 * double(p.size())));
-  std::nth_element(top.begin(), top.begin() + long(q), top.end());
-  return top[q];
-}
 }  // namespace
 
 bool is_coupled_scene(const io::Scene& scene) { return io::is_coupled_scene(scene); }
@@ -113,7 +105,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
     const double dp = cs.dem.particle_diameter_m;
     for (dem::SphereBody& s : cs.dem.spheres) {
-      if (cs.place_on_bed) s.position.z = bed_top(bed) + s.radius;
+      if (cs.place_on_bed) s.position.z = dem::bed_height(bed) + s.radius;
       if (cs.seed > 0) s.position.x += 0.5 * dp * unit(rng), s.position.y += 0.5 * dp * unit(rng);
     }
     dem::ParticleStore particles;

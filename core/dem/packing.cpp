@@ -59,6 +59,16 @@ ParticleStore rain(const RainSpec& s) {
   return p;
 }
 
+double bed_height(const ParticleStore& p) {
+  const std::size_t N = p.size();
+  if (N == 0) return 0.0;
+  std::vector<double> top(N);
+  for (std::size_t i = 0; i < N; ++i) top[i] = p.position[i].z + p.radius[i];
+  const std::size_t q = std::min(N - 1, std::size_t(0.995 * double(N)));
+  std::nth_element(top.begin(), top.begin() + q, top.end());
+  return top[q];
+}
+
 BedMetrics measure_bed(const DemSolver& solver, double inset_m) {
   const ParticleStore& p = solver.particles();
   const Domain& dm = solver.parameters().domain;
@@ -66,18 +76,13 @@ BedMetrics measure_bed(const DemSolver& solver, double inset_m) {
   m.kinetic_energy_J = solver.kinetic_energy();
   const std::size_t N = p.size();
   if (N == 0) return m;
-  std::vector<double> top(N);
-  for (std::size_t i = 0; i < N; ++i) {
-    top[i] = p.position[i].z + p.radius[i];
+  for (std::size_t i = 0; i < N; ++i)
     for (int d = 0; d < 3; ++d)
       if (!dm.periodic[d] && (p.position[i][d] < 0.0 || p.position[i][d] > dm.box[d])) {
         ++m.outside_box;
         break;
       }
-  }
-  const std::size_t q = std::min(N - 1, std::size_t(0.995 * double(N)));
-  std::nth_element(top.begin(), top.begin() + q, top.end());
-  m.bed_height_m = top[q];
+  m.bed_height_m = bed_height(p);
   const double z1 = 0.2 * m.bed_height_m, z2 = 0.7 * m.bed_height_m;
   const double x1 = dm.periodic[0] ? 0.0 : inset_m, x2 = dm.box.x - x1;
   const double y1 = dm.periodic[1] ? 0.0 : inset_m, y2 = dm.box.y - y1;

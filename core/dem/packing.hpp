@@ -38,6 +38,7 @@ struct BedMetrics {
   std::size_t outside_box = 0;  // particle centres outside [0, L] (non-periodic directions)
 };
 BedMetrics measure_bed(const DemSolver& solver, double inset_m = 0.0);
+double bed_height(const ParticleStore& particles);  // 99.5th percentile of z + r (0: none)
 
 struct PackSpec {
   double ke_per_particle_J = 1e-10;
