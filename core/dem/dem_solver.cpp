@@ -5,6 +5,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <stdexcept>
 
@@ -290,19 +291,37 @@ void DemSolver::contact_forces() {
   const std::size_t S = spheres_.size();
   const int layers = int(list_.layer_start.size()) - 1;
   const int ny = list_.rows_per_layer;
-  // Blocks: z-layer k × a strip of rows [y0, y1) of cells, one contiguous index range. A pair
-  // owned in cell (x, y, k) reaches cells (·, y−1…y+1, k…k+1) only (half stencil), so block
-  // (k, m) writes layers k, k+1 and rows [y0 − 1, y1]. With strips at least 2 rows wide, blocks
-  // of equal (k mod 2, m mod 2) never write the same particle: four phases (z periodic with an
-  // odd layer count: the last layer runs alone; y periodic: an even number of strips).
+  const auto& ls = list_.layer_start;
+
+  // Race-free tasks over contiguous particle ranges; both decompositions depend on the bed's
+  // shape only, never on the thread count, so any thread count gives the same sums in the same
+  // order. A pair owned in cell (x, y, k) touches cells (·, y−1…y+1, k…k+1) only (half stencil).
+  //   Slabs (a bed of ≥ 2 kSlabs z-layers): kSlabs runs of whole layers, balanced by list
+  //     entries. Phase 1 sweeps each slab but its last layer in order as one task: the writes
+  //     stay inside the slab, and each particle's data come from memory about once per step
+  //     (the layer above is still in cache when its particles become owners). Phase 2 runs the
+  //     slabs' last layers, which write into the next slab's first: with ≥ 2 layers per slab no
+  //     two write the same particle (z periodic: the last layer wraps onto layer 0).
+  //   Blocks (shallow beds): z-layer k × a strip of rows [y0, y1); block (k, m) writes layers
+  //     k, k+1 and rows [y0 − 1, y1]. With strips ≥ 2 rows wide, blocks of equal (k mod 2,
+  //     m mod 2) never write the same particle: four phases (z periodic with an odd layer
+  //     count: the last layer runs alone; y periodic: an even number of strips). Each phase
+  //     passes over the whole bed, which costs memory traffic once the bed leaves the caches.
+  constexpr int kSlabs = 16;
+  const bool wraps = dm.periodic[2] && layers > 1;
+  int k0 = 0, k1 = std::max(layers, 0);  // the layers holding particles (all when z wraps)
+  if (!wraps) {
+    while (k0 < k1 && ls[k0 + 1] == ls[0]) ++k0;
+    while (k1 > k0 && ls[k1 - 1] == ls[layers]) --k1;
+  }
+  const bool use_slabs = (k1 - k0) >= 2 * kSlabs;
   int strips = 1;
   if (ny >= 4) {
     strips = std::clamp(ny / 5, 2, ny / 2);  // about 8 strips of 5 rows in the §8.3 box
     if (dm.periodic[1] && strips % 2 == 1) --strips;
   }
-  const auto strip_row = [&](int m) { return int((long(ny) * m) / strips); };  // widths ≥ 2
-  const int nblocks = std::max(layers, 0) * strips;
-  sphere_acc_.assign(std::size_t(nblocks) * S * 2, V3{});
+  const int tasks = use_slabs ? 2 * kSlabs : std::max(layers, 0) * strips;
+  sphere_acc_.assign(std::size_t(tasks) * S * 2, V3{});
 
   Kernel kern{p_.position.data(), p_.velocity.data(), p_.omega.data(), p_.force.data(), p_.torque.data(),
               p_.radius.data(), p_.inv_mass.data(), list_.offset.data(), list_.other.data(),
@@ -310,14 +329,9 @@ void DemSolver::contact_forces() {
               uniform_inv_mass_ > 0.0 ? lpp.damping(1.0 / (uniform_inv_mass_ + uniform_inv_mass_)) : 0.0};
   if (lpp.damping_factor == 0.0) kern.gamma_pp = 0.0;
   const bool uniform = uniform_inv_mass_ > 0.0;
-  auto block_range = [&](int blk) {
-    const int k = blk / strips, m = blk % strips;
-    return std::pair<std::uint32_t, std::uint32_t>{list_.row_start[std::size_t(k) * ny + strip_row(m)],
-                                                   list_.row_start[std::size_t(k) * ny + strip_row(m + 1)]};
-  };
-  auto block_task = [&](int blk) {
-    V3* acc = S ? &sphere_acc_[std::size_t(blk) * S * 2] : nullptr;
-    const auto [i0, i1] = block_range(blk);
+  auto range_task = [&](int task, std::uint32_t i0, std::uint32_t i1) {
+    if (i0 >= i1) return;
+    V3* acc = S ? &sphere_acc_[std::size_t(task) * S * 2] : nullptr;
     if (periodic) {
       if (uniform) kern.run<true, true>(i0, i1, acc);
       else kern.run<true, false>(i0, i1, acc);
@@ -326,29 +340,53 @@ void DemSolver::contact_forces() {
       else kern.run<false, false>(i0, i1, acc);
     }
   };
+  auto run_tasks = [](std::size_t n, auto&& body) {  // one task each (simple_partitioner)
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const auto& r) {
+      for (std::size_t q = r.begin(); q < r.end(); ++q) body(q);
+    }, tbb::simple_partitioner());
+  };
 
-  const bool odd_periodic = dm.periodic[2] && layers > 1 && layers % 2 == 1;
-  const int zphases = odd_periodic ? 3 : 2;
-  for (int zp = 0; zp < zphases; ++zp)
-    for (int yp = 0; yp < std::min(strips, 2); ++yp) {
-      std::vector<int> blocks;  // the non-empty blocks of this phase (a bed fills few layers)
-      for (int k = 0; k < layers; ++k) {
-        const bool last_alone = odd_periodic && k == layers - 1;
-        if (!((zp == 2 && last_alone) || (zp < 2 && !last_alone && k % 2 == zp))) continue;
-        for (int m = yp; m < strips; m += 2) {
-          const auto [i0, i1] = block_range(k * strips + m);
-          if (i0 != i1) blocks.push_back(k * strips + m);
-        }
-      }
-      // one task per block (simple_partitioner): balanced by work stealing
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks.size(), 1), [&](const auto& r) {
-        for (std::size_t q = r.begin(); q < r.end(); ++q) block_task(blocks[q]);
-      }, tbb::simple_partitioner());
+  if (use_slabs) {
+    std::array<int, kSlabs + 1> cut{};  // slab s: layers [cut[s], cut[s+1])
+    cut[0] = k0, cut[kSlabs] = k1;
+    const double e0 = list_.offset[ls[k0]], e1 = list_.offset[ls[k1]];
+    for (int s = 1, k = k0; s < kSlabs; ++s) {
+      const double target = e0 + (e1 - e0) * s / kSlabs;
+      while (k < k1 && list_.offset[ls[k + 1]] < target) ++k;
+      cut[s] = std::clamp(k + 1, cut[s - 1] + 2, k1 - 2 * (kSlabs - s));  // ≥ 2 layers each
     }
-  for (int blk = 0; blk < nblocks; ++blk)
+    run_tasks(kSlabs, [&](std::size_t s) { range_task(int(s), ls[cut[s]], ls[cut[s + 1] - 1]); });
+    run_tasks(kSlabs, [&](std::size_t s) { range_task(kSlabs + int(s), ls[cut[s + 1] - 1], ls[cut[s + 1]]); });
+  } else {
+    const auto strip_row = [&](int m) { return int((long(ny) * m) / strips); };  // widths ≥ 2
+    auto block_range = [&](int blk) {
+      const int k = blk / strips, m = blk % strips;
+      return std::pair<std::uint32_t, std::uint32_t>{list_.row_start[std::size_t(k) * ny + strip_row(m)],
+                                                     list_.row_start[std::size_t(k) * ny + strip_row(m + 1)]};
+    };
+    const bool odd_periodic = dm.periodic[2] && layers > 1 && layers % 2 == 1;
+    const int zphases = odd_periodic ? 3 : 2;
+    for (int zp = 0; zp < zphases; ++zp)
+      for (int yp = 0; yp < std::min(strips, 2); ++yp) {
+        std::vector<int> blocks;  // the non-empty blocks of this phase (a bed fills few layers)
+        for (int k = 0; k < layers; ++k) {
+          const bool last_alone = odd_periodic && k == layers - 1;
+          if (!((zp == 2 && last_alone) || (zp < 2 && !last_alone && k % 2 == zp))) continue;
+          for (int m = yp; m < strips; m += 2) {
+            const auto [i0, i1] = block_range(k * strips + m);
+            if (i0 != i1) blocks.push_back(k * strips + m);
+          }
+        }
+        run_tasks(blocks.size(), [&](std::size_t q) {
+          const auto [i0, i1] = block_range(blocks[q]);
+          range_task(blocks[q], i0, i1);
+        });
+      }
+  }
+  for (int task = 0; task < tasks; ++task)
     for (std::size_t s = 0; s < S; ++s) {
-      spheres_[s].force += sphere_acc_[(std::size_t(blk) * S + s) * 2];
-      spheres_[s].torque += sphere_acc_[(std::size_t(blk) * S + s) * 2 + 1];
+      spheres_[s].force += sphere_acc_[(std::size_t(task) * S + s) * 2];
+      spheres_[s].torque += sphere_acc_[(std::size_t(task) * S + s) * 2 + 1];
     }
 
   // sphere–sphere and sphere–wall (few bodies: serial, dense history tables)

@@ -13,9 +13,11 @@
 //
 // Race-free contact forces: the particle store is sorted by cell, so z-layer k of cells is
 // one index range, and a pair owned by a particle of layer k touches only layers k and k+1.
-// The layers run in two phases (even k, then odd k; a third for the last layer when z is
-// periodic with an odd layer count): within a phase no two tasks write the same particle.
-// Sphere forces from particle contacts go to per-layer accumulators, then are summed.
+// Tall beds are cut into slabs of whole layers, each swept in order by one task, all but their
+// last layer first, then the last layers (which write into the next slab); shallow beds into
+// blocks of a layer × a strip of cell rows, in four phases (dem_solver.cpp). Within a phase no
+// two tasks write the same particle. Sphere forces from particle contacts go to per-task
+// accumulators, then are summed.
 #pragma once
 #include <cstdint>
 #include <vector>

@@ -43,10 +43,10 @@ TEST_SUITE("dem_bed") {
     CHECK(q.position[1234].z == rain(rs).position[1234].z);
   }
 
-  // The contact forces run in race-free phases of blocks (z-layer × strip of cell rows): a
-  // particle's force is summed in the same order whatever the thread count, so 1 and 2 threads
-  // give the same bed bit for bit (a race would show as a difference). Equal particles (the
-  // hoisted-constant kernel) and two sizes (the general one).
+  // The contact forces run in race-free phases of blocks (z-layer × strip of cell rows; this
+  // shallow bed): a particle's force is summed in the same order whatever the thread count, so
+  // 1 and 2 threads give the same bed bit for bit (a race would show as a difference). Equal
+  // particles (the hoisted-constant kernel) and two sizes (the general one).
   TEST_CASE("contact forces: the same bed bit for bit on 1 and 2 threads") {
     for (const bool two_sizes : {false, true}) {
       CAPTURE(two_sizes);
@@ -83,6 +83,59 @@ TEST_SUITE("dem_bed") {
       const Energies e = a.energies();
       MESSAGE("elastic energy " << e.elastic_J << " J, KE " << e.kinetic_J << " J, rebuilds " << a.timings().rebuilds);
       CHECK(e.elastic_J > 0.0);  // the bed has formed: contacts were computed
+    }
+  }
+
+  // Tall beds (≥ 32 filled z-layers) run in slabs of whole layers instead: the same check on a
+  // column 3 × 3 cells wide and ~50 layers tall, periodic in x and y, with a free sphere in it
+  // (its particle contacts go through per-task accumulators); and a box periodic in x, y and z
+  // (the last layer's pairs wrap onto layer 0, the first slab) with particles flying about.
+  TEST_CASE("tall beds, slab decomposition: the same bed bit for bit on 1 and 2 threads") {
+    for (const bool z_periodic : {false, true}) {
+      CAPTURE(z_periodic);
+      auto run = [&](int threads) {
+        tbb::global_control gc(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+        const ContactLaw law = ContactLaw::from(800, 200, 0.9, 0.5);
+        DemParameters prm = free_space(law, 7e-5, {0.0105, 0.0105, z_periodic ? 0.25 : 0.5});
+        prm.domain.periodic = {true, true, z_periodic};
+        prm.domain.walls = {false, false, false, false, !z_periodic, false};
+        prm.gravity = {0, 0, z_periodic ? 0.0 : -9.81};
+        RainSpec rs;
+        rs.count = z_periodic ? 800 : 1400;
+        rs.box = prm.domain.box;
+        rs.loose_fraction = 0.35;
+        rs.speed_m_s = z_periodic ? 0.5 : 0.05;
+        rs.seed = 11;
+        ParticleStore p = rain(rs);
+        std::vector<SphereBody> spheres;
+        if (!z_periodic) {  // a 4 d sphere near the top of the column, carved free of particles
+          spheres.push_back(SphereBody::make({0.00525, 0.00525, 0.15}, 2 * kD, 1500, false));
+          ParticleStore q;
+          for (std::size_t i = 0; i < p.size(); ++i)
+            if (norm(p.position[i] - spheres[0].position) > spheres[0].radius + p.radius[i])
+              q.add(p.position[i], p.radius[i], 2500, p.velocity[i], false, 0);
+          p = std::move(q);
+        }
+        DemSolver s(prm, std::move(p), spheres);
+        s.run(1500);
+        return s;
+      };
+      const DemSolver a = run(1), b = run(2);
+      REQUIRE(a.particles().size() == b.particles().size());
+      std::size_t same = 0;
+      for (std::size_t i = 0; i < a.particles().size(); ++i)
+        same += a.particles().id[i] == b.particles().id[i] &&
+                norm(a.particles().position[i] - b.particles().position[i]) == 0.0 &&
+                norm(a.particles().omega[i] - b.particles().omega[i]) == 0.0;
+      CHECK(same == a.particles().size());
+      if (!z_periodic) CHECK(norm(a.spheres()[0].position - b.spheres()[0].position) == 0.0);
+      const auto& ls = a.neighbours().layer_start;
+      int filled = 0;
+      for (std::size_t k = 0; k + 1 < ls.size(); ++k) filled += ls[k + 1] > ls[k];
+      MESSAGE("filled layers " << filled << " of " << ls.size() - 1 << ", rebuilds " << a.timings().rebuilds
+                               << ", elastic energy " << a.energies().elastic_J << " J");
+      CHECK(filled >= 32);  // the slab path ran
+      CHECK(a.energies().elastic_J > 0.0);
     }
   }
 }
