@@ -17,6 +17,17 @@ find_package(tomlplusplus REQUIRED)
 find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel FiltersCore IOXML)
 
 add_compile_options(-Wall -Wextra)
+# The instruction set of the build machine (AVX2/AVX-512, FMA): fictio is built where it runs
+# (tools/setup.sh); the DEM contact kernel gains 8–14 % (docs/dem-benchmark.md). OFF for a
+# binary that must run on other CPUs.
+option(FICTIO_NATIVE "compile for the build machine's CPU (-march=native)" ON)
+if(FICTIO_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native FICTIO_HAS_MARCH_NATIVE)
+  if(FICTIO_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
 
 # core: the physics, no I/O
 add_library(fictio_core STATIC
