@@ -177,30 +177,31 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
   fresh.row_start.resize(std::size_t(n_[1]) * n_[2] + 1);
   for (std::size_t r = 0; r < fresh.row_start.size(); ++r) fresh.row_start[r] = cell_start_[r * n_[0]];
 
-  // 6. carry the tangential histories over (old list is in the old numbering)
+  // 6. carry the tangential histories over: each old entry with a history (the touching pairs,
+  //    a third of the entries in a dense bed) finds its pair in the new list, under either
+  //    owner (ξ_ji = −ξ_ij). A pair sits in a list once, so no two old entries write the same
+  //    new one: race-free over the old owners.
   if (list.offset.size() == N + 1 && N > 0) {
+    std::vector<std::uint32_t> new_of(N);  // old index → new index
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, N, 4096), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i) new_of[perm[i]] = std::uint32_t(i);
+    });
+    auto find = [&](std::uint32_t owner, std::uint32_t entry) -> F3* {
+      for (std::uint32_t k = fresh.offset[owner]; k < fresh.offset[owner + 1]; ++k)
+        if (fresh.other[k] == entry) return &fresh.history[k];
+      return nullptr;
+    };
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, N, 1024), [&](const auto& r) {
-      for (std::size_t i = r.begin(); i < r.end(); ++i) {
-        const std::uint32_t oi = perm[i];
-        for (std::uint32_t k = fresh.offset[i]; k < fresh.offset[i + 1]; ++k) {
-          const std::uint32_t e = fresh.other[k];
-          const std::uint32_t key = is_particle(e) ? perm[e] : e;
-          bool found = false;
-          for (std::uint32_t m = list.offset[oi]; m < list.offset[oi + 1]; ++m)
-            if (list.other[m] == key) {
-              fresh.history[k] = list.history[m];
-              found = true;
-              break;
-            }
-          if (!found && is_particle(e))
-            for (std::uint32_t m = list.offset[key]; m < list.offset[key + 1]; ++m)
-              if (list.other[m] == oi) {
-                const F3 h = list.history[m];
-                fresh.history[k] = F3{-h.x, -h.y, -h.z};
-                break;
-              }
+      for (std::size_t oi = r.begin(); oi < r.end(); ++oi)
+        for (std::uint32_t m = list.offset[oi]; m < list.offset[oi + 1]; ++m) {
+          const F3 h = list.history[m];
+          if (h.x == 0.f && h.y == 0.f && h.z == 0.f) continue;
+          const std::uint32_t e = list.other[m], ni = new_of[oi];
+          const std::uint32_t key = is_particle(e) ? new_of[e] : e;
+          if (F3* at = find(ni, key)) *at = h;
+          else if (is_particle(e))
+            if (F3* rev = find(key, ni)) *rev = F3{-h.x, -h.y, -h.z};
         }
-      }
     });
   }
   list = std::move(fresh);
