@@ -23,6 +23,8 @@ struct KeySpec {
   // range check on numbers: returns "" or what was expected
   std::function<std::string(double)> range = {};
   std::vector<std::string> choices = {};
+  // optional key without its own default: unset, it takes this key's resolved value
+  std::string inherits = {};
 };
 
 std::function<std::string(double)> positive() {
@@ -43,8 +45,33 @@ std::function<std::string(double)> at_least(double lo) {
   };
 }
 
+// Per-wall overrides [contact.wall_x0] … [contact.wall_z1]: the particle_wall keys, and the
+// sphere_wall keys prefixed "sphere_"; each inherits the general key. Inserted after the
+// contact.* keys.
+std::vector<KeySpec> with_wall_laws(std::vector<KeySpec> keys) {
+  static const char* const walls[] = {"x0", "x1", "y0", "y1", "z0", "z1"};
+  static const char* const leaves[] = {"stiffness_normal", "stiffness_tangential", "restitution", "friction"};
+  std::vector<KeySpec> extra;
+  for (const char* w : walls)
+    for (const char* pair : {"particle_wall", "sphere_wall"})
+      for (const char* leaf : leaves) {
+        const std::string parent = std::string("contact.") + pair + "." + leaf;
+        const auto it = std::find_if(keys.begin(), keys.end(), [&](const KeySpec& k) { return k.key == parent; });
+        KeySpec k = *it;
+        const bool sphere = std::string(pair) == "sphere_wall";
+        k.key = std::string("contact.wall_") + w + "." + (sphere ? "sphere_" : "") + leaf;
+        k.description = std::string("wall ") + w + ": " + (sphere ? "sphere" : "particle") + " " +
+                        it->description.substr(it->description.find(' ') + 1) + "; unset: " + parent;
+        k.inherits = parent;
+        extra.push_back(std::move(k));
+      }
+  auto last = std::find_if(keys.rbegin(), keys.rend(), [](const KeySpec& k) { return k.key.rfind("contact.", 0) == 0; });
+  keys.insert(last.base(), extra.begin(), extra.end());
+  return keys;
+}
+
 const std::vector<KeySpec>& schema() {
-  static const std::vector<KeySpec> keys = {
+  static const std::vector<KeySpec> keys = with_wall_laws({
       {"grid.box", Type::Vector, Vec3{0.15, 0.15, 0.60}, "m", "box size (x, y, z); z is the flow direction", positive()},
       {"grid.cell_size", Type::Number, 0.005, "m", "uniform cell size Δx; must tile the box", positive()},
       {"gas.density", Type::Number, 1.205, "kg/m3", "gas density ρ_f", positive()},
@@ -134,7 +161,7 @@ const std::vector<KeySpec>& schema() {
       {"pack.settle_restitution", Type::Number, 0.9, "", "pack stage A restitution (all pairs)", half_open_unit()},
       {"pack.settle_friction", Type::Number, 0.2, "", "pack stage A friction (all pairs)", non_negative()},
       {"pack.loose_fraction", Type::Number, 0.3, "", "pack: solid fraction of the raining column", [](double x) { return (x > 0.0 && x < 0.4) ? "" : "a value in (0, 0.4)"; }},
-  };
+  });
   return keys;
 }
 
@@ -158,8 +185,11 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 
 std::string did_you_mean(const std::string& key, bool section = false) {
   std::vector<std::string> names;
+  const auto depth = std::count(key.begin(), key.end(), '.');
   for (const auto& s : schema()) {
-    const std::string name = section ? s.key.substr(0, s.key.find('.')) : s.key;
+    std::size_t cut = 0;  // a section: the key's first depth + 1 components
+    for (long d = 0; section && d <= depth && cut != std::string::npos; ++d) cut = s.key.find('.', cut + (d > 0));
+    const std::string name = section ? s.key.substr(0, cut) : s.key;
     if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
   }
   std::string best;
@@ -445,6 +475,9 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
         scene.entries["sphere.enabled"].origin == "default")
       scene.entries["sphere.enabled"] = SceneEntry{true, where};
   }
+  for (const auto& s : schema())  // unset optional keys take their general key's value
+    if (!s.inherits.empty() && scene.entries[s.key].origin == "default")
+      scene.entries[s.key] = SceneEntry{scene.entries.at(s.inherits).value, "inherited from " + s.inherits};
   resolve(scene);
   return scene;
 }

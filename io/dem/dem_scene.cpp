@@ -50,9 +50,16 @@ DemScene dem_scene(const Scene& s) {
   p.laws.set(BodyKind::Sphere, BodyKind::Sphere, law(s, "sphere_sphere"));
   p.laws.set(BodyKind::Particle, BodyKind::Wall, law(s, "particle_wall"));
   p.laws.set(BodyKind::Sphere, BodyKind::Wall, law(s, "sphere_wall"));
-  for (Wall& w : p.walls) {
-    w.particle_law = law(s, "particle_wall");
-    w.sphere_law = law(s, "sphere_wall");
+  // per wall: [contact.wall_<name>] keys, each inheriting contact.particle_wall / sphere_wall
+  static const char* const wall_names[kWalls] = {"x0", "x1", "y0", "y1", "z0", "z1"};
+  auto wall_law = [&](const std::string& k) {
+    return ContactLaw::from(num(s, k + "stiffness_normal"), num(s, k + "stiffness_tangential"),
+                            num(s, k + "restitution"), num(s, k + "friction"));
+  };
+  for (int w = 0; w < kWalls; ++w) {
+    const std::string t = std::string("contact.wall_") + wall_names[w] + ".";
+    p.walls[w].particle_law = wall_law(t);
+    p.walls[w].sphere_law = wall_law(t + "sphere_");
   }
   // stability of the explicit step: ~ 20 steps per particle–particle contact is comfortable,
   // fewer than 3 is refused (the §8.3 bed has 4.5)

@@ -216,3 +216,40 @@ TEST_SUITE("dem_collisions") {
       }
   }
 }
+
+TEST_SUITE("dem_collisions") {
+  TEST_CASE("per-wall friction: a sphere sliding on the floor z0 decelerates at mu_z0 g") {
+    // Resting on z0 (overlap m g / k_n, no bounce) with v = (v0, 0, 0), ω = 0: while the contact
+    // point slides, dv/dt = −μ g and dω/dt = 5 μ g / (2 r); rolling starts at t* = 2 v0 / (7 μ g),
+    // v* = 5/7 v0. The other walls keep μ = 0.5 (enabled, far away).
+    const double m = particle_mass(), g = 9.81, v0 = 0.1;
+    for (double mu : {0.1, 0.5}) {
+      CAPTURE(mu);
+      const ContactLaw law = ContactLaw::from(800, 200, 0.9, 0.5);
+      DemParameters prm = free_space(law, law.contact_time(m) / 50, {0.1, 0.1, 0.1});
+      prm.gravity = {0, 0, -g};
+      for (int w = 0; w < 5; ++w) prm.domain.walls[w] = true;
+      prm.walls[4].particle_law = ContactLaw::from(800, 200, 0.9, mu);
+      ParticleStore p;
+      p.add({0.02, 0.05, kR - m * g / 800}, kR, kRho, {v0, 0, 0});
+      DemSolver s(prm, std::move(p));
+      const double t_star = 2 * v0 / (7 * mu * g), dt = prm.dt_s;
+      const long n1 = long(0.2 * t_star / dt), n2 = long(0.8 * t_star / dt);
+      s.run(n1);
+      const double v1 = s.particles().velocity[0].x;
+      s.run(n2 - n1);
+      const double v2 = s.particles().velocity[0].x;
+      const double decel = (v1 - v2) / ((n2 - n1) * dt);
+      s.run(long(2.0 * t_star / dt) - n2);  // rolling: mean over a further t*
+      double v_roll = 0.0;
+      const long n_avg = long(t_star / dt);
+      for (long k = 0; k < n_avg; ++k) s.step(), v_roll += s.particles().velocity[0].x / double(n_avg);
+      MESSAGE("mu_z0 = " << mu << ": deceleration " << decel << " m/s2 (mu g = " << mu * g << ", rel. error "
+                         << decel / (mu * g) - 1 << "), rolling v " << v_roll << " m/s (5/7 v0 = " << 5.0 / 7.0 * v0
+                         << ", rel. error " << v_roll / (5.0 / 7.0 * v0) - 1 << ")");
+      CHECK(decel == doctest::Approx(mu * g).epsilon(0.01));
+      CHECK(v_roll == doctest::Approx(5.0 / 7.0 * v0).epsilon(0.02));
+      CHECK(std::abs(s.particles().position[0].z - (kR - m * g / 800)) < 1e-7);  // stayed on the floor
+    }
+  }
+}

@@ -24,6 +24,24 @@ std::string tmp_dir(const std::string& name) {
   return d.string();
 }
 const std::string kSmallBed = std::string(FICTIO_SOURCE_DIR) + "/cases/dem_small_bed.toml";
+
+// The small-bed scene with `extra` TOML appended.
+std::string small_bed_with(const std::string& name, const std::string& extra) {
+  std::ifstream in(kSmallBed);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string path = tmp_dir("scenes") + "/" + name;
+  std::ofstream(path) << text << "\n" << extra;
+  return path;
+}
+std::string scene_error(const std::string& path, const std::vector<std::string>& sets = {}) {
+  try {
+    io::dem_scene(io::load_scene(path, sets));
+  } catch (const io::SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 }  // namespace
 
 TEST_SUITE("dem_io") {
@@ -68,6 +86,49 @@ TEST_SUITE("dem_io") {
     CHECK(b.info.at(0).second == "7");
     std::ofstream(path, std::ios::trunc) << "fictio-bed 1\nparticles 5\ndata\n";
     CHECK_THROWS(io::read_bed_file(path));
+  }
+  TEST_CASE("per-wall contact laws: [contact.wall_z0] overrides, key by key; the rest inherits") {
+    const std::string path = small_bed_with("wall_z0.toml", "[contact.wall_z0]\nfriction = 0.1\n\n"
+                                                            "[contact.wall_x1]\nsphere_restitution = 0.5\n"
+                                                            "sphere_stiffness_normal = 1500.0\n");
+    const io::Scene s = io::load_scene(path, {"contact.particle_wall.stiffness_tangential=250"});
+    const io::DemScene d = io::dem_scene(s);
+    const auto& w = d.params.walls;
+    CHECK(w[4].particle_law.friction == doctest::Approx(0.1));
+    for (int k : {0, 1, 2, 3, 5}) CHECK(w[k].particle_law.friction == doctest::Approx(0.5));
+    CHECK(w[4].particle_law.kn == 800.0);  // inherited from contact.particle_wall
+    CHECK(w[4].particle_law.kt == 250.0);  // inherits the general key's resolved value
+    CHECK(w[4].particle_law.restitution == doctest::Approx(0.9));
+    CHECK(w[4].sphere_law.friction == doctest::Approx(0.5));  // particle keys leave sphere_wall alone
+    CHECK(w[1].sphere_law.restitution == doctest::Approx(0.5));
+    CHECK(w[1].sphere_law.kn == 1500.0);
+    CHECK(w[1].sphere_law.kt == 200.0);
+    CHECK(w[1].particle_law.restitution == doctest::Approx(0.9));
+    CHECK(w[0].sphere_law.restitution == doctest::Approx(0.9));
+    CHECK(w[1].sphere_law.damping_factor < w[0].sphere_law.damping_factor * 10);  // derived values set
+    CHECK(w[1].sphere_law.damping_factor > w[0].sphere_law.damping_factor);
+    CHECK(d.pack.settle_walls[4].particle_law.kt == 250.0);  // packing keeps the wall's springs
+    CHECK(s.entries.at("contact.wall_z0.friction").origin.find("wall_z0.toml") != std::string::npos);
+    CHECK(s.entries.at("contact.wall_z0.stiffness_tangential").origin ==
+          "inherited from contact.particle_wall.stiffness_tangential");
+    // the coupled scene takes the DEM parameters, walls included
+    const io::Scene c = io::load_scene(path, {"coupling.enabled=true"});
+    CHECK(io::dem_scene(c).params.walls[4].particle_law.friction == doctest::Approx(0.1));
+  }
+  TEST_CASE("bad per-wall keys name the file, line and key") {
+    const std::string bad = small_bed_with("wall_bad.toml", "[contact.wall_y0]\nstiffness_normal = -5.0\n");
+    const std::string e = scene_error(bad);
+    CHECK(e.find("wall_bad.toml:") != std::string::npos);
+    CHECK(e.find("'contact.wall_y0.stiffness_normal'") != std::string::npos);
+    CHECK(e.find("expected a value > 0") != std::string::npos);
+    const std::string e2 = scene_error(kSmallBed, {"contact.wall_z0.sphere_restitution=1.5"});
+    CHECK(e2.find("'contact.wall_z0.sphere_restitution'") != std::string::npos);
+    CHECK(e2.find("(0, 1]") != std::string::npos);
+    const std::string typo = scene_error(small_bed_with("wall_typo.toml", "[contact.wall_z0]\nfricton = 0.1\n"));
+    CHECK(typo.find("did you mean 'contact.wall_z0.friction'") != std::string::npos);
+    const std::string sec = scene_error(small_bed_with("wall_sec.toml", "[contact.wall_z9]\nfriction = 0.1\n"));
+    CHECK(sec.find("unknown section") != std::string::npos);
+    CHECK(sec.find("did you mean 'contact.wall_z0'") != std::string::npos);
   }
   TEST_CASE(".vtp output: inline binary, one point per body with the arrays") {
     dem::DemParameters prm;
