@@ -24,7 +24,8 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-dem::ParticleStore load_bed(const std::string& path, const io::CoupledScene& cs, const std::string& key_origin) {
+dem::ParticleStore load_bed(const std::string& path, const io::CoupledScene& cs, const std::string& key_origin,
+                            std::vector<dem::ContactHistory>& histories) {
   io::BedFile b;
   try {
     b = io::read_bed_file(path);
@@ -35,19 +36,21 @@ dem::ParticleStore load_bed(const std::string& path, const io::CoupledScene& cs,
     if (std::abs(b.box[k] - cs.dem.params.domain.box[k]) > 1e-9)
       throw io::SceneError(key_origin + ": " + path + " was packed in a box of " + std::to_string(b.box.x) + " x " +
                            std::to_string(b.box.y) + " x " + std::to_string(b.box.z) + " m; grid.box differs");
+  histories = std::move(b.histories);
   return std::move(b.particles);
 }
 
-// The bed: bed.file, else bed.pack_cache when present, else rain and pack (and fill the cache).
+// The bed: bed.file, else bed.pack_cache when present, else rain and pack (and fill the cache);
+// its contact histories (particles named by index in the bed) into `histories`.
 dem::ParticleStore obtain_bed(const io::Scene& scene, const io::CoupledScene& cs, bool quiet, std::string& source,
-                              double& pack_s) {
+                              double& pack_s, std::vector<dem::ContactHistory>& histories) {
   if (!cs.dem.bed_file.empty()) {
     source = cs.dem.bed_file;
-    return load_bed(cs.dem.bed_file, cs, scene.entries.at("bed.file").origin + ": key 'bed.file'");
+    return load_bed(cs.dem.bed_file, cs, scene.entries.at("bed.file").origin + ": key 'bed.file'", histories);
   }
   if (!cs.pack_cache.empty() && std::filesystem::exists(cs.pack_cache)) {
     source = cs.pack_cache;
-    return load_bed(cs.pack_cache, cs, scene.entries.at("bed.pack_cache").origin + ": key 'bed.pack_cache'");
+    return load_bed(cs.pack_cache, cs, scene.entries.at("bed.pack_cache").origin + ": key 'bed.pack_cache'", histories);
   }
   const auto t0 = Clock::now();
   dem::DemSolver packer(cs.dem.params, dem::rain(cs.dem.rain), {});
@@ -65,6 +68,7 @@ dem::ParticleStore obtain_bed(const io::Scene& scene, const io::CoupledScene& cs
     std::fprintf(stderr, "packed in %.1f s: height %.4f m, packing fraction %.3f%s\n", pack_s, r.metrics.bed_height_m,
                  r.metrics.packing_fraction, r.settled ? "" : " (not settled: raise pack.max_steps)");
   source = "rained and packed (seed " + std::to_string(cs.dem.rain.seed) + ")";
+  histories = packer.contact_histories();
   if (!cs.pack_cache.empty()) {
     const auto parent = std::filesystem::path(cs.pack_cache).parent_path();
     if (!parent.empty()) std::filesystem::create_directories(parent);
@@ -72,14 +76,20 @@ dem::ParticleStore obtain_bed(const io::Scene& scene, const io::CoupledScene& cs
                        {{"seed", std::to_string(cs.dem.rain.seed)},
                         {"bed_height_m", std::to_string(r.metrics.bed_height_m)},
                         {"packing_fraction", std::to_string(r.metrics.packing_fraction)},
-                        {"scene", scene.path}});
+                        {"scene", scene.path}},
+                       histories);
     source += ", cached in " + cs.pack_cache;
   }
   // a fresh store at rest (the packer's sort order and velocities are not kept)
   dem::ParticleStore out;
   const auto& p = packer.particles();
   out.reserve(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) out.add(p.position[i], p.radius[i], cs.dem.particle_density_kg_m3);
+  std::vector<std::uint32_t> index(p.size(), io::kRemoved);  // packer id → index in `out`
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    out.add(p.position[i], p.radius[i], cs.dem.particle_density_kg_m3);
+    if (p.id[i] < index.size()) index[p.id[i]] = std::uint32_t(i);
+  }
+  io::renumber_histories(histories, index);
   return out;
 }
 
@@ -98,7 +108,8 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
 
   tbb::task_arena arena(opt.threads);
   arena.execute([&] {
-    dem::ParticleStore bed = obtain_bed(scene, cs, opt.quiet, info.bed_source, info.pack_s);
+    std::vector<dem::ContactHistory> histories;
+    dem::ParticleStore bed = obtain_bed(scene, cs, opt.quiet, info.bed_source, info.pack_s, histories);
     std::filesystem::create_directories(opt.out_dir);
     // the run's start: place the sphere, perturb (run.seed), carve particles out of the sphere
     std::mt19937_64 rng(cs.seed);
@@ -110,6 +121,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     }
     dem::ParticleStore particles;
     particles.reserve(bed.size());
+    std::vector<std::uint32_t> new_id(bed.size(), io::kRemoved);  // bed index → kept id
     for (std::size_t i = 0; i < bed.size(); ++i) {
       bool inside = false;
       for (const auto& s : cs.dem.spheres) inside = inside || dem::norm(bed.position[i] - s.position) < s.radius + bed.radius[i];
@@ -119,11 +131,17 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       }
       dem::V3 v = bed.velocity[i];
       if (cs.seed > 0) v += 1e-3 * dem::V3{unit(rng), unit(rng), unit(rng)};
-      particles.add(bed.position[i], bed.radius[i], cs.dem.particle_density_kg_m3, v);
+      new_id[i] = std::uint32_t(particles.add(bed.position[i], bed.radius[i], cs.dem.particle_density_kg_m3, v));
     }
     bed = {};
+    io::renumber_histories(histories, new_id);  // springs of carved particles are dropped
 
     CoupledSimulation sim(cs.config, std::move(particles), cs.dem.spheres);
+    if (!histories.empty()) {  // the simulation owns a non-const solver; it exposes only a const view
+      const std::size_t placed = const_cast<dem::DemSolver&>(sim.dem()).set_contact_histories(histories);
+      if (!opt.quiet) std::fprintf(stderr, "contact histories: %zu of %zu placed\n", placed, histories.size());
+      histories = {};
+    }
     info.solids_volume_start_m3 = sim.particle_volume_m3();
     io::PvdSeries fields(opt.out_dir, "fields"), iso(opt.out_dir, "void_iso"), parts(opt.out_dir, "particles"),
         sph(opt.out_dir, "spheres");

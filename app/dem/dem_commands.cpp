@@ -20,8 +20,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// Particles of the scene: the bed file or a fresh rain, minus the particles overlapping a sphere.
-dem::ParticleStore initial_particles(const io::DemScene& d, bool& rained) {
+// Particles of the scene: the bed file or a fresh rain, minus the particles overlapping a sphere;
+// the bed file's contact histories, renamed to the kept particles, into `histories`.
+dem::ParticleStore initial_particles(const io::DemScene& d, bool& rained, std::vector<dem::ContactHistory>& histories) {
   rained = d.bed_file.empty();
   io::BedFile b;
   if (rained) {
@@ -34,15 +35,18 @@ dem::ParticleStore initial_particles(const io::DemScene& d, bool& rained) {
                              std::to_string(b.box.y) + " x " + std::to_string(b.box.z) +
                              " m, the scene's grid.box differs");
   }
+  histories = std::move(b.histories);
   if (d.spheres.empty()) return std::move(b.particles);
   dem::ParticleStore kept;
   kept.reserve(b.particles.size());
+  std::vector<std::uint32_t> new_id(b.particles.size(), io::kRemoved);
   for (std::size_t i = 0; i < b.particles.size(); ++i) {
     bool inside = false;
     for (const auto& s : d.spheres)
       inside = inside || dem::norm(b.particles.position[i] - s.position) < s.radius + b.particles.radius[i];
-    if (!inside) kept.add(b.particles.position[i], b.particles.radius[i], d.particle_density_kg_m3);
+    if (!inside) new_id[i] = std::uint32_t(kept.add(b.particles.position[i], b.particles.radius[i], d.particle_density_kg_m3));
   }
+  io::renumber_histories(histories, new_id);
   return kept;
 }
 
@@ -96,18 +100,22 @@ int run_pack(const io::Scene& scene, const DemOptions& opt) {
     io::DemScene d = s.d;
     d.bed_file.clear();  // pack always rains
     bool rained = true;
-    dem::DemSolver solver(d.params, initial_particles(d, rained), d.spheres);
+    std::vector<dem::ContactHistory> none;
+    dem::DemSolver solver(d.params, initial_particles(d, rained, none), d.spheres);
     if (!opt.quiet) std::fprintf(stderr, "raining %zu particles\n", solver.particles().size());
     s.snapshot(solver, "rain");
     s.pack(solver);
     s.snapshot(solver, "packed");
     const dem::BedMetrics m = dem::measure_bed(solver);
     s.info.bed_file = "packed_bed.fbed";
+    std::vector<dem::ContactHistory> histories = solver.contact_histories();
+    s.info.contact_histories = long(histories.size());
     io::write_bed_file(opt.out_dir + "/packed_bed.fbed", solver.particles(), d.params.domain.box,
                        {{"seed", std::to_string(d.rain.seed)},
                         {"bed_height_m", std::to_string(m.bed_height_m)},
                         {"packing_fraction", std::to_string(m.packing_fraction)},
-                        {"scene", scene.path}});
+                        {"scene", scene.path}},
+                       std::move(histories));
     s.info.steps = 0;
     io::write_dem_summary(opt.out_dir, scene, solver, s.info);
     if (!opt.quiet) std::fprintf(stderr, "  output: %s/packed_bed.fbed, summary.json\n", opt.out_dir.c_str());
@@ -123,7 +131,10 @@ int run_dem(const io::Scene& scene, const DemOptions& opt) {
   arena.execute([&] {
     const auto t_load = Clock::now();
     bool rained = false;
-    dem::DemSolver solver(s.d.params, initial_particles(s.d, rained), s.d.spheres);
+    std::vector<dem::ContactHistory> histories;
+    dem::DemSolver solver(s.d.params, initial_particles(s.d, rained, histories), s.d.spheres);
+    if (!histories.empty()) s.info.contact_histories = long(solver.set_contact_histories(histories));
+    histories = {};
     s.info.load_s = since(t_load);
     if (rained) s.pack(solver);
     solver.reset_timings();

@@ -494,4 +494,64 @@ std::size_t DemSolver::bytes() const {
          sphere_acc_.capacity() * sizeof(V3);
 }
 
+std::vector<ContactHistory> DemSolver::contact_histories() const {
+  std::vector<ContactHistory> out;
+  for (std::size_t i = 0; i < p_.size(); ++i)
+    for (std::uint32_t k = list_.offset[i]; k < list_.offset[i + 1]; ++k) {
+      const F3 h = list_.history[k];
+      if (h.x == 0.f && h.y == 0.f && h.z == 0.f) continue;
+      const std::uint32_t e = list_.other[k];
+      out.push_back({p_.id[i], is_particle(e) ? p_.id[e] : e, h});
+    }
+  return out;
+}
+
+std::size_t DemSolver::set_contact_histories(const std::vector<ContactHistory>& records) {
+  if (need_rebuild_) rebuild();
+  constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+  std::uint32_t max_id = 0;
+  for (std::uint32_t id : p_.id) max_id = std::max(max_id, id);
+  std::vector<std::uint32_t> index(p_.size() ? std::size_t(max_id) + 1 : 0, kNone);  // id → index
+  for (std::size_t i = 0; i < p_.size(); ++i) index[p_.id[i]] = std::uint32_t(i);
+  auto lookup = [&](std::uint32_t id) { return id < index.size() ? index[id] : kNone; };
+  auto entry = [&](std::uint32_t i, std::uint32_t e) -> F3* {
+    for (std::uint32_t k = list_.offset[i]; k < list_.offset[i + 1]; ++k)
+      if (list_.other[k] == e) return &list_.history[k];
+    return nullptr;
+  };
+  // writes each record into its entry (pair owned by b: −ξ); returns the count placed
+  auto place = [&] {
+    std::size_t placed = 0;
+    for (const ContactHistory& r : records) {
+      const std::uint32_t i = lookup(r.a);
+      if (i == kNone) continue;
+      F3* h = nullptr;
+      float sign = 1.f;
+      if (is_particle(r.b)) {
+        const std::uint32_t j = lookup(r.b);
+        if (j == kNone) continue;
+        h = entry(i, j);
+        if (!h && (h = entry(j, i))) sign = -1.f;
+      } else {
+        h = entry(i, r.b);
+      }
+      if (!h) continue;
+      *h = F3{sign * r.xi.x, sign * r.xi.y, sign * r.xi.z};
+      ++placed;
+    }
+    return placed;
+  };
+  // the construction's forces again, from the placed histories (the others from zero, as
+  // there); then the placed values exactly as recorded
+  std::fill(list_.history.begin(), list_.history.end(), F3{});
+  std::fill(ss_history_.begin(), ss_history_.end(), F3{});
+  std::fill(sw_history_.begin(), sw_history_.end(), F3{});
+  place();
+  std::fill(p_.force.begin(), p_.force.end(), V3{});
+  std::fill(p_.torque.begin(), p_.torque.end(), V3{});
+  for (SphereBody& b : spheres_) b.force = {}, b.torque = {};
+  contact_forces();
+  return place();
+}
+
 }  // namespace fictio::dem

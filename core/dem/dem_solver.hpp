@@ -49,6 +49,13 @@ struct Energies {
   double total() const { return kinetic_J + potential_J + elastic_J; }
 };
 
+// One tangential spring of the neighbour list: particle id_a (ParticleStore::id) and id_b (a
+// particle id, or kSphereTag + s, kWallTag + w), ξ as seen from a (ξ_ba = −ξ_ab) [m].
+struct ContactHistory {
+  std::uint32_t a, b;
+  F3 xi;
+};
+
 class DemSolver {
  public:
   DemSolver(DemParameters params, ParticleStore particles, std::vector<SphereBody> spheres = {});
@@ -98,6 +105,14 @@ class DemSolver {
   double uniform_inv_mass_ = 0.0;  // > 0 when every particle has this 1/m (set at rebuild)
   double time_s_ = 0.0;
   DemTimings timings_;
+
+ public:
+  // Tangential histories of the neighbour list (entries with ξ ≠ 0), for restarts (.fbed).
+  std::vector<ContactHistory> contact_histories() const;
+  // Places histories into the list (after construction, before the first step): matched by
+  // ids, either owner; a record naming no list entry is dropped. Recomputes the initial forces
+  // with them. Returns how many were placed.
+  std::size_t set_contact_histories(const std::vector<ContactHistory>& records);
 };
 
 }  // namespace fictio::dem

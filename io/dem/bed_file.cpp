@@ -1,5 +1,6 @@
 #include "io/dem/bed_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -9,14 +10,36 @@
 
 namespace fictio::io {
 
+static_assert(sizeof(dem::ContactHistory) == 20, "history records are 20 bytes on file");
+
+void renumber_histories(std::vector<dem::ContactHistory>& h, const std::vector<std::uint32_t>& new_id) {
+  auto rename = [&](std::uint32_t id) { return id < new_id.size() ? new_id[id] : kRemoved; };
+  std::size_t kept = 0;
+  for (dem::ContactHistory r : h) {
+    r.a = rename(r.a);
+    if (dem::is_particle(r.b)) r.b = rename(r.b);
+    if (r.a != kRemoved && r.b != kRemoved) h[kept++] = r;
+  }
+  h.resize(kept);
+}
+
 void write_bed_file(const std::string& path, const dem::ParticleStore& p, const dem::V3& box,
-                    const std::vector<std::pair<std::string, std::string>>& info) {
+                    const std::vector<std::pair<std::string, std::string>>& info,
+                    std::vector<dem::ContactHistory> histories) {
+  {  // ids → record numbers
+    std::uint32_t max_id = 0;
+    for (std::uint32_t id : p.id) max_id = std::max(max_id, id);
+    std::vector<std::uint32_t> record(p.size() ? std::size_t(max_id) + 1 : 0, kRemoved);
+    for (std::size_t i = 0; i < p.size(); ++i) record[p.id[i]] = std::uint32_t(i);
+    renumber_histories(histories, record);
+  }
   const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp, std::ios::binary);
     if (!f) throw std::runtime_error("cannot write " + path);
     f.precision(17);
     f << "fictio-bed 1\nparticles " << p.size() << "\nbox " << box.x << " " << box.y << " " << box.z << "\n";
+    if (!histories.empty()) f << "histories " << histories.size() << "\n";
     for (const auto& [k, v] : info) f << k << " " << v << "\n";
     f << "data\n";
     std::vector<double> rec(5 * p.size());
@@ -27,6 +50,7 @@ void write_bed_file(const std::string& path, const dem::ParticleStore& p, const 
       rec[5 * i + 4] = m / (4.0 / 3.0 * M_PI * r * r * r);
     }
     f.write(reinterpret_cast<const char*>(rec.data()), std::streamsize(rec.size() * sizeof(double)));
+    f.write(reinterpret_cast<const char*>(histories.data()), std::streamsize(histories.size() * sizeof(dem::ContactHistory)));
     if (!f) throw std::runtime_error("cannot write " + path);
   }
   std::filesystem::rename(tmp, path);
@@ -38,7 +62,7 @@ BedFile read_bed_file(const std::string& path) {
   BedFile b;
   std::string line;
   if (!std::getline(f, line) || line != "fictio-bed 1") throw std::runtime_error(path + ": not a fictio packed-bed file");
-  std::size_t n = 0;
+  std::size_t n = 0, m = 0;
   bool has_n = false;
   while (std::getline(f, line) && line != "data") {
     std::istringstream in(line);
@@ -46,6 +70,7 @@ BedFile read_bed_file(const std::string& path) {
     in >> key;
     if (key == "particles") in >> n, has_n = true;
     else if (key == "box") in >> b.box.x >> b.box.y >> b.box.z;
+    else if (key == "histories") in >> m;
     else {
       std::string rest;
       std::getline(in, rest);
@@ -62,6 +87,22 @@ BedFile read_bed_file(const std::string& path) {
     if (!(r[3] > 0.0) || !(r[4] > 0.0) || !std::isfinite(r[0] + r[1] + r[2]))
       throw std::runtime_error(path + ": bad record " + std::to_string(i));
     b.particles.add({r[0], r[1], r[2]}, r[3], r[4]);
+  }
+  const auto here = f.tellg();  // a section longer than the file is truncated, not allocated
+  f.seekg(0, std::ios::end);
+  const auto left = std::size_t(f.tellg() - here);
+  f.seekg(here);
+  if (m > left / sizeof(dem::ContactHistory))
+    throw std::runtime_error(path + ": truncated (expected " + std::to_string(m) + " contact histories)");
+  b.histories.resize(m);
+  f.read(reinterpret_cast<char*>(b.histories.data()), std::streamsize(m * sizeof(dem::ContactHistory)));
+  if (!f) throw std::runtime_error(path + ": truncated (expected " + std::to_string(m) + " contact histories)");
+  for (std::size_t k = 0; k < m; ++k) {
+    const dem::ContactHistory& h = b.histories[k];
+    const bool wall_ok = !dem::is_wall(h.b) || h.b - dem::kWallTag < std::uint32_t(dem::kWalls);
+    if (h.a >= n || (dem::is_particle(h.b) && (h.b >= n || h.b == h.a)) || !wall_ok ||
+        !std::isfinite(h.xi.x + h.xi.y + h.xi.z))
+      throw std::runtime_error(path + ": bad contact history " + std::to_string(k));
   }
   return b;
 }

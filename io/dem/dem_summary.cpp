@@ -77,6 +77,7 @@ std::string dem_summary_json(const Scene& scene, const dem::DemSolver& solver, c
     o << "  \"pack\": {\"steps_stage_a\": " << info.pack_steps_a << ", \"steps_stage_b\": " << info.pack_steps_b
       << ", \"settled\": " << (info.settled ? "true" : "false") << "},\n";
   o << "  \"bed_file\": " << jstr(info.bed_file) << ",\n";
+  o << "  \"contact_histories\": " << info.contact_histories << ",\n";
   o << "  \"particles_pvd\": " << jstr(info.particles_pvd) << ",\n";
   o << "  \"keys\": {";
   bool first = true;

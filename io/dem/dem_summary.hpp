@@ -16,6 +16,7 @@ struct DemRunInfo {
   std::string particles_pvd, bed_file;
   long pack_steps_a = 0, pack_steps_b = 0;
   bool settled = true;
+  long contact_histories = 0;  // tangential springs written to (pack) or placed from (run) the bed file
 };
 
 // Contacts (overlap > 0) per particle, counting each particle–particle contact for both.

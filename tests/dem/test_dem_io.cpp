@@ -8,12 +8,15 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <random>
 #include <string>
 
 #include "core/dem/dem_solver.hpp"
 #include "io/dem/bed_file.hpp"
 #include "io/dem/dem_scene.hpp"
 #include "io/dem/particle_vtp.hpp"
+#include "helpers.hpp"
 
 using namespace fictio;
 
@@ -42,6 +45,14 @@ std::string scene_error(const std::string& path, const std::vector<std::string>&
   return "";
 }
 
+// Histories keyed by pair (a < b for particle pairs; ξ turned to be seen from a).
+std::map<std::pair<std::uint32_t, std::uint32_t>, dem::F3> by_pair(const std::vector<dem::ContactHistory>& h) {
+  std::map<std::pair<std::uint32_t, std::uint32_t>, dem::F3> out;
+  for (const auto& r : h)
+    if (dem::is_particle(r.b) && r.b < r.a) out[{r.b, r.a}] = dem::F3{-r.xi.x, -r.xi.y, -r.xi.z};
+    else out[{r.a, r.b}] = r.xi;
+  return out;
+}
 }  // namespace
 
 TEST_SUITE("dem_io") {
@@ -129,6 +140,108 @@ TEST_SUITE("dem_io") {
     const std::string sec = scene_error(small_bed_with("wall_sec.toml", "[contact.wall_z9]\nfriction = 0.1\n"));
     CHECK(sec.find("unknown section") != std::string::npos);
     CHECK(sec.find("did you mean 'contact.wall_z0'") != std::string::npos);
+  }
+  TEST_CASE("packed-bed file: contact histories round trip into a new solver") {
+    // a little pile settled on z0 under friction: tangential springs on pairs and walls
+    using namespace dem::test;
+    const dem::ContactLaw law = dem::ContactLaw::from(800, 200, 0.5, 0.5);
+    dem::DemParameters prm = free_space(law, 5e-5, {0.012, 0.012, 0.03});
+    prm.gravity = {0, 0, -9.81};
+    for (int w = 0; w < 5; ++w) prm.domain.walls[w] = true;
+    dem::ParticleStore p;
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(-0.3, 0.3);
+    for (int k = 0; k < 60; ++k)
+      p.add({(1.5 + k % 4 + u(rng)) * kD, (1.5 + (k / 4) % 4 + u(rng)) * kD, (1.0 + k / 16) * 1.2 * kD}, kR, kRho);
+    dem::DemSolver a(prm, std::move(p));
+    a.run(3000);
+    const std::vector<dem::ContactHistory> recs = a.contact_histories();
+    REQUIRE(recs.size() > 60);
+    // reversed store order on file (ids kept): other owners of the pairs in the new solver
+    dem::ParticleStore q = a.particles();
+    std::vector<std::uint32_t> reverse(q.size());
+    for (std::size_t i = 0; i < q.size(); ++i) reverse[i] = std::uint32_t(q.size() - 1 - i);
+    q.permute(reverse);
+    const std::string path = tmp_dir("bed") + "/histories.fbed";
+    io::write_bed_file(path, q, prm.domain.box, {{"seed", "3"}}, recs);
+    io::BedFile b = io::read_bed_file(path);
+    REQUIRE(b.histories.size() == recs.size());
+    CHECK(b.info.size() == 1);  // the histories line is not an info line
+    // expected: a's records with ids renamed to record numbers
+    std::vector<std::uint32_t> record(q.size());
+    for (std::size_t i = 0; i < q.size(); ++i) record[q.id[i]] = std::uint32_t(i);
+    std::vector<dem::ContactHistory> expected = recs;
+    io::renumber_histories(expected, record);
+    dem::DemSolver fresh(prm, std::move(b.particles));
+    CHECK(fresh.set_contact_histories(b.histories) == recs.size());
+    const std::vector<dem::ContactHistory> got = fresh.contact_histories();
+    CHECK(got.size() == recs.size());
+    const auto want = by_pair(expected), have = by_pair(got);
+    REQUIRE(have.size() == want.size());
+    std::size_t equal = 0, walls = 0, swapped = 0;
+    for (const auto& [key, xi] : want) {
+      const auto it = have.find(key);
+      if (it != have.end() && it->second.x == xi.x && it->second.y == xi.y && it->second.z == xi.z) ++equal;
+      walls += dem::is_wall(key.second);
+    }
+    for (const auto& r : expected)
+      for (const auto& g : got) swapped += dem::is_particle(r.b) && g.a == r.b && g.b == r.a;
+    MESSAGE(recs.size() << " histories (" << walls << " on walls, " << swapped << " pairs with the other owner)");
+    CHECK(equal == want.size());
+    CHECK(walls > 0);
+    CHECK(swapped > 0);
+    // the same elastic energy, and the initial forces include the springs
+    CHECK(fresh.energies().elastic_J == doctest::Approx(a.energies().elastic_J).epsilon(1e-9));
+    dem::ParticleStore bare = io::read_bed_file(path).particles;
+    dem::DemSolver without(prm, std::move(bare));
+    double df = 0.0;
+    for (std::size_t i = 0; i < fresh.particles().size(); ++i)
+      df = std::max(df, dem::norm(fresh.particles().force[i] - without.particles().force[i]));
+    CHECK(df > 0.0);
+    // records naming particles or bodies not in the list are dropped
+    const std::vector<dem::ContactHistory> odd = {expected.front(), {999, 0, {1e-6f, 0.f, 0.f}},
+                                                  {0, 998, {1e-6f, 0.f, 0.f}}, {0, dem::kSphereTag + 3, {1e-6f, 0.f, 0.f}}};
+    dem::DemSolver other(prm, io::read_bed_file(path).particles);
+    CHECK(other.set_contact_histories(odd) == 1);
+  }
+  TEST_CASE("packed-bed file: an old file (no histories) loads; bad sections are refused") {
+    const std::string path = tmp_dir("bed") + "/old.fbed";
+    {
+      std::ofstream f(path, std::ios::binary);
+      f << "fictio-bed 1\nparticles 2\nbox 0.15 0.15 0.6\nseed 7\ndata\n";
+      const double rec[10] = {0.01, 0.02, 0.03, 1.15e-3, 2500.0, 0.04, 0.05, 0.06, 1.0e-3, 1500.0};
+      f.write(reinterpret_cast<const char*>(rec), sizeof rec);
+    }
+    const io::BedFile b = io::read_bed_file(path);
+    CHECK(b.particles.size() == 2);
+    CHECK(b.histories.empty());
+    CHECK(b.info.size() == 1);
+    dem::DemParameters prm;
+    dem::DemSolver s(prm, b.particles);
+    CHECK(s.set_contact_histories(b.histories) == 0);
+    // written without histories: no section (the old layout)
+    const std::string again = tmp_dir("bed") + "/again.fbed";
+    io::write_bed_file(again, b.particles, b.box, b.info);
+    std::ifstream f1(path, std::ios::binary), f2(again, std::ios::binary);
+    const std::string t1((std::istreambuf_iterator<char>(f1)), {}), t2((std::istreambuf_iterator<char>(f2)), {});
+    CHECK(t2.find("histories") == std::string::npos);
+    CHECK(t2.size() == t2.find("data\n") + 5 + 10 * sizeof(double));
+    // a history section shorter than announced, or naming a particle past the end
+    std::ofstream(path, std::ios::app | std::ios::binary) << "x";
+    std::string t = t1;
+    t.insert(t.find("data\n"), "histories 1\n");
+    std::ofstream(path, std::ios::trunc | std::ios::binary) << t;
+    CHECK_THROWS(io::read_bed_file(path));
+    const dem::ContactHistory bad{0, 7, {0.f, 0.f, 0.f}};
+    std::ofstream(path, std::ios::app | std::ios::binary).write(reinterpret_cast<const char*>(&bad), sizeof bad);
+    CHECK_THROWS(io::read_bed_file(path));
+    // renaming: removed particles drop their records, walls keep their tags
+    std::vector<dem::ContactHistory> h = {{0, 1, {}}, {1, 2, {}}, {2, dem::kWallTag + 4, {}}, {2, 0, {}}};
+    io::renumber_histories(h, {0, io::kRemoved, 1});
+    REQUIRE(h.size() == 2);
+    CHECK(h[0].a == 1);
+    CHECK(h[0].b == dem::kWallTag + 4);
+    CHECK((h[1].a == 1 && h[1].b == 0));
   }
   TEST_CASE(".vtp output: inline binary, one point per body with the arrays") {
     dem::DemParameters prm;
