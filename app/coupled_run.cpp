@@ -137,8 +137,8 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     io::renumber_histories(histories, new_id);  // springs of carved particles are dropped
 
     CoupledSimulation sim(cs.config, std::move(particles), cs.dem.spheres);
-    if (!histories.empty()) {  // the simulation owns a non-const solver; it exposes only a const view
-      const std::size_t placed = const_cast<dem::DemSolver&>(sim.dem()).set_contact_histories(histories);
+    if (!histories.empty()) {  // the packed bed's tangential springs, before the first step
+      const std::size_t placed = sim.dem().set_contact_histories(histories);
       if (!opt.quiet) std::fprintf(stderr, "contact histories: %zu of %zu placed\n", placed, histories.size());
       histories = {};
     }

@@ -145,6 +145,7 @@ class CoupledSimulation {
   const Grid& grid() const { return config_.grid; }
   const GasSolver& gas() const { return *gas_; }
   const dem::DemSolver& dem() const { return *dem_; }
+  dem::DemSolver& dem() { return *dem_; }  // before the first step: placing a bed's contact histories
   const Field& void_fraction() const { return void_fraction_; }
   const Field& sphere_fraction() const { return sphere_fraction_; }
   const Field& particle_fraction() const { return particle_fraction_; }
