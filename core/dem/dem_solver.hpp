@@ -69,6 +69,7 @@ class DemSolver {
   void search();         // rebuild the lists when the skin is used up
   void contact_forces(); // F, T of every contact
   void kick();           // second half kick
+  void kick_kick_drift();  // kick() then kick_drift() in one pass (bit for bit the same)
 
   const ParticleStore& particles() const { return p_; }
   ParticleStore& particles() { return p_; }
@@ -90,7 +91,6 @@ class DemSolver {
 
  private:
   void rebuild();
-  void kick_kick_drift();  // kick() then kick_drift(), in one pass (run())
   void integrate(int kicks, bool drift);  // the three above
   DemParameters params_;
   ParticleStore p_;

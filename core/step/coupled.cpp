@@ -362,13 +362,15 @@ void CoupledSimulation::forces() {
 void CoupledSimulation::dem_substeps() {
   if (!config_.overlap_dem_with_gas && !trouble_.empty()) return;  // (overlapped it runs beside the gas)
   std::fill(contact_sum_.begin(), contact_sum_.end(), dem::V3{});
+  // the second half kick of a sub-step fused with the first of the next (one pass, same bits)
   for (int s = 0; s < config_.dem_substeps; ++s) {
-    dem_->kick_drift();
+    if (s == 0) dem_->kick_drift();
+    else dem_->kick_kick_drift();
     dem_->search();
     dem_->contact_forces();
     for (std::size_t b = 0; b < contact_sum_.size(); ++b) contact_sum_[b] += dem_->spheres()[b].force;
-    dem_->kick();
   }
+  dem_->kick();
 }
 
 void CoupledSimulation::monitor() {
