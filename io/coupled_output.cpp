@@ -161,6 +161,7 @@ std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& si
   o << "  \"threads\": " << info.threads << ",\n";
   o << "  \"gas_steps\": " << sim.steps() << ",\n";
   o << "  \"dem_steps\": " << dt.steps << ",\n";
+  o << "  \"dem_neighbour_rebuilds\": " << dt.rebuilds << ",\n";
   o << "  \"simulated_time_s\": " << json_number(simulated) << ",\n";
   o << "  \"final_phase\": " << json_string(sim.phase()) << ",\n";
   o << "  \"wall_time_s\": " << json_number(info.wall_time_s) << ",\n";

@@ -40,23 +40,13 @@ void apply(std::vector<T>& a, const std::vector<std::uint32_t>& perm, std::vecto
 }
 }  // namespace
 
-void ParticleStore::permute(const std::vector<std::uint32_t>& perm) {
-  {
-    std::vector<V3> t;
-    apply(position, perm, t), apply(velocity, perm, t), apply(omega, perm, t);
-    apply(force, perm, t), apply(torque, perm, t);
-    if (!external_force.empty()) apply(external_force, perm, t);
-  }
-  {
-    std::vector<double> t;
-    apply(radius, perm, t), apply(inv_mass, perm, t), apply(inv_inertia, perm, t);
-  }
-  {
-    std::vector<std::uint8_t> t;
-    apply(type, perm, t);
-  }
-  std::vector<std::uint32_t> t;
-  apply(id, perm, t);
+void ParticleStore::permute(const std::vector<std::uint32_t>& perm, PermuteScratch& scratch) {
+  apply(position, perm, scratch.v3), apply(velocity, perm, scratch.v3), apply(omega, perm, scratch.v3);
+  apply(force, perm, scratch.v3), apply(torque, perm, scratch.v3);
+  if (!external_force.empty()) apply(external_force, perm, scratch.v3);
+  apply(radius, perm, scratch.d), apply(inv_mass, perm, scratch.d), apply(inv_inertia, perm, scratch.d);
+  apply(type, perm, scratch.u8);
+  apply(id, perm, scratch.u32);
 }
 
 std::size_t ParticleStore::bytes() const {

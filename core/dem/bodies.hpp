@@ -29,8 +29,19 @@ struct ParticleStore {
                   std::uint8_t type = 0);
   double mass(std::size_t i) const { return inv_mass[i] > 0.0 ? 1.0 / inv_mass[i] : 0.0; }
   double inertia(std::size_t i) const { return inv_inertia[i] > 0.0 ? 1.0 / inv_inertia[i] : 0.0; }
-  // Applies a permutation: new index i holds old index perm[i].
-  void permute(const std::vector<std::uint32_t>& perm);
+  // Applies a permutation: new index i holds old index perm[i]. The scratch keeps the old
+  // arrays' storage for the next call (no page faults on fresh buffers at every rebuild).
+  struct PermuteScratch {
+    std::vector<V3> v3;
+    std::vector<double> d;
+    std::vector<std::uint8_t> u8;
+    std::vector<std::uint32_t> u32;
+  };
+  void permute(const std::vector<std::uint32_t>& perm, PermuteScratch& scratch);
+  void permute(const std::vector<std::uint32_t>& perm) {
+    PermuteScratch s;
+    permute(perm, s);
+  }
   std::size_t bytes() const;  // heap bytes held
 };
 

@@ -70,12 +70,13 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
   cell_start_.assign(ncell + 1, 0);
   for (std::size_t i = 0; i < N; ++i) ++cell_start_[cell_of_[i] + 1];
   std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
-  std::vector<std::uint32_t> perm(N);
+  std::vector<std::uint32_t>& perm = perm_;
+  perm.resize(N);
   {
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < N; ++i) perm[fill[cell_of_[i]]++] = std::uint32_t(i);
   }
-  p.permute(perm);
+  p.permute(perm, permute_scratch_);
 
   // 3. spheres register in the cells their bounding box covers
   sphere_start_.assign(ncell + 1, 0);
@@ -150,8 +151,10 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
       if (domain_.walls[wl] && wall_distance(xi, box, wl) < ri + skin_) f(kWallTag + std::uint32_t(wl));
   };
 
-  // 5. count, scan, fill (parallel over cells)
-  NeighbourList fresh;
+  // 5. count, scan, fill (parallel over cells), into the spare list: its storage is reused, as
+  //    fresh allocations of the ~40 MB of a 333,775-particle list cost more in page faults
+  //    (~100 ms in a VM) than building it
+  NeighbourList& fresh = spare_;
   fresh.offset.assign(N + 1, 0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ncell, 64), [&](const auto& r) {
     for (std::size_t c = r.begin(); c < r.end(); ++c)
@@ -182,7 +185,8 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
   //    owner (ξ_ji = −ξ_ij). A pair sits in a list once, so no two old entries write the same
   //    new one: race-free over the old owners.
   if (list.offset.size() == N + 1 && N > 0) {
-    std::vector<std::uint32_t> new_of(N);  // old index → new index
+    std::vector<std::uint32_t>& new_of = new_of_;  // old index → new index
+    new_of.resize(N);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, N, 4096), [&](const auto& r) {
       for (std::size_t i = r.begin(); i < r.end(); ++i) new_of[perm[i]] = std::uint32_t(i);
     });
@@ -204,8 +208,7 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
         }
     });
   }
-  list = std::move(fresh);
-  list.other.shrink_to_fit();
+  std::swap(list, spare_);  // the old list is the next rebuild's storage
 }
 
 namespace {

@@ -11,7 +11,7 @@
 //   walls: an entry per enabled wall plane closer than r_i + s
 //   rebuild when max |x − x_rebuild| > s/2 over all bodies (as LIGGGHTS `neighbor` with
 //          delay 0); tangential histories are carried from the old list to the new one
-//          (pair found under either owner; ξ_ji = −ξ_ij)
+//          (pair found under either owner; ξ_ji = −ξ_ij); the two lists swap storage
 #pragma once
 #include <array>
 #include <cstdint>
@@ -64,7 +64,12 @@ class ContactSearch {
   std::array<int, 3> cells() const { return n_; }
   double cell_size(int d) const { return h_[d]; }
   double skin() const { return skin_; }
-  std::size_t bytes() const { return (cell_start_.capacity() + sphere_start_.capacity() + sphere_ids_.capacity() + cell_of_.capacity()) * 4; }
+  std::size_t bytes() const {
+    return (cell_start_.capacity() + sphere_start_.capacity() + sphere_ids_.capacity() + cell_of_.capacity()) * 4 +
+           spare_.bytes() + (perm_.capacity() + new_of_.capacity() + permute_scratch_.u32.capacity()) * 4 +
+           permute_scratch_.v3.capacity() * sizeof(V3) + permute_scratch_.d.capacity() * 8 +
+           permute_scratch_.u8.capacity();
+  }
 
  private:
   int cell_coord(double x, int d) const;
@@ -73,6 +78,9 @@ class ContactSearch {
   std::array<int, 3> n_{1, 1, 1};
   std::array<double, 3> h_{1, 1, 1};
   std::vector<std::uint32_t> cell_start_, sphere_start_, sphere_ids_, cell_of_;
+  NeighbourList spare_;  // the list before the last rebuild: storage for the next one
+  std::vector<std::uint32_t> perm_, new_of_;       // rebuild work arrays, kept
+  ParticleStore::PermuteScratch permute_scratch_;  // (fresh buffers cost page faults)
 };
 
 // Brute force (tests): every pair of bodies closer than r_a + r_b + gap, as (id_a, entry) with
