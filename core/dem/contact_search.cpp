@@ -22,6 +22,13 @@ constexpr std::array<Offset, 13> kForward = {{{1, 0, 0},
                                               {-1, 0, 1}, {0, 0, 1}, {1, 0, 1},
                                               {-1, 1, 1}, {0, 1, 1}, {1, 1, 1}}};
 
+// Capacity for n elements plus 1/16: a list that grows by a few entries between rebuilds is
+// not reallocated each time, nor doubled (std::vector's growth) for a small excess.
+template <class T>
+void reserve_with_headroom(std::vector<T>& v, std::size_t n) {
+  if (n > v.capacity()) v.reserve(n + n / 16);
+}
+
 double wall_distance(const V3& x, const V3& box, int w) {
   const int d = w / 2;
   return (w % 2 == 0) ? x[d] : box[d] - x[d];
@@ -50,7 +57,8 @@ int ContactSearch::cell_coord(double x, int d) const {
   return std::clamp(c, 0, n_[d] - 1);
 }
 
-void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& spheres, NeighbourList& list) {
+void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& spheres, NeighbourList& list,
+                            std::vector<V3>* v3_scratch) {
   const std::size_t N = p.size();
   const std::size_t nxy = std::size_t(n_[0]) * n_[1], ncell = nxy * n_[2];
   const V3 box = domain_.box;
@@ -66,7 +74,38 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
     }
   });
 
-  // 2. counting sort by cell; perm: new i ← old perm[i]
+  // 2. the tangential springs of the old list as compact records (owner, entry, ξ), old numbering:
+  //    only the entries with a history (the touching pairs, a third of the entries in a dense
+  //    bed), so that the list itself can be rebuilt in place
+  saved_.clear();
+  if (list.offset.size() == N + 1 && N > 0) {
+    std::vector<std::uint32_t>& count = new_of_;  // per owner, then offsets (reused below)
+    count.assign(N + 1, 0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, N, 4096), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i) {
+        std::uint32_t n = 0;
+        for (std::uint32_t m = list.offset[i]; m < list.offset[i + 1]; ++m) {
+          const F3 h = list.history[m];
+          n += (h.x != 0.f || h.y != 0.f || h.z != 0.f);
+        }
+        count[i + 1] = n;
+      }
+    });
+    std::partial_sum(count.begin(), count.end(), count.begin());
+    reserve_with_headroom(saved_, count[N]);
+    saved_.resize(count[N]);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, N, 4096), [&](const auto& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i) {
+        std::uint32_t at = count[i];
+        for (std::uint32_t m = list.offset[i]; m < list.offset[i + 1]; ++m) {
+          const F3 h = list.history[m];
+          if (h.x != 0.f || h.y != 0.f || h.z != 0.f) saved_[at++] = SavedSpring{std::uint32_t(i), list.other[m], h};
+        }
+      }
+    });
+  }
+
+  // 3. counting sort by cell; perm: new i ← old perm[i]
   cell_start_.assign(ncell + 1, 0);
   for (std::size_t i = 0; i < N; ++i) ++cell_start_[cell_of_[i] + 1];
   std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
@@ -76,9 +115,11 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < N; ++i) perm[fill[cell_of_[i]]++] = std::uint32_t(i);
   }
+  if (v3_scratch) permute_scratch_.v3.swap(*v3_scratch);
   p.permute(perm, permute_scratch_);
+  if (v3_scratch) permute_scratch_.v3.swap(*v3_scratch);  // back to the caller, contents spent
 
-  // 3. spheres register in the cells their bounding box covers
+  // 4. spheres register in the cells their bounding box covers
   sphere_start_.assign(ncell + 1, 0);
   sphere_ids_.clear();
   {
@@ -115,7 +156,7 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
     }
   }
 
-  // 4. candidates of particle i in cell c (i's own pairs only), calling f(entry)
+  // 5. candidates of particle i in cell c (i's own pairs only), calling f(entry)
   auto visit = [&](std::size_t i, std::size_t c, auto&& f) {
     const V3 xi = p.position[i];
     const double ri = p.radius[i];
@@ -151,10 +192,10 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
       if (domain_.walls[wl] && wall_distance(xi, box, wl) < ri + skin_) f(kWallTag + std::uint32_t(wl));
   };
 
-  // 5. count, scan, fill (parallel over cells), into the spare list: its storage is reused, as
+  // 6. count, scan, fill (parallel over cells), in place: the list's storage is reused, as
   //    fresh allocations of the ~40 MB of a 333,775-particle list cost more in page faults
   //    (~100 ms in a VM) than building it
-  NeighbourList& fresh = spare_;
+  NeighbourList& fresh = list;
   fresh.offset.assign(N + 1, 0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ncell, 64), [&](const auto& r) {
     for (std::size_t c = r.begin(); c < r.end(); ++c)
@@ -165,6 +206,8 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
       }
   });
   std::partial_sum(fresh.offset.begin(), fresh.offset.end(), fresh.offset.begin());
+  reserve_with_headroom(fresh.other, fresh.offset[N]);
+  reserve_with_headroom(fresh.history, fresh.offset[N]);
   fresh.other.resize(fresh.offset[N]);
   fresh.history.assign(fresh.offset[N], F3{});
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ncell, 64), [&](const auto& r) {
@@ -180,35 +223,30 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
   fresh.row_start.resize(std::size_t(n_[1]) * n_[2] + 1);
   for (std::size_t r = 0; r < fresh.row_start.size(); ++r) fresh.row_start[r] = cell_start_[r * n_[0]];
 
-  // 6. carry the tangential histories over: each old entry with a history (the touching pairs,
-  //    a third of the entries in a dense bed) finds its pair in the new list, under either
-  //    owner (ξ_ji = −ξ_ij). A pair sits in a list once, so no two old entries write the same
-  //    new one: race-free over the old owners.
-  if (list.offset.size() == N + 1 && N > 0) {
+  // 7. the saved springs back into the new list, each to its pair under either owner
+  //    (ξ_ji = −ξ_ij); a pair sits in a list once, so no two records write the same entry
+  if (!saved_.empty()) {
     std::vector<std::uint32_t>& new_of = new_of_;  // old index → new index
     new_of.resize(N);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, N, 4096), [&](const auto& r) {
       for (std::size_t i = r.begin(); i < r.end(); ++i) new_of[perm[i]] = std::uint32_t(i);
     });
     auto find = [&](std::uint32_t owner, std::uint32_t entry) -> F3* {
-      for (std::uint32_t k = fresh.offset[owner]; k < fresh.offset[owner + 1]; ++k)
-        if (fresh.other[k] == entry) return &fresh.history[k];
+      for (std::uint32_t k = list.offset[owner]; k < list.offset[owner + 1]; ++k)
+        if (list.other[k] == entry) return &list.history[k];
       return nullptr;
     };
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, N, 1024), [&](const auto& r) {
-      for (std::size_t oi = r.begin(); oi < r.end(); ++oi)
-        for (std::uint32_t m = list.offset[oi]; m < list.offset[oi + 1]; ++m) {
-          const F3 h = list.history[m];
-          if (h.x == 0.f && h.y == 0.f && h.z == 0.f) continue;
-          const std::uint32_t e = list.other[m], ni = new_of[oi];
-          const std::uint32_t key = is_particle(e) ? new_of[e] : e;
-          if (F3* at = find(ni, key)) *at = h;
-          else if (is_particle(e))
-            if (F3* rev = find(key, ni)) *rev = F3{-h.x, -h.y, -h.z};
-        }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, saved_.size(), 4096), [&](const auto& r) {
+      for (std::size_t q = r.begin(); q < r.end(); ++q) {
+        const SavedSpring& sp = saved_[q];
+        const std::uint32_t ni = new_of[sp.owner];
+        const std::uint32_t key = is_particle(sp.entry) ? new_of[sp.entry] : sp.entry;
+        if (F3* at = find(ni, key)) *at = sp.xi;
+        else if (is_particle(sp.entry))
+          if (F3* rev = find(key, ni)) *rev = F3{-sp.xi.x, -sp.xi.y, -sp.xi.z};
+      }
     });
   }
-  std::swap(list, spare_);  // the old list is the next rebuild's storage
 }
 
 namespace {

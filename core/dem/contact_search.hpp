@@ -11,7 +11,8 @@
 //   walls: an entry per enabled wall plane closer than r_i + s
 //   rebuild when max |x − x_rebuild| > s/2 over all bodies (as LIGGGHTS `neighbor` with
 //          delay 0); tangential histories are carried from the old list to the new one
-//          (pair found under either owner; ξ_ji = −ξ_ij); the two lists swap storage
+//          (saved as compact records, then placed under either owner; ξ_ji = −ξ_ij); the list
+//          is rebuilt in its own storage
 #pragma once
 #include <array>
 #include <cstdint>
@@ -60,13 +61,16 @@ class ContactSearch {
   void configure(const Domain& domain, double skin_m, double r_max_m);
   // Wraps periodic positions, sorts `particles` by cell (perm: new i ← old perm[i]), builds the
   // list with histories carried over from `list`, which it replaces.
-  void rebuild(ParticleStore& particles, const std::vector<SphereBody>& spheres, NeighbourList& list);
+  // v3_scratch: an array of N vectors the caller overwrites after the rebuild anyway (the
+  // solver's rebuild reference positions), used for the permutation instead of a kept one.
+  void rebuild(ParticleStore& particles, const std::vector<SphereBody>& spheres, NeighbourList& list,
+               std::vector<V3>* v3_scratch = nullptr);
   std::array<int, 3> cells() const { return n_; }
   double cell_size(int d) const { return h_[d]; }
   double skin() const { return skin_; }
   std::size_t bytes() const {
     return (cell_start_.capacity() + sphere_start_.capacity() + sphere_ids_.capacity() + cell_of_.capacity()) * 4 +
-           spare_.bytes() + (perm_.capacity() + new_of_.capacity() + permute_scratch_.u32.capacity()) * 4 +
+           saved_.capacity() * sizeof(SavedSpring) + (perm_.capacity() + new_of_.capacity() + permute_scratch_.u32.capacity()) * 4 +
            permute_scratch_.v3.capacity() * sizeof(V3) + permute_scratch_.d.capacity() * 8 +
            permute_scratch_.u8.capacity();
   }
@@ -78,7 +82,11 @@ class ContactSearch {
   std::array<int, 3> n_{1, 1, 1};
   std::array<double, 3> h_{1, 1, 1};
   std::vector<std::uint32_t> cell_start_, sphere_start_, sphere_ids_, cell_of_;
-  NeighbourList spare_;  // the list before the last rebuild: storage for the next one
+  struct SavedSpring {  // a tangential spring across a rebuild, in the old numbering
+    std::uint32_t owner, entry;
+    F3 xi;
+  };
+  std::vector<SavedSpring> saved_;
   std::vector<std::uint32_t> perm_, new_of_;       // rebuild work arrays, kept
   ParticleStore::PermuteScratch permute_scratch_;  // (fresh buffers cost page faults)
 };
