@@ -61,13 +61,22 @@ DemScene dem_scene(const Scene& s) {
     p.walls[w].particle_law = wall_law(t);
     p.walls[w].sphere_law = wall_law(t + "sphere_");
   }
-  // stability of the explicit step: ~ 20 steps per particle–particle contact is comfortable,
-  // fewer than 3 is refused (the §8.3 bed has 4.5)
+  // stability of the explicit step: ~ 20 steps per contact is comfortable, fewer than 3 is
+  // refused (the §8.3 bed has 4.5 per particle–particle contact); every law a particle meets:
+  // particle–particle (m_eff = m/2), particle–sphere and each enabled wall's (m_eff ≈ m)
   const double m = d.particle_density_kg_m3 * M_PI / 6.0 * std::pow(d.particle_diameter_m, 3);
-  const double tc = p.laws(BodyKind::Particle, BodyKind::Particle).contact_time(m / 2);
-  if (tc / p.dt_s < 3.0)
-    fail(s, "dem.dt", "expected at most t_c/3 = " + format_value(tc / 3) + " s (contact time t_c = " +
-                          format_value(tc) + " s)");
+  auto check_dt = [&](const ContactLaw& law, double m_eff, const std::string& which) {
+    const double tc = law.contact_time(m_eff);
+    if (tc / p.dt_s < 3.0)
+      fail(s, "dem.dt", "expected at most t_c/3 = " + format_value(tc / 3) + " s (contact time t_c = " +
+                            format_value(tc) + " s of the " + which + " contacts)");
+  };
+  check_dt(p.laws(BodyKind::Particle, BodyKind::Particle), m / 2, "particle–particle");
+  if (!s.config.spheres.empty()) check_dt(p.laws(BodyKind::Particle, BodyKind::Sphere), m, "particle–sphere");
+  for (int w = 0; w < kWalls; ++w)
+    if (p.domain.walls[w])
+      check_dt(p.walls[w].particle_law, m, std::string("particle–wall ") + wall_names[w] + " (contact.wall_" +
+                                               wall_names[w] + ")");
 
   for (const SphereConfig& sc : s.config.spheres)
     d.spheres.push_back(SphereBody::make(V3(sc.position_m), 0.5 * sc.diameter_m, sc.density_kg_m3, sc.fixed));
