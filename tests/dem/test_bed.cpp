@@ -8,6 +8,18 @@
 using namespace fictio::dem;
 using namespace fictio::dem::test;
 
+namespace {
+// Particles with the same id, position and ω, to the bit, at the same index in two solvers.
+std::size_t identical_particles(const DemSolver& a, const DemSolver& b) {
+  std::size_t same = 0;
+  for (std::size_t i = 0; i < a.particles().size(); ++i)
+    same += a.particles().id[i] == b.particles().id[i] &&
+            norm(a.particles().position[i] - b.particles().position[i]) == 0.0 &&
+            norm(a.particles().omega[i] - b.particles().omega[i]) == 0.0;
+  return same;
+}
+}  // namespace
+
 TEST_SUITE("dem_bed") {
   TEST_CASE("a small bed settles into a random packing") {
     const ContactLaw law = ContactLaw::from(800, 200, 0.9, 0.5);
@@ -74,12 +86,7 @@ TEST_SUITE("dem_bed") {
       };
       const DemSolver a = run(1), b = run(2);
       REQUIRE(a.particles().size() == b.particles().size());
-      std::size_t same = 0;
-      for (std::size_t i = 0; i < a.particles().size(); ++i)
-        same += a.particles().id[i] == b.particles().id[i] &&
-                norm(a.particles().position[i] - b.particles().position[i]) == 0.0 &&
-                norm(a.particles().omega[i] - b.particles().omega[i]) == 0.0;
-      CHECK(same == a.particles().size());
+      CHECK(identical_particles(a, b) == a.particles().size());
       const Energies e = a.energies();
       MESSAGE("elastic energy " << e.elastic_J << " J, KE " << e.kinetic_J << " J, rebuilds " << a.timings().rebuilds);
       CHECK(e.elastic_J > 0.0);  // the bed has formed: contacts were computed
@@ -122,12 +129,7 @@ TEST_SUITE("dem_bed") {
       };
       const DemSolver a = run(1), b = run(2);
       REQUIRE(a.particles().size() == b.particles().size());
-      std::size_t same = 0;
-      for (std::size_t i = 0; i < a.particles().size(); ++i)
-        same += a.particles().id[i] == b.particles().id[i] &&
-                norm(a.particles().position[i] - b.particles().position[i]) == 0.0 &&
-                norm(a.particles().omega[i] - b.particles().omega[i]) == 0.0;
-      CHECK(same == a.particles().size());
+      CHECK(identical_particles(a, b) == a.particles().size());
       if (!z_periodic) CHECK(norm(a.spheres()[0].position - b.spheres()[0].position) == 0.0);
       const auto& ls = a.neighbours().layer_start;
       int filled = 0;
