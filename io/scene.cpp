@@ -103,6 +103,7 @@ const std::vector<KeySpec>& schema() {
       {"run.min_iterations", Type::Integer, 10LL, "", "steady: iterations before convergence is tested", at_least(1)},
       {"run.tolerance", Type::Number, 1.0e-5, "", "continuity residual Σ|ṁ|/ṁ_in for convergence", positive()},
       {"run.force_tolerance", Type::Number, 1.0e-3, "", "steady: allowed relative F_D change over the last tenth of iterations", positive()},
+      {"run.initial_state", Type::String, std::string("estimate"), "", "gas at the start: estimate (uniform inflow, 1-D pressure from β) or rest (u = 0, p = 0)", {}, {"estimate", "rest"}},
       {"run.outer_iterations", Type::Integer, 20LL, "", "transient: SIMPLE iterations per step (cap)", at_least(1)},
       {"forces.average_window", Type::Number, 0.0, "s", "transient: force-averaging window (0: last tenth of the steps; steady runs always use the last tenth of the iterations)", non_negative()},
       {"output.fields", Type::Bool, true, "", "write gas fields as VTK"},
@@ -407,6 +408,7 @@ void resolve(Scene& s) {
   c.run.force_tolerance = num(s, "run.force_tolerance");
   c.run.outer_iterations = int(integer(s, "run.outer_iterations"));
   c.run.average_window_s = num(s, "forces.average_window");
+  c.run.start_at_rest = str(s, "run.initial_state") == "rest";
   if (c.gas.transient && c.run.end_time_s <= 0.0)
     fail(entry(s, "run.end_time").origin, "run.end_time", "a transient run needs run.end_time > 0");
   c.output.fields = flag(s, "output.fields");

@@ -8,8 +8,10 @@
 
 #include "core/step/simulation.hpp"
 #include "io/scene.hpp"
+#include "tests/relative.hpp"
 
 using namespace fictio;
+using fictio::test::relative;
 
 namespace {
 const std::string kCase = std::string(FICTIO_SOURCE_DIR) + "/cases/fixed_sphere_ideal.toml";
@@ -29,23 +31,24 @@ double ergun_dpdz(double u0, double eps, double d, double rho = 1.205, double mu
 }  // namespace
 
 TEST_CASE("physics: bed without sphere, pressure drop per length equals Ergun within 1%") {
-  // Re_s = u0 d_s / ν with d_s = 40 mm: 10 and 3000 (FPM.md §8.2: u0 = 3.76e-3, 1.13 m/s)
+  // Re_s = u0 d_s / ν with d_s = 40 mm: 10 and 3000 (FPM.md §8.2: u0 = 3.76e-3, 1.13 m/s).
+  // Started with the gas at rest and p = 0, not from the 1-D Ergun estimate (which is the answer).
   for (double u0 : {3.76e-3, 1.127}) {
     CAPTURE(u0);
-    const RunResult r = run_case({"sphere.enabled=false", "grid.box=[0.05, 0.05, 0.2]",
-                                  "grid.cell_size=0.01",
-                                  "gas.superficial_velocity=" + std::to_string(u0)});
+    const RunResult r =
+        run_case({"sphere.enabled=false", "grid.box=[0.05, 0.05, 0.2]", "grid.cell_size=0.01",
+                  "run.initial_state=\"rest\"", "gas.superficial_velocity=" + std::to_string(u0)});
     CHECK(r.converged);
     CHECK(r.trouble.empty());
     const double ref = ergun_dpdz(u0, 0.4, 2e-3);
-    CHECK(r.bed_dpdz_Pa_m == doctest::Approx(ref).epsilon(0.01));
+    CHECK(r.bed_dpdz_Pa_m == relative(ref, 0.01));
   }
 }
 
 TEST_CASE("physics: converged fixed-sphere field satisfies continuity") {
   // Stated tolerance: Σ|ṁ_P| / ṁ_in < 1e-5 (the scene's run.tolerance) after convergence.
-  const RunResult r = run_case({"grid.box=[0.1, 0.1, 0.3]", "grid.cell_size=0.01",
-                                "sphere.position=[0.05, 0.05, 0.1]"});
+  const RunResult r = run_case(
+      {"grid.box=[0.1, 0.1, 0.3]", "grid.cell_size=0.01", "sphere.position=[0.05, 0.05, 0.1]"});
   CHECK(r.converged);
   CHECK(r.continuity_residual < 1e-5);
   REQUIRE(r.spheres.size() == 1);
@@ -53,19 +56,21 @@ TEST_CASE("physics: converged fixed-sphere field satisfies continuity") {
   // symmetric set-up: no side force beyond round-off
   CHECK(std::abs(r.spheres[0].fluid_force_N[0]) < 1e-6 * r.spheres[0].fluid_force_N[2]);
   // ... and no torque: |T| ≪ F R
-  for (int d = 0; d < 3; ++d) CHECK(std::abs(r.spheres[0].fluid_torque_Nm[d]) < 1e-6 * r.spheres[0].fluid_force_N[2] * 0.02);
+  for (int d = 0; d < 3; ++d)
+    CHECK(std::abs(r.spheres[0].fluid_torque_Nm[d]) < 1e-6 * r.spheres[0].fluid_force_N[2] * 0.02);
 }
 
-TEST_CASE("stability: beta_inside_factor 10..1e5, max u_z inside falls monotonically, runs stay finite") {
+TEST_CASE(
+    "stability: beta_inside_factor 10..1e5, max u_z inside falls monotonically, runs stay finite") {
   // FPM.md §8.1 conditions on the ideal bed (bed 0.15 m deep, sphere at z = 0.075 m,
   // d_fic = d_p/3), d_s/Δx = 4 and a 0.3 m tall box to keep the test short.
   double previous_uz = 1e30, previous_force = 0.0;
   for (const char* factor : {"10", "100", "1000", "10000", "100000"}) {
     CAPTURE(factor);
-    const RunResult r = run_case({"grid.box=[0.15, 0.15, 0.3]", "grid.cell_size=0.01",
-                                  "bed.height=0.15", "sphere.position=[0.075, 0.075, 0.075]",
-                                  "fpm.d_fic_over_dp=0.3333333333",
-                                  std::string("fpm.beta_inside_factor=") + factor});
+    const RunResult r =
+        run_case({"grid.box=[0.15, 0.15, 0.3]", "grid.cell_size=0.01", "bed.height=0.15",
+                  "sphere.position=[0.075, 0.075, 0.075]", "fpm.d_fic_over_dp=0.3333333333",
+                  std::string("fpm.beta_inside_factor=") + factor});
     CHECK(r.trouble.empty());
     CHECK(r.converged);
     const double uz = r.spheres[0].max_uz_inside_over_u0, fz = r.spheres[0].fluid_force_N[2];
@@ -80,14 +85,14 @@ TEST_CASE("stability: beta_inside_factor 10..1e5, max u_z inside falls monotonic
 }
 
 TEST_CASE("physics: transient mode reaches the steady Ergun gradient") {
-  // Implicit Euler: starting from the 1-D estimate, a few steps at Δt = 1e-3 s settle.
+  // Implicit Euler: started with the gas at rest and p = 0, 20 steps at Δt = 1e-3 s settle.
   const RunResult r = run_case({"sphere.enabled=false", "grid.box=[0.05, 0.05, 0.2]",
                                 "grid.cell_size=0.01", "gas.mode=\"transient\"", "run.dt=1e-3",
-                                "run.end_time=0.02"});
+                                "run.end_time=0.02", "run.initial_state=\"rest\""});
   CHECK(r.trouble.empty());
   CHECK(r.steps == 20);
-  CHECK(r.simulated_time_s == doctest::Approx(0.02));
-  CHECK(r.bed_dpdz_Pa_m == doctest::Approx(ergun_dpdz(1.127, 0.4, 2e-3)).epsilon(0.01));
+  CHECK(r.simulated_time_s == relative(0.02, 1e-12));
+  CHECK(r.bed_dpdz_Pa_m == relative(ergun_dpdz(1.127, 0.4, 2e-3), 0.01));
 }
 
 TEST_CASE("unit: pressure solvers agree") {
@@ -101,8 +106,8 @@ TEST_CASE("unit: pressure solvers agree") {
     forces.push_back(r.spheres[0].fluid_force_N[2]);
   }
   // converged to run.force_tolerance = 1e-3: answers agree to that
-  CHECK(forces[1] == doctest::Approx(forces[0]).epsilon(2e-3));
-  CHECK(forces[2] == doctest::Approx(forces[0]).epsilon(2e-3));
+  CHECK(forces[1] == relative(forces[0], 2e-3));
+  CHECK(forces[2] == relative(forces[0], 2e-3));
 }
 
 TEST_CASE("stability: NaN and runaway velocity are reported with where and why") {
@@ -124,7 +129,8 @@ TEST_CASE("stability: NaN and runaway velocity are reported with where and why")
   CHECK(numerical_trouble(g, st, 100.0, 8).find("Runaway velocity") != std::string::npos);
   st.velocity[2][g.face(2, 0, 0, 5)] = 0.0;
   st.pressure_Pa[3] = std::numeric_limits<double>::infinity();
-  CHECK(numerical_trouble(g, st, 100.0, 9).find("pressure is not a number in cell 3") != std::string::npos);
+  CHECK(numerical_trouble(g, st, 100.0, 9).find("pressure is not a number in cell 3") !=
+        std::string::npos);
 }
 
 TEST_CASE("physics: no-slip square duct, laminar pressure gradient converges to Shah-London") {
@@ -136,9 +142,10 @@ TEST_CASE("physics: no-slip square duct, laminar pressure gradient converges to 
   const double analytic = 56.91 / 2.0 * mu * u / (side * side);
   std::vector<double> grad;
   for (const char* h : {"0.002", "0.001"}) {
-    const RunResult r = run_case({"sphere.enabled=false", "bed.kind=none", "gas.walls=no-slip",
-                                  "grid.box=[0.016, 0.016, 0.12]", std::string("grid.cell_size=") + h,
-                                  "gas.superficial_velocity=1e-3", "run.max_iterations=5000"});
+    const RunResult r =
+        run_case({"sphere.enabled=false", "bed.kind=none", "gas.walls=no-slip",
+                  "grid.box=[0.016, 0.016, 0.12]", std::string("grid.cell_size=") + h,
+                  "gas.superficial_velocity=1e-3", "run.max_iterations=5000"});
     CHECK(r.converged);
     grad.push_back(r.bed_dpdz_Pa_m);
   }
@@ -148,5 +155,88 @@ TEST_CASE("physics: no-slip square duct, laminar pressure gradient converges to 
   CHECK(e16 < e8 / 3.0);
   CHECK(e16 / analytic < 0.02);
   const double extrapolated = grad[1] + (grad[1] - grad[0]) / 3.0;
-  CHECK(extrapolated == doctest::Approx(analytic).epsilon(0.005));
+  CHECK(extrapolated == relative(analytic, 0.005));
+}
+
+namespace {
+// Amplitude after `steps` implicit-Euler steps of Δt of a horizontal vortex decaying in a uniform
+// bed (ε, β constant), measured in the middle z layers; the initial amplitude is 1e-3 m/s.
+double vortex_amplitude_ratio(int steps, double dt) {
+  Grid g;
+  g.n = {16, 16, 8};
+  g.cell_size_m = 0.005;
+  GasParameters params;
+  params.transient = true;
+  params.dt_s = dt;
+  params.superficial_velocity_m_s = 0.01;
+  params.velocity_relaxation = 0.9;
+  GasSolver solver(g, params);
+  const double eps0 = 0.4, beta0 = 600.0, a0 = 1e-3, L = g.n[0] * g.cell_size_m;
+  const Field eps(g.cell_count(), eps0), beta(g.cell_count(), beta0);
+  // ψ = a0 (L/π) sin(πx/L) sin(πy/L): u = ∂ψ/∂y, v = −∂ψ/∂x (discretely divergence-free on
+  // the MAC grid, and a slip-wall eigenmode of the Laplacian); w = u0/ε through the bed
+  std::array<Field, 3> vel;
+  for (int d = 0; d < 3; ++d) vel[d].assign(g.face_count(d), 0.0);
+  const double h = g.cell_size_m, pi = 3.14159265358979323846;
+  auto mode_u = [&](int i, int j) {
+    return std::sin(pi * i * h / L) * std::cos(pi * (j + 0.5) * h / L);
+  };
+  for (int k = 0; k < g.n[2]; ++k)
+    for (int j = 0; j <= g.n[1]; ++j)
+      for (int i = 0; i <= g.n[0]; ++i) {
+        if (j < g.n[1]) vel[0][g.face(0, i, j, k)] = a0 * mode_u(i, j);
+        if (i < g.n[0])
+          vel[1][g.face(1, i, j, k)] =
+              -a0 * std::cos(pi * (i + 0.5) * h / L) * std::sin(pi * j * h / L);
+      }
+  for (int k = 0; k <= g.n[2]; ++k)
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int i = 0; i < g.n[0]; ++i)
+        vel[2][g.face(2, i, j, k)] = params.superficial_velocity_m_s / eps0;
+  solver.set_fields(vel, Field(g.cell_count(), 0.0));  // p = 0: not the answer
+  for (int n = 0; n < steps; ++n) {
+    solver.begin_time_step(eps);
+    for (int it = 0; it < 20; ++it) solver.iterate(eps, beta, nullptr);
+  }
+  // least-squares projection of u onto the mode over layers 2..5 (away from the inlet)
+  double num = 0.0, den = 0.0;
+  const auto& u = solver.state().velocity[0];
+  for (int k = 2; k < 6; ++k)
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int i = 0; i <= g.n[0]; ++i) {
+        num += u[g.face(0, i, j, k)] * mode_u(i, j);
+        den += mode_u(i, j) * mode_u(i, j);
+      }
+  return num / den / a0;
+}
+}  // namespace
+
+TEST_CASE(
+    "physics: transient vortex decays under drag as implicit Euler predicts, first order in dt") {
+  // Linearised momentum in a uniform bed: ρ ε ∂u/∂t = μ ε ∇²u − β u [Eqs. 2, 7, 9], so a
+  // divergence-free horizontal mode decays as exp(−λt), λ = β/(ρε) + ν k² with the discrete
+  // slip-wall eigenvalue k² = 2 · (4/h²) sin²(πh/2L). Implicit Euler gives (1 + λΔt)^−n exactly
+  // (to the outer-iteration and convection residue: measured 2e-6 relative); its error against
+  // exp(−λT) halves with Δt (order 1). Reference: the analytic decay; tolerances: 1e-4 relative
+  // on the discrete product, order 1 ± 0.1.
+  const double rho = 1.205, mu = 1.81e-5, eps0 = 0.4, beta0 = 600.0, h = 0.005, L = 0.08;
+  const double pi = 3.14159265358979323846, s = std::sin(pi * h / (2 * L));
+  const double lambda = beta0 / (rho * eps0) + mu / rho * 8.0 / (h * h) * s * s;
+  const double T = 2e-3;
+  std::vector<double> errors;
+  for (int n : {10, 20, 40}) {
+    CAPTURE(n);
+    const double dt = T / n;
+    const double measured = vortex_amplitude_ratio(n, dt);
+    const double euler = std::pow(1.0 + lambda * dt, -n), exact = std::exp(-lambda * T);
+    MESSAGE("n = " << n << ": amplitude " << measured << ", implicit Euler " << euler << ", exact "
+                   << exact);
+    CHECK(measured == relative(euler, 1e-4));
+    errors.push_back(std::abs(measured - exact));
+  }
+  for (std::size_t i = 1; i < errors.size(); ++i) {
+    const double order = std::log2(errors[i - 1] / errors[i]);
+    CAPTURE(order);
+    CHECK(order == relative(1.0, 0.1));
+  }
 }

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace fictio {
 
@@ -34,12 +35,11 @@ double face_mean(const Grid& g, int d, const Index& f, const Field& cells) {
   return has_lo ? cells[cell_of(g, lo)] : cells[cell_of(g, f)];
 }
 
-
 // Momentum coefficients of one face control volume.
 struct FaceEquation {
-  double ap = 0.0;        // relaxed diagonal a_P/α
-  double sum_anb = 0.0;   // Σ a_nb
-  double rhs = 0.0;       // Σ a_nb u_nb + b
+  double ap = 0.0;       // relaxed diagonal a_P/α
+  double sum_anb = 0.0;  // Σ a_nb
+  double rhs = 0.0;      // Σ a_nb u_nb + b
 };
 
 }  // namespace
@@ -78,22 +78,39 @@ void GasSolver::initialise(const Field& eps, const Field& beta) {
     for (int j = 0; j < g.n[1]; ++j)
       for (int i = 0; i < g.n[0]; ++i) w[g.face(2, i, j, k)] = u0 / face_mean(g, 2, {i, j, k}, eps);
   for (int d = 0; d < 2; ++d) std::fill(state_.velocity[d].begin(), state_.velocity[d].end(), 0.0);
-  // 1-D estimate: ε dp/dz = −β u per plane, integrated down from p = 0 at the outlet.
+  // 1-D estimate: ε dp/dz = −β u per plane, integrated down from p = 0 at the outlet. The cells
+  // of a plane are parallel channels under one gradient G: each passes ε² G / β of superficial
+  // flow, so G = u0 / mean(ε²/β) (a plane with a cell free of drag has G = 0). A plane mean of β
+  // instead would drive the gas around a sphere with its β_inside (runaway at 1e5 × Ergun).
   auto& p = state_.pressure_Pa;
   double p_above = 0.0;
   for (int k = g.n[2] - 1; k >= 0; --k) {
-    double grad = 0.0;
+    double conductance = 0.0;  // Σ ε²/β over the plane
+    bool free_channel = false;
     for (int j = 0; j < g.n[1]; ++j)
       for (int i = 0; i < g.n[0]; ++i) {
         const std::size_t c = g.cell(i, j, k);
-        grad += beta[c] * u0 / (eps[c] * eps[c]);
+        if (beta[c] > 0.0)
+          conductance += eps[c] * eps[c] / beta[c];
+        else
+          free_channel = true;
       }
-    grad /= double(g.n[0]) * g.n[1];
+    const double grad = free_channel ? 0.0 : u0 * double(g.n[0]) * g.n[1] / conductance;
     const double p_here = p_above + grad * (k == g.n[2] - 1 ? 0.5 * h : h);
     for (int j = 0; j < g.n[1]; ++j)
       for (int i = 0; i < g.n[0]; ++i) p[g.cell(i, j, k)] = p_here;
     p_above = p_here;
   }
+}
+
+void GasSolver::set_fields(const std::array<Field, 3>& velocity, const Field& pressure_Pa) {
+  for (int d = 0; d < 3; ++d)
+    if (velocity[d].size() != grid_.face_count(d))
+      throw std::invalid_argument("GasSolver::set_fields: velocity size does not match the grid");
+  if (pressure_Pa.size() != grid_.cell_count())
+    throw std::invalid_argument("GasSolver::set_fields: pressure size does not match the grid");
+  state_.velocity = state_.velocity_prev = velocity;
+  state_.pressure_Pa = state_.pressure_prev = pressure_Pa;
 }
 
 void GasSolver::restore_previous_iterate() {
@@ -115,8 +132,7 @@ Vec3 GasSolver::cell_velocity(int i, int j, int k) const {
           0.5 * (v[2][g.face(2, i, j, k)] + v[2][g.face(2, i, j, k + 1)])};
 }
 
-void GasSolver::momentum(int d, const Field& beta,
-                         const SolidVelocityField* solid) {
+void GasSolver::momentum(int d, const Field& beta, const SolidVelocityField* solid) {
   const Grid& g = grid_;
   const GasParameters& pp = params_;
   const double rho = pp.gas.density_kg_m3, mu = pp.gas.viscosity_Pa_s;
@@ -152,7 +168,7 @@ void GasSolver::momentum(int d, const Field& beta,
     const double cv = outlet ? 0.5 : 1.0;  // the outlet face owns half a cell
     const double eps_p = eps_d[fi];
     const std::size_t cell_hi = i + cs[1] * j + cs[2] * k;  // cell f (not valid on the outlet)
-    const std::size_t cell_lo = cell_hi - cs[d];              // cell f − e_d
+    const std::size_t cell_lo = cell_hi - cs[d];            // cell f − e_d
     double ap = 0.0, b = 0.0, sum_anb = 0.0;
     // along d: neighbours are faces of the same direction, one cell away
     {
@@ -179,7 +195,7 @@ void GasSolver::momentum(int d, const Field& beta,
       if (e == d) continue;
       const Field& flux_e = mass_flux[e];
       const std::size_t ef = i + es[e][1] * j + es[e][2] * k;  // e-face with f's indices
-      const std::size_t ef_lo = ef - es[e][d];                  // ... of cell f − e_d
+      const std::size_t ef_lo = ef - es[e][d];                 // ... of cell f − e_d
       for (int side = -1; side <= 1; side += 2) {
         // flux through this CV side: mean of the e-fluxes of the two cells sharing face f
         const std::size_t shift = side > 0 ? es[e][e] : 0;
@@ -207,10 +223,12 @@ void GasSolver::momentum(int d, const Field& beta,
     b += eps_p * area * (p[cell_lo] - p_hi);
     const double beta_f = outlet ? beta[cell_lo] : 0.5 * (beta[cell_lo] + beta[cell_hi]);
     ap += beta_f * volume * cv;
-    if (solid) {  // Σ_c ½V β_c U_c over the cells sharing the face: the solids' share is its negative
+    if (solid) {  // Σ_c ½V β_c U_c over the cells sharing the face: the solids' share is its
+                  // negative
       const Field& us = solid->u[d];
       b += volume * cv *
-           (outlet ? beta[cell_lo] * us[cell_lo] : 0.5 * (beta[cell_lo] * us[cell_lo] + beta[cell_hi] * us[cell_hi]));
+           (outlet ? beta[cell_lo] * us[cell_lo]
+                   : 0.5 * (beta[cell_lo] * us[cell_lo] + beta[cell_hi] * us[cell_hi]));
     }
     if (pp.transient) {
       const Field& eo = state_.void_fraction_old_step;
@@ -233,20 +251,21 @@ void GasSolver::momentum(int d, const Field& beta,
   for (int sweep = 0; sweep < pp.momentum_sweeps; ++sweep) {
     const bool final_sweep = (sweep + 1 == pp.momentum_sweeps);
     for (int colour = 0; colour < 2; ++colour) {
-      tbb::parallel_for(tbb::blocked_range<int>(lo[2], hi[2] + 1), [&](const tbb::blocked_range<int>& r) {
-        for (int k = r.begin(); k < r.end(); ++k)
-          for (int j = lo[1]; j <= hi[1]; ++j)
-            for (int i = lo[0] + ((lo[0] + j + k + colour) & 1); i <= hi[0]; i += 2) {
-              const FaceEquation eq = equation(i, j, k);
-              const std::size_t fi = i + fs[1] * j + fs[2] * k;
-              u[fi] = eq.rhs / eq.ap;
-              if (final_sweep) {
-                // SIMPLEC: d_f = ε_f A / (a_P/α − Σ a_nb)
-                const double denom = std::max(eq.ap - eq.sum_anb, 0.05 * eq.ap);
-                state_.coef[d][fi] = eps_d[fi] * area / denom;
-              }
-            }
-      });
+      tbb::parallel_for(
+          tbb::blocked_range<int>(lo[2], hi[2] + 1), [&](const tbb::blocked_range<int>& r) {
+            for (int k = r.begin(); k < r.end(); ++k)
+              for (int j = lo[1]; j <= hi[1]; ++j)
+                for (int i = lo[0] + ((lo[0] + j + k + colour) & 1); i <= hi[0]; i += 2) {
+                  const FaceEquation eq = equation(i, j, k);
+                  const std::size_t fi = i + fs[1] * j + fs[2] * k;
+                  u[fi] = eq.rhs / eq.ap;
+                  if (final_sweep) {
+                    // SIMPLEC: d_f = ε_f A / (a_P/α − Σ a_nb)
+                    const double denom = std::max(eq.ap - eq.sum_anb, 0.05 * eq.ap);
+                    state_.coef[d][fi] = eps_d[fi] * area / denom;
+                  }
+                }
+          });
     }
   }
 }
@@ -260,7 +279,8 @@ void GasSolver::mass_imbalance(const Field& eps, Field& out) const {
     for (int k = r.begin(); k < r.end(); ++k)
       for (int j = 0; j < g.n[1]; ++j)
         for (int i = 0; i < g.n[0]; ++i) {
-          const std::size_t x0 = g.face(0, i, j, k), y0 = g.face(1, i, j, k), z0 = g.face(2, i, j, k);
+          const std::size_t x0 = g.face(0, i, j, k), y0 = g.face(1, i, j, k),
+                            z0 = g.face(2, i, j, k);
           const std::size_t x1 = x0 + 1, y1 = y0 + g.n[0], z1 = z0 + std::size_t(g.n[0]) * g.n[1];
           double m = ef[0][x1] * v[0][x1] - ef[0][x0] * v[0][x0] + ef[1][y1] * v[1][y1] -
                      ef[1][y0] * v[1][y0] + ef[2][z1] * v[2][z1] - ef[2][z0] * v[2][z0];
@@ -358,7 +378,8 @@ GasIteration GasSolver::iterate(const Field& eps, const Field& beta,
           if (c == 0.0) continue;
           const double p_lo = pc[cell_of(g, add(f, unit(d), -1))];
           const double p_hi = f[d] < g.n[d] ? pc[cell_of(g, f)] : 0.0;
-          state_.velocity[d][fi] += c / (rho * state_.void_fraction_face[d][fi] * area) * (p_lo - p_hi);
+          state_.velocity[d][fi] +=
+              c / (rho * state_.void_fraction_face[d][fi] * area) * (p_lo - p_hi);
         }
     });
   }

@@ -50,15 +50,15 @@ struct GasIteration {
 };
 
 struct GasState {
-  Field pressure_Pa;                 // cells, gauge (outlet = 0)
-  std::array<Field, 3> velocity;     // faces, interstitial m/s
-  std::array<Field, 3> velocity_prev;      // previous iterate (fluxes, relaxation)
-  std::array<Field, 3> velocity_old_step;  // transient only
-  Field void_fraction_old_step;            // transient only
-  std::array<Field, 3> coef;         // momentum d_f, then pressure-equation c_f
+  Field pressure_Pa;                        // cells, gauge (outlet = 0)
+  std::array<Field, 3> velocity;            // faces, interstitial m/s
+  std::array<Field, 3> velocity_prev;       // previous iterate (fluxes, relaxation)
+  std::array<Field, 3> velocity_old_step;   // transient only
+  Field void_fraction_old_step;             // transient only
+  std::array<Field, 3> coef;                // momentum d_f, then pressure-equation c_f
   std::array<Field, 3> void_fraction_face;  // ε_f, mean of the cells sharing the face
   std::array<Field, 3> mass_flux;           // ρ A ε_f u_f of the previous iterate
-  Field pressure_prev;               // previous iterate, for a last good state
+  Field pressure_prev;                      // previous iterate, for a last good state
   Field pressure_correction, mass_imbalance;
 };
 
@@ -71,6 +71,9 @@ class GasSolver {
 
   // Uniform interstitial inflow u0/ε everywhere (z), and a 1-D pressure estimate from β.
   void initialise(const Field& void_fraction, const Field& beta);
+  // An initial condition: face velocities (interstitial) and cell pressures, also taken as the
+  // previous iterate. Sizes must match the grid's faces and cells.
+  void set_fields(const std::array<Field, 3>& velocity, const Field& pressure_Pa);
   // Transient: store the old time level.
   void begin_time_step(const Field& void_fraction);
   GasIteration iterate(const Field& void_fraction, const Field& beta,

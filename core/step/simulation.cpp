@@ -1,15 +1,15 @@
 #include "core/step/simulation.hpp"
 
-#include "core/fractions/particle_deposit.hpp"
-
 #include <tbb/flow_graph.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
+
+#include "core/fractions/particle_deposit.hpp"
 
 namespace fictio {
 
@@ -68,7 +68,8 @@ struct Simulation::Graph {
         graph, [this, slot, body = std::move(body)](const flow::continue_msg&) {
           const auto t = std::chrono::steady_clock::now();
           body();
-          seconds[slot] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+          seconds[slot] +=
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
         }));
     return *nodes.back();
   }
@@ -93,9 +94,9 @@ Simulation::Simulation(SimulationConfig config)
   fpm_.particle_diameter_m = config_.bed.particle_diameter_m;
   fpm_.fictitious_diameter_m = config_.fpm.d_fic_over_dp * config_.bed.particle_diameter_m;
   fpm_.fictitious_fraction = config_.fpm.eps_fic;
-  fpm_.beta_inside = beta_inside_from_factor(config_.fpm.beta_inside_factor,
-                                             config_.bed.particle_diameter_m,
-                                             config_.gas.superficial_velocity_m_s, config_.gas.gas);
+  fpm_.beta_inside =
+      beta_inside_from_factor(config_.fpm.beta_inside_factor, config_.bed.particle_diameter_m,
+                              config_.gas.superficial_velocity_m_s, config_.gas.gas);
   sphere_fraction_.assign(nc, 0.0);
   if (config_.bed.kind == BedKind::Ideal || config_.bed.kind == BedKind::Frozen)
     particle_fraction_.assign(nc, 0.0);
@@ -116,14 +117,19 @@ std::vector<std::string> active_modules(const SimulationConfig& config_) {
     if (config_.output.fields) m.push_back("output (particles as VTK PolyData)");
     return m;
   }
-  if (!config_.spheres.empty()) m.push_back("sphere subdivision (" + std::to_string(config_.spheres.size()) + " fixed)");
+  if (!config_.spheres.empty())
+    m.push_back("sphere subdivision (" + std::to_string(config_.spheres.size()) + " fixed)");
   if (config_.bed.kind == BedKind::Ideal) m.push_back("ideal bed (prescribed particle fraction)");
-  if (config_.bed.kind == BedKind::Frozen) m.push_back("frozen packed bed (" + config_.bed.file + ", cloud-in-cell deposit)");
+  if (config_.bed.kind == BedKind::Frozen)
+    m.push_back("frozen packed bed (" + config_.bed.file + ", cloud-in-cell deposit)");
   m.push_back("drag coefficients (" + config_.drag_law + ")");
-  m.push_back(std::string("gas SIMPLEC (") + (config_.gas.transient ? "transient" : "steady") + ")");
+  m.push_back(std::string("gas SIMPLEC (") + (config_.gas.transient ? "transient" : "steady") +
+              ")");
   if (!config_.spheres.empty()) m.push_back("sphere fluid force and torque [Eq. 28]");
   if (config_.output.fields)
-    m.push_back(config_.output.isosurface_level > 0.0 ? "output (VTK fields, void-fraction isosurface)" : "output (VTK fields)");
+    m.push_back(config_.output.isosurface_level > 0.0
+                    ? "output (VTK fields, void-fraction isosurface)"
+                    : "output (VTK fields)");
   return m;
 }
 
@@ -134,7 +140,7 @@ void Simulation::setup_fractions() {
   tbb::parallel_for(std::size_t(0), config_.spheres.size(), [&](std::size_t s) {
     const SphereConfig& sc = config_.spheres[s];
     sphere_cells_[s] = fictio::sphere_cells(g, SphereShape{sc.position_m, 0.5 * sc.diameter_m},
-                                    config_.fpm.subdivisions);
+                                            config_.fpm.subdivisions);
   });
   std::fill(sphere_fraction_.begin(), sphere_fraction_.end(), 0.0);
   for (const auto& sc : sphere_cells_) add_sphere_fraction(sc, sphere_fraction_);
@@ -142,7 +148,8 @@ void Simulation::setup_fractions() {
   if (config_.bed.kind == BedKind::Ideal)
     ideal_bed_fraction(g, config_.bed, sphere_fraction_, particle_fraction_);
   if (config_.bed.kind == BedKind::Frozen) frozen_bed_fraction();
-  update_void_fraction(particle_fraction_, sphere_fraction_, fpm_.fictitious_fraction, void_fraction_);
+  update_void_fraction(particle_fraction_, sphere_fraction_, fpm_.fictitious_fraction,
+                       void_fraction_);
 }
 
 // Frozen bed: particles whose centre lies inside a sphere (grown by the particle radius) are
@@ -169,7 +176,10 @@ void Simulation::frozen_bed_fraction() {
   deposit_particles(
       g, kept.size(), [&](std::size_t m) { return centres[kept[m]]; },
       [&](std::size_t m) { return 4.0 / 3.0 * M_PI * std::pow(radii[kept[m]], 3); },
-      [](std::size_t) { return Vec3{0, 0, 0}; }, work, particle_fraction_, nullptr);
+      [](std::size_t) {
+        return Vec3{0, 0, 0};
+      },
+      work, particle_fraction_, nullptr);
   const double max_fraction = 1.0 - config_.fpm.eps_fic;
   double total = 0.0, clipped = 0.0;
   for (std::size_t c = 0; c < particle_fraction_.size(); ++c) {
@@ -190,12 +200,13 @@ std::string numerical_trouble(const Grid& g, const GasState& st, double velocity
     for (std::size_t f = 0; f < st.velocity[d].size(); ++f) {
       const double v = st.velocity[d][f];
       if (std::isfinite(v) && std::abs(v) < velocity_limit) continue;
-      const int i = int(f % fd[0]), j = int((f / fd[0]) % fd[1]), k = int(f / (std::size_t(fd[0]) * fd[1]));
+      const int i = int(f % fd[0]), j = int((f / fd[0]) % fd[1]),
+                k = int(f / (std::size_t(fd[0]) * fd[1]));
       std::ostringstream o;
-      o << "numerical trouble at iteration " << step << ": velocity component " << "xyz"[d]
-        << " = " << v << " m/s on face (" << i << ", " << j << ", " << k << ") near ("
-        << i * g.cell_size_m << ", " << j * g.cell_size_m << ", " << k * g.cell_size_m
-        << ") m. " << (std::isfinite(v) ? "Runaway velocity" : "Not a number")
+      o << "numerical trouble at iteration " << step << ": velocity component "
+        << "xyz"[d] << " = " << v << " m/s on face (" << i << ", " << j << ", " << k << ") near ("
+        << i * g.cell_size_m << ", " << j * g.cell_size_m << ", " << k * g.cell_size_m << ") m. "
+        << (std::isfinite(v) ? "Runaway velocity" : "Not a number")
         << ": probably too large a velocity under-relaxation (gas.velocity_relaxation) or time "
            "step (run.dt) for this drag contrast";
       return o.str();
@@ -220,8 +231,9 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
   for (std::size_t c = 0; c < void_fraction_.size(); ++c)
     if (!(void_fraction_[c] > 0.0 && void_fraction_[c] <= 1.0)) {
       RunResult bad;
-      bad.trouble = "void fraction " + std::to_string(void_fraction_[c]) + " out of (0, 1] in cell " +
-                    std::to_string(c) + ": particle fraction plus ε_fic α_s exceeds 1";
+      bad.trouble = "void fraction " + std::to_string(void_fraction_[c]) +
+                    " out of (0, 1] in cell " + std::to_string(c) +
+                    ": particle fraction plus ε_fic α_s exceeds 1";
       return bad;
     }
 
@@ -235,11 +247,13 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
     result.spheres[s].volume_from_fractions_m3 = v;
   }
 
-  // initial state: uniform interstitial inflow, β from it, 1-D pressure estimate
+  // initial state: uniform interstitial inflow, β from it, 1-D pressure estimate (or the gas at
+  // rest with p = 0: the solver's own constructor state)
   update_beta(*gas_, drag_law_, fpm_, eps_p, sphere_fraction_, nullptr, beta_);
-  gas_->initialise(void_fraction_, beta_);
+  if (!rc.start_at_rest) gas_->initialise(void_fraction_, beta_);
 
-  const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double setup_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   // ---- the step graph, from the active modules ----
   Graph graph;
@@ -254,9 +268,8 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
   auto& drag = graph.add("drag coefficients", [&] {
     update_beta(*gas_, drag_law_, fpm_, eps_p, sphere_fraction_, nullptr, beta_);
   });
-  auto& gas = graph.add("gas SIMPLEC", [&] {
-    last_iteration = gas_->iterate(void_fraction_, beta_, nullptr);
-  });
+  auto& gas = graph.add("gas SIMPLEC",
+                        [&] { last_iteration = gas_->iterate(void_fraction_, beta_, nullptr); });
   flow::make_edge(graph.start, drag);
   flow::make_edge(drag, gas);
   flow::continue_node<flow::continue_msg>* tail = &gas;
@@ -295,8 +308,8 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
   // runaway: 10³ × the largest plug-flow interstitial velocity
   const double velocity_limit = 1e3 * config_.gas.superficial_velocity_m_s /
                                 *std::min_element(void_fraction_.begin(), void_fraction_.end());
-  const int max_steps = transient ? int(std::ceil(rc.end_time_s / config_.gas.dt_s - 1e-9))
-                                  : rc.max_iterations;
+  const int max_steps =
+      transient ? int(std::ceil(rc.end_time_s / config_.gas.dt_s - 1e-9)) : rc.max_iterations;
   double next_output_time = config_.output.interval_s;
   for (step = 1; step <= max_steps; ++step) {
     output_due = false;
@@ -333,8 +346,8 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
     }
     result.monitor_history.push_back(monitor_value());
     if (on_progress)
-      on_progress(Progress{step, time_s, last_iteration.mass_residual, result.monitor_history.back(),
-                           max_steps, rc.end_time_s});
+      on_progress(Progress{step, time_s, last_iteration.mass_residual,
+                           result.monitor_history.back(), max_steps, rc.end_time_s});
 
     if (!transient && step >= rc.min_iterations && last_iteration.mass_residual < rc.tolerance) {
       // F_D steady: change < force_tolerance over the last tenth of the iterations
@@ -346,7 +359,8 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
         change = std::max(change, std::abs(h[m] - ref));
       // relative change; without a sphere the monitor is a pressure, scaled by at least ρu0²
       const double u0 = config_.gas.superficial_velocity_m_s;
-      const double floor = config_.spheres.empty() ? config_.gas.gas.density_kg_m3 * u0 * u0 : 1e-30;
+      const double floor =
+          config_.spheres.empty() ? config_.gas.gas.density_kg_m3 * u0 * u0 : 1e-30;
       const double scale = std::max(std::abs(ref), floor);
       if (change <= rc.force_tolerance * scale) {
         result.converged = true;
@@ -366,7 +380,8 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
     if (h.empty()) continue;
     std::size_t count = std::max<std::size_t>(h.size() / 10, 1);
     if (transient && rc.average_window_s > 0.0)
-      count = std::clamp<std::size_t>(std::size_t(rc.average_window_s / config_.gas.dt_s), 1, h.size());
+      count =
+          std::clamp<std::size_t>(std::size_t(rc.average_window_s / config_.gas.dt_s), 1, h.size());
     Vec3 mean{0, 0, 0}, mean_torque{0, 0, 0};
     for (std::size_t m = h.size() - count; m < h.size(); ++m)
       for (int d = 0; d < 3; ++d) {
@@ -390,14 +405,16 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
         for (int i = 0; i < g.n[0]; ++i) s += gas_->state().pressure_Pa[g.cell(i, j, k)];
       return s / (double(g.n[0]) * g.n[1]);
     };
-    if (k2 < g.n[2]) result.bed_dpdz_Pa_m = (plane_mean(k1) - plane_mean(k2)) / ((k2 - k1) * g.cell_size_m);
+    if (k2 < g.n[2])
+      result.bed_dpdz_Pa_m = (plane_mean(k1) - plane_mean(k2)) / ((k2 - k1) * g.cell_size_m);
   }
 
   if (result.trouble.empty() && on_output && config_.output.fields &&
       last_written_step != result.steps) {
     const auto t = std::chrono::steady_clock::now();
     on_output(*this, result.steps, time_s, "final");
-    graph.seconds[output_slot] += std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    graph.seconds[output_slot] +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   }
   result.timings_s.emplace_back("setup", setup_s);
   for (std::size_t m = 0; m < graph.names.size(); ++m)

@@ -1,6 +1,7 @@
 // The step: a tbb::flow::graph built from the modules a scene activates.
 //
-//   [sphere subdivision]* ──► [drag coefficients β_FPM] ──► [SIMPLE iteration] ──► [forces, monitor]
+//   [sphere subdivision]* ──► [drag coefficients β_FPM] ──► [SIMPLE iteration] ──► [forces,
+//   monitor]
 //                                                                                     │
 //                                                                          [output]* ◄┘
 //   * only where active: subdivision when a sphere moves (fixed spheres are subdivided once
@@ -50,19 +51,20 @@ struct SphereConfig {
 };
 
 struct RunConfig {
-  double end_time_s = 0.0;      // transient: stop at this simulated time
-  int max_iterations = 2000;    // steady: iteration cap
+  double end_time_s = 0.0;    // transient: stop at this simulated time
+  int max_iterations = 2000;  // steady: iteration cap
   int min_iterations = 10;
   double tolerance = 1e-5;        // continuity residual Σ|ṁ| / ṁ_in
   double force_tolerance = 1e-3;  // steady: F_D change over the last tenth of iterations
   int outer_iterations = 20;      // transient: SIMPLE iterations per time step (cap)
   double average_window_s = 0.0;  // transient: force-averaging window (0: last tenth of steps)
+  bool start_at_rest = false;     // gas at rest and p = 0 at the start, not the 1-D estimate
 };
 
 struct OutputConfig {
   bool fields = true;
-  int every = 0;                // steady: snapshot every N iterations (0: final only)
-  double interval_s = 0.0;      // transient: snapshot interval (0: final only)
+  int every = 0;                  // steady: snapshot every N iterations (0: final only)
+  double interval_s = 0.0;        // transient: snapshot interval (0: final only)
   double isosurface_level = 0.8;  // ε of the void-fraction isosurface written with fields (0: none)
 };
 
@@ -80,10 +82,10 @@ struct SimulationConfig {
 // Values derived from a config (shown by `fictio check`, stored in summary.json).
 struct DerivedParameters {
   std::size_t cells = 0;
-  double sphere_reynolds = 0.0;     // Re_s = u0 d_s / ν [Eq. 29]
-  double particle_reynolds = 0.0;   // ρ u0 d_p / μ
-  double beta_inside = 0.0;         // β at α_s = 1
-  double ergun_dpdz_Pa_m = 0.0;     // Ergun bed pressure gradient at the bed's ε
+  double sphere_reynolds = 0.0;    // Re_s = u0 d_s / ν [Eq. 29]
+  double particle_reynolds = 0.0;  // ρ u0 d_p / μ
+  double beta_inside = 0.0;        // β at α_s = 1
+  double ergun_dpdz_Pa_m = 0.0;    // Ergun bed pressure gradient at the bed's ε
   double d_fic_m = 0.0;
   double sphere_cells_across = 0.0;  // d_s / Δx
 };
@@ -92,7 +94,7 @@ DerivedParameters derive(const SimulationConfig& config);
 std::vector<std::string> active_modules(const SimulationConfig& config);
 
 struct SphereResult {
-  Vec3 fluid_force_N{0, 0, 0};  // time-averaged [Eq. 28]
+  Vec3 fluid_force_N{0, 0, 0};    // time-averaged [Eq. 28]
   Vec3 fluid_torque_Nm{0, 0, 0};  // time-averaged, about the centre
   Vec3 last_force_N{0, 0, 0};
   double max_uz_inside_over_u0 = 0.0;
@@ -129,8 +131,8 @@ class Simulation {
   ~Simulation();
 
   // Writer called from the graph's output node (label: "step_N", "final", "last_good").
-  using OutputHook = std::function<void(const Simulation&, int step, double time_s,
-                                        const std::string& label)>;
+  using OutputHook =
+      std::function<void(const Simulation&, int step, double time_s, const std::string& label)>;
   using ProgressHook = std::function<void(const Progress&)>;
   RunResult run(OutputHook on_output = {}, ProgressHook on_progress = {});
 
