@@ -182,7 +182,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       const ExchangeBalance& ex = sim.exchange();
       for (int d = 0; d < 3; ++d) {
         info.max_exchange_N = std::max(info.max_exchange_N, std::abs(ex.gas_gain[d]));
-        info.max_exchange_imbalance_N = std::max(info.max_exchange_imbalance_N, std::abs(ex.gas_gain[d] + ex.solids_gain[d]));
+        info.max_exchange_imbalance_N = std::max(info.max_exchange_imbalance_N, std::abs(ex.gas_gain[d] + ex.boundary_gain[d] + ex.solids_gain[d]));
       }
       if (sim.time_s() <= cs.config.phases.fluidize_s + 1e-12) {  // the pressure-drop curve
         ramp_u.push_back(rec.superficial_velocity_m_s);

@@ -18,7 +18,9 @@ namespace fictio {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 constexpr double kPi = 3.14159265358979323846;
 
 // Solved faces of cell index i along a direction with n cells: the low face (i ≥ 1) and the high
@@ -37,7 +39,8 @@ struct CoupledSimulation::Graph {
   tbb::flow::broadcast_node<tbb::flow::continue_msg> start{g};
   std::vector<std::unique_ptr<tbb::flow::continue_node<tbb::flow::continue_msg>>> nodes;
   std::vector<std::string> names;
-  tbb::flow::continue_node<tbb::flow::continue_msg>& add(const std::string& name, std::function<void()> body) {
+  tbb::flow::continue_node<tbb::flow::continue_msg>& add(const std::string& name,
+                                                         std::function<void()> body) {
     nodes.push_back(std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(
         g, [body](const tbb::flow::continue_msg&) { body(); }));
     names.push_back(name);
@@ -65,7 +68,8 @@ CoupledSimulation::CoupledSimulation(CoupledConfig config, dem::ParticleStore pa
   beta_.assign(nc, 0.0);
   for (int d = 0; d < 3; ++d) {
     particle_velocity_[d].assign(nc, 0.0), solid_.u[d].assign(nc, 0.0);
-    kappa_[d].assign(nc, 0.0), cell_gas_velocity_[d].assign(nc, 0.0), cell_pressure_gradient_[d].assign(nc, 0.0);
+    kappa_[d].assign(nc, 0.0), cell_gas_velocity_[d].assign(nc, 0.0),
+        cell_pressure_gradient_[d].assign(nc, 0.0);
   }
   contact_sum_.assign(dem_->spheres().size(), dem::V3{});
 
@@ -126,7 +130,9 @@ void CoupledSimulation::snapshot_solids() {
 
 CoupledSimulation::~CoupledSimulation() = default;
 
-std::vector<std::string> CoupledSimulation::modules() const { return coupled_modules(!dem_->spheres().empty()); }
+std::vector<std::string> CoupledSimulation::modules() const {
+  return coupled_modules(!dem_->spheres().empty());
+}
 
 double CoupledSimulation::particle_volume_m3() const {
   const auto& r = dem_->particles().radius;
@@ -138,7 +144,8 @@ double CoupledSimulation::particle_volume_m3() const {
 std::string CoupledSimulation::phase() const {
   const PhaseConfig& ph = config_.phases;
   if (time_s_ < ph.fluidize_s - 1e-12) return "fluidize";
-  if (ph.settle_s <= 0.0 || settled_ || time_s_ >= ph.fluidize_s + ph.settle_s - 1e-12) return "done";
+  if (ph.settle_s <= 0.0 || settled_ || time_s_ >= ph.fluidize_s + ph.settle_s - 1e-12)
+    return "done";
   return "settle";
 }
 
@@ -146,7 +153,8 @@ double CoupledSimulation::inflow_now() const {
   const PhaseConfig& ph = config_.phases;
   if (time_s_ >= ph.fluidize_s - 1e-12) return 0.0;  // gas stopped
   const double u0 = config_.gas.superficial_velocity_m_s;
-  if (ph.ramp_to_m_s > 0.0 && ph.fluidize_s > 0.0) return u0 + (ph.ramp_to_m_s - u0) * time_s_ / ph.fluidize_s;
+  if (ph.ramp_to_m_s > 0.0 && ph.fluidize_s > 0.0)
+    return u0 + (ph.ramp_to_m_s - u0) * time_s_ / ph.fluidize_s;
   return u0;
 }
 
@@ -156,7 +164,8 @@ void CoupledSimulation::deposit() {
   deposit_particles(
       grid(), p.size(), [&](std::size_t i) { return p.position[i]; },
       [&](std::size_t i) { return 4.0 / 3.0 * kPi * p.radius[i] * p.radius[i] * p.radius[i]; },
-      [&](std::size_t i) { return p.velocity[i]; }, deposit_work_, particle_fraction_raw_, &particle_velocity_);
+      [&](std::size_t i) { return p.velocity[i]; }, deposit_work_, particle_fraction_raw_,
+      &particle_velocity_);
 }
 
 // ε_sj by subdivision at the spheres' current positions [Eq. 18]
@@ -164,8 +173,8 @@ void CoupledSimulation::subdivide() {
   const auto& spheres = dem_->spheres();
   sphere_cells_.resize(spheres.size());
   for (std::size_t s = 0; s < spheres.size(); ++s)
-    sphere_cells_[s] = sphere_cells(grid(), SphereShape{spheres[s].position.array(), spheres[s].radius},
-                                    config_.subdivisions);
+    sphere_cells_[s] = sphere_cells(
+        grid(), SphereShape{spheres[s].position.array(), spheres[s].radius}, config_.subdivisions);
 }
 
 // ε [Eq. 8] with ε_p capped in sphere cells, U_FPM [Eqs. 15, 17], β_FPM [Eqs. 10–14, §6]
@@ -183,7 +192,8 @@ void CoupledSimulation::fractions() {
     const dem::SphereBody& b = spheres[s];
     for (std::size_t m = 0; m < sc.size(); ++m) {
       const std::size_t c = sc.cell[m];
-      const int i = int(c % g.n[0]), j = int((c / g.n[0]) % g.n[1]), k = int(c / (std::size_t(g.n[0]) * g.n[1]));
+      const int i = int(c % g.n[0]), j = int((c / g.n[0]) % g.n[1]),
+                k = int(c / (std::size_t(g.n[0]) * g.n[1]));
       const dem::V3 r = dem::V3(g.cell_centre(i, j, k)) - b.position;
       const dem::V3 v = b.velocity + cross(b.omega, r);
       for (int d = 0; d < 3; ++d) us[d][c] += sc.fraction[m] * v[d];
@@ -195,16 +205,21 @@ void CoupledSimulation::fractions() {
     const double raw_alpha = sphere_fraction_[c];
     sphere_fraction_[c] = alpha;
     double ep = particle_fraction_raw_[c];
-    if (alpha > 0.0) ep = std::min(ep, cap * (1.0 - alpha));  // the kernel spreads particles into the sphere
-    const double ideal = config_.ideal_bed_fraction > 0.0 && g.cell_centre(0, 0, int(c / (std::size_t(g.n[0]) * g.n[1])))[2] < config_.ideal_bed_height_m
-                             ? config_.ideal_bed_fraction * (1.0 - alpha) : 0.0;  // at rest: U_p = 0
+    if (alpha > 0.0)
+      ep = std::min(ep, cap * (1.0 - alpha));  // the kernel spreads particles into the sphere
+    const double ideal = config_.ideal_bed_fraction > 0.0 &&
+                                 g.cell_centre(0, 0, int(c / (std::size_t(g.n[0]) * g.n[1])))[2] <
+                                     config_.ideal_bed_height_m
+                             ? config_.ideal_bed_fraction * (1.0 - alpha)
+                             : 0.0;  // at rest: U_p = 0
     deposit_share_[c] = particle_fraction_raw_[c] > 0.0 ? ep / particle_fraction_raw_[c] : 0.0;
     particle_fraction_[c] = ep + ideal;
     void_fraction_[c] = fpm_void_fraction(ep + ideal, alpha, eps_fic);
     const double fic = alpha * eps_fic, solid = ep + ideal + fic;
     for (int d = 0; d < 3; ++d) {
       const double u_sphere = raw_alpha > 0.0 ? us[d][c] / raw_alpha : 0.0;
-      us[d][c] = solid > 0.0 ? (ep * particle_velocity_[d][c] + fic * u_sphere) / solid : 0.0;  // [Eq. 15]
+      us[d][c] =
+          solid > 0.0 ? (ep * particle_velocity_[d][c] + fic * u_sphere) / solid : 0.0;  // [Eq. 15]
     }
   });
   update_beta(*gas_, drag_law_, config_.fpm, particle_fraction_, sphere_fraction_, &solid_, beta_);
@@ -217,7 +232,9 @@ void CoupledSimulation::gas_step() {
   GasIteration it;
   int n = 0;
   for (; n < config_.outer_iterations; ++n) {
-    if (n > 0) update_beta(*gas_, drag_law_, config_.fpm, particle_fraction_, sphere_fraction_, &solid_, beta_);
+    if (n > 0)
+      update_beta(*gas_, drag_law_, config_.fpm, particle_fraction_, sphere_fraction_, &solid_,
+                  beta_);
     it = gas_->iterate(void_fraction_, beta_, &solid_);
     if (n + 1 >= 2 && it.mass_residual < config_.tolerance) {
       ++n;
@@ -226,11 +243,13 @@ void CoupledSimulation::gas_step() {
   }
   record_.outer_iterations = n;
   record_.continuity_residual = gas_->continuity_residual(void_fraction_);
-  const std::string t = numerical_trouble(grid(), gas_->state(), config_.velocity_limit_m_s, int(steps_ + 1));
+  const std::string t =
+      numerical_trouble(grid(), gas_->state(), config_.velocity_limit_m_s, int(steps_ + 1));
   if (!t.empty()) {
     gas_->restore_previous_iterate();
     trouble_in_gas_ = !config_.overlap_dem_with_gas;  // overlapped, the solids have moved on
-    trouble_ = t + " (gas step " + std::to_string(steps_ + 1) + ", t = " + std::to_string(time_s_) + " s)";
+    trouble_ =
+        t + " (gas step " + std::to_string(steps_ + 1) + ", t = " + std::to_string(time_s_) + " s)";
   }
 }
 
@@ -268,28 +287,34 @@ void CoupledSimulation::forces() {
           if (sf.hi) {
             u_sum += vel[d][f_hi];
             const bool outlet = d == 2 && k == g.n[2] - 1;
-            gp_sum += outlet ? (0.0 - p[c]) / (0.5 * h) : (p[g.cell(up[0], up[1], up[2])] - p[c]) / h;
+            gp_sum +=
+                outlet ? (0.0 - p[c]) / (0.5 * h) : (p[g.cell(up[0], up[1], up[2])] - p[c]) / h;
           }
           const int count = sf.count();
           if (count == 0) continue;
-          gas_u[d][c] = u_sum / count;
+          // ũ over both faces: a boundary face (the inlet's u0/ε, a wall's 0) counts too, so
+          // that the solids of a boundary cell feel the drag of the whole cell volume
+          if (!sf.lo) u_sum += vel[d][f_lo];
+          if (!sf.hi) u_sum += vel[d][f_hi];
+          gas_u[d][c] = 0.5 * u_sum;
           grad_p[d][c] = gp_sum / count;
           const double solids = 1.0 - void_fraction_[c];
-          kappa[d][c] = solids > 0.0 ? beta_[c] * (0.5 * V * count) / (V * solids) : 0.0;
+          kappa[d][c] = solids > 0.0 ? beta_[c] / solids : 0.0;
         }
       }
   });
 
-  // what the gas equations received: Σ_f Σ_c ½V β_c (U_c − u_f) over solved faces
-  dem::V3 gas_gain;
+  // what the gas received over whole cells, Σ_c β_c V (U_c − ũ_c); of it, the boundary faces'
+  // halves ½V β_c (U_c − u_f) went to the inlet and the walls, the rest to the gas equations
+  dem::V3 gas_gain, boundary_gain;
   for (int d = 0; d < 3; ++d) {
     double s = 0.0;
     for (std::size_t c = 0; c < nc; ++c) {
       if (beta_[c] == 0.0) continue;
-      const double w = kappa[d][c] * V * (1.0 - void_fraction_[c]);  // β_c W_c
-      s += w * (solid_.u[d][c] - gas_u[d][c]);
+      s += beta_[c] * V * (solid_.u[d][c] - gas_u[d][c]);
     }
-    gas_gain[d] = s;
+    boundary_gain[d] = boundary_share(d);
+    gas_gain[d] = s - boundary_gain[d];
   }
 
   // particles [Eq. 25], at the state the gas step saw (overlap: the snapshot, mapped by id)
@@ -306,7 +331,8 @@ void CoupledSimulation::forces() {
       tbb::blocked_range<std::size_t>(0, N, 2048), dem::V3{},
       [&](const auto& r, dem::V3 acc) {
         for (std::size_t q = r.begin(); q < r.end(); ++q) {
-          const std::size_t i = lagged ? index_of_id_[snap_id_[q]] : q;  // where the particle is now
+          const std::size_t i =
+              lagged ? index_of_id_[snap_id_[q]] : q;  // where the particle is now
           const double vp = 4.0 / 3.0 * kPi * ps.radius[i] * ps.radius[i] * ps.radius[i];
           const CicStencil st = cic_stencil(g, pos[q]);
           dem::V3 drag, pressure;
@@ -337,7 +363,8 @@ void CoupledSimulation::forces() {
     dem::V3 force, torque, drag_total;
     for (std::size_t m = 0; m < sc.size(); ++m) {
       const std::size_t c = sc.cell[m];
-      const int i = int(c % g.n[0]), j = int((c / g.n[0]) % g.n[1]), k = int(c / (std::size_t(g.n[0]) * g.n[1]));
+      const int i = int(c % g.n[0]), j = int((c / g.n[0]) % g.n[1]),
+                k = int(c / (std::size_t(g.n[0]) * g.n[1]));
       const dem::V3 r = dem::V3(g.cell_centre(i, j, k)) - b.position;
       const dem::V3 v = b.velocity + cross(b.omega, r);
       const double vol = sc.fraction[m] * eps_fic * V;
@@ -352,23 +379,51 @@ void CoupledSimulation::forces() {
     }
     record_.spheres[s].fluid_force = force;
     record_.spheres[s].fluid_torque = torque;
-    live.external_force = b.fixed ? dem::V3{} : force;  // a fixed sphere takes the load into its holder
+    live.external_force =
+        b.fixed ? dem::V3{} : force;  // a fixed sphere takes the load into its holder
     live.external_torque = b.fixed ? dem::V3{} : torque;
     solids_gain += drag_total;
   }
-  exchange_ = {gas_gain, solids_gain};
+  exchange_ = {gas_gain, solids_gain, boundary_gain};
+}
+
+// Σ ½V β_c (U_c − u_f) over the faces along d that the gas equations do not solve: the inlet
+// plane (z = 0) and the side walls (x, y = 0 and L).
+double CoupledSimulation::boundary_share(int d) const {
+  const Grid& g = grid();
+  const auto& vel = gas_->state().velocity[d];
+  const int a = (d + 1) % 3, b = (d + 2) % 3;  // the plane's two directions
+  double s = 0.0;
+  for (int side = 0; side < (d == 2 ? 1 : 2); ++side) {
+    const int layer = side == 0 ? 0 : g.n[d] - 1, face_index = side == 0 ? 0 : g.n[d];
+    for (int jb = 0; jb < g.n[b]; ++jb)
+      for (int ja = 0; ja < g.n[a]; ++ja) {
+        int cell[3], face[3];
+        cell[d] = layer, face[d] = face_index;
+        cell[a] = face[a] = ja;
+        cell[b] = face[b] = jb;
+        const std::size_t c = g.cell(cell[0], cell[1], cell[2]);
+        s += 0.5 * g.cell_volume() * beta_[c] *
+             (solid_.u[d][c] - vel[g.face(d, face[0], face[1], face[2])]);
+      }
+  }
+  return s;
 }
 
 void CoupledSimulation::dem_substeps() {
-  if (!config_.overlap_dem_with_gas && !trouble_.empty()) return;  // (overlapped it runs beside the gas)
+  if (!config_.overlap_dem_with_gas && !trouble_.empty())
+    return;  // (overlapped it runs beside the gas)
   std::fill(contact_sum_.begin(), contact_sum_.end(), dem::V3{});
   // the second half kick of a sub-step fused with the first of the next (one pass, same bits)
   for (int s = 0; s < config_.dem_substeps; ++s) {
-    if (s == 0) dem_->kick_drift();
-    else dem_->kick_kick_drift();
+    if (s == 0)
+      dem_->kick_drift();
+    else
+      dem_->kick_kick_drift();
     dem_->search();
     dem_->contact_forces();
-    for (std::size_t b = 0; b < contact_sum_.size(); ++b) contact_sum_[b] += dem_->spheres()[b].force;
+    for (std::size_t b = 0; b < contact_sum_.size(); ++b)
+      contact_sum_[b] += dem_->spheres()[b].force;
   }
   dem_->kick();
 }
@@ -404,10 +459,11 @@ void CoupledSimulation::monitor() {
   for (std::size_t i = 0; i < ps.size(); ++i)
     if (!(norm2(ps.velocity[i]) < vmax2)) {
       std::ostringstream o;
-      o << "numerical trouble at gas step " << steps_ << " (t = " << time_s_ << " s): particle " << ps.id[i]
-        << " at (" << ps.position[i].x << ", " << ps.position[i].y << ", " << ps.position[i].z
-        << ") m moves at " << norm(ps.velocity[i])
-        << " m/s: probably too large a DEM time step for the contact stiffness (dem.dt) or too many "
+      o << "numerical trouble at gas step " << steps_ << " (t = " << time_s_ << " s): particle "
+        << ps.id[i] << " at (" << ps.position[i].x << ", " << ps.position[i].y << ", "
+        << ps.position[i].z << ") m moves at " << norm(ps.velocity[i])
+        << " m/s: probably too large a DEM time step for the contact stiffness (dem.dt) or too "
+           "many "
            "sub-steps per gas step (time.dem_substeps) for the gas force";
       trouble_ = o.str();
       break;
@@ -415,7 +471,8 @@ void CoupledSimulation::monitor() {
   if (trouble_.empty() && !(rec.min_void_fraction > 0.0)) {
     std::ostringstream o;
     o << "numerical trouble at gas step " << steps_ << ": void fraction " << rec.min_void_fraction
-      << " out of range (0, 1]: particles overlap too much (contact stiffness) or pile into a sphere";
+      << " out of range (0, 1]: particles overlap too much (contact stiffness) or pile into a "
+         "sphere";
     trouble_ = o.str();
   }
   rec.phase = phase();

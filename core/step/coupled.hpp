@@ -4,19 +4,21 @@
 // the scene activates:
 //
 //   [deposit ε_p, U_p (CIC)] ──┐
-//                              ├─► [ε, U_FPM, β_FPM] ─► [SIMPLE outer iterations] ─► [gas → solids forces] ─► [DEM sub-steps] ─► [monitor]
+//                              ├─► [ε, U_FPM, β_FPM] ─► [SIMPLE outer iterations] ─► [gas → solids
+//                              forces] ─► [DEM sub-steps] ─► [monitor]
 //   [sphere subdivision]* ─────┘
 //   * only where a sphere exists; it runs beside the deposit.
 //
 // Momentum exchange, exactly conservative: the gas face f receives, from each cell c it borders,
 //   ½ V β_c (U_FPM,c − u_f)                                         [Eq. 9], implicit in u_f
-// so cell c hands the gas β_c Σ_f ½V (U_FPM,c − u_f) over its solved faces f. The solids of c get
-// the opposite, split per unit solids volume with κ_c = β_c W_c / (V (1 − ε_c)), W_c = Σ_f ½V:
+// so cell c hands the gas β_c Σ_f ½V (U_FPM,c − u_f) over its solved faces f; the halves at its
+// unsolved faces (inlet, walls) go to the boundary. The solids of c get the opposite of the
+// whole, β_c V (U_FPM,c − ũ_c), split per unit solids volume with κ_c = β_c / (1 − ε_c):
 //   particle i:  f_i = Σ_c w_ic V_p r_c κ_c (ũ_c − U_i) − V_p ∇p(x_i)          [Eq. 25]
 //   sphere j:    F_j = Σ_c ε_sj,c ε_fic V κ_c (ũ_c − U_sj,c) − ε_fic ε_sj,c V ∇p_c   [Eq. 28]
 // (w_ic: cloud-in-cell weights, r_c: the share of ε_p kept after clipping, ũ_c: mean gas
-// velocity over the solved faces). Σ_i w_ic V_p r_c = ε_p V and Eq. 15 make the two sums equal,
-// so the momentum the gas gains equals the momentum the solids lose, to round-off.
+// velocity over the cell's two faces). Σ_i w_ic V_p r_c = ε_p V and Eq. 15 make the sums equal:
+// the momentum the gas and the boundaries gain equals what the solids lose, to round-off.
 // The forces are held over the DEM sub-steps (explicit coupling; the particle relaxation time
 // m_p (1 − ε) / (β V_p) ≈ 0.6 s in the §8.3 bed is far longer than Δt_gas).
 #pragma once
@@ -39,24 +41,24 @@ namespace fictio {
 // stop the gas (inflow 0) and let everything settle.
 struct PhaseConfig {
   double fluidize_s = 3.0;
-  double ramp_to_m_s = 0.0;       // > 0: u0 ramps from gas.superficial_velocity to this
-  double settle_s = 1.0;          // cap of the settling phase (0: no settling phase)
+  double ramp_to_m_s = 0.0;                // > 0: u0 ramps from gas.superficial_velocity to this
+  double settle_s = 1.0;                   // cap of the settling phase (0: no settling phase)
   double settle_ke_per_particle_J = 1e-9;  // settled when KE / N falls below this
-  double settle_min_s = 0.1;      // settle at least this long after the gas stops
+  double settle_min_s = 0.1;               // settle at least this long after the gas stops
 };
 
 struct CoupledConfig {
   Grid grid;
-  GasParameters gas;               // transient; gas.dt_s is set to dem_substeps × dem.dt_s
+  GasParameters gas;  // transient; gas.dt_s is set to dem_substeps × dem.dt_s
   std::string drag_law = "ergun-wen-yu";
   FpmParameters fpm;
   int subdivisions = 10;
   dem::DemParameters dem;
-  int dem_substeps = 1;            // DEM steps per gas step (time.dem_substeps)
-  int outer_iterations = 8;        // SIMPLE iterations per gas step (cap)
-  double tolerance = 1e-4;         // continuity residual that ends the outer iterations
+  int dem_substeps = 1;                 // DEM steps per gas step (time.dem_substeps)
+  int outer_iterations = 8;             // SIMPLE iterations per gas step (cap)
+  double tolerance = 1e-4;              // continuity residual that ends the outer iterations
   double max_particle_fraction = 0.64;  // ε_p ≤ this × (1 − α_s): the deposit's cap in sphere cells
-  double velocity_limit_m_s = 50.0;     // |u| or |U_p| above this is numerical trouble
+  double velocity_limit_m_s = 50.0;  // |u| or |U_p| above this is numerical trouble
   // Prescribed particles at rest, as the ideal bed of §8.2: ε_p += this × (1 − α_s) below
   // ideal_bed_height_m (0: none). For tests of a free sphere without DEM particles.
   double ideal_bed_fraction = 0.0;
@@ -88,9 +90,10 @@ struct StepRecord {
 };
 
 // Momentum balance of the last exchange [N]: what the gas equations received, what the
-// solids were given.
+// solids were given, and what the boundaries took (the halves of the cells at the inlet and
+// the walls, whose faces the gas equations do not solve). The three sum to zero.
 struct ExchangeBalance {
-  dem::V3 gas_gain, solids_gain;  // drag parts (pressure-gradient terms excluded)
+  dem::V3 gas_gain, solids_gain, boundary_gain;  // drag parts (pressure-gradient terms excluded)
 };
 
 struct CoupledTimings {  // wall seconds per graph node
@@ -105,17 +108,18 @@ inline constexpr const char* subdivision = "sphere subdivision ε_sj [Eq. 18] (b
 inline constexpr const char* fractions = "ε [Eq. 8], U_FPM [Eq. 15], β_FPM [Eqs. 10-14]";
 inline constexpr const char* gas = "gas: SIMPLEC outer iterations (transient)";
 inline constexpr const char* forces = "gas -> solids forces [Eqs. 25, 28], fluid torque";
-inline constexpr const char* dem = "DEM sub-steps: contact search, contact forces, integration [Eqs. 23-27]";
+inline constexpr const char* dem =
+    "DEM sub-steps: contact search, contact forces, integration [Eqs. 23-27]";
 inline constexpr const char* monitor = "monitor: trajectory, trouble, phase";
 }  // namespace node
 
 inline std::vector<std::string> coupled_modules(bool has_spheres) {
   std::vector<std::string> m{node::deposit};
   if (has_spheres) m.push_back(node::subdivision);
-  for (const char* n : {node::fractions, node::gas, node::forces, node::dem, node::monitor}) m.push_back(n);
+  for (const char* n : {node::fractions, node::gas, node::forces, node::dem, node::monitor})
+    m.push_back(n);
   return m;
 }
-
 
 class CoupledSimulation {
  public:
@@ -145,7 +149,9 @@ class CoupledSimulation {
   const Grid& grid() const { return config_.grid; }
   const GasSolver& gas() const { return *gas_; }
   const dem::DemSolver& dem() const { return *dem_; }
-  dem::DemSolver& dem() { return *dem_; }  // before the first step: placing a bed's contact histories
+  dem::DemSolver& dem() {
+    return *dem_;
+  }  // before the first step: placing a bed's contact histories
   const Field& void_fraction() const { return void_fraction_; }
   const Field& sphere_fraction() const { return sphere_fraction_; }
   const Field& particle_fraction() const { return particle_fraction_; }
@@ -165,15 +171,18 @@ class CoupledSimulation {
   void dem_substeps();
   void monitor();
   double inflow_now() const;
+  double boundary_share(int d) const;
 
   CoupledConfig config_;
   DragLaw drag_law_;
   std::unique_ptr<GasSolver> gas_;
   std::unique_ptr<dem::DemSolver> dem_;
   std::unique_ptr<Graph> graph_;
-  Field particle_fraction_, particle_fraction_raw_, deposit_share_, sphere_fraction_, void_fraction_, beta_;
+  Field particle_fraction_, particle_fraction_raw_, deposit_share_, sphere_fraction_,
+      void_fraction_, beta_;
   std::array<Field, 3> particle_velocity_;
-  std::array<Field, 3> kappa_, cell_gas_velocity_, cell_pressure_gradient_;  // forces(): per cell, per direction
+  std::array<Field, 3> kappa_, cell_gas_velocity_,
+      cell_pressure_gradient_;  // forces(): per cell, per direction
   SolidVelocityField solid_;
   std::vector<SphereCells> sphere_cells_;
   DepositWork deposit_work_;
