@@ -6,8 +6,10 @@
 #include <random>
 
 #include "core/fractions/particle_deposit.hpp"
+#include "tests/relative.hpp"
 
 using namespace fictio;
+using fictio::test::relative;
 
 namespace {
 struct Cloud {
@@ -49,8 +51,8 @@ TEST_CASE("physics: deposit conserves solids volume and momentum exactly, walls 
   }
   for (std::size_t i = 0; i < c.x.size(); ++i)
     for (int d = 0; d < 3; ++d) momentum_particles[d] += c.volume[i] * c.u[i][d];
-  CHECK(deposited == doctest::Approx(total).epsilon(1e-12));
-  for (int d = 0; d < 3; ++d) CHECK(momentum_cells[d] == doctest::Approx(momentum_particles[d]).epsilon(1e-10));
+  CHECK(deposited == relative(total, 1e-12));
+  for (int d = 0; d < 3; ++d) CHECK(momentum_cells[d] == relative(momentum_particles[d], 1e-10));
 }
 
 TEST_CASE("unit: deposit is smooth as a particle crosses a cell face, and interpolation is exact for linear fields") {
@@ -79,7 +81,7 @@ TEST_CASE("unit: deposit is smooth as a particle crosses a cell face, and interp
         lin[g.cell(i, j, k)] = 2.0 * c[0] - 3.0 * c[1] + 0.5 * c[2];
       }
   const Vec3 p{0.0173, 0.0261, 0.0119};
-  CHECK(interpolate_cells(g, lin, p) == doctest::Approx(2.0 * p[0] - 3.0 * p[1] + 0.5 * p[2]).epsilon(1e-12));
+  CHECK(interpolate_cells(g, lin, p) == relative(2.0 * p[0] - 3.0 * p[1] + 0.5 * p[2], 1e-12));
 }
 
 TEST_CASE("physics: drag spread with the interpolation weights sums to the particles' drag") {

@@ -5,8 +5,10 @@
 
 #include "core/drag/drag_law.hpp"
 #include "core/fpm/fpm.hpp"
+#include "tests/relative.hpp"
 
 using namespace fictio;
+using fictio::test::relative;
 
 namespace {
 const GasProperties air{1.205, 1.81e-5};
@@ -26,10 +28,10 @@ TEST_CASE("unit: Ergun branch (eps <= 0.8) [Eq. 10]") {
   const ErgunWenYu law;
   for (double eps : {0.26, 0.4, 0.8})
     for (double slip : {0.0, 0.01, 2.8})
-      CHECK(law.beta(eps, 2e-3, slip, air) == doctest::Approx(ergun_ref(eps, 2e-3, slip)).epsilon(1e-12));
+      CHECK(law.beta(eps, 2e-3, slip, air) == relative(ergun_ref(eps, 2e-3, slip), 1e-12));
   // ε = 0.4, d = 2 mm, u0 = 1.127 m/s: ε dp/dz = β u0/ε gives Ergun's 16,858 Pa/m
   const double u0 = 1.127, beta = law.beta(0.4, 2e-3, u0 / 0.4, air);
-  CHECK(beta * u0 / (0.4 * 0.4) == doctest::Approx(16857.8).epsilon(1e-4));
+  CHECK(beta * u0 / (0.4 * 0.4) == relative(16857.8, 1e-4));
 }
 
 TEST_CASE("unit: Wen-Yu branch (eps > 0.8) with Schiller-Naumann and Newton [Eqs. 11-13]") {
@@ -37,14 +39,14 @@ TEST_CASE("unit: Wen-Yu branch (eps > 0.8) with Schiller-Naumann and Newton [Eqs
   // Re < 1000 (Schiller–Naumann) and Re > 1000 (Newton, C_D = 0.43)
   for (double slip : {0.05, 1.0, 5.0, 20.0}) {
     CAPTURE(slip);
-    CHECK(law.beta(0.9, 2e-3, slip, air) == doctest::Approx(wen_yu_ref(0.9, 2e-3, slip)).epsilon(1e-12));
+    CHECK(law.beta(0.9, 2e-3, slip, air) == relative(wen_yu_ref(0.9, 2e-3, slip), 1e-12));
   }
   CHECK(particle_reynolds(0.9, 2e-3, 20.0, air) > 1000.0);
   CHECK(drag_cd_schiller_naumann(2000.0, 0.43) == 0.43);
   // Re → 0: C_D Re → 24, β finite and equal to the Stokes limit
   const double stokes = 0.75 * 24 * air.viscosity_Pa_s * 0.1 / (4e-6) * std::pow(0.9, -2.7);
-  CHECK(law.beta(0.9, 2e-3, 0.0, air) == doctest::Approx(stokes).epsilon(1e-12));
-  CHECK(law.beta(0.9, 2e-3, 1e-9, air) == doctest::Approx(stokes).epsilon(1e-5));  // 0.15 Re^0.687 ≈ 2e-6
+  CHECK(law.beta(0.9, 2e-3, 0.0, air) == relative(stokes, 1e-12));
+  CHECK(law.beta(0.9, 2e-3, 1e-9, air) == relative(stokes, 1e-5));  // 0.15 Re^0.687 ≈ 2e-6
 }
 
 TEST_CASE("unit: Di Felice law behind the same interface") {
@@ -54,7 +56,7 @@ TEST_CASE("unit: Di Felice law behind the same interface") {
   const double cd = std::pow(0.63 + 4.8 / std::sqrt(re), 2);
   const double chi = 3.7 - 0.65 * std::exp(-std::pow(1.5 - std::log10(re), 2) / 2);
   const double ref = 0.75 * cd * re * air.viscosity_Pa_s * (1 - eps) / (d * d) * std::pow(eps, -chi);
-  CHECK(drag_beta(law, eps, d, slip, air) == doctest::Approx(ref).epsilon(1e-12));
+  CHECK(drag_beta(law, eps, d, slip, air) == relative(ref, 1e-12));
   CHECK_THROWS_AS(make_drag_law("wen-yu-typo"), std::invalid_argument);
 }
 

@@ -5,8 +5,10 @@
 #include <random>
 
 #include "core/fractions/sphere_fraction.hpp"
+#include "tests/relative.hpp"
 
 using namespace fictio;
+using fictio::test::relative;
 
 namespace {
 Grid cube_grid(int n, double h) {
@@ -85,5 +87,5 @@ TEST_CASE("unit: several spheres may share a cell") {
   const double expected = (4.0 / 3.0 * M_PI * (std::pow(0.002, 3) + std::pow(0.0015, 3))) / g.cell_volume();
   CHECK(ca.size() == 1);
   CHECK(cb.size() == 1);
-  CHECK(alpha[c] == doctest::Approx(expected).epsilon(0.03));  // 32³ sub-cells resolve r = 0.15 h to ~3%
+  CHECK(alpha[c] == relative(expected, 0.03));  // 32³ sub-cells resolve r = 0.15 h to ~3%
 }

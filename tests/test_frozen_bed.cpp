@@ -9,8 +9,10 @@
 #include "core/step/simulation.hpp"
 #include "io/dem/dem_scene.hpp"
 #include "io/scene.hpp"
+#include "tests/relative.hpp"
 
 using namespace fictio;
+using fictio::test::relative;
 
 TEST_CASE("physics: frozen DEM bed, pressure drop equals Ergun at the bed's measured void fraction") {
   // pack 4000 glass particles (d = 2.3 mm) in a 35 mm square box, as `fictio pack` does
@@ -63,5 +65,5 @@ TEST_CASE("physics: frozen DEM bed, pressure drop equals Ergun at the bed's meas
       plane_mean(sim.gas().state().pressure_Pa, k1) - plane_mean(sim.gas().state().pressure_Pa, k2);
   CAPTURE(expected);
   CAPTURE(plane_mean(sim.void_fraction(), (k1 + k2) / 2));
-  CHECK(measured == doctest::Approx(expected).epsilon(0.05));
+  CHECK(measured == relative(expected, 0.05));
 }

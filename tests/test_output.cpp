@@ -16,8 +16,10 @@
 #include "core/step/simulation.hpp"
 #include "io/scene.hpp"
 #include "io/vtk_writer.hpp"
+#include "tests/relative.hpp"
 
 using namespace fictio;
+using fictio::test::relative;
 
 TEST_CASE("regression: fields and isosurface files read back with VTK's XML readers") {
   const std::string src = FICTIO_SOURCE_DIR;
@@ -60,6 +62,6 @@ TEST_CASE("regression: fields and isosurface files read back with VTK's XML read
   REQUIRE(surface->GetNumberOfPoints() > 0);
   double bounds[6];
   surface->GetBounds(bounds);
-  CHECK(bounds[4] == doctest::Approx(0.15).epsilon(0.05));
-  CHECK(bounds[5] == doctest::Approx(0.15).epsilon(0.05));
+  CHECK(bounds[4] == relative(0.15, 0.05));
+  CHECK(bounds[5] == relative(0.15, 0.05));
 }

@@ -6,8 +6,10 @@
 #include <string>
 
 #include "io/scene.hpp"
+#include "tests/relative.hpp"
 
 using namespace fictio;
+using fictio::test::relative;
 
 namespace {
 const std::string kCase = std::string(FICTIO_SOURCE_DIR) + "/cases/fixed_sphere_ideal.toml";
@@ -37,7 +39,7 @@ TEST_CASE("unit: the fixed-sphere case resolves to the §8.2 grid") {
   CHECK(s.config.spheres[0].position_m[2] == doctest::Approx(0.2));
   CHECK(s.config.fpm.d_fic_over_dp == doctest::Approx(0.5));
   const DerivedParameters d = derive(s.config);
-  CHECK(d.sphere_reynolds == doctest::Approx(3000).epsilon(0.001));
+  CHECK(d.sphere_reynolds == relative(3000, 0.001));
   CHECK(d.sphere_cells_across == doctest::Approx(8));
 }
 

@@ -5,8 +5,10 @@
 
 #include "core/dem/contact_law.hpp"
 #include "helpers.hpp"
+#include "tests/relative.hpp"
 
 using namespace fictio::dem;
+using fictio::test::relative;
 using namespace fictio::dem::test;
 
 TEST_SUITE("dem_contact_law") {
@@ -14,9 +16,9 @@ TEST_SUITE("dem_contact_law") {
     const ContactLaw l = ContactLaw::from(800, 200, 0.9, 0.5);
     const double m = particle_mass() / 2.0;
     // the LIGGGHTS deck's gamman per unit m_eff for pairs: 671.9 1/s
-    CHECK(l.damping(m) / m == doctest::Approx(671.9).epsilon(1e-3));
+    CHECK(l.damping(m) / m == relative(671.9, 1e-3));
     const double g = l.damping(m) / (2 * m);
-    CHECK(std::exp(-g * l.contact_time(m)) == doctest::Approx(0.9).epsilon(1e-12));
+    CHECK(std::exp(-g * l.contact_time(m)) == relative(0.9, 1e-12));
     CHECK(ContactLaw::from(800, 200, 1.0, 0.0).damping(m) == 0.0);
     CHECK_THROWS(ContactLaw::from(800, 200, 0.0, 0.5));
     CHECK_THROWS(ContactLaw::from(-1, 200, 0.5, 0.5));
@@ -34,10 +36,10 @@ TEST_SUITE("dem_contact_law") {
     ContactForce c = linear_contact(l, n, 1e-5, {0, 0, 0}, 1e-5, 1e-6, h);
     CHECK(h.z == doctest::Approx(0.0).epsilon(1e-12));
     // |ξ| kept (1.414e-5) unless capped: k_t |ξ| = 2.8e-3 N ≤ μ k_n δ = 4e-3 N
-    CHECK(std::hypot(h.x, h.y) == doctest::Approx(std::sqrt(2.0) * 1e-5).epsilon(1e-5));
+    CHECK(std::hypot(h.x, h.y) == relative(std::sqrt(2.0) * 1e-5, 1e-5));
     h = F3{1e-3f, 0.f, 0.f};
     c = linear_contact(l, n, 1e-5, {0, 0, 0}, 1e-5, 1e-6, h);
-    CHECK(norm(c.ft) == doctest::Approx(0.5 * 800 * 1e-5).epsilon(1e-6));
+    CHECK(norm(c.ft) == relative(0.5 * 800 * 1e-5, 1e-6));
   }
 }
 
@@ -117,9 +119,9 @@ TEST_SUITE("dem_collisions") {
         CAPTURE(int(kind));
         CAPTURE(e);
         const Outcome o = collide(kind, e, 0.01);
-        CHECK(o.e == doctest::Approx(e).epsilon(0.01));
+        CHECK(o.e == relative(e, 0.01));
         // counted in whole steps of t_c/100
-        CHECK(o.duration_s == doctest::Approx(o.expected_duration_s).epsilon(0.015));
+        CHECK(o.duration_s == relative(o.expected_duration_s, 0.015));
       }
   }
   TEST_CASE("at the benchmark step (7e-5 s, 4.5 steps per contact): as LIGGGHTS check_e.in") {
@@ -128,8 +130,8 @@ TEST_SUITE("dem_collisions") {
     const Outcome pp = collide(Pair::ParticleParticle, 0.9, 0, 7e-5, 0.15e-3);
     const Outcome pw = collide(Pair::ParticleWall, 0.9, 0, 7e-5, 0.15e-3);
     MESSAGE("e_pp = " << pp.e << ", e_pw = " << pw.e);
-    CHECK(pp.e == doctest::Approx(0.9).epsilon(0.01));
-    CHECK(pw.e == doctest::Approx(0.9).epsilon(0.01));
+    CHECK(pp.e == relative(0.9, 0.01));
+    CHECK(pw.e == relative(0.9, 0.01));
   }
 
   // Oblique impact on the wall z0: v = (v_t, 0, −v_n). Contact-point tangential velocity
@@ -164,11 +166,11 @@ TEST_SUITE("dem_collisions") {
       REQUIRE(vt > 3.5 * mu * (1 + e) * vn);  // the contact point never stops sliding
       const Oblique o = oblique(vt, vn, e, mu);
       const double en = o.vz / vn;
-      CHECK(en == doctest::Approx(e).epsilon(0.01));
+      CHECK(en == relative(e, 0.01));
       const double dvt = vt - o.vx;
-      CHECK(dvt == doctest::Approx(mu * (1 + en) * vn).epsilon(0.01));
+      CHECK(dvt == relative(mu * (1 + en) * vn, 0.01));
       // angular impulse r J_t = I ω: ω r = (5/2) Δv_t
-      CHECK(std::abs(o.wy) * kR == doctest::Approx(2.5 * dvt).epsilon(0.01));
+      CHECK(std::abs(o.wy) * kR == relative(2.5 * dvt, 0.01));
     }
   }
   TEST_CASE("oblique impact, sticking regime: the tangential spring oscillates (linear model)") {
@@ -180,8 +182,8 @@ TEST_SUITE("dem_collisions") {
     const double tc = ContactLaw::from(800, 200, 1.0, 0).contact_time(m);
     const double expected = vt * std::cos(std::sqrt(3.5 * 200 / m) * tc);
     const double u = o.vx - kR * o.wy;  // v_c = v + ω × (−r n)
-    CHECK(u == doctest::Approx(expected).epsilon(0.03));
-    CHECK(o.vz == doctest::Approx(vn).epsilon(1e-3));
+    CHECK(u == relative(expected, 0.03));
+    CHECK(o.vz == relative(vn, 1e-3));
     // and the tangential impulse stays below the Coulomb bound μ J_n
     CHECK(std::abs(vt - o.vx) < 100.0 * 2 * vn);
   }
@@ -208,11 +210,11 @@ TEST_SUITE("dem_collisions") {
         s.run(20000);
         const V3 d = s.particles().position[0] - c;
         const double delta = R + kR - norm(d);
-        CHECK(delta == doctest::Approx(m * 9.81 / 800).epsilon(0.01));
+        CHECK(delta == relative(m * 9.81 / 800, 0.01));
         CHECK(norm(d - (norm(d) * n0)) < 1e-9);  // still on the line through n0
         CHECK(norm(s.particles().velocity[0]) < 1e-6);
         // the sphere takes the particle's weight (force on a fixed body is still accumulated)
-        CHECK(s.spheres()[0].force.z == doctest::Approx(-m * 9.81 * std::cos(th)).epsilon(0.01));
+        CHECK(s.spheres()[0].force.z == relative(-m * 9.81 * std::cos(th), 0.01));
       }
   }
 }
@@ -247,8 +249,8 @@ TEST_SUITE("dem_collisions") {
       MESSAGE("mu_z0 = " << mu << ": deceleration " << decel << " m/s2 (mu g = " << mu * g << ", rel. error "
                          << decel / (mu * g) - 1 << "), rolling v " << v_roll << " m/s (5/7 v0 = " << 5.0 / 7.0 * v0
                          << ", rel. error " << v_roll / (5.0 / 7.0 * v0) - 1 << ")");
-      CHECK(decel == doctest::Approx(mu * g).epsilon(0.01));
-      CHECK(v_roll == doctest::Approx(5.0 / 7.0 * v0).epsilon(0.02));
+      CHECK(decel == relative(mu * g, 0.01));
+      CHECK(v_roll == relative(5.0 / 7.0 * v0, 0.02));
       CHECK(std::abs(s.particles().position[0].z - (kR - m * g / 800)) < 1e-7);  // stayed on the floor
     }
   }

@@ -17,8 +17,10 @@
 #include "io/dem/dem_scene.hpp"
 #include "io/dem/particle_vtp.hpp"
 #include "helpers.hpp"
+#include "tests/relative.hpp"
 
 using namespace fictio;
+using fictio::test::relative;
 
 namespace {
 std::string tmp_dir(const std::string& name) {
@@ -97,7 +99,7 @@ TEST_SUITE("dem_io") {
     REQUIRE(b.particles.size() == 2);
     CHECK(b.particles.position[1].y == 0.05);
     CHECK(b.particles.radius[1] == 1.0e-3);
-    CHECK(b.particles.mass(1) == doctest::Approx(p.mass(1)).epsilon(1e-12));
+    CHECK(b.particles.mass(1) == relative(p.mass(1), 1e-12));
     CHECK(b.box.z == 0.6);
     CHECK(b.info.at(0).second == "7");
     std::ofstream(path, std::ios::trunc) << "fictio-bed 1\nparticles 5\ndata\n";
@@ -196,7 +198,7 @@ TEST_SUITE("dem_io") {
     CHECK(walls > 0);
     CHECK(swapped > 0);
     // the same elastic energy, and the initial forces include the springs
-    CHECK(fresh.energies().elastic_J == doctest::Approx(a.energies().elastic_J).epsilon(1e-9));
+    CHECK(fresh.energies().elastic_J == relative(a.energies().elastic_J, 1e-9));
     dem::ParticleStore bare = io::read_bed_file(path).particles;
     dem::DemSolver without(prm, std::move(bare));
     double df = 0.0;
