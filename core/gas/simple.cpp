@@ -140,7 +140,6 @@ void GasSolver::momentum(int d, const Field& beta, const SolidVelocityField* sol
   const double diff = mu * area / h;  // D = μ A / h
   const double alpha = pp.velocity_relaxation;
   const auto fd = g.face_dims(d);
-  const Index ed = unit(d);
   auto& u = state_.velocity[d];
   const auto& uprev = state_.velocity_prev;
   const Field& p = state_.pressure_Pa;
