@@ -3,18 +3,18 @@
 #include <tbb/task_arena.h>
 
 #include <atomic>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <sstream>
 #include <thread>
 
-#include <cmath>
-#include <cstdlib>
-#include <map>
-
 #include "app/commands.hpp"
 #include "app/coupled_run.hpp"
+#include "io/series_stats.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace fictio::app {
@@ -63,7 +63,11 @@ int write_coupled_sweep(const SweepOptions& o, const std::vector<Axis>& axes, co
   csv << "member,repeat,seed";
   for (const auto& a : axes) csv << "," << a.key;
   csv << ",settled_height_over_Hi,final_phase,simulated_time_s,gas_steps,wall_time_s,threads,trouble\n";
-  std::map<std::vector<std::string>, std::vector<double>> groups;
+  struct Group {
+    std::vector<double> values;
+    std::vector<bool> ok;
+  };
+  std::map<std::vector<std::string>, Group> groups;
   std::vector<std::vector<std::string>> order;
   int failures = 0;
   for (const auto& m : members) {
@@ -75,7 +79,8 @@ int write_coupled_sweep(const SweepOptions& o, const std::vector<Axis>& axes, co
         << "," << m.threads << "," << csv_escape(r.trouble) << "\n";
     if (!groups.count(m.values)) order.push_back(m.values);
     auto& g = groups[m.values];
-    if (r.trouble.empty() && std::isfinite(h)) g.push_back(h);
+    g.values.push_back(h);
+    g.ok.push_back(r.trouble.empty());
     failures += !r.trouble.empty();
   }
   io::write_file_atomically(o.out_dir + "/sweep.csv", csv.str());
@@ -86,15 +91,10 @@ int write_coupled_sweep(const SweepOptions& o, const std::vector<Axis>& axes, co
   if (density) series << "rho_s_over_rho_b,";
   series << "runs,settled_height_over_Hi_mean,settled_height_over_Hi_std,settled_height_over_Hi_min,settled_height_over_Hi_max\n";
   for (const auto& values : order) {
-    const auto& g = groups[values];
-    double mean = 0.0, var = 0.0, lo = NAN, hi = NAN;
-    for (double x : g) mean += x / double(g.size());
-    for (double x : g) var += (x - mean) * (x - mean);
-    const double sd = g.size() > 1 ? std::sqrt(var / double(g.size() - 1)) : 0.0;
-    if (!g.empty()) lo = *std::min_element(g.begin(), g.end()), hi = *std::max_element(g.begin(), g.end());
+    const io::SeriesStats st = io::series_stats(groups[values].values, groups[values].ok);
     for (const auto& v : values) series << csv_escape(v) << ",";
     if (density) series << std::stod(values[0]) / kPaperBedDensity << ",";
-    series << g.size() << "," << (g.empty() ? NAN : mean) << "," << sd << "," << lo << "," << hi << "\n";
+    series << st.runs << "," << st.mean << "," << st.sd << "," << st.min << "," << st.max << "\n";
   }
   io::write_file_atomically(o.out_dir + "/series.csv", series.str());
   if (!o.quiet) std::cerr << "sweep.csv, series.csv: " << o.out_dir << "\n";
