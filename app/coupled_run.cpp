@@ -8,10 +8,10 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <random>
 
 #include "core/dem/packing.hpp"
 #include "core/step/min_fluidization.hpp"
+#include "core/step/start_state.hpp"
 #include "io/coupled_output.hpp"
 #include "io/coupled_scene.hpp"
 #include "io/dem/bed_file.hpp"
@@ -112,31 +112,14 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     dem::ParticleStore bed = obtain_bed(scene, cs, opt.quiet, info.bed_source, info.pack_s, histories);
     std::filesystem::create_directories(opt.out_dir);
     // the run's start: place the sphere, perturb (run.seed), carve particles out of the sphere
-    std::mt19937_64 rng(cs.seed);
-    std::uniform_real_distribution<double> unit(-1.0, 1.0);
-    const double dp = cs.dem.particle_diameter_m;
-    for (dem::SphereBody& s : cs.dem.spheres) {
-      if (cs.place_on_bed) s.position.z = dem::bed_height(bed) + s.radius;
-      if (cs.seed > 0) s.position.x += 0.5 * dp * unit(rng), s.position.y += 0.5 * dp * unit(rng);
-    }
-    dem::ParticleStore particles;
-    particles.reserve(bed.size());
-    std::vector<std::uint32_t> new_id(bed.size(), io::kRemoved);  // bed index → kept id
-    for (std::size_t i = 0; i < bed.size(); ++i) {
-      bool inside = false;
-      for (const auto& s : cs.dem.spheres) inside = inside || dem::norm(bed.position[i] - s.position) < s.radius + bed.radius[i];
-      if (inside) {
-        ++info.particles_carved;
-        continue;
-      }
-      dem::V3 v = bed.velocity[i];
-      if (cs.seed > 0) v += 1e-3 * dem::V3{unit(rng), unit(rng), unit(rng)};
-      new_id[i] = std::uint32_t(particles.add(bed.position[i], bed.radius[i], cs.dem.particle_density_kg_m3, v));
-    }
+    StartState initial = start_state(bed, cs.dem.spheres, std::move(histories),
+                                     StartSpec{cs.place_on_bed, cs.seed, cs.dem.particle_diameter_m,
+                                               cs.dem.particle_density_kg_m3});
     bed = {};
-    io::renumber_histories(histories, new_id);  // springs of carved particles are dropped
+    info.particles_carved = initial.carved;
+    histories = std::move(initial.histories);
 
-    CoupledSimulation sim(cs.config, std::move(particles), cs.dem.spheres);
+    CoupledSimulation sim(cs.config, std::move(initial.particles), std::move(initial.spheres));
     if (!histories.empty()) {  // the packed bed's tangential springs, before the first step
       const std::size_t placed = sim.dem().set_contact_histories(histories);
       if (!opt.quiet) std::fprintf(stderr, "contact histories: %zu of %zu placed\n", placed, histories.size());

@@ -12,17 +12,6 @@ namespace fictio::io {
 
 static_assert(sizeof(dem::ContactHistory) == 20, "history records are 20 bytes on file");
 
-void renumber_histories(std::vector<dem::ContactHistory>& h, const std::vector<std::uint32_t>& new_id) {
-  auto rename = [&](std::uint32_t id) { return id < new_id.size() ? new_id[id] : kRemoved; };
-  std::size_t kept = 0;
-  for (dem::ContactHistory r : h) {
-    r.a = rename(r.a);
-    if (dem::is_particle(r.b)) r.b = rename(r.b);
-    if (r.a != kRemoved && r.b != kRemoved) h[kept++] = r;
-  }
-  h.resize(kept);
-}
-
 void write_bed_file(const std::string& path, const dem::ParticleStore& p, const dem::V3& box,
                     const std::vector<std::pair<std::string, std::string>>& info,
                     std::vector<dem::ContactHistory> histories) {

@@ -16,6 +16,7 @@
 
 #include "core/dem/bodies.hpp"
 #include "core/dem/dem_solver.hpp"
+#include "core/dem/renumber.hpp"
 
 namespace fictio::io {
 
@@ -34,9 +35,8 @@ void write_bed_file(const std::string& path, const dem::ParticleStore& particles
                     std::vector<dem::ContactHistory> histories = {});
 BedFile read_bed_file(const std::string& path);  // throws std::runtime_error naming the file
 
-// Renames the particles of history records: new_id[old id] (kRemoved: the particle is gone, its
-// records are dropped; ids past the end likewise). Walls and spheres keep their tags.
-inline constexpr std::uint32_t kRemoved = 0xFFFFFFFFu;
-void renumber_histories(std::vector<dem::ContactHistory>& histories, const std::vector<std::uint32_t>& new_id);
+// Renames the particles of history records (core/dem/renumber.hpp).
+using dem::kRemoved;
+using dem::renumber_histories;
 
 }  // namespace fictio::io
