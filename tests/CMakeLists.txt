@@ -27,3 +27,8 @@ add_test(NAME cli_sweep_check COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep.sh $
 set_tests_properties(cli_sweep_check PROPERTIES LABELS regression)
 add_test(NAME smoke_bubbling_bed COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_coupled_smoke.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
 set_tests_properties(smoke_bubbling_bed PROPERTIES LABELS regression)
+# DEM beds through the command line: cli_pack packs cases/dem_small_bed.toml into dem_bed/, which
+# the DEM run and the frozen-bed run load (ctest fixture dem_bed)
+add_test(NAME cli_pack COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_pack.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR}
+  ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
+set_tests_properties(cli_pack PROPERTIES LABELS regression FIXTURES_SETUP dem_bed)
