@@ -32,3 +32,6 @@ set_tests_properties(smoke_bubbling_bed PROPERTIES LABELS regression)
 add_test(NAME cli_pack COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_pack.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
 set_tests_properties(cli_pack PROPERTIES LABELS regression FIXTURES_SETUP dem_bed)
+add_test(NAME cli_dem_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_dem_run.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR}
+  ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
+set_tests_properties(cli_dem_run PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)
