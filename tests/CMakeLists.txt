@@ -38,3 +38,6 @@ set_tests_properties(cli_dem_run PROPERTIES LABELS regression FIXTURES_REQUIRED 
 add_test(NAME cli_frozen_bed COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_frozen_bed.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR}
   ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
 set_tests_properties(cli_frozen_bed PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)
+add_test(NAME cli_coupled_trouble COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_coupled_trouble.sh $<TARGET_FILE:fictio>
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
+set_tests_properties(cli_coupled_trouble PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)

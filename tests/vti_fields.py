@@ -1,5 +1,6 @@
-"""Reads the cell arrays of a fictio fields_*.vti (VTK XML ImageData, inline binary, zlib) with
-the Python standard library only, for the shell tests.
+"""Reads the cell arrays of a fictio fields_*.vti (VTK XML ImageData, inline binary, zlib), and
+the points and point arrays of a particles_*.vtp / spheres_*.vtp (PolyData), with the Python
+standard library only, for the shell tests.
 
     import vti_fields
     f = vti_fields.read("fields_final.vti")
@@ -7,6 +8,8 @@ the Python standard library only, for the shell tests.
     f.h            # cell size (spacing) [m]
     f.cell["p"]    # flat list, cell (i, j, k) at i + nx (j + ny k)
     f.plane_mean("void_fraction", k)
+    p = vti_fields.read_points("particles_final.vtp")
+    p["Points"]    # flat list x0, y0, z0, x1, ...; p["kind"], p["radius"], ... likewise
 """
 import base64
 import struct
@@ -50,20 +53,36 @@ def _decode(text, header_type, dtype, compressed):
     return list(struct.unpack("<%d%s" % (count, vfmt), data[:count * vsize]))
 
 
-def read(path):
+def _root(path):
     root = ET.parse(path).getroot()
     if root.get("byte_order", "LittleEndian") != "LittleEndian":
         raise ValueError(path + ": big-endian file")
-    header_type = root.get("header_type", "UInt32")
-    compressed = root.get("compressor") is not None
+    return root, root.get("header_type", "UInt32"), root.get("compressor") is not None
+
+
+def _arrays(path, parent, header_type, compressed):
+    out = {}
+    for a in parent.findall("DataArray"):
+        if a.get("format") != "binary":
+            raise ValueError(path + ": array " + a.get("Name") + " is not inline binary")
+        out[a.get("Name")] = _decode(a.text or "", header_type, a.get("type"), compressed)
+    return out
+
+
+def read_points(path):
+    root, header_type, compressed = _root(path)
+    piece = root.find("PolyData").find("Piece")
+    out = _arrays(path, piece.find("PointData"), header_type, compressed)
+    out.update(_arrays(path, piece.find("Points"), header_type, compressed))
+    out["NumberOfPoints"] = int(piece.get("NumberOfPoints"))
+    return out
+
+
+def read(path):
+    root, header_type, compressed = _root(path)
     image = root.find("ImageData")
     e = [int(v) for v in image.get("WholeExtent").split()]
     n = (e[1] - e[0], e[3] - e[2], e[5] - e[4])
     h = float(image.get("Spacing").split()[0])
     origin = [float(v) for v in image.get("Origin").split()]
-    cell = {}
-    for a in image.find("Piece").find("CellData").findall("DataArray"):
-        if a.get("format") != "binary":
-            raise ValueError(path + ": array " + a.get("Name") + " is not inline binary")
-        cell[a.get("Name")] = _decode(a.text or "", header_type, a.get("type"), compressed)
-    return Fields(n, h, origin, cell)
+    return Fields(n, h, origin, _arrays(path, image.find("Piece").find("CellData"), header_type, compressed))
