@@ -9,6 +9,8 @@ add_executable(fictio_tests
   test_output.cpp
   test_coupled.cpp
   test_min_fluidization.cpp
+  test_series_stats.cpp
+  test_start_state.cpp
 )
 target_link_libraries(fictio_tests PRIVATE fictio_io fictio_dem_io fictio_coupled_io doctest::doctest)
 target_compile_definitions(fictio_tests PRIVATE FICTIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -20,10 +22,23 @@ foreach(label unit physics stability regression)
 endforeach()
 add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_bad_input PROPERTIES LABELS unit)
-add_test(NAME smoke_fixed_sphere COMMAND fictio run ${PROJECT_SOURCE_DIR}/cases/fixed_sphere_ideal.toml
-  --set grid.cell_size=0.01 --threads 2 --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/smoke_fixed_sphere)
+add_test(NAME smoke_fixed_sphere COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_fixed_sphere.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
 set_tests_properties(smoke_fixed_sphere PROPERTIES LABELS regression)
 add_test(NAME cli_sweep_check COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_sweep_check PROPERTIES LABELS regression)
 add_test(NAME smoke_bubbling_bed COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_coupled_smoke.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
 set_tests_properties(smoke_bubbling_bed PROPERTIES LABELS regression)
+# DEM beds through the command line: cli_pack packs cases/dem_small_bed.toml into dem_bed/, which
+# the DEM run and the frozen-bed run load (ctest fixture dem_bed)
+add_test(NAME cli_pack COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_pack.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR}
+  ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
+set_tests_properties(cli_pack PROPERTIES LABELS regression FIXTURES_SETUP dem_bed)
+add_test(NAME cli_dem_run COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_dem_run.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR}
+  ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
+set_tests_properties(cli_dem_run PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)
+add_test(NAME cli_frozen_bed COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_frozen_bed.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR}
+  ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
+set_tests_properties(cli_frozen_bed PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)
+add_test(NAME cli_coupled_trouble COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_coupled_trouble.sh $<TARGET_FILE:fictio>
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
+set_tests_properties(cli_coupled_trouble PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)
