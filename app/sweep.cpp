@@ -57,7 +57,7 @@ std::string csv_escape(const std::string& s) {
 // Coupled sweeps: sweep.csv (one row per run) and series.csv (mean and sample standard
 // deviation of the settled height / H_i per combination of varied values), then the plots.
 int write_coupled_sweep(const SweepOptions& o, const std::vector<Axis>& axes, const std::vector<Member>& members) {
-  constexpr double kPaperBedDensity = 1530.0;  // ρ_b of FPM.md §8.3, the paper's ratio labels
+  constexpr double kPaperBedDensity = 1530.0;  // ρ_b of docs/model.md §8.3, the paper's ratio labels
   std::ostringstream csv;
   csv.precision(10);
   csv << "member,repeat,seed";

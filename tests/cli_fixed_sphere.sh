@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `fictio run` of the FPM.md §8.2 fixed sphere on the coarsest grid of the accuracy study
+# `fictio run` of the docs/model.md §8.2 fixed sphere on the coarsest grid of the accuracy study
 # (cases/fixed_sphere_ideal.toml, grid.cell_size = 0.01: d_s/Δx = 4, Re_s = 3000,
 # d_fic = d_p/2): the run converges without trouble, F_D lies in the study's band, and
 # summary.json holds its keys with values consistent with each other and with history.csv.

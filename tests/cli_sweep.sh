@@ -25,7 +25,7 @@ read -r d1 d2 d3 d4 <<< "$dfic"
 [ "$d1 $d2 $d3 $d4" = "1 1 0.5 0.5" ] || { echo "FAIL: member order $d1 $d2 $d3 $d4"; exit 1; }
 # repeats of one member give the same force (deterministic reductions)
 [ "$f1" = "$f2" ] && [ "$f3" = "$f4" ] || { echo "FAIL: repeats differ: $f1 vs $f2, $f3 vs $f4"; exit 1; }
-# d_fic = d_p/2 gives more drag than d_fic = d_p (FPM.md §6; docs/accuracy-vs-time.md at
+# d_fic = d_p/2 gives more drag than d_fic = d_p (docs/model.md §6; docs/accuracy-vs-time.md at
 # d_s/dx = 4: 0.9028 N against 0.8261 N)
 awk -v a="$f1" -v b="$f3" 'BEGIN { exit !(a > 0 && b > a) }' || { echo "FAIL: F(d_p/2)=$f3 <= F(d_p)=$f1"; exit 1; }
 out=$("$FICTIO" check "$SRC/cases/fixed_sphere_ideal.toml" --set grid.cell_size=0.01)

@@ -12,7 +12,7 @@ using fictio::test::relative;
 
 namespace {
 const GasProperties air{1.205, 1.81e-5};
-// Hand-written reference formulas, straight from FPM.md §5.
+// Hand-written reference formulas, straight from docs/model.md §5.
 double ergun_ref(double eps, double d, double slip) {
   const double re = slip * air.density_kg_m3 * eps * d / air.viscosity_Pa_s;
   return air.viscosity_Pa_s * (1 - eps) / (d * d * eps) * (150 * (1 - eps) + 1.75 * re);

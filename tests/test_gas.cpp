@@ -31,7 +31,7 @@ double ergun_dpdz(double u0, double eps, double d, double rho = 1.205, double mu
 }  // namespace
 
 TEST_CASE("physics: bed without sphere, pressure drop per length equals Ergun within 1%") {
-  // Re_s = u0 d_s / ν with d_s = 40 mm: 10 and 3000 (FPM.md §8.2: u0 = 3.76e-3, 1.13 m/s).
+  // Re_s = u0 d_s / ν with d_s = 40 mm: 10 and 3000 (docs/model.md §8.2: u0 = 3.76e-3, 1.13 m/s).
   // Started with the gas at rest and p = 0, not from the 1-D Ergun estimate (which is the answer).
   for (double u0 : {3.76e-3, 1.127}) {
     CAPTURE(u0);
@@ -62,7 +62,7 @@ TEST_CASE("physics: converged fixed-sphere field satisfies continuity") {
 
 TEST_CASE(
     "stability: beta_inside_factor 10..1e5, max u_z inside falls monotonically, runs stay finite") {
-  // FPM.md §8.1 conditions on the ideal bed (bed 0.15 m deep, sphere at z = 0.075 m,
+  // docs/model.md §8.1 conditions on the ideal bed (bed 0.15 m deep, sphere at z = 0.075 m,
   // d_fic = d_p/3), d_s/Δx = 4 and a 0.3 m tall box to keep the test short.
   double previous_uz = 1e30, previous_force = 0.0;
   for (const char* factor : {"10", "100", "1000", "10000", "100000"}) {

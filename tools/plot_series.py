@@ -14,7 +14,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 
-RHO_B = 1530.0  # FPM.md §8.3 apparent bed density (the paper's ratio labels)
+RHO_B = 1530.0  # docs/model.md §8.3 apparent bed density (the paper's ratio labels)
 
 
 def read_csv(path):

@@ -1,4 +1,4 @@
-// Linear spring–dash-pot–Coulomb contact law [FPM.md §7] (Cundall–Strack type), one function
+// Linear spring–dash-pot–Coulomb contact law [docs/model.md §7] (Cundall–Strack type), one function
 // for every pair of bodies (particle, sphere, wall). n points from body j to body i; δ > 0 is
 // the overlap; v_r = v_c,i − v_c,j is the relative velocity of the contact points.
 //

@@ -1,4 +1,4 @@
-// The DEM step [FPM.md §7, Eqs. 23–24 for particles, 26–27 for spheres; gas forces f_D
+// The DEM step [docs/model.md §7, Eqs. 23–24 for particles, 26–27 for spheres; gas forces f_D
 // (Eqs. 25, 28) enter through the external-force hook once the coupling exists].
 //
 // Velocity Verlet (kick–drift–kick, as LIGGGHTS `nve/sphere`), per body:

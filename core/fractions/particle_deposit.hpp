@@ -1,5 +1,5 @@
 // Particles → cells: the particle volume fraction ε_p and mean particle velocity U_p of each
-// cell (FPM.md §9: "choose a smooth, mass-conserving method"), and cells → particles: the gas
+// cell (docs/model.md §9: "choose a smooth, mass-conserving method"), and cells → particles: the gas
 // quantities at a particle (for the force of [Eq. 25]), with the same weights.
 //
 // Kernel: cloud-in-cell (trilinear) on the cell centres. A particle's volume V_p goes to the 8

@@ -1,4 +1,4 @@
-// Sphere volume fraction by subdivision volume counting [§3 of FPM.md, Eq. 18].
+// Sphere volume fraction by subdivision volume counting [§3 of docs/model.md, Eq. 18].
 //   cell with all 8 corners inside the sphere   -> ε_sj = 1 exactly
 //   cell whose box does not meet the sphere     -> ε_sj = 0 exactly
 //   otherwise (cut cell): split into n×n×n sub-cells, ε_sj = (sub-cell centres inside) / n³

@@ -158,7 +158,7 @@ double CoupledSimulation::inflow_now() const {
   return u0;
 }
 
-// ε_p, U_p by cloud-in-cell [FPM.md §9; core/fractions/particle_deposit.hpp]
+// ε_p, U_p by cloud-in-cell [docs/model.md §9; core/fractions/particle_deposit.hpp]
 void CoupledSimulation::deposit() {
   const dem::ParticleStore& p = dem_->particles();
   deposit_particles(

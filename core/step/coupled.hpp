@@ -1,4 +1,4 @@
-// The coupled step: DEM particles and free spheres in a transient gas [FPM.md §2–§7].
+// The coupled step: DEM particles and free spheres in a transient gas [docs/model.md §2–§7].
 //
 // One gas step of Δt_gas = dem_substeps × Δt_DEM is a tbb::flow::graph built from the modules
 // the scene activates:

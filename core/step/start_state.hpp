@@ -1,4 +1,4 @@
-// The start of a coupled run [FPM.md §8.3], without I/O: the loaded bed and the scene's spheres
+// The start of a coupled run [docs/model.md §8.3], without I/O: the loaded bed and the scene's spheres
 // become the particles and spheres the coupled simulation starts from.
 //   1. each sphere with `place_on_bed` rests on the bed: its bottom at dem::bed_height(bed)
 //      (x, y as given);

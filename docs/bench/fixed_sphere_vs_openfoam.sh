@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Side-by-side benchmark: fictio vs OpenFOAM 1912 porousSimpleFoam on the fixed sphere of
-# FPM.md §8.2 (same box, grid, Ergun bed, 2 cores). Runs alternate, REPEATS times each;
+# docs/model.md §8.2 (same box, grid, Ergun bed, 2 cores). Runs alternate, REPEATS times each;
 # prints every run and the medians.
 #   docs/bench/fixed_sphere_vs_openfoam.sh [CELL_SIZE ...]     (default 0.005 0.0025)
 # Needs: apt-get install -y --no-install-recommends openfoam ; a built build/bin/fictio.

@@ -1,4 +1,4 @@
-// Binary collisions against the linear spring–dash-pot solution [FPM.md §7].
+// Binary collisions against the linear spring–dash-pot solution [docs/model.md §7].
 #include <doctest/doctest.h>
 
 #include <cmath>

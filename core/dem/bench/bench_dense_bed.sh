@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# fictio dense-bed DEM throughput (FPM.md §8.3 bed), the counterpart of
+# fictio dense-bed DEM throughput (docs/model.md §8.3 bed), the counterpart of
 # ../shared/bench/liggghts/run_bed.sh.
 #
 #   core/dem/bench/bench_dense_bed.sh N STEPS THREADS [THREADS...]
