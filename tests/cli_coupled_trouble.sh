@@ -56,6 +56,10 @@ for overlap, label, other in (("false", "last_good", "at_trouble"), ("true", "at
     if fails: break
     g = vti_fields.read(os.path.join(run, "fields_%s.vti" % label))
     check(all(math.isfinite(x) for a in g.cell.values() for x in a), where + "non-finite values in the fields")
+    if overlap == "false":  # the gas restored to the start of the failed first step: the start's fields
+        g0 = vti_fields.read(os.path.join(run, "fields_0000.vti"))
+        for name in sorted(g0.cell):
+            check(g.cell[name] == g0.cell[name], where + "fields_last_good.vti " + name + " differs from the start's")
     p = vti_fields.read_points(os.path.join(run, "particles_%s.vtp" % label))
     start = vti_fields.read_points(os.path.join(run, "particles_0000.vtp"))
     check(p["NumberOfPoints"] == s["particles"] + len(s["spheres"]) == 4001,

@@ -118,10 +118,17 @@ void GasSolver::restore_previous_iterate() {
   state_.pressure_Pa = state_.pressure_prev;
 }
 
+void GasSolver::restore_time_step() {
+  if (!params_.transient) return restore_previous_iterate();
+  state_.velocity = state_.velocity_prev = state_.velocity_old_step;
+  state_.pressure_Pa = state_.pressure_prev = state_.pressure_old_step;
+}
+
 void GasSolver::begin_time_step(const Field& eps) {
   if (!params_.transient) return;
   for (int d = 0; d < 3; ++d) state_.velocity_old_step[d] = state_.velocity[d];
   state_.void_fraction_old_step = eps;
+  state_.pressure_old_step = state_.pressure_Pa;
 }
 
 Vec3 GasSolver::cell_velocity(int i, int j, int k) const {

@@ -55,6 +55,7 @@ struct GasState {
   std::array<Field, 3> velocity_prev;       // previous iterate (fluxes, relaxation)
   std::array<Field, 3> velocity_old_step;   // transient only
   Field void_fraction_old_step;             // transient only
+  Field pressure_old_step;                  // transient only: for restore_time_step()
   std::array<Field, 3> coef;                // momentum d_f, then pressure-equation c_f
   std::array<Field, 3> void_fraction_face;  // ε_f, mean of the cells sharing the face
   std::array<Field, 3> mass_flux;           // ρ A ε_f u_f of the previous iterate
@@ -89,6 +90,8 @@ class GasSolver {
   void set_superficial_velocity(double u0_m_s) { params_.superficial_velocity_m_s = u0_m_s; }
   // Back to the fields before the last iterate() (after numerical trouble).
   void restore_previous_iterate();
+  // Transient: back to the fields at begin_time_step(), before any of the step's iterations.
+  void restore_time_step();
 
  private:
   void momentum(int d, const Field& beta, const SolidVelocityField* solid);

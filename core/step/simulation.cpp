@@ -340,7 +340,7 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
 
     result.trouble = numerical_trouble(g, gas_->state(), velocity_limit, step);
     if (!result.trouble.empty()) {
-      gas_->restore_previous_iterate();
+      gas_->restore_time_step();  // transient: the step's start; steady: the previous iterate
       if (on_output && config_.output.fields) on_output(*this, step - 1, time_s, "last_good");
       break;
     }
