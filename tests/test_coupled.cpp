@@ -175,8 +175,17 @@ TEST_CASE(
     const CoupledConfig& c = sim.config();
     const double volume0 = sim.particle_volume_m3();
     for (int s = 0; s < 25; ++s) {
-      sim.step();
+      const StepRecord r = sim.step();
       REQUIRE(sim.trouble().empty());
+      // the step's record (trajectory, spheres .vtp) holds the load of this step's gas [Eq. 28],
+      // the one that drives the sphere, from the first step on
+      const dem::SphereBody& sphere = sim.dem().spheres()[0];
+      REQUIRE(r.spheres.size() == 1);
+      CHECK(dem::norm(r.spheres[0].fluid_force) > 0.0);
+      for (int d = 0; d < 3; ++d) {
+        CHECK(r.spheres[0].fluid_force[d] == sphere.external_force[d]);
+        CHECK(r.spheres[0].fluid_torque[d] == sphere.external_torque[d]);
+      }
       const ExchangeBalance& ex = sim.exchange();
       const FaceSums faces = gas_received(sim);
       double scale = 0.0;
