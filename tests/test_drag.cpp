@@ -55,9 +55,22 @@ TEST_CASE("unit: Di Felice law behind the same interface") {
   const double re = particle_reynolds(eps, d, slip, air);
   const double cd = std::pow(0.63 + 4.8 / std::sqrt(re), 2);
   const double chi = 3.7 - 0.65 * std::exp(-std::pow(1.5 - std::log10(re), 2) / 2);
-  const double ref = 0.75 * cd * re * air.viscosity_Pa_s * (1 - eps) / (d * d) * std::pow(eps, -chi);
+  const double ref = 0.75 * cd * re * air.viscosity_Pa_s * (1 - eps) / (d * d) * std::pow(eps, 1 - chi);
   CHECK(drag_beta(law, eps, d, slip, air) == relative(ref, 1e-12));
   CHECK_THROWS_AS(make_drag_law("wen-yu-typo"), std::invalid_argument);
+}
+
+TEST_CASE("physics: Di Felice's voidage function with chi = 3.7 is Wen-Yu's") {
+  // Di Felice (Int. J. Multiphase Flow 20, 1994) fits F = F_0 ε^(−χ) with χ ≈ 3.7 at large and
+  // small Re, the voidage dependence of Wen & Yu (1966): in β at one Re (C_D cancels) the two
+  // laws must scale alike with ε. At Re = 1e5, χ = 3.698: β_DF/β_WY equal at ε = 0.85 and 0.95
+  // within 0.1 % (ε^0.002); one power of ε off would give 12 %.
+  const DragLaw felice = make_drag_law("di-felice"), wen_yu = ErgunWenYu{};
+  auto ratio = [&](double eps) {
+    const double re = 1e5, d = 2e-3, slip = re * air.viscosity_Pa_s / (air.density_kg_m3 * eps * d);
+    return drag_beta(felice, eps, d, slip, air) / drag_beta(wen_yu, eps, d, slip, air);
+  };
+  CHECK(ratio(0.85) == relative(ratio(0.95), 1e-3));
 }
 
 TEST_CASE("unit: FPM mixture, particles only, sphere only, mixed, and alpha_s = 1") {

@@ -43,8 +43,10 @@ double DiFelice::beta(double void_fraction, double diameter_m, double slip_m_s,
   const double cd_re = std::pow(0.63 * sqrt_re + 4.8, 2.0);  // C_D Re with C_D = (0.63 + 4.8/√Re)²
   const double log_re = std::log10(re);
   const double chi = 3.7 - 0.65 * std::exp(-0.5 * (1.5 - log_re) * (1.5 - log_re));
+  // Di Felice's F = F_0 ε^(−χ) (F_0 at the superficial slip) in the Re form of Eq. 11 carries
+  // ε^(1 − χ): with χ = 3.7 it is Wen–Yu's ε^(−2.7)
   return 0.75 * cd_re * gas.viscosity_Pa_s * (1.0 - void_fraction) / (diameter_m * diameter_m) *
-         std::pow(void_fraction, -chi);
+         std::pow(void_fraction, 1.0 - chi);
 }
 
 const std::vector<std::string>& drag_law_names() {
