@@ -56,3 +56,11 @@ if fails: sys.exit("FAIL: " + "; ".join(fails))
 print("ok: %d particles, %d steps, KE/N = %.2g J (< %.0e), height change %.2g m"
       % (s["particles"], s["steps"], ke, threshold, s["bed_height_m"] - packed["bed_height_m"]))
 EOF
+# a bed packed in another box than grid.box: exit 2, the key and the file named, nothing written
+rc=0
+"$FICTIO" run "$SRC/cases/dem_small_bed.toml" --set "bed.file=$BED" --set "grid.box=[0.04, 0.04, 0.12]" --quiet \
+  --out "$tmp/bad" 2> "$tmp/err" || rc=$?
+[ $rc -eq 2 ] || { cat "$tmp/err"; echo "FAIL: a bed of another box: exit $rc, expected 2"; exit 1; }
+grep -q "bed.file = .*packed in a box of" "$tmp/err" || { cat "$tmp/err"; echo "FAIL: message names no key"; exit 1; }
+[ ! -e "$tmp/bad" ] || { echo "FAIL: output written for bad input"; exit 1; }
+echo "ok: another box refused, nothing written"

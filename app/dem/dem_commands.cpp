@@ -31,8 +31,8 @@ dem::ParticleStore initial_particles(const io::DemScene& d, bool& rained, std::v
     b = io::read_bed_file(d.bed_file);
     for (int k = 0; k < 3; ++k)
       if (std::abs(b.box[k] - d.params.domain.box[k]) > 1e-9)
-        throw io::SceneError(d.bed_file + ": packed in a box of " + std::to_string(b.box.x) + " x " +
-                             std::to_string(b.box.y) + " x " + std::to_string(b.box.z) +
+        throw io::SceneError("bed.file = " + d.bed_file + ": packed in a box of " + std::to_string(b.box.x) +
+                             " x " + std::to_string(b.box.y) + " x " + std::to_string(b.box.z) +
                              " m, the scene's grid.box differs");
   }
   histories = std::move(b.histories);
@@ -125,14 +125,15 @@ int run_pack(const io::Scene& scene, const DemOptions& opt) {
 }
 
 int run_dem(const io::Scene& scene, const DemOptions& opt) {
-  std::filesystem::create_directories(opt.out_dir);
   Session s(scene, opt, "run");
   tbb::task_arena arena(opt.threads);
   arena.execute([&] {
     const auto t_load = Clock::now();
     bool rained = false;
     std::vector<dem::ContactHistory> histories;
-    dem::DemSolver solver(s.d.params, initial_particles(s.d, rained, histories), s.d.spheres);
+    dem::ParticleStore particles = initial_particles(s.d, rained, histories);  // a bad bed file: nothing written
+    std::filesystem::create_directories(opt.out_dir);
+    dem::DemSolver solver(s.d.params, std::move(particles), s.d.spheres);
     if (!histories.empty()) s.info.contact_histories = long(solver.set_contact_histories(histories));
     histories = {};
     s.info.load_s = since(t_load);
