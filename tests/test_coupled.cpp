@@ -36,8 +36,8 @@ CoupledConfig base_config(std::array<int, 3> n, double h, double u0) {
 }
 
 // Terminal velocity of a sphere by Schiller–Naumann [Eq. 12]: m g = ½ ρ u² C_D π d²/4 (no
-// buoyancy: the gas momentum equation of docs/model.md §2 carries no gravity, so ∇p has no hydrostatic
-// part).
+// buoyancy: the gas momentum equation of docs/model.md §2 carries no gravity, so ∇p has no
+// hydrostatic part).
 double schiller_naumann_terminal(double d, double rho_p, double rho_f, double mu, double g) {
   const double m = rho_p * kPi / 6 * d * d * d;
   auto excess = [&](double u) {
@@ -273,8 +273,8 @@ std::pair<double, int> slip_inside(const CoupledSimulation& sim) {
 TEST_CASE(
     "stability: coupled bed with beta at alpha_s = 1 up to 1e5 x Ergun stays finite and "
     "conservative") {
-  // docs/model.md §6: the paper's explicit scheme went unstable at large factors; the implicit drag and
-  // the exact exchange keep a moving sphere's load bounded (|F| within 10 weights). The sphere
+  // docs/model.md §6: the paper's explicit scheme went unstable at large factors; the implicit drag
+  // and the exact exchange keep a moving sphere's load bounded (|F| within 10 weights). The sphere
   // (d_s = 25 mm, 4.5 cells across) has cells with α_s = 1, where β = β_inside. Held still in
   // the same moving bed, the gas speed through those cells falls with the factor as Darcy's law
   // says (∝ 1/β; at least 20× per 100× here), as the fixed-sphere series does (test_gas.cpp).

@@ -5,6 +5,8 @@
 
 #include "core/drag/drag_law.hpp"
 #include "core/fpm/fpm.hpp"
+#include "core/fractions/sphere_fraction.hpp"
+#include "core/gas/simple.hpp"
 #include "tests/relative.hpp"
 
 using namespace fictio;
@@ -55,7 +57,8 @@ TEST_CASE("unit: Di Felice law behind the same interface") {
   const double re = particle_reynolds(eps, d, slip, air);
   const double cd = std::pow(0.63 + 4.8 / std::sqrt(re), 2);
   const double chi = 3.7 - 0.65 * std::exp(-std::pow(1.5 - std::log10(re), 2) / 2);
-  const double ref = 0.75 * cd * re * air.viscosity_Pa_s * (1 - eps) / (d * d) * std::pow(eps, 1 - chi);
+  const double ref =
+      0.75 * cd * re * air.viscosity_Pa_s * (1 - eps) / (d * d) * std::pow(eps, 1 - chi);
   CHECK(drag_beta(law, eps, d, slip, air) == relative(ref, 1e-12));
   CHECK_THROWS_AS(make_drag_law("wen-yu-typo"), std::invalid_argument);
 }
@@ -104,7 +107,9 @@ TEST_CASE("unit: FPM mixture, particles only, sphere only, mixed, and alpha_s = 
     const double as = 0.1, eps = 1 - 0.074;
     CHECK(fpm_beta(law, fpm, air, 0.0, as, slip) == doctest::Approx(wen_yu_ref(eps, 1e-3, slip)));
   }
-  SUBCASE("alpha_s = 1: beta set directly, 10^3 x beta_Ergun(0.4, d_p) at Re = rho u0 d_p / mu [Eq. 30]") {
+  SUBCASE(
+      "alpha_s = 1: beta set directly, 10^3 x beta_Ergun(0.4, d_p) at Re = rho u0 d_p / mu [Eq. "
+      "30]") {
     const double re = air.density_kg_m3 * 1.127 * 2e-3 / air.viscosity_Pa_s;
     const double ref = 1000 * air.viscosity_Pa_s * 0.6 / (4e-6 * 0.4) * (90 + 1.75 * re);
     CHECK(fpm.beta_inside == doctest::Approx(ref));
@@ -117,4 +122,43 @@ TEST_CASE("unit: FPM mixture, particles only, sphere only, mixed, and alpha_s = 
     const double u = fpm_solid_velocity(ep, 0.2, as, -0.5, 0.74);
     CHECK(u == doctest::Approx((0.3 * 0.2 + 0.4 * 0.74 * -0.5) / (0.3 + 0.4 * 0.74)));
   }
+}
+
+TEST_CASE(
+    "physics: fixed-sphere load of a spinning sphere in still gas opposes the spin [Eqs. 27-28]") {
+  // gas at rest, p = 0: each sphere cell pushes back on the surface motion ω × r with
+  // f = −ε_sj V β ε_fic/(1 − ε) (ω × r), so T = Σ r × f, T_z = −ω Σ ε_sj V κ (r_x² + r_y²) < 0,
+  // written out here; no net force and no torque off the axis (symmetric sphere on a cell node)
+  Grid g;
+  g.n = {8, 8, 8};
+  g.cell_size_m = 0.01;
+  const GasSolver gas(g, GasParameters{});
+  FpmParameters fpm;
+  const Vec3 centre{0.04, 0.04, 0.04};
+  const SphereCells sc = sphere_cells(g, SphereShape{centre, 0.025}, 10);
+  Field alpha(g.cell_count(), 0.0), eps(g.cell_count(), 1.0), beta(g.cell_count(), 0.0);
+  add_sphere_fraction(sc, alpha);
+  for (std::size_t c = 0; c < alpha.size(); ++c) {
+    eps[c] = fpm_void_fraction(0.0, alpha[c], fpm.fictitious_fraction);
+    beta[c] = alpha[c] > 0.0 ? 5e4 : 0.0;
+  }
+  SphereMotion motion;
+  motion.centre_m = centre;
+  const double w = 3.0;
+  motion.angular_velocity_rad_s = {0.0, 0.0, w};
+  const FluidLoad load = sphere_fluid_load(gas, sc, motion, fpm, eps, beta);
+  double expected = 0.0;
+  for (std::size_t m = 0; m < sc.size(); ++m) {
+    const std::size_t c = sc.cell[m];
+    const int i = int(c % 8), j = int((c / 8) % 8), k = int(c / 64);
+    const Vec3 x = g.cell_centre(i, j, k);
+    const double rx = x[0] - centre[0], ry = x[1] - centre[1];
+    expected -= w * sc.fraction[m] * g.cell_volume() * beta[c] * fpm.fictitious_fraction /
+                (1.0 - eps[c]) * (rx * rx + ry * ry);
+  }
+  REQUIRE(expected < 0.0);
+  CHECK(load.torque_Nm[2] == relative(expected, 1e-12));
+  CHECK(std::abs(load.torque_Nm[0]) < 1e-12 * std::abs(expected));
+  CHECK(std::abs(load.torque_Nm[1]) < 1e-12 * std::abs(expected));
+  for (int d = 0; d < 3; ++d) CHECK(std::abs(load.force_N[d]) < 1e-12 * std::abs(expected) / 0.025);
 }

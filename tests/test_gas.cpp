@@ -45,6 +45,31 @@ TEST_CASE("physics: bed without sphere, pressure drop per length equals Ergun wi
   }
 }
 
+TEST_CASE(
+    "physics: ideal bed without sphere, uniform beta and the Ergun gradient down to the inlet "
+    "layer") {
+  // plug flow u0/ε through a uniform bed: β is the same in every cell, the bottom layer included
+  // (to 1e-4: the run converges to a continuity residual of 1e-5), and the pressure falls at the
+  // Ergun rate between the two bottom planes as everywhere (1 %)
+  const io::Scene scene =
+      io::load_scene(kCase, {"sphere.enabled=false", "grid.box=[0.05, 0.05, 0.2]",
+                             "grid.cell_size=0.01", "output.fields=false"});
+  Simulation sim(scene.config);
+  const RunResult r = sim.run();
+  REQUIRE(r.converged);
+  const Field& beta = sim.beta();
+  const double b0 = beta[0];
+  for (double b : beta) CHECK(b == relative(b0, 1e-4));
+  const Grid& g = scene.config.grid;
+  auto plane = [&](int k) {
+    double s = 0.0;
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int i = 0; i < g.n[0]; ++i) s += sim.gas().state().pressure_Pa[g.cell(i, j, k)];
+    return s / (g.n[0] * g.n[1]);
+  };
+  CHECK((plane(0) - plane(1)) / g.cell_size_m == relative(ergun_dpdz(1.127, 0.4, 2e-3), 0.01));
+}
+
 TEST_CASE("physics: converged fixed-sphere field satisfies continuity") {
   // Stated tolerance: Σ|ṁ_P| / ṁ_in < 1e-5 (the scene's run.tolerance) after convergence.
   const RunResult r = run_case(

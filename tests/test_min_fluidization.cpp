@@ -69,3 +69,14 @@ TEST_CASE("unit: u_mf is not found on a curve without a plateau or without a fix
   // too few points
   CHECK(minimum_fluidization_velocity({0.1, 0.2, 0.3}, {10.0, 20.0, 30.0}) == -1.0);
 }
+
+TEST_CASE("unit: u_mf fits only the fixed-bed branch below 0.7 of the plateau") {
+  // a knee that overshoots before the bed fluidizes (wall friction, interlocking: Kunii &
+  // Levenspiel §3.3) lifts the points between 0.7 Δp_fl and Δp_fl by 5 %; the rule leaves them
+  // out of the fit, so u_mf stays where the Ergun branch meets the plateau
+  Curve c = ramp([](double) { return kPlateau; });
+  for (double& dp : c.dp)
+    if (dp >= 0.7 * kPlateau && dp < kPlateau) dp *= 1.05;
+  CHECK(minimum_fluidization_velocity(c.u, c.dp) ==
+        doctest::Approx(exact_umf(kPlateau)).epsilon(1e-9));
+}

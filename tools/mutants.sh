@@ -75,8 +75,8 @@ mutation difelice-exponent core/drag/drag_law.cpp \
   'Di Felice exponent chi = 3.7 - 0.65 exp(..) becomes 2.7 - 0.65 exp(..)'
 
 mutation half-drag-bottom core/step/coupled.cpp \
-  'kappa[d][c] = solids > 0.0 ? beta_[c] * (0.5 * V * count) / (V * solids) : 0.0;' \
-  'kappa[d][c] = (k == 0 ? 0.5 : 1.0) * (solids > 0.0 ? beta_[c] * (0.5 * V * count) / (V * solids) : 0.0);' \
+  'kappa[d][c] = solids > 0.0 ? beta_[c] / solids : 0.0;' \
+  'kappa[d][c] = (k == 0 ? 0.5 : 1.0) * (solids > 0.0 ? beta_[c] / solids : 0.0);' \
   'coupled forces(): the drag coefficient kappa of the solids halved in the bottom cell layer (k == 0)'
 
 mutation half-beta-bottom core/fpm/fpm.cpp \
@@ -133,6 +133,28 @@ mutation output-before-forces core/step/coupled.cpp \
   'record_.spheres[s].fluid_force = force;' \
   'record_.spheres[s].fluid_force = live.external_force;' \
   'the step record (trajectory, spheres .vtp) takes the sphere force before this step'"'"'s forces() overwrote it (the previous step'"'"'s; zero at the first step and for a fixed sphere)'
+
+# bugs this change fixed, planted back
+mutation difelice-voidage core/drag/drag_law.cpp \
+  'std::pow(void_fraction, 1.0 - chi)' \
+  'std::pow(void_fraction, -chi)' \
+  'Di Felice in the Re form of Eq. 11 with eps^(-chi) instead of eps^(1 - chi) (1/eps too much drag)'
+
+mutation boundary-half-drag core/step/coupled.cpp \
+  'kappa[d][c] = solids > 0.0 ? beta_[c] / solids : 0.0;' \
+  'kappa[d][c] = solids > 0.0 ? beta_[c] * 0.5 * count / solids : 0.0;' \
+  'coupled forces(): the solids of a boundary cell (inlet layer, wall cells) lose the drag of the unsolved face half (as before 2026-12-16)'
+
+mutation last-good-one-iterate core/step/coupled.cpp \
+  'gas_->restore_time_step();  // the gas as the step began' \
+  'gas_->restore_previous_iterate();  // the gas as the step began' \
+  'numerical trouble restores only the last outer iteration, not the gas at the step'"'"'s start'
+
+mutation umf-rising-plateau core/step/min_fluidization.hpp \
+  'slope * (u_max - top_start) > 0.1 * plateau' \
+  'slope * (u_max - top_start) > 10.0 * plateau' \
+  'u_mf: a top quarter that still rises is taken as a plateau (a pure Ergun curve gives a u_mf)'
+
 # ---------------------------------------------------------------------------------------------
 
 # occurrences of mutation M's "before" text over its candidate files under DIR: sets TOTAL, FILE

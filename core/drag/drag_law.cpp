@@ -13,7 +13,7 @@ double particle_reynolds(double void_fraction, double diameter_m, double slip_m_
 
 double drag_cd_schiller_naumann(double reynolds, double newton_cd) {
   assert(reynolds > 0.0);
-  if (reynolds > 1000.0) return newton_cd;                       // [Eq. 13]
+  if (reynolds > 1000.0) return newton_cd;                            // [Eq. 13]
   return 24.0 * (1.0 + 0.15 * std::pow(reynolds, 0.687)) / reynolds;  // [Eq. 12]
 }
 
@@ -28,7 +28,8 @@ double ErgunWenYu::beta(double void_fraction, double diameter_m, double slip_m_s
                         const GasProperties& gas) const {
   assert(void_fraction > 0.0 && void_fraction <= 1.0 && diameter_m > 0.0);
   const double re = particle_reynolds(void_fraction, diameter_m, slip_m_s, gas);
-  if (void_fraction <= kErgunLimit) return beta_ergun(void_fraction, diameter_m, re, gas);  // [Eq. 10]
+  if (void_fraction <= kErgunLimit)
+    return beta_ergun(void_fraction, diameter_m, re, gas);  // [Eq. 10]
   // [Eq. 11] Wen–Yu; C_D·Re stays finite as Re → 0 (24 (1 + 0.15 Re^0.687))
   const double cd_re = (re > 0.0) ? drag_cd_schiller_naumann(re, newton_cd) * re : 24.0;
   return 0.75 * cd_re * gas.viscosity_Pa_s * (1.0 - void_fraction) / (diameter_m * diameter_m) *

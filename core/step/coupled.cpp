@@ -247,7 +247,8 @@ void CoupledSimulation::gas_step() {
       numerical_trouble(grid(), gas_->state(), config_.velocity_limit_m_s, int(steps_ + 1));
   if (!t.empty()) {
     gas_->restore_time_step();  // the gas as the step began, and its β: the last good state
-    update_beta(*gas_, drag_law_, config_.fpm, particle_fraction_, sphere_fraction_, &solid_, beta_);
+    update_beta(*gas_, drag_law_, config_.fpm, particle_fraction_, sphere_fraction_, &solid_,
+                beta_);
     trouble_in_gas_ = !config_.overlap_dem_with_gas;  // overlapped, the solids have moved on
     trouble_ =
         t + " (gas step " + std::to_string(steps_ + 1) + ", t = " + std::to_string(time_s_) + " s)";
