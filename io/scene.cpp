@@ -15,35 +15,43 @@ namespace {
 
 enum class Type { Number, Integer, Bool, String, Vector };
 
+// Allowed numbers of a key: the test and its words, made together so that the validator's
+// message ("expected a value " + words) and `fictio keys` say the same.
+struct Range {
+  std::function<bool(double)> ok;  // empty: any number
+  std::string words;               // "> 0", "in [0, 1)", ...
+};
+
 struct KeySpec {
   std::string key;
   Type type;
   SceneValue fallback;
   std::string unit, description;
-  // range check on numbers: returns "" or what was expected
-  std::function<std::string(double)> range = {};
+  Range range = {};  // numbers, integers, each component of a vector
   std::vector<std::string> choices = {};
   // optional key without its own default: unset, it takes this key's resolved value
   std::string inherits = {};
 };
 
-std::function<std::string(double)> positive() {
-  return [](double x) { return x > 0.0 ? "" : "a value > 0"; };
+std::string number_text(double x) { return format_value(SceneValue(x)); }
+
+Range greater_than(double lo) {
+  return {[lo](double x) { return x > lo; }, "> " + number_text(lo)};
 }
-std::function<std::string(double)> non_negative() {
-  return [](double x) { return x >= 0.0 ? "" : "a value >= 0"; };
+Range at_least(double lo) {
+  return {[lo](double x) { return x >= lo; }, ">= " + number_text(lo)};
 }
-std::function<std::string(double)> open_unit() {
-  return [](double x) { return (x > 0.0 && x < 1.0) ? "" : "a value in (0, 1)"; };
+// lo < x < hi, with either end closed
+Range between(double lo, double hi, bool lo_closed, bool hi_closed) {
+  return {
+      [=](double x) { return (lo_closed ? x >= lo : x > lo) && (hi_closed ? x <= hi : x < hi); },
+      std::string("in ") + (lo_closed ? "[" : "(") + number_text(lo) + ", " + number_text(hi) +
+          (hi_closed ? "]" : ")")};
 }
-std::function<std::string(double)> half_open_unit() {
-  return [](double x) { return (x > 0.0 && x <= 1.0) ? "" : "a value in (0, 1]"; };
-}
-std::function<std::string(double)> at_least(double lo) {
-  return [lo](double x) {
-    return x >= lo ? std::string() : "a value >= " + format_value(SceneValue(double(lo)));
-  };
-}
+Range positive() { return greater_than(0.0); }
+Range non_negative() { return at_least(0.0); }
+Range open_unit() { return between(0.0, 1.0, false, false); }
+Range half_open_unit() { return between(0.0, 1.0, false, true); }
 
 // Per-wall overrides [contact.wall_x0] … [contact.wall_z1]: the particle_wall keys, and the
 // sphere_wall keys prefixed "sphere_"; each inherits the general key. Inserted after the
@@ -61,7 +69,7 @@ std::vector<KeySpec> with_wall_laws(std::vector<KeySpec> keys) {
         const bool sphere = std::string(pair) == "sphere_wall";
         k.key = std::string("contact.wall_") + w + "." + (sphere ? "sphere_" : "") + leaf;
         k.description = std::string("wall ") + w + ": " + (sphere ? "sphere" : "particle") + " " +
-                        it->description.substr(it->description.find(' ') + 1) + "; unset: " + parent;
+                        it->description.substr(it->description.find(' ') + 1);
         k.inherits = parent;
         extra.push_back(std::move(k));
       }
@@ -77,21 +85,21 @@ const std::vector<KeySpec>& schema() {
       {"gas.density", Type::Number, 1.205, "kg/m3", "gas density ρ_f", positive()},
       {"gas.viscosity", Type::Number, 1.81e-5, "Pa s", "gas dynamic viscosity μ_f", positive()},
       {"gas.superficial_velocity", Type::Number, 1.127, "m/s", "inflow superficial velocity u0", positive()},
-      {"gas.mode", Type::String, std::string("steady"), "", "steady (pseudo-time SIMPLEC) or transient", {}, {"steady", "transient"}},
+      {"gas.mode", Type::String, std::string("steady"), "", "steady (pseudo-time SIMPLEC) or transient (implicit Euler)", {}, {"steady", "transient"}},
       {"gas.walls", Type::String, std::string("slip"), "", "side walls: slip or no-slip", {}, {"slip", "no-slip"}},
-      {"gas.drag_law", Type::String, std::string("ergun-wen-yu"), "", "drag correlation", {}, {"ergun-wen-yu", "di-felice"}},
+      {"gas.drag_law", Type::String, std::string("ergun-wen-yu"), "", "drag correlation: ergun-wen-yu (Ergun for ε ≤ 0.8, Wen–Yu above [Eqs. 10–13]) or di-felice", {}, {"ergun-wen-yu", "di-felice"}},
       {"gas.velocity_relaxation", Type::Number, 0.9, "", "momentum under-relaxation α_u", half_open_unit()},
       {"gas.momentum_sweeps", Type::Integer, 1LL, "", "red-black Gauss-Seidel sweeps per momentum solve", at_least(1)},
       {"gas.pressure_solver", Type::String, std::string("mg-pcg"), "", "pressure correction: mg-pcg (multigrid-preconditioned CG), pcg (Jacobi) or eigen-cg (incomplete Cholesky)", {}, {"mg-pcg", "pcg", "eigen-cg"}},
       {"gas.pressure_tolerance", Type::Number, 0.05, "", "relative residual of each pressure-correction solve", open_unit()},
       {"bed.kind", Type::String, std::string("ideal"), "", "ideal (prescribed particle fraction), frozen (a packed bed from bed.file, held still), none, or particles (DEM)", {}, {"ideal", "frozen", "none", "particles"}},
       {"bed.particle_diameter", Type::Number, 2.0e-3, "m", "particle diameter d_p", positive()},
-      {"bed.particle_fraction", Type::Number, 0.6, "", "particle volume fraction ε_p of the ideal bed", [](double x) { return (x >= 0.0 && x < 1.0) ? "" : "a value in [0, 1)"; }},
+      {"bed.particle_fraction", Type::Number, 0.6, "", "particle volume fraction ε_p of the ideal bed", between(0.0, 1.0, true, false)},
       {"bed.height", Type::Number, 0.0, "m", "bed top; 0 fills the box", non_negative()},
       {"fpm.d_fic_over_dp", Type::Number, 0.5, "", "fictitious particle diameter d_fic / d_p (cut cells)", positive()},
       {"fpm.eps_fic", Type::Number, 0.74, "", "fictitious particle fraction ε_fic inside a sphere", open_unit()},
       {"fpm.beta_inside_factor", Type::Number, 1000.0, "", "β at α_s = 1 as a multiple of β_Ergun(0.4, d_p) [Eq. 30]", positive()},
-      {"fpm.subdivisions", Type::Integer, 10LL, "", "sub-cells per direction for the sphere volume fraction", at_least(1)},
+      {"fpm.subdivisions", Type::Integer, 10LL, "", "sub-cells per direction for the sphere volume fraction", between(1, 64, true, true)},
       {"sphere.enabled", Type::Bool, false, "", "a large sphere is present (true when [sphere] is given)"},
       {"sphere.diameter", Type::Number, 0.04, "m", "sphere diameter d_s", positive()},
       {"sphere.density", Type::Number, 1530.0, "kg/m3", "sphere density ρ_s", positive()},
@@ -109,11 +117,11 @@ const std::vector<KeySpec>& schema() {
       {"output.fields", Type::Bool, true, "", "write gas fields as VTK"},
       {"output.every", Type::Integer, 0LL, "", "steady: snapshot every N iterations (0: final only)", at_least(0)},
       {"output.interval", Type::Number, 0.0, "s", "transient: snapshot interval (0: final only)", non_negative()},
-      {"output.isosurface", Type::Number, 0.8, "", "ε of the void-fraction isosurface written with the fields (0: none)", [](double x) { return (x >= 0.0 && x < 1.0) ? "" : "a value in [0, 1)"; }},
+      {"output.isosurface", Type::Number, 0.8, "", "ε of the void-fraction isosurface written with the fields (0: none)", between(0.0, 1.0, true, false)},
       // DEM (bed.kind = "particles"): particles, walls, contact laws, packing (core/dem)
       {"bed.particle_count", Type::Integer, 0LL, "", "DEM: particles to rain; 0: as many as fill bed.height at packing 0.62", at_least(0)},
       {"bed.particle_density", Type::Number, 2500.0, "kg/m3", "DEM: particle density", positive()},
-      {"bed.file", Type::String, std::string(""), "", "DEM: packed-bed file to load (written by fictio pack); empty: rain and settle"},
+      {"bed.file", Type::String, std::string(""), "", "packed-bed file written by fictio pack, for frozen and DEM beds; DEM, empty: rain and settle"},
       {"bed.seed", Type::Integer, 1LL, "", "DEM: random seed of the rain", at_least(0)},
       {"dem.dt", Type::Number, 7.0e-5, "s", "DEM time step", positive()},
       {"dem.gravity", Type::Vector, Vec3{0.0, 0.0, -9.81}, "m/s2", "gravity"},
@@ -153,7 +161,7 @@ const std::vector<KeySpec>& schema() {
       {"phases.settle_kinetic_energy", Type::Number, 1.0e-9, "J", "settled when the particles' KE / N falls below this", positive()},
       {"sphere.place", Type::String, std::string("position"), "", "position (sphere.position) or bed-surface (x, y of sphere.position, resting on the loaded bed's top)", {}, {"position", "bed-surface"}},
       {"run.seed", Type::Integer, 0LL, "", "coupled runs: > 0 perturbs the start (sphere x, y within ±d_p/2, particle velocities ±1 mm/s); fictio sweep --repeats sets it", at_least(0)},
-      {"bed.pack_cache", Type::String, std::string(""), "", "DEM: packed-bed file reused between runs; packed and written there when missing"},
+      {"bed.pack_cache", Type::String, std::string(""), "", "DEM: packed-bed file reused between runs, packed and written there when missing; its name gets the particle count, seed, diameter and box appended (another bed never matches)"},
       {"output.particles", Type::Bool, true, "", "coupled runs: write particles (.vtp) with the fields"},
       {"pack.kinetic_energy_per_particle", Type::Number, 1.0e-10, "J", "pack: settled when KE / N falls below this", positive()},
       {"pack.max_steps", Type::Integer, 200000LL, "", "pack: step cap of each settling stage", at_least(1)},
@@ -161,9 +169,31 @@ const std::vector<KeySpec>& schema() {
       {"pack.check_every", Type::Integer, 200LL, "", "pack: steps between kinetic-energy checks", at_least(1)},
       {"pack.settle_restitution", Type::Number, 0.9, "", "pack stage A restitution (all pairs)", half_open_unit()},
       {"pack.settle_friction", Type::Number, 0.2, "", "pack stage A friction (all pairs)", non_negative()},
-      {"pack.loose_fraction", Type::Number, 0.3, "", "pack: solid fraction of the raining column", [](double x) { return (x > 0.0 && x < 0.4) ? "" : "a value in (0, 0.4)"; }},
+      {"pack.loose_fraction", Type::Number, 0.3, "", "pack: solid fraction of the raining column", between(0.0, 0.4, false, false)},
   });
   return keys;
+}
+
+// Words for what is checked outside set_entry: in resolve() below, in io/dem/dem_scene.cpp
+// and io/coupled_scene.cpp (tests/test_keys.cpp breaks each and expects an error on the key).
+const std::map<std::string, std::string>& checked_elsewhere() {
+  static const std::map<std::string, std::string> words = {
+      {"grid.cell_size", "must tile grid.box, at most 4096 cells per direction"},
+      {"bed.kind", "not none with a sphere"},
+      {"bed.file", "frozen beds: an existing file; DEM beds: a fictio pack file of grid.box"},
+      {"bed.height", "at most the box height"},
+      {"sphere.position", "at least the radius inside grid.box"},
+      {"sphere.fixed", "false needs bed.kind = particles"},
+      {"run.end_time", "> 0 when gas.mode = transient"},
+      {"bed.particle_count",
+       "DEM: > 0 unless bed.height > 0 or bed.file; the raining column fits the box"},
+      {"dem.dt", "at most t_c / 3 of every contact law a particle meets"},
+      {"dem.walls", "x0 x1 y0 y1 z0 z1, all or none"},
+      {"dem.periodic", "x, y, z"},
+      {"time.dem_substeps", "dem.dt × this at most grid.cell_size / (10 m/s)"},
+      {"phases.fluidize", "phases.fluidize + phases.settle > 0"},
+  };
+  return words;
 }
 
 const KeySpec* find_spec(const std::string& key) {
@@ -272,11 +302,10 @@ std::string describe_node(const toml::node& node) {
 void set_entry(Scene& scene, const KeySpec& spec, const toml::node& node, const std::string& where) {
   auto v = convert(spec, node);
   if (!v) fail(where, spec.key, "expected " + type_name(spec.type) + ", got " + describe_node(node));
-  if (spec.range) {
+  if (spec.range.ok) {
     auto check = [&](double x) {
-      const std::string expect = spec.range(x);
-      if (!expect.empty())
-        fail(where, spec.key, "expected " + expect + ", got " + format_value(SceneValue(x)));
+      if (!spec.range.ok(x))
+        fail(where, spec.key, "expected a value " + spec.range.words + ", got " + format_value(SceneValue(x)));
     };
     if (auto* d = std::get_if<double>(&*v)) check(*d);
     if (auto* i = std::get_if<long long>(&*v)) check(double(*i));
@@ -372,7 +401,6 @@ void resolve(Scene& s) {
   c.fpm.eps_fic = num(s, "fpm.eps_fic");
   c.fpm.beta_inside_factor = num(s, "fpm.beta_inside_factor");
   c.fpm.subdivisions = int(integer(s, "fpm.subdivisions"));
-  if (c.fpm.subdivisions > 64) fail(entry(s, "fpm.subdivisions").origin, "fpm.subdivisions", "expected at most 64");
 
   if (flag(s, "sphere.enabled")) {
     SphereConfig sc;
@@ -436,9 +464,24 @@ std::string format_value(const SceneValue& v) {
 }
 
 std::vector<KeyInfo> scene_keys() {
+  static const char* const types[] = {"number", "integer", "bool", "string", "3 numbers"};
   std::vector<KeyInfo> out;
-  for (const auto& s : schema()) out.push_back({s.key, s.unit, s.description});
+  for (const auto& s : schema()) {
+    const auto also = checked_elsewhere().find(s.key);
+    out.push_back({s.key, s.unit, s.description, types[int(s.type)], format_value(s.fallback),
+                   s.range.words, s.choices, also == checked_elsewhere().end() ? "" : also->second,
+                   s.inherits});
+  }
   return out;
+}
+
+std::string allowed_in_words(const KeyInfo& k) {
+  std::string w;
+  if (!k.range.empty()) w = (k.type == "3 numbers" ? "each " : "") + k.range;
+  for (const auto& c : k.choices) w += (w.empty() ? "" : ", ") + c;
+  if (k.type == "bool") w = "true or false";
+  if (!k.checked_elsewhere.empty()) w += (w.empty() ? "" : "; ") + k.checked_elsewhere;
+  return w.empty() ? "any" : w;
 }
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {

@@ -32,11 +32,20 @@ struct Scene {
 // Loads a scene, applies `key=value` overrides in order, validates, derives the config.
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides = {});
 
-// Every known key, in schema order: key, unit, description.
+// Every known key, in schema order, as the validator knows it (what `fictio keys` lists).
 struct KeyInfo {
   std::string key, unit, description;
+  std::string type;           // "number", "integer", "bool", "string", "3 numbers"
+  std::string default_value;  // as TOML: 0.005, "steady", [0.15, 0.15, 0.6]
+  std::string range;          // numbers the validator accepts: "> 0", "in [0, 1)"; "" any
+  std::vector<std::string> choices;  // strings the validator accepts; empty: any
+  std::string checked_elsewhere;     // words for a check made by a parser or across keys
+  std::string inherits;              // unset: takes this key's value
 };
 std::vector<KeyInfo> scene_keys();
+
+// A key's allowed values in words: its range or choices, then checked_elsewhere.
+std::string allowed_in_words(const KeyInfo& k);
 
 std::string format_value(const SceneValue& v);
 
