@@ -1,5 +1,6 @@
 // The fictio subcommands; main.cpp only parses flags.
 #pragma once
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -30,5 +31,9 @@ struct SweepOptions {
 int run_sweep(const SweepOptions& options);  // exit status
 
 std::string default_out_dir(const std::string& scene_path);
+
+// fictio keys: every scene key starting with prefix, plain aligned text or a Markdown table;
+// throws io::SceneError when none does.
+int print_keys(const std::string& prefix, bool markdown, std::ostream& out);
 
 }  // namespace fictio::app

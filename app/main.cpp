@@ -52,6 +52,12 @@ int main(int argc, char** argv) {
   pack->add_option("--out", out_dir, "output folder (default runs/<scene name>_pack)");
   pack->add_flag("--quiet", quiet, "no progress output");
 
+  std::string key_prefix;
+  bool markdown = false;
+  auto* keys = cli.add_subcommand("keys", "list the scene keys: type, default, unit, allowed values, meaning");
+  keys->add_option("prefix", key_prefix, "only keys starting with this (e.g. gas, contact.wall_x0)");
+  keys->add_flag("--markdown", markdown, "a Markdown table (the README's is made from it)");
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -64,6 +70,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (*keys) return app::print_keys(key_prefix, markdown, std::cout);
     if (*check) {
       const io::Scene scene = io::load_scene(scene_path, sets);
       if (app::is_dem_scene(scene)) app::check_dem(scene);  // DEM keys resolved: errors now, not at run

@@ -11,6 +11,7 @@ add_executable(fictio_tests
   test_min_fluidization.cpp
   test_series_stats.cpp
   test_start_state.cpp
+  test_keys.cpp
 )
 target_link_libraries(fictio_tests PRIVATE fictio_io fictio_dem_io fictio_coupled_io doctest::doctest)
 target_compile_definitions(fictio_tests PRIVATE FICTIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -22,6 +23,9 @@ foreach(label unit physics stability regression)
 endforeach()
 add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_bad_input PROPERTIES LABELS unit)
+# fictio keys = the keys the validator accepts
+add_test(NAME cli_keys COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_keys.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_keys PROPERTIES LABELS unit)
 add_test(NAME smoke_fixed_sphere COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_fixed_sphere.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
 set_tests_properties(smoke_fixed_sphere PROPERTIES LABELS regression)
 add_test(NAME cli_sweep_check COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
