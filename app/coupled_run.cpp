@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "app/settle_eta.hpp"
 #include "core/dem/packing.hpp"
 #include "core/step/min_fluidization.hpp"
 #include "core/step/start_state.hpp"
@@ -154,7 +155,8 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     write_snapshot(label_of(snapshot++), StepRecord{});
     double next_output = cs.output_interval_s > 0 ? cs.output_interval_s : 1e300;
 
-    const double t_end = cs.config.phases.fluidize_s + cs.config.phases.settle_s;
+    SettleEstimate likely_end(cs.config.phases);  // the ETA's end time
+    const double n_particles = double(std::max<std::size_t>(sim.dem().particles().size(), 1));
     const auto start = Clock::now();
     auto last_print = start - std::chrono::seconds(10);
     std::vector<double> ramp_u, ramp_dp;
@@ -162,6 +164,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       const StepRecord rec = sim.step();
       if (!sim.trouble().empty()) break;
       rows.push_back(rec);
+      likely_end.add(sim.time_s(), rec.phase, rec.kinetic_energy_J / n_particles);
       const ExchangeBalance& ex = sim.exchange();
       for (int d = 0; d < 3; ++d) {
         info.max_exchange_N = std::max(info.max_exchange_N, std::abs(ex.gas_gain[d]));
@@ -177,10 +180,10 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       }
       if (!opt.quiet && since(last_print) >= (tty ? 0.5 : 10.0)) {
         last_print = Clock::now();
-        const double el = since(start), t = sim.time_s();
-        const double eta = t > 0 ? el * (t_end - t) / t : 0.0;
+        const double el = since(start), t = sim.time_s(), t_end = likely_end.end_s();
+        const double eta = t > 0 ? std::max(0.0, el * (t_end - t) / t) : 0.0;
         char line[256];
-        std::snprintf(line, sizeof line, "t = %.3f / %.3f s (%s)  %.1f gas steps/s  %.3g s wall per s  ETA %.0f s%s",
+        std::snprintf(line, sizeof line, "t = %.3f / ~%.3f s (%s)  %.1f gas steps/s  %.3g s wall per s  ETA ~%.0f s%s",
                       t, t_end, rec.phase.c_str(), sim.steps() / std::max(el, 1e-9), el / std::max(t, 1e-12), eta,
                       rec.spheres.empty() ? "" : ("  sphere z/H_i " + std::to_string(rec.spheres[0].position.z / sim.initial_bed_height_m()).substr(0, 5)).c_str());
         if (tty) std::fprintf(stderr, "\r%-110s", line);
