@@ -17,9 +17,10 @@ for m in "$begin" "$end"; do
 done
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 "$fictio" keys --markdown >"$tmp/table.md"
-# the README with the lines between the markers replaced by the table
+# the README with the lines between the markers replaced by the table (blank lines around it,
+# so that Markdown ends the table before the end marker)
 awk -v b="$begin" -v e="$end" -v t="$tmp/table.md" '
-  $0 == b { print; while ((getline l < t) > 0) print l; skip = 1; next }
+  $0 == b { print; print ""; while ((getline l < t) > 0) print l; print ""; skip = 1; next }
   $0 == e { skip = 0 }
   !skip { print }' "$readme" >"$tmp/README.md"
 if [ $check = 1 ]; then
