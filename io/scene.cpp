@@ -180,7 +180,9 @@ const std::map<std::string, std::string>& checked_elsewhere() {
   static const std::map<std::string, std::string> words = {
       {"grid.cell_size", "must tile grid.box, at most 4096 cells per direction"},
       {"bed.kind", "not none with a sphere"},
-      {"bed.file", "frozen beds: an existing file; DEM beds: a fictio pack file of grid.box"},
+      {"bed.file",
+       "frozen beds need one; when loaded: packed in grid.box, (frozen) mean diameter within 1 % "
+       "of bed.particle_diameter"},
       {"bed.height", "at most the box height"},
       {"sphere.position", "at least the radius inside grid.box"},
       {"sphere.fixed", "false needs bed.kind = particles"},
