@@ -19,12 +19,15 @@ n=$(wc -l <"$tmp/listed")
 diff "$tmp/listed" "$tmp/checked" >/dev/null || bad "fictio keys and fictio check list different keys: $(diff "$tmp/listed" "$tmp/checked" | head -5)"
 [ "$(grep -c '^| `' "$tmp/keys.md")" = "$n" ] || bad "the Markdown table has $(grep -c '^| `' "$tmp/keys.md") rows, not $n"
 
-# key and default from the Markdown rows: | `key` | type | `default` | ...
+# key and default from the Markdown rows (| `key` | type | `default` | ...) against check's
+# "  key = value  [unit] (default)" lines
+sed -n 's/^| `\([^`]*\)` | [^|]* | `\([^`]*\)` | .*/\1\t\2/p' "$tmp/keys.md" >"$tmp/defaults"
+awk -F'\t' 'NR == FNR { line = $0; sub(/^  /, "", line); k = substr(line, 1, index(line, " = ") - 1)
+                        v = substr(line, index(line, " = ") + 3); sub(/  .*/, "", v); got[k] = v; next }
+             got[$1] != $2 { print "FAIL: " $1 ": fictio keys says default " $2 ", fictio check " got[$1]; bad = 1 }
+             END { exit bad }' "$tmp/check.txt" "$tmp/defaults" || fail=1
 sets=()
-while IFS=$'\t' read -r key def; do
-  grep -qF "  $key = $def " "$tmp/check.txt" || bad "$key: fictio keys says default $def, fictio check: $(grep -F "  $key = " "$tmp/check.txt")"
-  sets+=(--set "$key=$def")
-done < <(sed -n 's/^| `\([^`]*\)` | [^|]* | `\([^`]*\)` | .*/\1\t\2/p' "$tmp/keys.md")
+while IFS=$'\t' read -r key def; do sets+=(--set "$key=$def"); done <"$tmp/defaults"
 [ "${#sets[@]}" -gt 100 ] || bad "only ${#sets[@]} defaults read from the Markdown table"
 "$FICTIO" check "$tmp/empty.toml" "${sets[@]}" >"$tmp/set.txt" 2>&1 || bad "defaults through --set refused: $(head -2 "$tmp/set.txt")"
 [ "$(grep -c '(--set ' "$tmp/set.txt")" = "$((${#sets[@]} / 2))" ] || bad "not every --set default took effect"
@@ -39,11 +42,11 @@ done < <(sed -n 's/^| `\([^`]*\)` | [^|]* | `\([^`]*\)` | .*/\1\t\2/p' "$tmp/key
 sections=$(cut -d. -f1 "$tmp/listed" | sort -u | paste -sd'|')
 grep -rhoE "\"($sections)\.[A-Za-z_0-9.]*\"" "$SRC/io" "$SRC/app" "$SRC/core" --include='*.cpp' --include='*.hpp' |
   tr -d '"' | sort -u >"$tmp/read"
-while read -r lit; do
-  grep -qxF "$lit" "$tmp/listed" && continue
-  case "$lit" in *. | *_) awk -v p="$lit" 'index($0, p) == 1 { f = 1 } END { exit !f }' "$tmp/listed" && continue ;; esac
-  bad "the sources read '$lit', which fictio keys does not list"
-done <"$tmp/read"
+awk 'NR == FNR { listed[$0] = 1; n++; keys[n] = $0; next }
+     !($0 in listed) { ok = 0
+       if ($0 ~ /[._]$/) for (i = 1; i <= n; ++i) if (index(keys[i], $0) == 1) { ok = 1; break }
+       if (!ok) { print "FAIL: the sources read \047" $0 "\047, which fictio keys does not list"; bad = 1 } }
+     END { exit bad }' "$tmp/listed" "$tmp/read" || fail=1
 [ "$(wc -l <"$tmp/read")" -gt 50 ] || bad "only $(wc -l <"$tmp/read") key literals found in the sources"
 [ $fail = 0 ] && echo "ok: $n keys, listed = checked = accepted; $(wc -l <"$tmp/read") key literals in the sources listed"
 exit $fail
