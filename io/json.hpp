@@ -32,8 +32,17 @@ inline std::string json_number(double x) {
   return o.str();
 }
 
+// Appended piece by piece: `"[" + std::string&&` (an insert at the front) trips a false
+// -Wrestrict in GCC 12's libstdc++ at -O3.
 inline std::string json_vec(const Vec3& v) {
-  return "[" + json_number(v[0]) + ", " + json_number(v[1]) + ", " + json_number(v[2]) + "]";
+  std::string s = "[";
+  s += json_number(v[0]);
+  s += ", ";
+  s += json_number(v[1]);
+  s += ", ";
+  s += json_number(v[2]);
+  s += "]";
+  return s;
 }
 
 }  // namespace fictio::io

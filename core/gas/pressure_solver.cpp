@@ -5,9 +5,17 @@
 #include <tbb/parallel_reduce.h>
 #include <tbb/partitioner.h>
 
+// GCC 12 with -march=native (AVX-512) warns "'__Y' may be used uninitialized" in
+// avx512fintrin.h, inlined from Eigen's dense product kernel (gebp_kernel → ploadquad, via the
+// Cholesky solve) and its conjugate_gradient: Eigen's packet code builds on
+// _mm256_undefined_pd() on purpose. Silenced for Eigen's headers only; the warning stays on
+// for this file's own code.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #include <Eigen/Cholesky>
 #include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCore>
+#pragma GCC diagnostic pop
 #include <cmath>
 #include <stdexcept>
 #include <string>
