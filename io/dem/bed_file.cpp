@@ -1,5 +1,7 @@
 #include "io/dem/bed_file.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -7,6 +9,8 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <thread>
 
 namespace fictio::io {
 
@@ -22,7 +26,10 @@ void write_bed_file(const std::string& path, const dem::ParticleStore& p, const 
     for (std::size_t i = 0; i < p.size(); ++i) record[p.id[i]] = std::uint32_t(i);
     renumber_histories(histories, record);
   }
-  const std::string tmp = path + ".tmp";
+  // a temporary name of this process and thread: sweep members that pack the same missing
+  // pack cache at once each rename their own complete file (the same bed) into place
+  const std::string tmp = path + ".tmp" + std::to_string(::getpid()) + "_" +
+                          std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
   {
     std::ofstream f(tmp, std::ios::binary);
     if (!f) throw std::runtime_error("cannot write " + path);
