@@ -67,5 +67,22 @@ add_library(fictio_coupled_io STATIC io/coupled_scene.cpp io/coupled_output.cpp)
 target_link_libraries(fictio_coupled_io PUBLIC fictio_coupled fictio_dem_io fictio_io
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_sources(fictio PRIVATE app/coupled_run.cpp)
-target_compile_definitions(fictio PRIVATE FICTIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(fictio PRIVATE fictio_coupled_io)
+
+# Install: bin/fictio, share/fictio/{tools,cases}, share/doc/fictio. The binary finds its data
+# at <its folder>/FICTIO_DATA_FROM_BIN (app/resources.cpp); a binary still in this build tree
+# uses the source tree instead.
+include(GNUInstallDirs)
+if(IS_ABSOLUTE "${CMAKE_INSTALL_BINDIR}" OR IS_ABSOLUTE "${CMAKE_INSTALL_DATADIR}")
+  file(RELATIVE_PATH FICTIO_DATA_FROM_BIN "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_DATADIR}/fictio")
+else()
+  file(RELATIVE_PATH FICTIO_DATA_FROM_BIN "/${CMAKE_INSTALL_BINDIR}" "/${CMAKE_INSTALL_DATADIR}/fictio")
+endif()
+target_sources(fictio PRIVATE app/resources.cpp)
+set_source_files_properties(app/resources.cpp PROPERTIES COMPILE_DEFINITIONS
+  "FICTIO_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\";FICTIO_BINARY_DIR=\"${PROJECT_BINARY_DIR}\";FICTIO_DATA_FROM_BIN=\"${FICTIO_DATA_FROM_BIN}\"")
+install(TARGETS fictio RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+file(GLOB FICTIO_TOOLS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/*.py)
+install(PROGRAMS ${FICTIO_TOOLS} DESTINATION ${CMAKE_INSTALL_DATADIR}/fictio/tools)
+install(DIRECTORY cases/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fictio/cases)
+install(FILES LICENSE CITATION.cff README.md docs/model.md DESTINATION ${CMAKE_INSTALL_DOCDIR})

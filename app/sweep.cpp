@@ -14,6 +14,7 @@
 
 #include "app/commands.hpp"
 #include "app/coupled_run.hpp"
+#include "app/resources.hpp"
 #include "io/series_stats.hpp"
 #include "io/vtk_writer.hpp"
 
@@ -99,12 +100,18 @@ int write_coupled_sweep(const SweepOptions& o, const std::vector<Axis>& axes, co
   io::write_file_atomically(o.out_dir + "/series.csv", series.str());
   if (!o.quiet) std::cerr << "sweep.csv, series.csv: " << o.out_dir << "\n";
   // plots (Debian's python3-matplotlib); the sweep's results stand without them
-  const std::string script = std::string(FICTIO_SOURCE_DIR) + "/tools/plot_series.py";
-  if (std::filesystem::exists(script) && std::filesystem::exists("/usr/bin/python3")) {
-    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + o.out_dir + "'" + (o.quiet ? " >/dev/null 2>&1" : "");
-    if (std::system(cmd.c_str()) != 0 && !o.quiet) std::cerr << "plots not made: " << cmd << " failed\n";
+  std::string searched;
+  const std::string script = find_data_file("tools/plot_series.py", &searched).string();
+  if (!script.empty() && std::filesystem::exists("/usr/bin/python3")) {
+    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + o.out_dir + "'" +
+                            (o.quiet ? " >/dev/null 2>&1" : "");
+    if (std::system(cmd.c_str()) != 0 && !o.quiet)
+      std::cerr << "plots not made: " << cmd << " failed\n";
   } else if (!o.quiet) {
-    std::cerr << "plots: python3 tools/plot_series.py " << o.out_dir << "\n";
+    std::cerr << "plots not made: "
+              << (script.empty() ? "tools/plot_series.py not found (looked at " + searched + ")"
+                                 : std::string("no /usr/bin/python3"))
+              << "; plot later with python3 tools/plot_series.py " << o.out_dir << "\n";
   }
   return failures ? 3 : 0;
 }

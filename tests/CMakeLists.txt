@@ -42,3 +42,6 @@ set_tests_properties(cli_frozen_bed PROPERTIES LABELS regression FIXTURES_REQUIR
 add_test(NAME cli_coupled_trouble COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_coupled_trouble.sh $<TARGET_FILE:fictio>
   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
 set_tests_properties(cli_coupled_trouble PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)
+# cmake --install into a temporary prefix; the installed binary plots a tiny sweep (cli_install.sh)
+add_test(NAME cli_install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_install.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR})
+set_tests_properties(cli_install PROPERTIES LABELS regression)
