@@ -208,6 +208,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     outcome.gas_steps = sim.steps();
     outcome.final_phase = sim.phase();
     outcome.u_mf_m_per_s = info.u_mf_m_per_s;
+    outcome.bulk_density_kg_m3 = sim.initial_bulk_density_kg_m3();
     for (const auto& b : sim.dem().spheres()) outcome.settled_height_over_Hi.push_back(b.position.z / sim.initial_bed_height_m());
     if (!opt.quiet) {
       if (!outcome.trouble.empty())
@@ -221,6 +222,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       for (std::size_t s = 0; s < outcome.settled_height_over_Hi.size(); ++s)
         std::cerr << "; sphere " << s << " height / H_i = " << outcome.settled_height_over_Hi[s];
       if (outcome.u_mf_m_per_s > 0) std::cerr << "; u_mf = " << outcome.u_mf_m_per_s << " m/s";
+      std::cerr << "; bed bulk density " << outcome.bulk_density_kg_m3 << " kg/m3";
       std::cerr << "\n  output: " << opt.out_dir << "/summary.json\n";
     }
   });

@@ -2,6 +2,7 @@
 // bed, place the sphere, run the phases, write fields, isosurfaces, particles, spheres,
 // trajectories, history.csv and summary.json.
 #pragma once
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@ struct CoupledOutcome {
   double wall_time_s = 0.0, simulated_time_s = 0.0;
   long gas_steps = 0;
   std::vector<double> settled_height_over_Hi;  // per sphere
+  double bulk_density_kg_m3 = NAN;             // ρ_b measured from the loaded bed
   double u_mf_m_per_s = -1.0;
   std::string final_phase;
 };

@@ -171,6 +171,11 @@ std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& si
   o << "  \"particles_carved_for_spheres\": " << info.particles_carved << ",\n";
   o << "  \"bed_source\": " << json_string(info.bed_source) << ",\n";
   o << "  \"initial_bed_height_m\": " << json_number(sim.initial_bed_height_m()) << ",\n";
+  // ρ_b measured from the loaded bed, and the scene's nominal one (ratios below use both)
+  const double rho_b = sim.initial_bulk_density_kg_m3();
+  const double rho_b_nominal = std::get<double>(scene.entries.at("bed.nominal_bulk_density").value);
+  o << "  \"bulk_density_kg_m3\": " << json_number(rho_b) << ",\n";
+  o << "  \"nominal_bulk_density_kg_m3\": " << json_number(rho_b_nominal) << ",\n";
   o << "  \"solids_volume_m3\": {\"start\": " << json_number(info.solids_volume_start_m3)
     << ", \"end\": " << json_number(info.solids_volume_end_m3) << "},\n";
   o << "  \"momentum_exchange\": {\"max_abs_N\": " << json_number(info.max_exchange_N)
@@ -181,8 +186,12 @@ std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& si
   const auto& spheres = sim.dem().spheres();
   for (std::size_t s = 0; s < spheres.size(); ++s) {
     const auto& b = spheres[s];
+    const double rho_s =
+        b.mass / (4.0 / 3.0 * 3.14159265358979323846 * b.radius * b.radius * b.radius);
     o << (s ? ", " : "") << "{\n    \"diameter_m\": " << json_number(2 * b.radius)
-      << ", \"density_kg_m3\": " << json_number(b.mass / (4.0 / 3.0 * 3.14159265358979323846 * b.radius * b.radius * b.radius))
+      << ", \"density_kg_m3\": " << json_number(rho_s)
+      << ",\n    \"density_over_bulk_density\": " << json_number(rho_s / rho_b)
+      << ", \"density_over_nominal_bulk_density\": " << json_number(rho_s / rho_b_nominal)
       << ",\n    \"settled_height_over_Hi\": " << json_number(b.position.z / sim.initial_bed_height_m())
       << ",\n    \"final_position_m\": " << json_v3(b.position)
       << ",\n    \"final_velocity_m_per_s\": " << json_v3(b.velocity)

@@ -154,6 +154,7 @@ const std::vector<KeySpec>& schema() {
       {"sphere.place", Type::String, std::string("position"), "", "position (sphere.position) or bed-surface (x, y of sphere.position, resting on the loaded bed's top)", {}, {"position", "bed-surface"}},
       {"run.seed", Type::Integer, 0LL, "", "coupled runs: > 0 perturbs the start (sphere x, y within ±d_p/2, particle velocities ±1 mm/s); fictio sweep --repeats sets it", at_least(0)},
       {"bed.pack_cache", Type::String, std::string(""), "", "DEM: packed-bed file reused between runs; packed and written there when missing"},
+      {"bed.nominal_bulk_density", Type::Number, 1530.0, "kg/m3", "coupled runs: nominal bed bulk density ρ_b of the ratio ρ_s/ρ_b reported beside the measured one (docs/model.md §8.3: 1530)", positive()},
       {"output.particles", Type::Bool, true, "", "coupled runs: write particles (.vtp) with the fields"},
       {"pack.kinetic_energy_per_particle", Type::Number, 1.0e-10, "J", "pack: settled when KE / N falls below this", positive()},
       {"pack.max_steps", Type::Integer, 200000LL, "", "pack: step cap of each settling stage", at_least(1)},

@@ -45,3 +45,7 @@ set_tests_properties(cli_coupled_trouble PROPERTIES LABELS regression FIXTURES_R
 # cmake --install into a temporary prefix; the installed binary plots a tiny sweep (cli_install.sh)
 add_test(NAME cli_install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_install.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR})
 set_tests_properties(cli_install PROPERTIES LABELS regression)
+# the measured bed bulk density ρ_b of summary.json against Σ m_p / (A H_i) from the loaded bed
+add_test(NAME cli_bulk_density COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bulk_density.sh $<TARGET_FILE:fictio>
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
+set_tests_properties(cli_bulk_density PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)

@@ -69,6 +69,12 @@ double bed_height(const ParticleStore& p) {
   return top[q];
 }
 
+double bulk_density(const ParticleStore& p, const V3& box, double height_m) {
+  double mass = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) mass += p.mass(i);
+  return height_m > 0.0 ? mass / (box.x * box.y * height_m) : 0.0;
+}
+
 BedMetrics measure_bed(const DemSolver& solver, double inset_m) {
   const ParticleStore& p = solver.particles();
   const Domain& dm = solver.parameters().domain;

@@ -39,6 +39,9 @@ struct BedMetrics {
 };
 BedMetrics measure_bed(const DemSolver& solver, double inset_m = 0.0);
 double bed_height(const ParticleStore& particles);  // 99.5th percentile of z + r (0: none)
+// Bulk density of a bed: Σ m_p over the box's floor area × height_m (0 when height_m <= 0);
+// a fixed particle (1/m = 0) counts no mass.
+double bulk_density(const ParticleStore& particles, const V3& box, double height_m);
 
 struct PackSpec {
   double ke_per_particle_J = 1e-10;

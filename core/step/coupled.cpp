@@ -60,6 +60,8 @@ CoupledSimulation::CoupledSimulation(CoupledConfig config, dem::ParticleStore pa
   dem_ = std::make_unique<dem::DemSolver>(config_.dem, std::move(particles), std::move(spheres));
   dem_->particles().external_force.assign(dem_->particles().size(), dem::V3{});
   initial_bed_height_m_ = dem::measure_bed(*dem_).bed_height_m;
+  initial_bulk_density_kg_m3_ =
+      dem::bulk_density(dem_->particles(), config_.dem.domain.box, initial_bed_height_m_);
   particle_fraction_.assign(nc, 0.0);
   particle_fraction_raw_.assign(nc, 0.0);
   deposit_share_.assign(nc, 0.0);

@@ -143,6 +143,9 @@ class CoupledSimulation {
   double time_s() const { return time_s_; }
   long steps() const { return steps_; }
   double initial_bed_height_m() const { return initial_bed_height_m_; }
+  // ρ_b of the loaded bed: particle mass / (box floor area × initial_bed_height_m()); the
+  // sphere is not counted
+  double initial_bulk_density_kg_m3() const { return initial_bulk_density_kg_m3_; }
   double particle_volume_m3() const;  // Σ V_p (solids mass / ρ_p is constant)
 
   const CoupledConfig& config() const { return config_; }
@@ -197,6 +200,7 @@ class CoupledSimulation {
   void snapshot_solids();
   std::string trouble_;
   double time_s_ = 0.0, initial_bed_height_m_ = 0.0, settle_start_s_ = -1.0;
+  double initial_bulk_density_kg_m3_ = 0.0;
   long steps_ = 0;
   bool settled_ = false;
   bool trouble_in_gas_ = false;

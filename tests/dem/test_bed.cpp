@@ -140,4 +140,22 @@ TEST_SUITE("dem_bed") {
       CHECK(a.energies().elastic_J > 0.0);
     }
   }
+
+  TEST_CASE("bulk density of a simple cubic lattice: ρ_p π/6") {
+    // 10 × 10 × 6 touching spheres of d = 2.3 mm in a 10 d × 10 d box: bed_height is the top
+    // layer's top, 6 d, and Σ m / (A H) = N ρ (π/6) d³ / (100 d² · 6 d) = ρ π/6 exactly
+    const double d = 2.3e-3, rho = 2500.0;
+    ParticleStore p;
+    for (int k = 0; k < 6; ++k)
+      for (int j = 0; j < 10; ++j)
+        for (int i = 0; i < 10; ++i)
+          p.add({(i + 0.5) * d, (j + 0.5) * d, (k + 0.5) * d}, d / 2, rho);
+    const V3 box{10 * d, 10 * d, 40 * d};
+    const double h = bed_height(p);
+    CHECK(h == doctest::Approx(6 * d).epsilon(1e-12));
+    CHECK(bulk_density(p, box, h) == doctest::Approx(rho * std::numbers::pi / 6).epsilon(1e-12));
+    CHECK(bulk_density(p, box, 2 * h) ==
+          doctest::Approx(rho * std::numbers::pi / 12).epsilon(1e-12));
+    CHECK(bulk_density(p, box, 0.0) == 0.0);
+  }
 }
