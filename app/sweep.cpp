@@ -55,18 +55,20 @@ std::string csv_escape(const std::string& s) {
   return s.find(',') == std::string::npos ? s : "\"" + s + "\"";
 }
 
-// Coupled sweeps: sweep.csv (one row per run) and series.csv (mean and sample standard
-// deviation of the settled height / H_i per combination of varied values), then the plots.
+// Coupled sweeps: sweep.csv (one row per run) and series.csv (per combination of varied values:
+// mean and sample standard deviation of the settled height / H_i; ρ_s/ρ_b with the scene's
+// nominal ρ_b and with each run's measured one), then the plots.
 int write_coupled_sweep(const SweepOptions& o, const std::vector<Axis>& axes, const std::vector<Member>& members) {
-  constexpr double kPaperBedDensity = 1530.0;  // ρ_b of docs/model.md §8.3, the paper's ratio labels
   std::ostringstream csv;
   csv.precision(10);
   csv << "member,repeat,seed";
   for (const auto& a : axes) csv << "," << a.key;
-  csv << ",settled_height_over_Hi,final_phase,simulated_time_s,gas_steps,wall_time_s,threads,trouble\n";
+  csv << ",settled_height_over_Hi,bulk_density_kg_m3,rho_s_over_rho_b,rho_s_over_rho_b_measured,"
+         "final_phase,simulated_time_s,gas_steps,wall_time_s,threads,trouble\n";
   struct Group {
-    std::vector<double> values;
+    std::vector<double> values, ratio_measured, rho_b;
     std::vector<bool> ok;
+    double ratio_nominal = NAN, rho_b_nominal = NAN;
   };
   std::map<std::vector<std::string>, Group> groups;
   std::vector<std::vector<std::string>> order;
@@ -74,28 +76,42 @@ int write_coupled_sweep(const SweepOptions& o, const std::vector<Axis>& axes, co
   for (const auto& m : members) {
     const CoupledOutcome& r = m.coupled;
     const double h = r.settled_height_over_Hi.empty() ? NAN : r.settled_height_over_Hi[0];
+    const double rho_s =
+        m.scene.config.spheres.empty() ? NAN : m.scene.config.spheres[0].density_kg_m3;
+    const double rho_b_nominal =
+        std::get<double>(m.scene.entries.at("bed.nominal_bulk_density").value);
+    const double measured = rho_s / r.bulk_density_kg_m3;
     csv << std::filesystem::path(m.dir).filename().string() << "," << m.repeat << "," << m.seed;
     for (const auto& v : m.values) csv << "," << csv_escape(v);
-    csv << "," << h << "," << r.final_phase << "," << r.simulated_time_s << "," << r.gas_steps << "," << r.wall_time_s
-        << "," << m.threads << "," << csv_escape(r.trouble) << "\n";
+    csv << "," << h << "," << r.bulk_density_kg_m3 << "," << rho_s / rho_b_nominal << ","
+        << measured << "," << r.final_phase << "," << r.simulated_time_s << "," << r.gas_steps
+        << "," << r.wall_time_s << "," << m.threads << "," << csv_escape(r.trouble) << "\n";
     if (!groups.count(m.values)) order.push_back(m.values);
     auto& g = groups[m.values];
     g.values.push_back(h);
     g.ok.push_back(r.trouble.empty());
+    g.ratio_measured.push_back(measured);  // ρ_b is the loaded bed's: known even after trouble
+    g.rho_b.push_back(r.bulk_density_kg_m3);
+    g.ratio_nominal = rho_s / rho_b_nominal, g.rho_b_nominal = rho_b_nominal;
     failures += !r.trouble.empty();
   }
   io::write_file_atomically(o.out_dir + "/sweep.csv", csv.str());
   std::ostringstream series;
   series.precision(6);
   for (const auto& a : axes) series << a.key << ",";
-  const bool density = axes.size() == 1 && axes[0].key == "sphere.density";
-  if (density) series << "rho_s_over_rho_b,";
-  series << "runs,settled_height_over_Hi_mean,settled_height_over_Hi_std,settled_height_over_Hi_min,settled_height_over_Hi_max\n";
+  series << "rho_s_over_rho_b,runs,settled_height_over_Hi_mean,settled_height_over_Hi_std,"
+            "settled_height_over_Hi_min,settled_height_over_Hi_max,rho_s_over_rho_b_measured_mean,"
+            "rho_s_over_rho_b_measured_std,bulk_density_kg_m3_mean,nominal_bulk_density_kg_m3\n";
   for (const auto& values : order) {
-    const io::SeriesStats st = io::series_stats(groups[values].values, groups[values].ok);
+    const Group& g = groups[values];
+    const io::SeriesStats st = io::series_stats(g.values, g.ok);
+    const std::vector<bool> all(g.ok.size(), true);
+    const io::SeriesStats ratio = io::series_stats(g.ratio_measured, all),
+                          rho_b = io::series_stats(g.rho_b, all);
     for (const auto& v : values) series << csv_escape(v) << ",";
-    if (density) series << std::stod(values[0]) / kPaperBedDensity << ",";
-    series << st.runs << "," << st.mean << "," << st.sd << "," << st.min << "," << st.max << "\n";
+    series << g.ratio_nominal << "," << st.runs << "," << st.mean << "," << st.sd << "," << st.min
+           << "," << st.max << "," << ratio.mean << "," << ratio.sd << "," << rho_b.mean << ","
+           << g.rho_b_nominal << "\n";
   }
   io::write_file_atomically(o.out_dir + "/series.csv", series.str());
   if (!o.quiet) std::cerr << "sweep.csv, series.csv: " << o.out_dir << "\n";

@@ -2,7 +2,7 @@
 # Smoke run of the quick bubbling-bed scene (cases/bubbling_bed_sphere_quick.toml): a thin bed of
 # 3000 particles packed on the fly, a few hundred DEM steps of fluidization and settling; every
 # output the scene promises exists, summary.json has its keys, the exchange is conservative,
-# and a coupled sweep writes series.csv.
+# and a coupled sweep writes series.csv (ρ_s/ρ_b nominal and measured).
 set -eu
 FICTIO=$1; SRC=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -34,8 +34,28 @@ rows=$(($(wc -l < "$r/trajectory_sphere0.csv") - 1))
 "$FICTIO" sweep "$scene" "${common[@]}" --set phases.fluidize=0.01 --set phases.settle=0 --set output.fields=false \
   --set output.particles=false --vary sphere.density=1148,2463 --repeats 2 --quiet --out "$tmp/sw"
 [ "$(wc -l < "$tmp/sw/series.csv")" -eq 3 ] || { echo "FAIL: series.csv"; cat "$tmp/sw/series.csv"; exit 1; }
-head -1 "$tmp/sw/series.csv" | grep -q "rho_s_over_rho_b,runs,settled_height_over_Hi_mean,settled_height_over_Hi_std" \
-  || { echo "FAIL: series.csv header"; exit 1; }
+head -1 "$tmp/sw/series.csv" | grep -qx "sphere.density,rho_s_over_rho_b,runs,settled_height_over_Hi_mean,settled_height_over_Hi_std,settled_height_over_Hi_min,settled_height_over_Hi_max,rho_s_over_rho_b_measured_mean,rho_s_over_rho_b_measured_std,bulk_density_kg_m3_mean,nominal_bulk_density_kg_m3" \
+  || { echo "FAIL: series.csv header"; head -1 "$tmp/sw/series.csv"; exit 1; }
+# ρ_s/ρ_b: nominal with bed.nominal_bulk_density (1530), measured with each member's ρ_b (summary.json)
+/usr/bin/python3 - "$tmp/sw" <<'EOF'
+import csv, json, os, sys
+sw = sys.argv[1]
+rows = list(csv.DictReader(open(os.path.join(sw, "sweep.csv"))))
+fails = []
+for s in csv.DictReader(open(os.path.join(sw, "series.csv"))):
+    d = float(s["sphere.density"])
+    group = [m for m in rows if float(m["sphere.density"]) == d]
+    rho_b = [json.load(open(os.path.join(sw, m["member"], "summary.json")))["bulk_density_kg_m3"] for m in group]
+    for m, r in zip(group, rho_b):
+        if abs(float(m["bulk_density_kg_m3"]) - r) > 1e-8 * r or abs(float(m["rho_s_over_rho_b_measured"]) - d / r) > 1e-8:
+            fails.append("sweep.csv %s: rho_b %s, ratio %s" % (m["member"], m["bulk_density_kg_m3"], m["rho_s_over_rho_b_measured"]))
+    want = sum(d / r for r in rho_b) / len(rho_b)
+    if abs(float(s["rho_s_over_rho_b_measured_mean"]) - want) > 1e-5 * want:
+        fails.append("measured mean %s, want %s" % (s["rho_s_over_rho_b_measured_mean"], want))
+    if abs(float(s["rho_s_over_rho_b"]) - d / 1530) > 1e-5 or float(s["nominal_bulk_density_kg_m3"]) != 1530:
+        fails.append("nominal %s, rho_b %s" % (s["rho_s_over_rho_b"], s["nominal_bulk_density_kg_m3"]))
+if fails: sys.exit("FAIL: " + "; ".join(fails))
+EOF
 # repeats differ by seed: run.seed 1 and 2
 grep -q "member_001,1,2," "$tmp/sw/sweep.csv" || { echo "FAIL: seeds"; cat "$tmp/sw/sweep.csv"; exit 1; }
 echo "ok: coupled smoke run and sweep"

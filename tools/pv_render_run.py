@@ -9,7 +9,8 @@ Shows, in one view: the void_iso (eps = 0.8) isosurface, semi-transparent; each 
 true diameter (opacity --sphere-opacity, default 0.35: the trajectory lies inside it); the sphere
 trajectories (whole run) coloured by time; the bed particles of the back half (y > box/2) as small
 spheres of their radius, coloured by speed; the box outline; and a note with t, d_s and
-rho_s / rho_b (rho_b = --rho-b, default 1530 kg/m^3).
+rho_s / rho_b (rho_b = --rho-b, default the bed's measured bulk density from summary.json, with
+the nominal ratio of bed.nominal_bulk_density beside it).
 Default label: the middle snapshot of fields.pvd (final if there is only one); default out:
 RUN_DIR/render.png. Prints what it read, and says so when a file or array is missing.
 """
@@ -29,7 +30,7 @@ ap.add_argument("--out", help="PNG path (default RUN_DIR/render.png)")
 ap.add_argument("--size", type=int, nargs=2, default=[1200, 900], metavar=("W", "H"))
 ap.add_argument("--sphere-opacity", type=float, default=0.35,
                 help="below 1 so that the trajectory inside the sphere shows")
-ap.add_argument("--rho-b", type=float, default=1530.0, help="bed bulk density (kg/m^3) for the note")
+ap.add_argument("--rho-b", type=float, help="bed bulk density (kg/m^3) for the note (default: summary.json's)")
 args = ap.parse_args()
 run = os.path.abspath(args.run_dir)
 out = args.out or os.path.join(run, "render.png")
@@ -211,11 +212,14 @@ for tr in [x for x in trajs if x is not None]:
 # note: t, sphere diameter and density ratio
 lines = [f"t = {t:.3f} s" if not math.isnan(t) else f"snapshot {label}"]
 rho_s = par.get("sphere.density")
-if rho_s is not None:
+rho_b = args.rho_b or summary.get("bulk_density_kg_m3")  # measured from the loaded bed
+rho_b_nominal = summary.get("nominal_bulk_density_kg_m3", par.get("bed.nominal_bulk_density"))
+if rho_s is not None and rho_b:
+    nominal = f" (nominal {rho_s / rho_b_nominal:.2f})" if rho_b_nominal and not args.rho_b else ""
     lines.append(f"$d_s$ = {1000 * par.get('sphere.diameter', float('nan')):.1f} mm,  "
-                 f"$\\rho_s/\\rho_b$ = {rho_s:g}/{args.rho_b:g} = {rho_s / args.rho_b:.2f}")
+                 f"$\\rho_s/\\rho_b$ = {rho_s:g}/{rho_b:.0f} = {rho_s / rho_b:.2f}{nominal}")
 else:
-    print("summary.json: no parameters['sphere.density']")
+    print("summary.json: no parameters['sphere.density'] or bulk_density_kg_m3 (give --rho-b)")
 if "gas.superficial_velocity" in par:
     lines.append(f"$U$ = {par['gas.superficial_velocity']:g} m/s,  $d_p$ = {1000 * par.get('bed.particle_diameter', 0):g} mm")
 lines.append(f"{summary.get('scene', os.path.basename(run))}, label {label}")
