@@ -54,8 +54,9 @@ int print_keys(const std::string& prefix, bool markdown, std::ostream& out) {
     out << "\n";
     for (const Row& r : rows) {
       const bool inherited = r[2].rfind("as ", 0) == 0;  // "as contact.particle_wall"
-      const std::string def =
-          inherited ? "as `" + r[2].substr(3) + "`" : "`" + markdown_cell(r[2]) + "`";
+      // appends, not "literal" + std::string&&: GCC 12 warns falsely (-Wrestrict) on the latter
+      std::string def = inherited ? "as `" : "`";
+      def.append(inherited ? r[2].substr(3) : markdown_cell(r[2])).append("`");
       out << "| `" << r[0] << "` | " << r[1] << " | " << def << " | " << r[3];
       for (std::size_t c = 4; c < r.size(); ++c) out << " | " << markdown_cell(r[c]);
       out << " |\n";
