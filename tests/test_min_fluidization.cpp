@@ -80,3 +80,12 @@ TEST_CASE("unit: u_mf fits only the fixed-bed branch below 0.7 of the plateau") 
   CHECK(minimum_fluidization_velocity(c.u, c.dp) ==
         doctest::Approx(exact_umf(kPlateau)).epsilon(1e-9));
 }
+
+TEST_CASE("unit: u_mf is not found while the top quarter of the ramp still rises") {
+  // past the Ergun branch the pressure drop keeps rising by 40 % to the end of the ramp (a bed
+  // that channels or is held by the walls, not fluidized): across the top quarter it rises by
+  // 15 % of its median, more than the 10 % a plateau may, so there is no Δp_fl to read
+  const double u_fl = exact_umf(kPlateau);
+  const Curve c = ramp([&](double u) { return kPlateau * (1.0 + 0.4 * (u - u_fl) / (2.0 - u_fl)); });
+  CHECK(minimum_fluidization_velocity(c.u, c.dp) == -1.0);
+}

@@ -246,7 +246,7 @@ run_tests() {  # run_tests LOGFILE
 failures() {
   python3 - "$1" <<'PY'
 import re, sys
-cur, failed, order = None, {}, []
+cur, case, failed, order = None, None, {}, []
 for line in open(sys.argv[1], errors="replace"):
     m = re.match(r"\s*\d+/\d+ Test\s+#\d+: (\S+) \.*\s*(\*\*\*)?(.*?)\s+[\d.]+ sec", line)
     if m:
@@ -258,9 +258,17 @@ for line in open(sys.argv[1], errors="replace"):
     if re.match(r"\s*Start\s+\d+: ", line):
         cur = None
         continue
+    # doctest prints a TEST CASE header for MESSAGE output too: a case counts only when an
+    # ERROR / FATAL ERROR / THREW line follows its header (blocks are separated by "=====")
+    if line.startswith("====="):
+        case = None
+        continue
     m = re.match(r"TEST CASE:\s+(.*\S)", line)
-    if m and cur in failed and m.group(1) not in failed[cur]["cases"]:
-        failed[cur]["cases"].append(m.group(1))
+    if m:
+        case = m.group(1)
+        continue
+    if case and cur in failed and re.search(r"\b(ERROR|THREW)\b", line) and case not in failed[cur]["cases"]:
+        failed[cur]["cases"].append(case)
 # entries listed as failed at the end but not seen above (e.g. "Not Run")
 tail = False
 for line in open(sys.argv[1], errors="replace"):
