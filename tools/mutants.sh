@@ -150,6 +150,11 @@ mutation last-good-one-iterate core/step/coupled.cpp \
   'gas_->restore_previous_iterate();  // the gas as the step began' \
   'numerical trouble restores only the last outer iteration, not the gas at the step'"'"'s start'
 
+mutation time-term-halved core/gas/simple.cpp \
+  'const double m = rho * volume * cv / pp.dt_s;' \
+  'const double m = 0.5 * rho * volume * cv / pp.dt_s;' \
+  'gas momentum: the implicit-Euler time term rho eps V / dt halved (steady states unchanged)'
+
 mutation umf-rising-plateau core/step/min_fluidization.hpp \
   'slope * (u_max - top_start) > 0.1 * plateau' \
   'slope * (u_max - top_start) > 10.0 * plateau' \
