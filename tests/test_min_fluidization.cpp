@@ -86,6 +86,7 @@ TEST_CASE("unit: u_mf is not found while the top quarter of the ramp still rises
   // that channels or is held by the walls, not fluidized): across the top quarter it rises by
   // 15 % of its median, more than the 10 % a plateau may, so there is no Δp_fl to read
   const double u_fl = exact_umf(kPlateau);
-  const Curve c = ramp([&](double u) { return kPlateau * (1.0 + 0.4 * (u - u_fl) / (2.0 - u_fl)); });
+  const Curve c =
+      ramp([&](double u) { return kPlateau * (1.0 + 0.4 * (u - u_fl) / (2.0 - u_fl)); });
   CHECK(minimum_fluidization_velocity(c.u, c.dp) == -1.0);
 }

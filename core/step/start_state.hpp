@@ -1,5 +1,5 @@
-// The start of a coupled run [docs/model.md §8.3], without I/O: the loaded bed and the scene's spheres
-// become the particles and spheres the coupled simulation starts from.
+// The start of a coupled run [docs/model.md §8.3], without I/O: the loaded bed and the scene's
+// spheres become the particles and spheres the coupled simulation starts from.
 //   1. each sphere with `place_on_bed` rests on the bed: its bottom at dem::bed_height(bed)
 //      (x, y as given);
 //   2. seed > 0 perturbs the start (std::mt19937_64 from the seed): each sphere's x and y by
