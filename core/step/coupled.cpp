@@ -281,15 +281,13 @@ void CoupledSimulation::forces() {
           int up[3] = {i, j, k};
           up[d] += 1;
           const std::size_t f_lo = g.face(d, i, j, k), f_hi = g.face(d, up[0], up[1], up[2]);
-          double u_sum = 0.0, gp_sum = 0.0;
+          double gp_sum = 0.0;
           if (sf.lo) {
-            u_sum += vel[d][f_lo];
             int dn[3] = {i, j, k};
             dn[d] -= 1;
             gp_sum += (p[c] - p[g.cell(dn[0], dn[1], dn[2])]) / h;
           }
           if (sf.hi) {
-            u_sum += vel[d][f_hi];
             const bool outlet = d == 2 && k == g.n[2] - 1;
             gp_sum +=
                 outlet ? (0.0 - p[c]) / (0.5 * h) : (p[g.cell(up[0], up[1], up[2])] - p[c]) / h;
@@ -298,9 +296,7 @@ void CoupledSimulation::forces() {
           if (count == 0) continue;
           // ũ over both faces: a boundary face (the inlet's u0/ε, a wall's 0) counts too, so
           // that the solids of a boundary cell feel the drag of the whole cell volume
-          if (!sf.lo) u_sum += vel[d][f_lo];
-          if (!sf.hi) u_sum += vel[d][f_hi];
-          gas_u[d][c] = 0.5 * u_sum;
+          gas_u[d][c] = 0.5 * (vel[d][f_lo] + vel[d][f_hi]);
           grad_p[d][c] = gp_sum / count;
           const double solids = 1.0 - void_fraction_[c];
           kappa[d][c] = solids > 0.0 ? beta_[c] / solids : 0.0;
