@@ -37,6 +37,7 @@ add_library(fictio_core STATIC
   core/gas/pressure_solver.cpp
   core/gas/simple.cpp
   core/step/simulation.cpp
+  core/step/plan.cpp
 )
 target_include_directories(fictio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fictio_core PUBLIC TBB::tbb Eigen3::Eigen)
