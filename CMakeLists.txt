@@ -38,6 +38,9 @@ add_library(fictio_core STATIC
   core/gas/simple.cpp
   core/step/simulation.cpp
   core/step/plan.cpp
+  core/step/step_graph.cpp
+  core/step/gas_stage.cpp
+  core/fpm/exchange.cpp
 )
 target_include_directories(fictio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fictio_core PUBLIC TBB::tbb Eigen3::Eigen)

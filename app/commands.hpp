@@ -10,10 +10,19 @@
 namespace fictio::app {
 
 struct RunOptions {
+  RunOptions(std::string out, int threads_, bool quiet_, Schedule schedule_ = Schedule::Graph,
+             std::string trace = {})
+      : out_dir(std::move(out)), threads(threads_), quiet(quiet_), schedule(schedule_),
+        trace_path(std::move(trace)) {}
   std::string out_dir;
   int threads = 1;
   bool quiet = false;
+  Schedule schedule = Schedule::Graph;  // --schedule
+  std::string trace_path;               // --trace: Chrome trace-event JSON ("" = none)
 };
+
+// Writes the trace of a run (Chrome trace-event JSON, opens in Perfetto) where asked for.
+void write_trace(const Trace& trace, const std::string& path);
 
 // Runs one loaded scene into out_dir (created); writes fields, summary.json, history.csv.
 RunResult run_scene(const io::Scene& scene, const RunOptions& options);

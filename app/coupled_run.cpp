@@ -97,7 +97,13 @@ dem::ParticleStore obtain_bed(const io::Scene& scene, const io::CoupledScene& cs
 }  // namespace
 
 bool is_coupled_scene(const io::Scene& scene) { return io::is_coupled_scene(scene); }
-void check_coupled(const io::Scene& scene) { (void)io::coupled_scene(scene); }
+std::string check_coupled(const io::Scene& scene) {
+  const io::CoupledScene cs = io::coupled_scene(scene);
+  int fixed = 0;
+  for (const auto& b : cs.dem.spheres) fixed += b.fixed ? 1 : 0;
+  PlanScene ps = plan_scene(cs.config, fixed, int(cs.dem.spheres.size()) - fixed);
+  return make_plan(ps).text();
+}
 
 CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
   io::CoupledScene cs = io::coupled_scene(scene);  // bad input: before anything is written
@@ -120,7 +126,10 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     info.particles_carved = initial.carved;
     histories = std::move(initial.histories);
 
+    cs.config.schedule = opt.schedule;
     CoupledSimulation sim(cs.config, std::move(initial.particles), std::move(initial.spheres));
+    Trace trace;
+    if (!opt.trace_path.empty()) sim.set_trace(&trace);
     if (!histories.empty()) {  // the packed bed's tangential springs, before the first step
       const std::size_t placed = sim.dem().set_contact_histories(histories);
       if (!opt.quiet) std::fprintf(stderr, "contact histories: %zu of %zu placed\n", placed, histories.size());
@@ -204,6 +213,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     io::write_coupled_history(rows, opt.out_dir);
     if (cs.config.phases.ramp_to_m_s > 0.0) info.u_mf_m_per_s = minimum_fluidization_velocity(ramp_u, ramp_dp);
     io::write_file_atomically(opt.out_dir + "/summary.json", io::coupled_summary_json(scene, sim, rows, info));
+    write_trace(trace, opt.trace_path);
 
     outcome.trouble = sim.trouble();
     outcome.wall_time_s = info.wall_time_s;

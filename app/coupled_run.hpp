@@ -22,7 +22,8 @@ struct CoupledOutcome {
 };
 
 bool is_coupled_scene(const io::Scene& scene);
-void check_coupled(const io::Scene& scene);  // resolves the coupled keys (throws SceneError)
+// Resolves the coupled keys (throws SceneError); returns the plan's text.
+std::string check_coupled(const io::Scene& scene);
 CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& options);
 
 }  // namespace fictio::app

@@ -30,6 +30,13 @@ int main(int argc, char** argv) {
   run->add_option("--threads", threads, "worker threads")->check(threads_check);
   run->add_option("--out", out_dir, "output folder (default runs/<scene name>)");
   run->add_flag("--quiet", quiet, "no progress output");
+  std::string schedule = "graph", trace_path;
+  run->add_option("--schedule", schedule,
+                  "graph: the plan's stages as a tbb::flow::graph (side by side where independent); "
+                  "serial: one after another (the same results, bit for bit)")
+      ->check(CLI::IsMember({"graph", "serial"}));
+  run->add_option("--trace", trace_path,
+                  "write each stage's start and end per step as Chrome trace-event JSON (Perfetto)");
 
   auto* check = cli.add_subcommand("check", "validate a scene and print its resolved parameters");
   check->add_option("scene", scene_path, "scene file (TOML)")->required();
@@ -74,20 +81,22 @@ int main(int argc, char** argv) {
     if (*check) {
       const io::Scene scene = io::load_scene(scene_path, sets);
       if (app::is_dem_scene(scene)) app::check_dem(scene);  // DEM keys resolved: errors now, not at run
-      if (app::is_coupled_scene(scene)) app::check_coupled(scene);
+      const std::string coupled_plan = app::is_coupled_scene(scene) ? app::check_coupled(scene) : "";
       std::cout << io::describe_scene(scene);
+      if (!coupled_plan.empty()) std::cout << "\n" << coupled_plan;
       return 0;
     }
     if (*run) {
       const io::Scene scene = io::load_scene(scene_path, sets);
       tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+      app::RunOptions opt{out_dir.empty() ? app::default_out_dir(scene_path) : out_dir, threads, quiet,
+                          schedule == "serial" ? Schedule::Serial : Schedule::Graph, trace_path};
       if (app::is_coupled_scene(scene)) {  // DEM + gas + FPM
-        const auto r = app::run_coupled(scene, {out_dir.empty() ? app::default_out_dir(scene_path) : out_dir, threads, quiet});
+        const auto r = app::run_coupled(scene, opt);
         return r.trouble.empty() ? 0 : 3;
       }
       if (app::is_dem_scene(scene))  // gas-free DEM scene: DEM alone
-        return app::run_dem(scene, {out_dir.empty() ? app::default_out_dir(scene_path) : out_dir, threads, quiet});
-      app::RunOptions opt{out_dir.empty() ? app::default_out_dir(scene_path) : out_dir, threads, quiet};
+        return app::run_dem(scene, {opt.out_dir, threads, quiet});
       const RunResult r = app::run_scene(scene, opt);
       return r.trouble.empty() ? 0 : 3;
     }

@@ -51,8 +51,23 @@ SimulationConfig prepared_config(const io::Scene& scene) {
   return config;
 }
 
+void write_trace(const Trace& trace, const std::string& path) {
+  if (path.empty()) return;
+  const std::string tmp = path + ".tmp";
+  FILE* f = std::fopen(tmp.c_str(), "w");
+  const std::string json = trace.json();
+  const bool ok = f && std::fwrite(json.data(), 1, json.size(), f) == json.size();
+  if (f) std::fclose(f);
+  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write the trace " + path);
+  }
+}
+
 RunResult run_scene(const io::Scene& scene, const RunOptions& options) {
-  const SimulationConfig config = prepared_config(scene);
+  SimulationConfig config = prepared_config(scene);
+  config.run.schedule = options.schedule;
+  Trace trace;
   std::filesystem::create_directories(options.out_dir);
   io::PvdSeries series(options.out_dir, "fields"), iso_series(options.out_dir, "void_iso");
   std::string pvd;
@@ -90,10 +105,12 @@ RunResult run_scene(const io::Scene& scene, const RunOptions& options) {
   tbb::task_arena arena(options.threads);
   arena.execute([&] {
     Simulation sim(config);
+    if (!options.trace_path.empty()) sim.set_trace(&trace);
     result = sim.run(on_output, options.quiet ? Simulation::ProgressHook{} : Simulation::ProgressHook(on_progress));
   });
   if (!options.quiet && tty) std::fprintf(stderr, "\n");
 
+  write_trace(trace, options.trace_path);
   io::RunInfo info{options.threads, scene.path, pvd};
   io::write_summary(options.out_dir, scene, result, info);
   if (!result.trouble.empty()) {

@@ -149,9 +149,7 @@ void write_coupled_history(const std::vector<StepRecord>& rows, const std::strin
 
 std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& sim,
                                  const std::vector<StepRecord>& rows, const CoupledRunInfo& info) {
-  const CoupledTimings& t = sim.timings();
   const auto& dt = sim.dem().timings();
-  const double coupling = t.deposit + t.subdivision + t.fractions + t.forces + t.monitor;
   const double simulated = sim.time_s();
   std::ostringstream o;
   o << "{\n";
@@ -199,16 +197,14 @@ std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& si
       << "\n  }";
   }
   o << "],\n";
-  o << "  \"timings_s\": {\"dem\": " << json_number(t.dem) << ", \"dem_contact_search\": " << json_number(dt.contact_search)
-    << ", \"dem_contact_forces\": " << json_number(dt.contact_forces) << ", \"dem_integration\": " << json_number(dt.integration)
-    << ", \"gas\": " << json_number(t.gas) << ", \"coupling\": " << json_number(coupling)
-    << ", \"deposit\": " << json_number(t.deposit) << ", \"subdivision\": " << json_number(t.subdivision)
-    << ", \"fractions_beta\": " << json_number(t.fractions) << ", \"forces\": " << json_number(t.forces)
-    << ", \"monitor\": " << json_number(t.monitor) << ", \"output\": " << json_number(info.output_s)
-    << ", \"pack\": " << json_number(info.pack_s) << "},\n";
+  // wall seconds per plan stage (a DEM sub-step's stages as "dem.<id>"), then output and packing
+  o << "  \"timings_s\": {";
+  for (const auto& [id, sec] : sim.timings()) o << json_string(id) << ": " << json_number(sec) << ", ";
+  o << "\"output\": " << json_number(info.output_s) << ", \"pack\": " << json_number(info.pack_s)
+    << "},\n";
   o << "  \"graph\": [";
-  const auto mods = sim.modules();
-  for (std::size_t m = 0; m < mods.size(); ++m) o << (m ? ", " : "") << json_string(mods[m]);
+  const auto ids = sim.plan().step_ids();
+  for (std::size_t m = 0; m < ids.size(); ++m) o << (m ? ", " : "") << json_string(ids[m]);
   o << "],\n";
   o << "  \"peak_memory_bytes\": " << peak_memory_bytes() << ",\n";
   o << "  \"fields_pvd\": " << json_string(info.fields_pvd) << ",\n";

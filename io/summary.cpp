@@ -120,14 +120,10 @@ std::string describe_scene(const Scene& scene) {
       << scene.config.fpm.beta_inside_factor << " x beta_Ergun(0.4, d_p), Eq. 30]\n";
     o << "  bed dp/dz (drag law at the bed's eps) = " << d.ergun_dpdz_Pa_m << " Pa/m\n";
   }
-  o << "\nphysics this scene activates:\n";
-  if (scene.config.bed.kind == BedKind::Particles && std::get<bool>(scene.entries.at("coupling.enabled").value)) {
-    const long long sub = std::get<long long>(scene.entries.at("time.dem_substeps").value);
-    o << "  coupled DEM-CFD-FPM step (tbb::flow::graph), one gas step = " << sub << " DEM step(s):\n";
-    for (const auto& m : coupled_modules(!scene.config.spheres.empty())) o << "  - " << m << "\n";
-    return o.str();
-  }
-  for (const auto& m : active_modules(scene.config)) o << "  - " << m << "\n";
+  if (scene.config.bed.kind == BedKind::Particles &&
+      std::get<bool>(scene.entries.at("coupling.enabled").value))
+    return o.str();  // the coupled plan is printed by app::check_coupled
+  o << "\n" << make_plan(plan_scene(scene.config)).text();
   return o.str();
 }
 

@@ -8,8 +8,8 @@
 # pack's box, a 20 mm sphere resting on the bed.
 #   time.overlap = false: the gas fails before the solids move; *_last_good.* are written and
 #     the particles in them are those of the start, bit for bit
-#   time.overlap = true: the solids moved beside the gas; *_at_trouble.* are written, the last
-#     good state is the previous snapshot (fields_0000.vti)
+#   time.overlap = true: the same, for the explicit scheme's first step is sequential (its DEM
+#     waits for a solved gas field), so the solids have not moved either
 set -eu
 FICTIO=$1; SRC=$2; BED=$3/packed_bed.fbed
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -25,7 +25,7 @@ for overlap in false true; do
   grep -q "^error: numerical trouble" "$tmp/err_$overlap" || { cat "$tmp/err_$overlap"; echo "FAIL: no error line"; exit 1; }
 done
 grep -q "last good state: .*_last_good\.\*" "$tmp/err_false" || { cat "$tmp/err_false"; echo "FAIL: stderr names no last good state"; exit 1; }
-grep -q "the last good one is the previous snapshot" "$tmp/err_true" || { cat "$tmp/err_true"; echo "FAIL: stderr (overlap)"; exit 1; }
+grep -q "last good state: .*_last_good\.\*" "$tmp/err_true" || { cat "$tmp/err_true"; echo "FAIL: stderr (overlap) names no last good state"; exit 1; }
 PYTHONPATH="$SRC/tests" /usr/bin/python3 - "$tmp" <<'EOF'
 import json, math, os, sys
 import vti_fields
@@ -34,7 +34,7 @@ fails = []
 def check(ok, what):
     if not ok: fails.append(what)
 
-for overlap, label, other in (("false", "last_good", "at_trouble"), ("true", "at_trouble", "last_good")):
+for overlap, label, other in (("false", "last_good", "at_trouble"), ("true", "last_good", "at_trouble")):
     run = os.path.join(tmp, overlap)
     where = "overlap %s: " % overlap
     s = json.load(open(os.path.join(run, "summary.json")))
@@ -56,7 +56,7 @@ for overlap, label, other in (("false", "last_good", "at_trouble"), ("true", "at
     if fails: break
     g = vti_fields.read(os.path.join(run, "fields_%s.vti" % label))
     check(all(math.isfinite(x) for a in g.cell.values() for x in a), where + "non-finite values in the fields")
-    if overlap == "false":  # the gas restored to the start of the failed first step: the start's fields
+    if True:  # the gas restored to the start of the failed first step: the start's fields
         g0 = vti_fields.read(os.path.join(run, "fields_0000.vti"))
         for name in sorted(g0.cell):
             check(g.cell[name] == g0.cell[name], where + "fields_last_good.vti " + name + " differs from the start's")
@@ -65,9 +65,9 @@ for overlap, label, other in (("false", "last_good", "at_trouble"), ("true", "at
     check(p["NumberOfPoints"] == s["particles"] + len(s["spheres"]) == 4001,
           where + "%d points, %s particles + %d spheres" % (p["NumberOfPoints"], s["particles"], len(s["spheres"])))
     moved = p["Points"] != start["Points"] or p["velocity"] != start["velocity"]
-    # without overlap the solids never moved: the last good particles are the start's, bit for bit;
-    # with overlap the DEM sub-steps ran beside the failing gas step
-    check(moved == (overlap == "true"), where + ("the particles moved" if moved else "the particles did not move"))
+    # the solids never moved: the last good particles are the start's, bit for bit (the explicit
+    # scheme's first step runs its DEM after the gas, as the sequential one does)
+    check(not moved, where + "the particles moved")
 if fails: sys.exit("FAIL: " + "; ".join(fails))
-print("ok: exit 3, trouble in summary.json, *_last_good.* (solids as at the start) and *_at_trouble.*")
+print("ok: exit 3, trouble in summary.json, *_last_good.* (solids as at the start) in both schemes")
 EOF

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/drag/drag_law.hpp"
+#include "core/fpm/exchange.hpp"
 #include "core/fpm/fpm.hpp"
 #include "core/fractions/sphere_fraction.hpp"
 #include "core/gas/simple.hpp"
@@ -146,7 +147,9 @@ TEST_CASE(
   motion.centre_m = centre;
   const double w = 3.0;
   motion.angular_velocity_rad_s = {0.0, 0.0, w};
-  const FluidLoad load = sphere_fluid_load(gas, sc, motion, fpm, eps, beta);
+  CellExchange exchange;
+  cell_exchange(gas, eps, beta, exchange);
+  const FluidLoad load = sphere_load(g, exchange, sc, motion, fpm.fictitious_fraction);
   double expected = 0.0;
   for (std::size_t m = 0; m < sc.size(); ++m) {
     const std::size_t c = sc.cell[m];

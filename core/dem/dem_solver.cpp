@@ -430,8 +430,10 @@ void DemSolver::contact_forces() {
   timings_.contact_forces += since(t0);
 }
 
+// A deterministic reduction (fixed chunks, fixed order of the partial sums): the same bits at
+// any thread count, for history.csv and the settle rule.
 double DemSolver::kinetic_energy() const {
-  double ke = tbb::parallel_reduce(
+  double ke = tbb::parallel_deterministic_reduce(
       tbb::blocked_range<std::size_t>(0, p_.size(), 8192), 0.0,
       [&](const auto& r, double acc) {
         for (std::size_t i = r.begin(); i < r.end(); ++i)

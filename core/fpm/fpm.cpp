@@ -63,44 +63,6 @@ void update_beta(const GasSolver& gas_solver, const DragLaw& law, const FpmParam
   });
 }
 
-FluidLoad sphere_fluid_load(const GasSolver& gas_solver, const SphereCells& cells,
-                        const SphereMotion& motion, const FpmParameters& fpm,
-                        const Field& void_fraction, const Field& beta) {
-  const Grid& g = gas_solver.grid();
-  const Field& p = gas_solver.state().pressure_Pa;
-  const double h = g.cell_size_m, volume = g.cell_volume();
-  const std::size_t stride[3] = {1, std::size_t(g.n[0]), std::size_t(g.n[0]) * g.n[1]};
-  FluidLoad load;
-  for (std::size_t m = 0; m < cells.size(); ++m) {
-    const std::size_t c = cells.cell[m];
-    const int ijk[3] = {int(c % g.n[0]), int((c / g.n[0]) % g.n[1]), int(c / stride[2])};
-    const Vec3 u = gas_solver.cell_velocity(ijk[0], ijk[1], ijk[2]);
-    const Vec3 x = g.cell_centre(ijk[0], ijk[1], ijk[2]);
-    const Vec3 r{x[0] - motion.centre_m[0], x[1] - motion.centre_m[1], x[2] - motion.centre_m[2]};
-    const Vec3& w = motion.angular_velocity_rad_s;
-    const Vec3 us{motion.velocity_m_s[0] + w[1] * r[2] - w[2] * r[1],
-                  motion.velocity_m_s[1] + w[2] * r[0] - w[0] * r[2],
-                  motion.velocity_m_s[2] + w[0] * r[1] - w[1] * r[0]};
-    const double weight = cells.fraction[m] * volume;
-    const double drag = beta[c] * fpm.fictitious_fraction / (1.0 - void_fraction[c]);
-    Vec3 f{0, 0, 0};
-    for (int d = 0; d < 3; ++d) {
-      // central ∇p, one-sided at walls; p = 0 on the outlet plane (half a cell above)
-      const bool has_lo = ijk[d] > 0, has_hi = ijk[d] + 1 < g.n[d];
-      const double p_hi = has_hi ? p[c + stride[d]] : (d == 2 ? -p[c] : p[c]);
-      const double p_lo = has_lo ? p[c - stride[d]] : p[c];
-      const double span = (has_lo ? h : 0.0) + (has_hi || d == 2 ? h : 0.0);
-      const double dpdx = span > 0.0 ? (p_hi - p_lo) / span : 0.0;
-      f[d] = weight * (drag * (u[d] - us[d]) - fpm.fictitious_fraction * dpdx);
-      load.force_N[d] += f[d];
-    }
-    load.torque_Nm[0] += r[1] * f[2] - r[2] * f[1];
-    load.torque_Nm[1] += r[2] * f[0] - r[0] * f[2];
-    load.torque_Nm[2] += r[0] * f[1] - r[1] * f[0];
-  }
-  return load;
-}
-
 double max_uz_fully_inside(const GasSolver& gas_solver, const SphereCells& cells) {
   const Grid& g = gas_solver.grid();
   double best = 0.0;

@@ -66,15 +66,11 @@ struct SphereMotion {
   Vec3 centre_m{0, 0, 0};
 };
 
-// Fluid force on one sphere [Eq. 28]: sum over the cells it touches, weight ε_sj V_cell;
-// the fluid torque of [Eq. 27] about its centre, Σ (x_cell − x_s) × (cell force).
+// The load on one sphere [Eqs. 27, 28] (computed in core/fpm/exchange.hpp).
 struct FluidLoad {
   Vec3 force_N{0, 0, 0};
   Vec3 torque_Nm{0, 0, 0};
 };
-FluidLoad sphere_fluid_load(const GasSolver& gas_solver, const SphereCells& cells,
-                        const SphereMotion& motion, const FpmParameters& fpm,
-                        const Field& void_fraction, const Field& beta);
 
 // Largest streamwise (z) interstitial gas velocity in the sphere's cells with ε_sj = 1
 // (0 if it has none).

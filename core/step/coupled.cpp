@@ -12,41 +12,14 @@
 #include <stdexcept>
 
 #include "core/dem/packing.hpp"
+#include "core/step/gas_stage.hpp"
 #include "core/step/simulation.hpp"
 
 namespace fictio {
 
 namespace {
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 constexpr double kPi = 3.14159265358979323846;
-
-// Solved faces of cell index i along a direction with n cells: the low face (i ≥ 1) and the high
-// face (i + 1 ≤ n − 1, or the outlet plane for z).
-struct SolvedFaces {
-  bool lo, hi;
-  int count() const { return int(lo) + int(hi); }
-};
-SolvedFaces solved_faces(int i, int n, bool outlet_direction) {
-  return {i >= 1, i + 1 <= n - 1 || outlet_direction};
-}
 }  // namespace
-
-struct CoupledSimulation::Graph {
-  tbb::flow::graph g;
-  tbb::flow::broadcast_node<tbb::flow::continue_msg> start{g};
-  std::vector<std::unique_ptr<tbb::flow::continue_node<tbb::flow::continue_msg>>> nodes;
-  std::vector<std::string> names;
-  tbb::flow::continue_node<tbb::flow::continue_msg>& add(const std::string& name,
-                                                         std::function<void()> body) {
-    nodes.push_back(std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(
-        g, [body](const tbb::flow::continue_msg&) { body(); }));
-    names.push_back(name);
-    return *nodes.back();
-  }
-};
 
 CoupledSimulation::CoupledSimulation(CoupledConfig config, dem::ParticleStore particles,
                                      std::vector<dem::SphereBody> spheres)
@@ -70,56 +43,94 @@ CoupledSimulation::CoupledSimulation(CoupledConfig config, dem::ParticleStore pa
   beta_.assign(nc, 0.0);
   for (int d = 0; d < 3; ++d) {
     particle_velocity_[d].assign(nc, 0.0), solid_.u[d].assign(nc, 0.0);
-    kappa_[d].assign(nc, 0.0), cell_gas_velocity_[d].assign(nc, 0.0),
-        cell_pressure_gradient_[d].assign(nc, 0.0);
   }
   contact_sum_.assign(dem_->spheres().size(), dem::V3{});
 
   // initial state: fractions of the loaded solids, uniform inflow, 1-D pressure estimate
   deposit();
-  subdivide();
+  subdivide(false);
   fractions();
   gas_->initialise(void_fraction_, beta_);
   gas_->set_superficial_velocity(inflow_now());
   fractions();  // β with the initial gas velocity
 
-  graph_ = std::make_unique<Graph>();
-  Graph& G = *graph_;
-  auto timed = [](double& slot, std::function<void()> f) {
-    return [&slot, f] {
-      const auto t0 = Clock::now();
-      f();
-      slot += since(t0);
+  int fixed = 0;
+  for (const auto& b : dem_->spheres()) fixed += b.fixed ? 1 : 0;
+  plan_ = make_plan(plan_scene(config_, fixed, int(dem_->spheres().size()) - fixed));
+  build_graphs();
+}
+
+PlanScene plan_scene(const CoupledConfig& c, int fixed_spheres, int moving_spheres) {
+  PlanScene s;
+  s.solids = PlanScene::Solids::Dem;
+  s.gas = PlanScene::Gas::Transient;
+  s.coupling = c.overlap_dem_with_gas ? PlanScene::Coupling::Explicit
+                                      : PlanScene::Coupling::Sequential;
+  s.fixed_spheres = fixed_spheres;
+  s.moving_spheres = moving_spheres;
+  s.ideal_bed_too = c.ideal_bed_fraction > 0.0;
+  s.output = false;  // the coupled run writes its snapshots between steps (app/coupled_run.cpp)
+  return s;
+}
+
+// The plan's stages with their bodies: the first (sequential) step's graph where the plan has
+// one, each step's graph, and the DEM sub-step's.
+void CoupledSimulation::build_graphs() {
+  auto bodies = [this] {
+    std::vector<StepGraph::Body> b{
+        {stage::deposit, [this] { deposit(); }},
+        {stage::fractions, [this] { fractions(); }},
+        {stage::gas, [this] { gas_step(); }},
+        {stage::exchange, [this] { cell_exchange_stage(); }},
+        {stage::particle_forces, [this] { particle_forces(); }},
+        {stage::dem, [this] { dem_substeps(); }},
+        {stage::monitor, [this] { monitor(); }},
     };
+    if (plan_.has(stage::subdivision)) b.push_back({stage::subdivision, [this] { subdivide(true); }});
+    if (plan_.has(stage::sphere_forces)) b.push_back({stage::sphere_forces, [this] { sphere_forces(); }});
+    return b;
   };
-  auto& n_deposit = G.add(node::deposit, timed(timings_.deposit, [this] { deposit(); }));
-  auto& n_fractions = G.add(node::fractions, timed(timings_.fractions, [this] { fractions(); }));
-  auto& n_gas = G.add(node::gas, timed(timings_.gas, [this] { gas_step(); }));
-  auto& n_forces = G.add(node::forces, timed(timings_.forces, [this] { forces(); }));
-  auto& n_dem = G.add(node::dem, timed(timings_.dem, [this] { dem_substeps(); }));
-  auto& n_monitor = G.add(node::monitor, timed(timings_.monitor, [this] { monitor(); }));
-  tbb::flow::make_edge(G.start, n_deposit);
-  tbb::flow::make_edge(n_deposit, n_fractions);
-  if (!dem_->spheres().empty()) {
-    auto& n_sub = G.add(node::subdivision, timed(timings_.subdivision, [this] { subdivide(); }));
-    tbb::flow::make_edge(G.start, n_sub);
-    tbb::flow::make_edge(n_sub, n_fractions);
-  }
-  tbb::flow::make_edge(n_fractions, n_gas);
-  if (config_.overlap_dem_with_gas) {  // DEM beside the gas; forces once both are done
-    tbb::flow::make_edge(n_fractions, n_dem);
-    tbb::flow::make_edge(n_gas, n_forces);
-    tbb::flow::make_edge(n_dem, n_forces);
-    tbb::flow::make_edge(n_forces, n_monitor);
-  } else {
-    tbb::flow::make_edge(n_gas, n_forces);
-    tbb::flow::make_edge(n_forces, n_dem);
-    tbb::flow::make_edge(n_dem, n_monitor);
-  }
-  if (config_.overlap_dem_with_gas) {  // forces of the initial gas field for the first sub-steps
-    snapshot_solids();
-    forces();
-  }
+  const auto subdivision_in_step = [](const std::vector<Stage>& v) {
+    return std::any_of(v.begin(), v.end(), [](const Stage& s) { return s.id == stage::subdivision; });
+  };
+  auto for_stages = [&](const std::vector<Stage>& v) {
+    auto b = bodies();
+    if (!subdivision_in_step(v))  // only fixed spheres: subdivided once, at set-up
+      b.erase(std::remove_if(b.begin(), b.end(), [](const auto& x) { return x.id == stage::subdivision; }), b.end());
+    return std::make_unique<StepGraph>(v, std::move(b), config_.schedule, trace_);
+  };
+  graph_ = for_stages(plan_.step);
+  if (!plan_.first_step.empty()) first_graph_ = for_stages(plan_.first_step);
+  substep_graph_ = std::make_unique<StepGraph>(
+      plan_.substep,
+      std::vector<StepGraph::Body>{
+          {stage::integration,
+           [this] {
+             // the second half kick of a sub-step fused with the first of the next (same bits)
+             if (substep_ == 0) dem_->kick_drift();
+             else dem_->kick_kick_drift();
+           }},
+          {stage::contact_search, [this] { dem_->search(); }},
+          {stage::contact_forces,
+           [this] {
+             dem_->contact_forces();
+             for (std::size_t b = 0; b < contact_sum_.size(); ++b)
+               contact_sum_[b] += dem_->spheres()[b].force;
+           }}},
+      Schedule::Serial, trace_);  // a chain: nothing to run side by side
+}
+
+void CoupledSimulation::set_trace(Trace* trace) {
+  trace_ = trace;
+  build_graphs();
+}
+
+std::vector<std::pair<std::string, double>> CoupledSimulation::timings() const {
+  std::vector<std::pair<std::string, double>> t;
+  if (first_graph_) add_seconds(t, first_graph_->seconds());
+  add_seconds(t, graph_->seconds());
+  for (const auto& [id, sec] : substep_graph_->seconds()) t.emplace_back("dem." + id, sec);
+  return t;
 }
 
 void CoupledSimulation::snapshot_solids() {
@@ -131,10 +142,6 @@ void CoupledSimulation::snapshot_solids() {
 }
 
 CoupledSimulation::~CoupledSimulation() = default;
-
-std::vector<std::string> CoupledSimulation::modules() const {
-  return coupled_modules(!dem_->spheres().empty());
-}
 
 double CoupledSimulation::particle_volume_m3() const {
   const auto& r = dem_->particles().radius;
@@ -170,13 +177,16 @@ void CoupledSimulation::deposit() {
       &particle_velocity_);
 }
 
-// ε_sj by subdivision at the spheres' current positions [Eq. 18]
-void CoupledSimulation::subdivide() {
+// ε_sj by subdivision at the spheres' current positions [Eq. 18]: every sphere at set-up, the
+// moving ones each step
+void CoupledSimulation::subdivide(bool moving_only) {
   const auto& spheres = dem_->spheres();
   sphere_cells_.resize(spheres.size());
-  for (std::size_t s = 0; s < spheres.size(); ++s)
+  for (std::size_t s = 0; s < spheres.size(); ++s) {
+    if (moving_only && spheres[s].fixed) continue;
     sphere_cells_[s] = sphere_cells(
         grid(), SphereShape{spheres[s].position.array(), spheres[s].radius}, config_.subdivisions);
+  }
 }
 
 // ε [Eq. 8] with ε_p capped in sphere cells, U_FPM [Eqs. 15, 17], β_FPM [Eqs. 10–14, §6]
@@ -225,25 +235,16 @@ void CoupledSimulation::fractions() {
     }
   });
   update_beta(*gas_, drag_law_, config_.fpm, particle_fraction_, sphere_fraction_, &solid_, beta_);
-  if (config_.overlap_dem_with_gas && graph_) snapshot_solids();
+  if (config_.overlap_dem_with_gas) snapshot_solids();  // the solids as this step's gas sees them
 }
 
 void CoupledSimulation::gas_step() {
   record_ = StepRecord{};
   gas_->set_superficial_velocity(inflow_now());
-  GasIteration it;
-  int n = 0;
-  for (; n < config_.outer_iterations; ++n) {
-    if (n > 0)
-      update_beta(*gas_, drag_law_, config_.fpm, particle_fraction_, sphere_fraction_, &solid_,
-                  beta_);
-    it = gas_->iterate(void_fraction_, beta_, &solid_);
-    if (n + 1 >= 2 && it.mass_residual < config_.tolerance) {
-      ++n;
-      break;
-    }
-  }
-  record_.outer_iterations = n;
+  const GasAdvance a =
+      advance_gas(*gas_, drag_law_, config_.fpm, particle_fraction_, sphere_fraction_, &solid_,
+                  void_fraction_, beta_, config_.outer_iterations, config_.tolerance);
+  record_.outer_iterations = a.outer_iterations;
   record_.continuity_residual = gas_->continuity_residual(void_fraction_);
   const std::string t =
       numerical_trouble(grid(), gas_->state(), config_.velocity_limit_m_s, int(steps_ + 1));
@@ -251,73 +252,40 @@ void CoupledSimulation::gas_step() {
     gas_->restore_time_step();  // the gas as the step began, and its β: the last good state
     update_beta(*gas_, drag_law_, config_.fpm, particle_fraction_, sphere_fraction_, &solid_,
                 beta_);
-    trouble_in_gas_ = !config_.overlap_dem_with_gas;  // overlapped, the solids have moved on
+    trouble_in_gas_ = !lagged_step_;  // explicit, the solids have moved on beside the gas
     trouble_ =
         t + " (gas step " + std::to_string(steps_ + 1) + ", t = " + std::to_string(time_s_) + " s)";
   }
 }
 
-// The exchange of the header: κ_c, ũ_c and ∇p_c per cell and direction, then particles and spheres.
-void CoupledSimulation::forces() {
+// The exchange [core/fpm/exchange.hpp]: κ_c, ũ_c, ∇p_c per cell; what the gas received over
+// whole cells, Σ_c β_c V (U_c − ũ_c), of which the boundary faces' halves ½V β_c (U_c − u_f)
+// went to the inlet and the walls and the rest to the gas equations.
+void CoupledSimulation::cell_exchange_stage() {
   if (!trouble_.empty()) return;
-  const Grid& g = grid();
-  const std::size_t nc = g.cell_count();
-  const double V = g.cell_volume(), h = g.cell_size_m;
-  const auto& vel = gas_->state().velocity;
-  const Field& p = gas_->state().pressure_Pa;
-  const double eps_fic = config_.fpm.fictitious_fraction;
-  // per cell and direction: κ (per unit solids volume), ũ, ∇p (cells without a solved face in a
-  // direction keep the 0 they were sized with: that set depends only on the grid)
-  auto& kappa = kappa_;
-  auto& gas_u = cell_gas_velocity_;
-  auto& grad_p = cell_pressure_gradient_;
-  tbb::parallel_for(0, g.n[2], [&](int k) {
-    for (int j = 0; j < g.n[1]; ++j)
-      for (int i = 0; i < g.n[0]; ++i) {
-        const std::size_t c = g.cell(i, j, k);
-        const int ijk[3] = {i, j, k};
-        for (int d = 0; d < 3; ++d) {
-          const SolvedFaces sf = solved_faces(ijk[d], g.n[d], d == 2);
-          int up[3] = {i, j, k};
-          up[d] += 1;
-          const std::size_t f_lo = g.face(d, i, j, k), f_hi = g.face(d, up[0], up[1], up[2]);
-          double gp_sum = 0.0;
-          if (sf.lo) {
-            int dn[3] = {i, j, k};
-            dn[d] -= 1;
-            gp_sum += (p[c] - p[g.cell(dn[0], dn[1], dn[2])]) / h;
-          }
-          if (sf.hi) {
-            const bool outlet = d == 2 && k == g.n[2] - 1;
-            gp_sum +=
-                outlet ? (0.0 - p[c]) / (0.5 * h) : (p[g.cell(up[0], up[1], up[2])] - p[c]) / h;
-          }
-          const int count = sf.count();
-          if (count == 0) continue;
-          // ũ over both faces: a boundary face (the inlet's u0/ε, a wall's 0) counts too, so
-          // that the solids of a boundary cell feel the drag of the whole cell volume
-          gas_u[d][c] = 0.5 * (vel[d][f_lo] + vel[d][f_hi]);
-          grad_p[d][c] = gp_sum / count;
-          const double solids = 1.0 - void_fraction_[c];
-          kappa[d][c] = solids > 0.0 ? beta_[c] / solids : 0.0;
-        }
-      }
-  });
-
-  // what the gas received over whole cells, Σ_c β_c V (U_c − ũ_c); of it, the boundary faces'
-  // halves ½V β_c (U_c − u_f) went to the inlet and the walls, the rest to the gas equations
+  cell_exchange(*gas_, void_fraction_, beta_, cell_exchange_);
+  const std::size_t nc = grid().cell_count();
+  const double V = grid().cell_volume();
   dem::V3 gas_gain, boundary_gain;
   for (int d = 0; d < 3; ++d) {
     double s = 0.0;
     for (std::size_t c = 0; c < nc; ++c) {
       if (beta_[c] == 0.0) continue;
-      s += beta_[c] * V * (solid_.u[d][c] - gas_u[d][c]);
+      s += beta_[c] * V * (solid_.u[d][c] - cell_exchange_.gas_velocity[d][c]);
     }
     boundary_gain[d] = boundary_share(d);
     gas_gain[d] = s - boundary_gain[d];
   }
+  exchange_.gas_gain = gas_gain;
+  exchange_.boundary_gain = boundary_gain;
+}
 
-  // particles [Eq. 25], at the state the gas step saw (overlap: the snapshot, mapped by id)
+// Particles [Eq. 25], at the state the gas step saw (explicit: the snapshot, mapped by id).
+// The sum of the drag is a deterministic reduction: the same bits at any thread count.
+void CoupledSimulation::particle_forces() {
+  if (!trouble_.empty()) return;
+  const Grid& g = grid();
+  const CellExchange& ex = cell_exchange_;
   dem::ParticleStore& ps = dem_->particles();
   const std::size_t N = ps.size();
   const bool lagged = config_.overlap_dem_with_gas;
@@ -327,12 +295,11 @@ void CoupledSimulation::forces() {
     index_of_id_.resize(N);
     for (std::size_t i = 0; i < N; ++i) index_of_id_[ps.id[i]] = std::uint32_t(i);
   }
-  dem::V3 solids_gain = tbb::parallel_reduce(
+  particle_drag_ = tbb::parallel_deterministic_reduce(
       tbb::blocked_range<std::size_t>(0, N, 2048), dem::V3{},
       [&](const auto& r, dem::V3 acc) {
         for (std::size_t q = r.begin(); q < r.end(); ++q) {
-          const std::size_t i =
-              lagged ? index_of_id_[snap_id_[q]] : q;  // where the particle is now
+          const std::size_t i = lagged ? index_of_id_[snap_id_[q]] : q;  // where it is now
           const double vp = 4.0 / 3.0 * kPi * ps.radius[i] * ps.radius[i] * ps.radius[i];
           const CicStencil st = cic_stencil(g, pos[q]);
           dem::V3 drag, pressure;
@@ -342,8 +309,9 @@ void CoupledSimulation::forces() {
             const std::size_t c = st.cell[m];
             const double share = deposit_share_[c];  // r_c
             for (int d = 0; d < 3; ++d) {
-              drag[d] += w * share * vp * kappa[d][c] * (gas_u[d][c] - pvel[q][d]);
-              pressure[d] -= w * vp * grad_p[d][c];
+              if (ex.active[d])
+                drag[d] += w * share * vp * ex.kappa[c] * (ex.gas_velocity[d][c] - pvel[q][d]);
+              pressure[d] -= w * vp * ex.pressure_gradient[d][c];
             }
           }
           ps.external_force[i] = drag + pressure;
@@ -352,39 +320,31 @@ void CoupledSimulation::forces() {
         return acc;
       },
       [](dem::V3 a, const dem::V3& b) { return a += b; });
+}
 
-  // spheres [Eqs. 27–28]
+// Spheres [Eqs. 27, 28]; a fixed sphere takes its load into its holder.
+void CoupledSimulation::sphere_forces() {
+  if (!trouble_.empty()) return;
   auto& spheres = dem_->spheres();
+  const bool lagged = config_.overlap_dem_with_gas;
   record_.spheres.resize(spheres.size());
+  sphere_drag_ = dem::V3{};
   for (std::size_t s = 0; s < spheres.size(); ++s) {
     dem::SphereBody& live = spheres[s];
     const dem::SphereBody& b = lagged ? snap_spheres_[s] : live;
-    const SphereCells& sc = sphere_cells_[s];
-    dem::V3 force, torque, drag_total;
-    for (std::size_t m = 0; m < sc.size(); ++m) {
-      const std::size_t c = sc.cell[m];
-      const int i = int(c % g.n[0]), j = int((c / g.n[0]) % g.n[1]),
-                k = int(c / (std::size_t(g.n[0]) * g.n[1]));
-      const dem::V3 r = dem::V3(g.cell_centre(i, j, k)) - b.position;
-      const dem::V3 v = b.velocity + cross(b.omega, r);
-      const double vol = sc.fraction[m] * eps_fic * V;
-      dem::V3 f;
-      for (int d = 0; d < 3; ++d) {
-        const double drag = vol * kappa[d][c] * (gas_u[d][c] - v[d]);
-        drag_total[d] += drag;
-        f[d] = drag - vol * grad_p[d][c];
-      }
-      force += f;
-      torque += cross(r, f);
-    }
-    record_.spheres[s].fluid_force = force;
-    record_.spheres[s].fluid_torque = torque;
-    live.external_force =
-        b.fixed ? dem::V3{} : force;  // a fixed sphere takes the load into its holder
-    live.external_torque = b.fixed ? dem::V3{} : torque;
-    solids_gain += drag_total;
+    SphereMotion motion;
+    motion.centre_m = b.position.array();
+    motion.velocity_m_s = b.velocity.array();
+    motion.angular_velocity_rad_s = b.omega.array();
+    Vec3 drag;
+    const FluidLoad load = sphere_load(grid(), cell_exchange_, sphere_cells_[s], motion,
+                                       config_.fpm.fictitious_fraction, &drag);
+    record_.spheres[s].fluid_force = dem::V3(load.force_N);
+    record_.spheres[s].fluid_torque = dem::V3(load.torque_Nm);
+    live.external_force = b.fixed ? dem::V3{} : dem::V3(load.force_N);
+    live.external_torque = b.fixed ? dem::V3{} : dem::V3(load.torque_Nm);
+    sphere_drag_ += dem::V3(drag);
   }
-  exchange_ = {gas_gain, solids_gain, boundary_gain};
 }
 
 // Σ ½V β_c (U_c − u_f) over the faces along d that the gas equations do not solve: the inlet
@@ -411,24 +371,14 @@ double CoupledSimulation::boundary_share(int d) const {
 }
 
 void CoupledSimulation::dem_substeps() {
-  if (!config_.overlap_dem_with_gas && !trouble_.empty())
-    return;  // (overlapped it runs beside the gas)
+  if (!lagged_step_ && !trouble_.empty()) return;  // (explicit, it runs beside the gas)
   std::fill(contact_sum_.begin(), contact_sum_.end(), dem::V3{});
-  // the second half kick of a sub-step fused with the first of the next (one pass, same bits)
-  for (int s = 0; s < config_.dem_substeps; ++s) {
-    if (s == 0)
-      dem_->kick_drift();
-    else
-      dem_->kick_kick_drift();
-    dem_->search();
-    dem_->contact_forces();
-    for (std::size_t b = 0; b < contact_sum_.size(); ++b)
-      contact_sum_[b] += dem_->spheres()[b].force;
-  }
+  for (substep_ = 0; substep_ < config_.dem_substeps; ++substep_) substep_graph_->run(steps_ + 1);
   dem_->kick();
 }
 
 void CoupledSimulation::monitor() {
+  exchange_.solids_gain = particle_drag_ + sphere_drag_;
   if (!trouble_.empty()) return;
   ++steps_;
   time_s_ += config_.gas.dt_s;
@@ -489,8 +439,10 @@ void CoupledSimulation::monitor() {
 StepRecord CoupledSimulation::step() {
   if (!trouble_.empty()) return record_;
   gas_->begin_time_step(void_fraction_);  // old time level: this step's starting ε and u
-  graph_->start.try_put(tbb::flow::continue_msg());
-  graph_->g.wait_for_all();
+  // explicit coupling: the first step sequential, its DEM with the forces of a solved gas
+  const bool first = steps_ == 0 && first_graph_;
+  lagged_step_ = config_.overlap_dem_with_gas && !first;
+  (first ? *first_graph_ : *graph_).run(steps_ + 1);
   return record_;
 }
 

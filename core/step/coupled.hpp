@@ -1,26 +1,17 @@
-// The coupled step: DEM particles and free spheres in a transient gas [docs/model.md §2–§7].
+// The coupled bed: DEM particles and free or fixed spheres in a transient gas [docs/model.md
+// §2–§7]. One gas step of Δt_gas = dem_substeps × Δt_DEM runs the plan's stages
+// (core/step/plan.cpp, `fictio check` prints them): the deposit and the moving spheres'
+// subdivision side by side, then ε, U_FPM, β, the gas, the exchange [Eqs. 9, 25, 27, 28;
+// core/fpm/exchange.hpp] with the particles' and the spheres' parts side by side, the DEM
+// sub-steps, the monitor. The exchange is exact: what the gas and the boundaries gain equals
+// what the solids lose, to round-off (ExchangeBalance).
 //
-// One gas step of Δt_gas = dem_substeps × Δt_DEM is a tbb::flow::graph built from the modules
-// the scene activates:
-//
-//   [deposit ε_p, U_p (CIC)] ──┐
-//                              ├─► [ε, U_FPM, β_FPM] ─► [SIMPLE outer iterations] ─► [gas → solids
-//                              forces] ─► [DEM sub-steps] ─► [monitor]
-//   [sphere subdivision]* ─────┘
-//   * only where a sphere exists; it runs beside the deposit.
-//
-// Momentum exchange, exactly conservative: the gas face f receives, from each cell c it borders,
-//   ½ V β_c (U_FPM,c − u_f)                                         [Eq. 9], implicit in u_f
-// so cell c hands the gas β_c Σ_f ½V (U_FPM,c − u_f) over its solved faces f; the halves at its
-// unsolved faces (inlet, walls) go to the boundary. The solids of c get the opposite of the
-// whole, β_c V (U_FPM,c − ũ_c), split per unit solids volume with κ_c = β_c / (1 − ε_c):
-//   particle i:  f_i = Σ_c w_ic V_p r_c κ_c (ũ_c − U_i) − V_p ∇p(x_i)          [Eq. 25]
-//   sphere j:    F_j = Σ_c ε_sj,c ε_fic V κ_c (ũ_c − U_sj,c) − ε_fic ε_sj,c V ∇p_c   [Eq. 28]
-// (w_ic: cloud-in-cell weights, r_c: the share of ε_p kept after clipping, ũ_c: mean gas
-// velocity over the cell's two faces). Σ_i w_ic V_p r_c = ε_p V and Eq. 15 make the sums equal:
-// the momentum the gas and the boundaries gain equals what the solids lose, to round-off.
-// The forces are held over the DEM sub-steps (explicit coupling; the particle relaxation time
-// m_p (1 − ε) / (β V_p) ≈ 0.6 s in the §8.3 bed is far longer than Δt_gas).
+// Sequential coupling: the DEM sub-steps of step n use the forces of step n's gas. Explicit
+// coupling (time.overlap): they run beside step n's gas with the forces of step n − 1, as
+// CFD–DEM codes such as CFDEMcoupling do; the first step is sequential, so that no DEM step
+// uses the forces of the guessed start field. The forces are held over the sub-steps (the
+// particle relaxation time m_p (1 − ε) / (β V_p) ≈ 0.6 s in the §8.3 bed is far longer than
+// Δt_gas).
 #pragma once
 #include <functional>
 #include <memory>
@@ -34,6 +25,9 @@
 #include "core/fractions/sphere_fraction.hpp"
 #include "core/gas/simple.hpp"
 #include "core/grid/grid.hpp"
+#include "core/fpm/exchange.hpp"
+#include "core/step/plan.hpp"
+#include "core/step/step_graph.hpp"
 
 namespace fictio {
 
@@ -64,9 +58,11 @@ struct CoupledConfig {
   double ideal_bed_fraction = 0.0;
   double ideal_bed_height_m = 1e300;
   PhaseConfig phases;
-  // true: the DEM sub-steps of a gas step run beside its SIMPLE iterations, with the gas forces
-  // of the step before (lagged one gas step; the exchange stays exact, one step late)
+  // true: explicit coupling, the DEM sub-steps of a gas step beside its SIMPLE iterations with
+  // the gas forces of the step before (the exchange stays exact, one step late); the first step
+  // is sequential
   bool overlap_dem_with_gas = false;
+  Schedule schedule = Schedule::Graph;
 };
 
 // What one gas step did (the trajectory and history rows).
@@ -96,30 +92,8 @@ struct ExchangeBalance {
   dem::V3 gas_gain, solids_gain, boundary_gain;  // drag parts (pressure-gradient terms excluded)
 };
 
-struct CoupledTimings {  // wall seconds per graph node
-  double deposit = 0.0, subdivision = 0.0, fractions = 0.0, gas = 0.0, forces = 0.0, dem = 0.0,
-         monitor = 0.0;
-};
-
-// The graph's nodes a coupled scene activates, in order (what `fictio check` lists).
-namespace node {
-inline constexpr const char* deposit = "deposit ε_p, U_p (cloud-in-cell)";
-inline constexpr const char* subdivision = "sphere subdivision ε_sj [Eq. 18] (beside the deposit)";
-inline constexpr const char* fractions = "ε [Eq. 8], U_FPM [Eq. 15], β_FPM [Eqs. 10-14]";
-inline constexpr const char* gas = "gas: SIMPLEC outer iterations (transient)";
-inline constexpr const char* forces = "gas -> solids forces [Eqs. 25, 28], fluid torque";
-inline constexpr const char* dem =
-    "DEM sub-steps: contact search, contact forces, integration [Eqs. 23-27]";
-inline constexpr const char* monitor = "monitor: trajectory, trouble, phase";
-}  // namespace node
-
-inline std::vector<std::string> coupled_modules(bool has_spheres) {
-  std::vector<std::string> m{node::deposit};
-  if (has_spheres) m.push_back(node::subdivision);
-  for (const char* n : {node::fractions, node::gas, node::forces, node::dem, node::monitor})
-    m.push_back(n);
-  return m;
-}
+// What a coupled bed activates, for its plan.
+PlanScene plan_scene(const CoupledConfig& config, int fixed_spheres, int moving_spheres);
 
 class CoupledSimulation {
  public:
@@ -161,16 +135,20 @@ class CoupledSimulation {
   const Field& beta() const { return beta_; }
   const SolidVelocityField& solid_velocity() const { return solid_; }
   const ExchangeBalance& exchange() const { return exchange_; }
-  const CoupledTimings& timings() const { return timings_; }
-  std::vector<std::string> modules() const;  // graph nodes, in order
+  const Plan& plan() const { return plan_; }
+  // wall seconds per stage id (a DEM sub-step's stages as "dem.<id>"), in plan order
+  std::vector<std::pair<std::string, double>> timings() const;
+  void set_trace(Trace* trace);  // before the first step: each stage's start and end, per step
 
  private:
-  struct Graph;
+  void build_graphs();
   void deposit();
-  void subdivide();
+  void subdivide(bool moving_only);
   void fractions();
   void gas_step();
-  void forces();
+  void cell_exchange_stage();
+  void particle_forces();
+  void sphere_forces();
   void dem_substeps();
   void monitor();
   double inflow_now() const;
@@ -180,17 +158,19 @@ class CoupledSimulation {
   DragLaw drag_law_;
   std::unique_ptr<GasSolver> gas_;
   std::unique_ptr<dem::DemSolver> dem_;
-  std::unique_ptr<Graph> graph_;
+  Plan plan_;
+  Trace* trace_ = nullptr;
+  std::unique_ptr<StepGraph> graph_, first_graph_, substep_graph_;
+  int substep_ = 0;
   Field particle_fraction_, particle_fraction_raw_, deposit_share_, sphere_fraction_,
       void_fraction_, beta_;
   std::array<Field, 3> particle_velocity_;
-  std::array<Field, 3> kappa_, cell_gas_velocity_,
-      cell_pressure_gradient_;  // forces(): per cell, per direction
+  CellExchange cell_exchange_;
+  dem::V3 particle_drag_, sphere_drag_;  // the solids' gains of this step
   SolidVelocityField solid_;
   std::vector<SphereCells> sphere_cells_;
   DepositWork deposit_work_;
   ExchangeBalance exchange_;
-  CoupledTimings timings_;
   StepRecord record_;
   std::vector<dem::V3> contact_sum_;  // per sphere, over the sub-steps
   // overlap: the solids as the gas step saw them (the DEM moves on meanwhile)
@@ -204,6 +184,7 @@ class CoupledSimulation {
   long steps_ = 0;
   bool settled_ = false;
   bool trouble_in_gas_ = false;
+  bool lagged_step_ = false;  // this step's DEM runs beside its gas (explicit coupling)
 };
 
 }  // namespace fictio

@@ -10,9 +10,9 @@ using S = PlanScene;
 
 std::string solids_label(const PlanScene& s) {
   switch (s.solids) {
-    case S::Solids::Ideal: return "ideal bed: prescribed ε_p (1 − α_s) below the bed top [§8.2]";
+    case S::Solids::Ideal: return "ideal bed, prescribed ε_p (1 − α_s) below the bed top [§8.2]";
     case S::Solids::Frozen:
-      return "frozen packed bed: particles inside a sphere carved out, cloud-in-cell ε_p [§9]";
+      return "frozen packed bed, particles inside a sphere carved out, cloud-in-cell ε_p [§9]";
     default: return "";
   }
 }
@@ -20,12 +20,12 @@ std::string solids_label(const PlanScene& s) {
 // The DEM sub-step, run time.dem_substeps times by the `dem` stage (or once per step alone).
 std::vector<Stage> dem_substep() {
   return {
-      {stage::integration, "integration: half kick and drift (velocity Verlet, gravity) [Eq. 23]",
+      {stage::integration, "half kick and drift (velocity Verlet, gravity) [Eq. 23]",
        {}},
-      {stage::contact_search, "contact search: cell-linked lists, neighbour lists with skin",
+      {stage::contact_search, "cell-linked lists, neighbour lists with skin",
        {stage::integration}},
       {stage::contact_forces,
-       "contact forces: linear spring, dash-pot, Coulomb slider [Eqs. 24, 26]",
+       "linear spring, dash-pot, Coulomb slider [Eqs. 24, 26]",
        {stage::contact_search}},
   };
 }
@@ -34,29 +34,32 @@ void add(std::vector<Stage>& v, Stage s) { v.push_back(std::move(s)); }
 
 std::vector<Stage> coupled_step(const PlanScene& s, bool explicit_dem) {
   std::vector<Stage> v;
-  add(v, {stage::deposit, "deposit: ε_p, U_p by cloud-in-cell [§9]", {}});
+  add(v, {stage::deposit, "ε_p, U_p by cloud-in-cell [§9]", {}});
   std::vector<std::string> before_fractions{stage::deposit};
   if (s.moving_spheres > 0) {
     add(v, {stage::subdivision,
-            "sphere subdivision: ε_sj of the " + std::to_string(s.moving_spheres) +
+            "ε_sj of the " + std::to_string(s.moving_spheres) +
                 " moving sphere(s) [Eq. 18], beside the deposit",
             {}});
     before_fractions.push_back(stage::subdivision);
   }
   add(v, {stage::fractions,
-          std::string("fractions: ε [Eq. 8] with the ε_p cap, U_FPM [Eqs. 15, 17], β_FPM "
+          std::string("ε [Eq. 8] with the ε_p cap, U_FPM [Eqs. 15, 17], β_FPM "
                       "[Eqs. 10-14, §6]") +
               (s.ideal_bed_too ? ", plus the prescribed bed at rest" : ""),
           before_fractions});
-  add(v, {stage::gas, "gas: SIMPLEC outer iterations (transient) [Eqs. 1-7, 9]",
+  add(v, {stage::gas, "SIMPLEC outer iterations (transient) [Eqs. 1-7, 9]",
           {stage::fractions}});
   const std::string dem_label =
       "DEM sub-steps (integration, contact search, contact forces) with the gas forces of the " +
       std::string(explicit_dem ? "step before, beside the gas" : "gas step just solved");
   if (explicit_dem) add(v, {stage::dem, dem_label, {stage::fractions}});
-  add(v, {stage::exchange, "exchange: per cell κ = β/(1 − ε), ũ, ∇p, the boundary share [Eq. 9]",
-          {stage::gas}});
-  add(v, {stage::particle_forces, "particle forces: drag and pressure gradient [Eq. 25]",
+  // explicit: the new forces are written once the DEM has used the old ones
+  std::vector<std::string> before_exchange{stage::gas};
+  if (explicit_dem) before_exchange.push_back(stage::dem);
+  add(v, {stage::exchange, "per cell κ = β/(1 − ε), ũ, ∇p, the boundary share [Eq. 9]",
+          before_exchange});
+  add(v, {stage::particle_forces, "drag and pressure gradient [Eq. 25]",
           {stage::exchange}});
   std::vector<std::string> before_dem{stage::particle_forces};
   if (s.fixed_spheres + s.moving_spheres > 0) {
@@ -65,10 +68,9 @@ std::vector<Stage> coupled_step(const PlanScene& s, bool explicit_dem) {
     before_dem.push_back(stage::sphere_forces);
   }
   if (!explicit_dem) add(v, {stage::dem, dem_label, before_dem});
-  std::vector<std::string> before_monitor = before_dem;
-  if (explicit_dem) before_monitor.push_back(stage::dem);
-  else before_monitor = {stage::dem};
-  add(v, {stage::monitor, "monitor: trajectory, numerical trouble, phase, settle rule",
+  const std::vector<std::string> before_monitor =
+      explicit_dem ? before_dem : std::vector<std::string>{stage::dem};
+  add(v, {stage::monitor, "trajectory, numerical trouble, phase, settle rule",
           before_monitor});
   if (s.output)
     add(v, {stage::output,
@@ -115,7 +117,7 @@ Plan make_plan(const PlanScene& s) {
     p.kind = s.packing ? "pack" : "dem";
     p.step = dem_substep();
     add(p.step, {stage::monitor,
-                 s.packing ? "monitor: kinetic energy, settle rule" : "monitor: kinetic energy",
+                 s.packing ? "kinetic energy, settle rule" : "kinetic energy",
                  {stage::contact_forces}});
     if (s.output)
       add(p.step, {stage::output, "output when due: particles", {stage::monitor}});
@@ -126,40 +128,48 @@ Plan make_plan(const PlanScene& s) {
     p.kind = "coupled";
     if (s.fixed_spheres > 0)
       add(p.setup, {stage::subdivision_once,
-                    "sphere subdivision: ε_sj of the " + std::to_string(s.fixed_spheres) +
+                    "ε_sj of the " + std::to_string(s.fixed_spheres) +
                         " fixed sphere(s), once [Eq. 18]",
                     {}});
     const bool explicit_dem = s.coupling == S::Coupling::Explicit;
     p.step = coupled_step(s, explicit_dem);
     if (explicit_dem) p.first_step = coupled_step(s, false);
+    p.substep = dem_substep();
     return p;
   }
   // a gas run with a prescribed (ideal or frozen) bed and fixed spheres
   p.kind = "gas";
   if (s.fixed_spheres > 0)
     add(p.setup, {stage::subdivision_once,
-                  "sphere subdivision: ε_sj of the " + std::to_string(s.fixed_spheres) +
+                  "ε_sj of the " + std::to_string(s.fixed_spheres) +
                       " fixed sphere(s), one task each [Eq. 18]",
                   {}});
-  if (s.solids != S::Solids::None) add(p.setup, {stage::solids_once, solids_label(s), {}});
-  add(p.setup, {stage::fractions, "fractions: ε [Eq. 8]", {}});
+  std::vector<std::string> before_fractions;
+  if (s.fixed_spheres > 0) before_fractions.push_back(stage::subdivision_once);
+  if (s.solids != S::Solids::None) {
+    // ε_p (1 − α_s), and the carving, need the spheres' fractions
+    add(p.setup, {stage::solids_once, solids_label(s), before_fractions});
+    before_fractions = {stage::solids_once};
+  }
+  add(p.setup, {stage::fractions, "ε [Eq. 8]", before_fractions});
   const bool steady = s.gas == S::Gas::Steady;
   add(p.step, {stage::beta, "drag coefficients β_FPM from the current gas [Eqs. 10-14, §6]", {}});
   add(p.step, {stage::gas,
-               std::string("gas: one SIMPLEC iteration (") +
-                   (steady ? "steady" : "transient, an outer iteration") + ") [Eqs. 1-7, 9]",
+               std::string(steady ? "one SIMPLEC iteration (steady)"
+                                  : "SIMPLEC outer iterations of one time step (transient)") +
+                   " [Eqs. 1-7, 9]",
                {stage::beta}});
   std::vector<std::string> before_monitor{stage::gas};
   if (s.fixed_spheres > 0) {
-    add(p.step, {stage::exchange, "exchange: per cell κ = β/(1 − ε), ũ, ∇p [Eq. 9]",
+    add(p.step, {stage::exchange, "per cell κ = β/(1 − ε), ũ, ∇p [Eq. 9]",
                  {stage::gas}});
     add(p.step, {stage::sphere_forces, "sphere forces and torques [Eqs. 27, 28]",
                  {stage::exchange}});
     before_monitor = {stage::sphere_forces};
   }
   add(p.step, {stage::monitor,
-               steady ? "monitor: residual, force change (steady convergence)"
-                      : "monitor: residual, outer-iteration rule",
+               steady ? "residual, force change (steady convergence)"
+                      : "residual, force or inlet pressure",
                before_monitor});
   if (s.output)
     add(p.step, {stage::output,
@@ -195,9 +205,9 @@ std::string Plan::text() const {
   }
   o << "  each step:\n";
   write_stages(o, step, "    ");
-  if (kind == "coupled") {
+  if (!substep.empty()) {
     o << "  each DEM sub-step (within dem):\n";
-    write_stages(o, dem_substep(), "    ");
+    write_stages(o, substep, "    ");
   }
   return o.str();
 }
@@ -209,7 +219,7 @@ std::string Plan::dot() const {
   if (!setup.empty()) write_cluster(o, "setup", "once, at set-up", setup);
   if (!first_step.empty()) write_cluster(o, "first", "the first step (sequential)", first_step);
   write_cluster(o, "step", "each step", step);
-  if (kind == "coupled") write_cluster(o, "substep", "each DEM sub-step", dem_substep());
+  if (!substep.empty()) write_cluster(o, "substep", "each DEM sub-step", substep);
   o << "}\n";
   return o.str();
 }

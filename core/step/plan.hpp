@@ -41,6 +41,8 @@ struct Plan {
   // Explicit coupling only: the stages of the first step, which runs sequentially (its DEM needs
   // forces of a solved gas field, not of the guessed start field)
   std::vector<Stage> first_step;
+  // The DEM sub-step that the `dem` stage runs time.dem_substeps times (coupled plans)
+  std::vector<Stage> substep;
 
   bool has(std::string_view id) const;  // a stage of `step` or `setup`
   std::string text() const;             // what `fictio check` prints

@@ -1,6 +1,5 @@
 #include "core/step/simulation.hpp"
 
-#include <tbb/flow_graph.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -9,11 +8,11 @@
 #include <cstdint>
 #include <sstream>
 
+#include "core/fpm/exchange.hpp"
 #include "core/fractions/particle_deposit.hpp"
+#include "core/step/gas_stage.hpp"
 
 namespace fictio {
-
-namespace flow = tbb::flow;
 
 DerivedParameters derive(const SimulationConfig& c) {
   DerivedParameters d;
@@ -53,40 +52,6 @@ void ideal_bed_fraction(const Grid& g, const BedConfig& bed, const Field& sphere
   }
 }
 
-struct Simulation::Graph {
-  flow::graph graph;
-  flow::broadcast_node<flow::continue_msg> start{graph};
-  std::vector<std::unique_ptr<flow::continue_node<flow::continue_msg>>> nodes;
-  std::vector<std::string> names;
-  std::vector<double> seconds;  // per node; each node writes only its own slot
-
-  flow::continue_node<flow::continue_msg>& add(std::string name, std::function<void()> body) {
-    const std::size_t slot = names.size();
-    names.push_back(std::move(name));
-    seconds.push_back(0.0);
-    nodes.push_back(std::make_unique<flow::continue_node<flow::continue_msg>>(
-        graph, [this, slot, body = std::move(body)](const flow::continue_msg&) {
-          const auto t = std::chrono::steady_clock::now();
-          body();
-          seconds[slot] +=
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-        }));
-    return *nodes.back();
-  }
-  flow::continue_node<flow::continue_msg>* output = nullptr;
-
-  void step() {
-    start.try_put(flow::continue_msg());
-    graph.wait_for_all();
-  }
-  // runs the output node on its own (transient snapshots after the last outer iteration)
-  void fire_output() {
-    if (!output) return;
-    output->try_put(flow::continue_msg());
-    graph.wait_for_all();
-  }
-};
-
 Simulation::Simulation(SimulationConfig config)
     : config_(std::move(config)), drag_law_(make_drag_law(config_.drag_law)) {
   const Grid& g = config_.grid;
@@ -103,53 +68,56 @@ Simulation::Simulation(SimulationConfig config)
   void_fraction_.assign(nc, 1.0);
   beta_.assign(nc, 0.0);
   gas_ = std::make_unique<GasSolver>(g, config_.gas);
+  plan_ = make_plan(plan_scene(config_));
   setup_fractions();
 }
 
 Simulation::~Simulation() = default;
 
-std::vector<std::string> active_modules(const SimulationConfig& config_) {
-  std::vector<std::string> m;
-  if (config_.bed.kind == BedKind::Particles) {  // DEM alone: the gas is not coupled yet
-    m.push_back("DEM contact search (cell-linked lists, neighbour lists with skin)");
-    m.push_back("DEM contact forces (linear spring, dash-pot, Coulomb slider)");
-    m.push_back("DEM integration (velocity Verlet, gravity)");
-    if (config_.output.fields) m.push_back("output (particles as VTK PolyData)");
-    return m;
-  }
-  if (!config_.spheres.empty())
-    m.push_back("sphere subdivision (" + std::to_string(config_.spheres.size()) + " fixed)");
-  if (config_.bed.kind == BedKind::Ideal) m.push_back("ideal bed (prescribed particle fraction)");
-  if (config_.bed.kind == BedKind::Frozen)
-    m.push_back("frozen packed bed (" + config_.bed.file + ", cloud-in-cell deposit)");
-  m.push_back("drag coefficients (" + config_.drag_law + ")");
-  m.push_back(std::string("gas SIMPLEC (") + (config_.gas.transient ? "transient" : "steady") +
-              ")");
-  if (!config_.spheres.empty()) m.push_back("sphere fluid force and torque [Eq. 28]");
-  if (config_.output.fields)
-    m.push_back(config_.output.isosurface_level > 0.0
-                    ? "output (VTK fields, void-fraction isosurface)"
-                    : "output (VTK fields)");
-  return m;
+PlanScene plan_scene(const SimulationConfig& c) {
+  PlanScene s;
+  s.solids = c.bed.kind == BedKind::Ideal    ? PlanScene::Solids::Ideal
+             : c.bed.kind == BedKind::Frozen ? PlanScene::Solids::Frozen
+                                             : PlanScene::Solids::None;
+  s.gas = c.gas.transient ? PlanScene::Gas::Transient : PlanScene::Gas::Steady;
+  if (c.bed.kind == BedKind::Particles) s.solids = PlanScene::Solids::Dem, s.gas = PlanScene::Gas::None;
+  s.fixed_spheres = int(c.spheres.size());
+  s.output = c.output.fields;
+  s.isosurface = c.output.isosurface_level > 0.0;
+  return s;
 }
 
+// The plan's set-up stages, once: ε_sj of the fixed spheres (one task each), the bed, ε.
 void Simulation::setup_fractions() {
   const Grid& g = config_.grid;
-  sphere_cells_.resize(config_.spheres.size());
-  // one task per sphere, then the sum α_s = Σ ε_sj [Eq. 18]
-  tbb::parallel_for(std::size_t(0), config_.spheres.size(), [&](std::size_t s) {
-    const SphereConfig& sc = config_.spheres[s];
-    sphere_cells_[s] = fictio::sphere_cells(g, SphereShape{sc.position_m, 0.5 * sc.diameter_m},
-                                            config_.fpm.subdivisions);
-  });
-  std::fill(sphere_fraction_.begin(), sphere_fraction_.end(), 0.0);
-  for (const auto& sc : sphere_cells_) add_sphere_fraction(sc, sphere_fraction_);
-  for (double& a : sphere_fraction_) a = std::min(a, 1.0);  // overlapping spheres
-  if (config_.bed.kind == BedKind::Ideal)
-    ideal_bed_fraction(g, config_.bed, sphere_fraction_, particle_fraction_);
-  if (config_.bed.kind == BedKind::Frozen) frozen_bed_fraction();
-  update_void_fraction(particle_fraction_, sphere_fraction_, fpm_.fictitious_fraction,
-                       void_fraction_);
+  std::vector<StepGraph::Body> bodies;
+  if (plan_.has(stage::subdivision_once))
+    bodies.push_back({stage::subdivision_once, [&] {
+                        sphere_cells_.resize(config_.spheres.size());
+                        tbb::parallel_for(std::size_t(0), config_.spheres.size(), [&](std::size_t s) {
+                          const SphereConfig& sc = config_.spheres[s];
+                          sphere_cells_[s] = fictio::sphere_cells(
+                              g, SphereShape{sc.position_m, 0.5 * sc.diameter_m},
+                              config_.fpm.subdivisions);
+                        });
+                        // α_s = Σ ε_sj [Eq. 18], at most 1 where spheres overlap
+                        std::fill(sphere_fraction_.begin(), sphere_fraction_.end(), 0.0);
+                        for (const auto& sc : sphere_cells_) add_sphere_fraction(sc, sphere_fraction_);
+                        for (double& a : sphere_fraction_) a = std::min(a, 1.0);
+                      }});
+  if (plan_.has(stage::solids_once))
+    bodies.push_back({stage::solids_once, [&] {
+                        if (config_.bed.kind == BedKind::Ideal)
+                          ideal_bed_fraction(g, config_.bed, sphere_fraction_, particle_fraction_);
+                        if (config_.bed.kind == BedKind::Frozen) frozen_bed_fraction();
+                      }});
+  bodies.push_back({stage::fractions, [&] {
+                      update_void_fraction(particle_fraction_, sphere_fraction_,
+                                           fpm_.fictitious_fraction, void_fraction_);
+                    }});
+  StepGraph setup(plan_.setup, std::move(bodies), config_.run.schedule, nullptr);
+  setup.run(0);
+  setup_seconds_ = setup.seconds();
 }
 
 // Frozen bed: particles whose centre lies inside a sphere (grown by the particle radius) are
@@ -255,8 +223,7 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
   const double setup_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  // ---- the step graph, from the active modules ----
-  Graph graph;
+  // ---- the plan's step stages ----
   GasIteration last_iteration;
   std::vector<std::vector<FluidLoad>> force_history(config_.spheres.size());
   int step = 0;
@@ -264,46 +231,55 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
   bool output_due = false;
   int last_written_step = -1;
   std::string output_label;
+  double monitor = 0.0;
+  CellExchange exchange;
 
-  auto& drag = graph.add("drag coefficients", [&] {
-    update_beta(*gas_, drag_law_, fpm_, eps_p, sphere_fraction_, nullptr, beta_);
-  });
-  auto& gas = graph.add("gas SIMPLEC",
-                        [&] { last_iteration = gas_->iterate(void_fraction_, beta_, nullptr); });
-  flow::make_edge(graph.start, drag);
-  flow::make_edge(drag, gas);
-  flow::continue_node<flow::continue_msg>* tail = &gas;
-  if (!config_.spheres.empty()) {
-    auto& forces = graph.add("sphere forces", [&] {
-      tbb::parallel_for(std::size_t(0), config_.spheres.size(), [&](std::size_t s) {
-        SphereMotion motion;
-        motion.centre_m = config_.spheres[s].position_m;
-        force_history[s].push_back(
-            sphere_fluid_load(*gas_, sphere_cells_[s], motion, fpm_, void_fraction_, beta_));
-      });
-    });
-    flow::make_edge(*tail, forces);
-    tail = &forces;
-  }
-  std::size_t output_slot = SIZE_MAX;
-  if (on_output && config_.output.fields) {
-    output_slot = graph.names.size();
-    auto& output = graph.add("output", [&] {
-      if (!output_due) return;
-      on_output(*this, step, time_s, output_label);
-      last_written_step = step;
-    });
-    flow::make_edge(*tail, output);
-    graph.output = &output;
-  }
-
-  auto monitor_value = [&]() {
-    if (!config_.spheres.empty()) return force_history[0].back().force_N[2];
-    double s = 0.0;
-    for (int j = 0; j < g.n[1]; ++j)
-      for (int i = 0; i < g.n[0]; ++i) s += gas_->state().pressure_Pa[g.cell(i, j, 0)];
-    return s / (double(g.n[0]) * g.n[1]);
-  };
+  std::vector<StepGraph::Body> bodies;
+  bodies.push_back({stage::beta, [&] {
+                      update_beta(*gas_, drag_law_, fpm_, eps_p, sphere_fraction_, nullptr, beta_);
+                    }});
+  bodies.push_back({stage::gas, [&] {
+                      if (!transient) {
+                        last_iteration = gas_->iterate(void_fraction_, beta_, nullptr);
+                        return;
+                      }
+                      gas_->begin_time_step(void_fraction_);
+                      last_iteration =
+                          advance_gas(*gas_, drag_law_, fpm_, eps_p, sphere_fraction_, nullptr,
+                                      void_fraction_, beta_, rc.outer_iterations, rc.tolerance)
+                              .last;
+                    }});
+  if (plan_.has(stage::exchange))
+    bodies.push_back(
+        {stage::exchange, [&] { cell_exchange(*gas_, void_fraction_, beta_, exchange); }});
+  if (plan_.has(stage::sphere_forces))
+    bodies.push_back({stage::sphere_forces, [&] {
+                        tbb::parallel_for(std::size_t(0), config_.spheres.size(), [&](std::size_t s) {
+                          SphereMotion motion;  // fixed
+                          motion.centre_m = config_.spheres[s].position_m;
+                          force_history[s].push_back(sphere_load(g, exchange, sphere_cells_[s],
+                                                                 motion, fpm_.fictitious_fraction));
+                        });
+                      }});
+  bodies.push_back({stage::monitor, [&] {
+                      if (!config_.spheres.empty()) {
+                        monitor = force_history[0].back().force_N[2];
+                        return;
+                      }
+                      double s = 0.0;  // the inlet layer's mean pressure
+                      for (int j = 0; j < g.n[1]; ++j)
+                        for (int i = 0; i < g.n[0]; ++i)
+                          s += gas_->state().pressure_Pa[g.cell(i, j, 0)];
+                      monitor = s / (double(g.n[0]) * g.n[1]);
+                    }});
+  const bool writes = on_output && config_.output.fields;
+  if (plan_.has(stage::output))
+    bodies.push_back({stage::output, [&] {
+                        if (!output_due || !writes) return;
+                        on_output(*this, step, time_s, output_label);
+                        last_written_step = step;
+                      }});
+  StepGraph graph(plan_.step, std::move(bodies), rc.schedule, trace_);
 
   // runaway: 10³ × the largest plug-flow interstitial velocity
   const double velocity_limit = 1e3 * config_.gas.superficial_velocity_m_s /
@@ -312,28 +288,15 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
       transient ? int(std::ceil(rc.end_time_s / config_.gas.dt_s - 1e-9)) : rc.max_iterations;
   double next_output_time = config_.output.interval_s;
   for (step = 1; step <= max_steps; ++step) {
-    output_due = false;
     if (transient) {
-      gas_->begin_time_step(void_fraction_);
       time_s = step * config_.gas.dt_s;
-      // outer SIMPLE iterations until continuity holds; forces keep the last one's value
-      for (int outer = 0; outer < rc.outer_iterations; ++outer) {
-        if (outer > 0)
-          for (auto& f : force_history) f.pop_back();
-        graph.step();
-        if (last_iteration.mass_residual < rc.tolerance) break;
-      }
-      if (config_.output.interval_s > 0.0 && time_s + 1e-12 >= next_output_time) {
-        output_due = true;
-        output_label = "step_" + std::to_string(step);
-        graph.fire_output();
-        next_output_time += config_.output.interval_s;
-      }
+      output_due = config_.output.interval_s > 0.0 && time_s + 1e-12 >= next_output_time;
+      if (output_due) next_output_time += config_.output.interval_s;
     } else {
       output_due = config_.output.every > 0 && step % config_.output.every == 0;
-      output_label = "step_" + std::to_string(step);
-      graph.step();
     }
+    output_label = "step_" + std::to_string(step);
+    graph.run(step);
     result.steps = step;
     result.simulated_time_s = time_s;
     result.continuity_residual = last_iteration.mass_residual;
@@ -341,10 +304,11 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
     result.trouble = numerical_trouble(g, gas_->state(), velocity_limit, step);
     if (!result.trouble.empty()) {
       gas_->restore_time_step();  // transient: the step's start; steady: the previous iterate
-      if (on_output && config_.output.fields) on_output(*this, step - 1, time_s, "last_good");
+      update_beta(*gas_, drag_law_, fpm_, eps_p, sphere_fraction_, nullptr, beta_);
+      if (writes) on_output(*this, step - 1, time_s, "last_good");
       break;
     }
-    result.monitor_history.push_back(monitor_value());
+    result.monitor_history.push_back(monitor);
     if (on_progress)
       on_progress(Progress{step, time_s, last_iteration.mass_residual,
                            result.monitor_history.back(), max_steps, rc.end_time_s});
@@ -409,16 +373,17 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
       result.bed_dpdz_Pa_m = (plane_mean(k1) - plane_mean(k2)) / ((k2 - k1) * g.cell_size_m);
   }
 
-  if (result.trouble.empty() && on_output && config_.output.fields &&
-      last_written_step != result.steps) {
+  std::vector<std::pair<std::string, double>> seconds = graph.seconds();
+  if (result.trouble.empty() && writes && last_written_step != result.steps) {
     const auto t = std::chrono::steady_clock::now();
     on_output(*this, result.steps, time_s, "final");
-    graph.seconds[output_slot] +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    add_seconds(seconds,
+                {{stage::output,
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count()}});
   }
   result.timings_s.emplace_back("setup", setup_s);
-  for (std::size_t m = 0; m < graph.names.size(); ++m)
-    result.timings_s.emplace_back(graph.names[m], graph.seconds[m]);
+  for (const auto& [id, sec] : setup_seconds_) result.timings_s.emplace_back("setup." + id, sec);
+  for (const auto& t : seconds) result.timings_s.push_back(t);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
 }

@@ -1,12 +1,7 @@
-// The step: a tbb::flow::graph built from the modules a scene activates.
-//
-//   [sphere subdivision]* ──► [drag coefficients β_FPM] ──► [SIMPLE iteration] ──► [forces,
-//   monitor]
-//                                                                                     │
-//                                                                          [output]* ◄┘
-//   * only where active: subdivision when a sphere moves (fixed spheres are subdivided once
-//     at set-up, one task per sphere); output when a snapshot is due and a writer is attached.
-// Simulation only wires components; physics lives in core/{fractions,drag,fpm,gas}.
+// Gas runs with a prescribed bed: an ideal [§8.2] or frozen packed bed and fixed spheres,
+// steady or transient. The stages and their edges are the plan's (core/step/plan.hpp), run as a
+// tbb::flow::graph or one after another (core/step/step_graph.hpp); the equations live in
+// core/{fractions,drag,fpm,gas} and core/step/gas_stage.hpp, shared with the coupled bed.
 #pragma once
 #include <functional>
 #include <memory>
@@ -19,6 +14,8 @@
 #include "core/fractions/sphere_fraction.hpp"
 #include "core/gas/simple.hpp"
 #include "core/grid/grid.hpp"
+#include "core/step/plan.hpp"
+#include "core/step/step_graph.hpp"
 
 namespace fictio {
 
@@ -59,6 +56,7 @@ struct RunConfig {
   int outer_iterations = 20;      // transient: SIMPLE iterations per time step (cap)
   double average_window_s = 0.0;  // transient: force-averaging window (0: last tenth of steps)
   bool start_at_rest = false;     // gas at rest and p = 0 at the start, not the 1-D estimate
+  Schedule schedule = Schedule::Graph;  // the plan's stages as a graph, or one after another
 };
 
 struct OutputConfig {
@@ -90,8 +88,8 @@ struct DerivedParameters {
   double sphere_cells_across = 0.0;  // d_s / Δx
 };
 DerivedParameters derive(const SimulationConfig& config);
-// The modules a config activates, in graph order (what `fictio check` lists).
-std::vector<std::string> active_modules(const SimulationConfig& config);
+// What a config activates, for its plan.
+PlanScene plan_scene(const SimulationConfig& config);
 
 struct SphereResult {
   Vec3 fluid_force_N{0, 0, 0};    // time-averaged [Eq. 28]
@@ -143,9 +141,10 @@ class Simulation {
   const Field& particle_fraction() const { return particle_fraction_; }  // empty: no bed
   const Field& beta() const { return beta_; }
   const std::vector<SphereCells>& sphere_cells() const { return sphere_cells_; }
+  const Plan& plan() const { return plan_; }
+  void set_trace(Trace* trace) { trace_ = trace; }  // each stage's start and end, per step
 
  private:
-  struct Graph;
   void setup_fractions();
   void frozen_bed_fraction();
 
@@ -155,6 +154,9 @@ class Simulation {
   std::unique_ptr<GasSolver> gas_;
   Field particle_fraction_, sphere_fraction_, void_fraction_, beta_;
   std::vector<SphereCells> sphere_cells_;
+  Plan plan_;
+  std::vector<std::pair<std::string, double>> setup_seconds_;
+  Trace* trace_ = nullptr;
   std::size_t frozen_removed_ = 0;
   double frozen_clipped_ = 0.0;
 };
