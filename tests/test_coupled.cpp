@@ -11,29 +11,17 @@
 #include "core/fractions/sphere_fraction.hpp"
 #include "core/step/coupled.hpp"
 #include "core/step/simulation.hpp"
+#include "tests/coupled_beds.hpp"
 #include "tests/relative.hpp"
 
 using namespace fictio;
 using fictio::test::relative;
+using fictio::test::base_config;
+using fictio::test::small_bed;
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-CoupledConfig base_config(std::array<int, 3> n, double h, double u0) {
-  CoupledConfig c;
-  c.grid.n = n;
-  c.grid.cell_size_m = h;
-  c.gas.superficial_velocity_m_s = u0;
-  c.gas.velocity_relaxation = 0.9;
-  c.dem.domain.box = dem::V3(c.grid.box_m());
-  c.dem.domain.walls = dem::parse_walls("x0 x1 y0 y1 z0");
-  for (auto& w : c.dem.walls)
-    w.particle_law = w.sphere_law = dem::ContactLaw::from(800, 200, 0.9, 0.5);
-  c.phases.fluidize_s = 1e9;  // no phases: the tests step by hand
-  c.phases.settle_s = 0.0;
-  return c;
-}
 
 // Terminal velocity of a sphere by Schiller–Naumann [Eq. 12]: m g = ½ ρ u² C_D π d²/4 (no
 // buoyancy: the gas momentum equation of docs/model.md §2 carries no gravity, so ∇p has no
@@ -128,42 +116,6 @@ TEST_CASE(
   CHECK(std::abs(v.x) < 1e-6);
 }
 
-namespace {
-// A small fluidized bed: particles on a jittered lattice moving at random, and a free sphere.
-CoupledSimulation small_bed(double beta_factor, std::size_t& count, bool overlap = false,
-                            double rs = 0.008, std::array<int, 3> cells = {6, 6, 14},
-                            bool fixed_sphere = false) {
-  const double h = 5.56e-3, dp = 2.3e-3;
-  CoupledConfig c = base_config(cells, h, 1.4);
-  c.fpm.particle_diameter_m = dp;
-  c.fpm.fictitious_diameter_m = dp / 2;
-  c.fpm.beta_inside = beta_inside_from_factor(beta_factor, dp, 1.4, c.gas.gas);
-  c.dem.dt_s = 7e-5;
-  c.dem.skin_m = 0.5 * dp;
-  c.dem_substeps = 4;
-  c.overlap_dem_with_gas = overlap;
-  // particles on a jittered lattice in the lower half, moving at random, and a free sphere
-  dem::ParticleStore p;
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> jitter(-0.1 * dp, 0.1 * dp), speed(-0.2, 0.2);
-  const dem::V3 box = c.dem.domain.box;
-  const dem::V3 centre{box.x / 2, box.y / 2, 0.045};
-  for (double z = 0.6 * dp; z < 0.035; z += 1.05 * dp)
-    for (double y = 0.6 * dp; y < box.y - 0.6 * dp; y += 1.05 * dp)
-      for (double x = 0.6 * dp; x < box.x - 0.6 * dp; x += 1.05 * dp) {
-        const dem::V3 at{x + jitter(rng), y + jitter(rng), z + jitter(rng)};
-        if (dem::norm(at - centre) < rs + dp) continue;
-        p.add(at, dp / 2, 2500.0, {speed(rng), speed(rng), speed(rng)});
-      }
-  count = p.size();
-  std::vector<dem::SphereBody> spheres{dem::SphereBody::make(centre, rs, 1530.0, fixed_sphere)};
-  if (!fixed_sphere) {
-    spheres[0].velocity = {0.05, -0.02, -0.1};
-    spheres[0].omega = {0.0, 3.0, 1.0};
-  }
-  return CoupledSimulation(c, std::move(p), spheres);
-}
-}  // namespace
 
 TEST_CASE(
     "physics: coupled bed, the momentum exchanged sums to zero and the solids mass is constant") {

@@ -1,0 +1,245 @@
+// The step engine (core/step): the plan of every scene in cases/, the graph built from a plan,
+// bitwise identical results across schedules and thread counts, explicit coupling.
+#include <doctest/doctest.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/step/coupled.hpp"
+#include "core/step/plan.hpp"
+#include "core/step/simulation.hpp"
+#include "core/step/step_graph.hpp"
+#include "io/coupled_scene.hpp"
+#include "io/scene.hpp"
+#include "tests/coupled_beds.hpp"
+
+using namespace fictio;
+using fictio::test::small_bed;
+
+namespace {
+
+using Ids = std::vector<std::string>;
+
+Ids ids(const std::vector<Stage>& v) {
+  Ids out;
+  for (const Stage& s : v) out.push_back(s.id);
+  return out;
+}
+
+// The plan a scene file builds, as `fictio check` and `fictio run` build it.
+Plan plan_of(const std::string& file, const std::vector<std::string>& sets = {}) {
+  const io::Scene scene = io::load_scene(std::string(FICTIO_SOURCE_DIR) + "/cases/" + file, sets);
+  if (io::is_coupled_scene(scene)) {
+    const io::CoupledScene cs = io::coupled_scene(scene);
+    int fixed = 0;
+    for (const auto& b : cs.dem.spheres) fixed += b.fixed ? 1 : 0;
+    return make_plan(plan_scene(cs.config, fixed, int(cs.dem.spheres.size()) - fixed));
+  }
+  return make_plan(plan_scene(scene.config));
+}
+
+const Ids kCoupledSphere{"deposit",         "subdivision",   "fractions", "gas",     "exchange",
+                         "particle_forces", "sphere_forces", "dem",       "monitor"};
+const Ids kSubstep{"integration", "contact_search", "contact_forces"};
+
+}  // namespace
+
+TEST_CASE("unit: every scene in cases/ builds exactly the plan expected of it") {
+  struct Expected {
+    std::string kind;
+    Ids setup, step;
+  };
+  const std::map<std::string, Expected> expected{
+      {"fixed_sphere_ideal.toml",
+       {"gas",
+        {"subdivision", "solids", "fractions"},
+        {"beta", "gas", "exchange", "sphere_forces", "monitor", "output"}}},
+      {"bubbling_bed_sphere.toml", {"coupled", {}, kCoupledSphere}},
+      {"bubbling_bed_sphere_quick.toml", {"coupled", {}, kCoupledSphere}},
+      {"min_fluidization.toml",
+       {"coupled", {}, {"deposit", "fractions", "gas", "exchange", "particle_forces", "dem",
+                        "monitor"}}},
+      {"dem_small_bed.toml",
+       {"dem", {}, {"integration", "contact_search", "contact_forces", "monitor", "output"}}},
+  };
+  // every case has an expectation: a new scene needs its plan stated here
+  for (const auto& f : std::filesystem::directory_iterator(std::string(FICTIO_SOURCE_DIR) + "/cases"))
+    if (f.path().extension() == ".toml") CHECK_MESSAGE(expected.count(f.path().filename().string()),
+                                                       f.path().filename().string());
+  for (const auto& [file, e] : expected) {
+    CAPTURE(file);
+    const Plan p = plan_of(file);
+    CHECK(p.kind == e.kind);
+    CHECK(ids(p.setup) == e.setup);
+    CHECK(ids(p.step) == e.step);
+    CHECK(p.first_step.empty());
+    CHECK(ids(p.substep) == (e.kind == "coupled" ? kSubstep : Ids{}));
+    CHECK(p.dot().find("digraph plan") == 0);
+  }
+  SUBCASE("explicit coupling: a sequential first step, then the DEM beside the gas") {
+    const Plan p = plan_of("bubbling_bed_sphere_quick.toml", {"time.overlap=true"});
+    CHECK(ids(p.first_step) == kCoupledSphere);
+    CHECK(ids(p.step) == Ids{"deposit", "subdivision", "fractions", "gas", "dem", "exchange",
+                             "particle_forces", "sphere_forces", "monitor"});
+    const auto& dem = p.step[4];
+    CHECK(dem.after == Ids{"fractions"});  // beside the gas
+    CHECK(p.step[5].after == Ids{"gas", "dem"});  // new forces once the DEM used the old ones
+  }
+  SUBCASE("a fixed sphere in the coupled bed is subdivided once, at set-up") {
+    const Plan p = plan_of("bubbling_bed_sphere_quick.toml", {"sphere.fixed=true"});
+    CHECK(ids(p.setup) == Ids{"subdivision"});
+    const Ids step = p.step_ids();
+    CHECK(std::count(step.begin(), step.end(), std::string("subdivision")) == 0);
+  }
+}
+
+TEST_CASE("unit: a plan's graph runs each stage once per step, after every stage it waits for") {
+  const std::vector<Stage> stages{
+      {"a", "", {}}, {"b", "", {"a"}}, {"c", "", {"a"}}, {"d", "", {"b", "c"}}};
+  for (const Schedule schedule : {Schedule::Serial, Schedule::Graph}) {
+    CAPTURE(int(schedule));
+    std::atomic<int> clock{0};
+    std::map<std::string, std::vector<int>> at;  // each stage's tick, per run
+    std::mutex m;
+    auto body = [&](std::string id) {
+      return StepGraph::Body{id, [&, id] {
+                               const int t = clock++;
+                               std::lock_guard lock(m);
+                               at[id].push_back(t);
+                             }};
+    };
+    Trace trace;
+    // bodies listed in another order than the plan's: the plan decides
+    StepGraph g(stages, {body("d"), body("c"), body("b"), body("a")}, schedule, &trace);
+    for (long step = 1; step <= 20; ++step) g.run(step);
+    for (const char* id : {"a", "b", "c", "d"}) REQUIRE(at[id].size() == 20);
+    for (int r = 0; r < 20; ++r) {
+      CHECK(at["a"][r] < at["b"][r]);
+      CHECK(at["a"][r] < at["c"][r]);
+      CHECK(at["b"][r] < at["d"][r]);
+      CHECK(at["c"][r] < at["d"][r]);
+      if (r > 0) CHECK(at["d"][r - 1] < at["a"][r]);  // one step ends before the next begins
+    }
+    CHECK(trace.size() == 80);
+    CHECK(trace.json().find("\"name\": \"d\"") != std::string::npos);
+    CHECK(g.seconds().size() == 4);
+    CHECK(g.seconds()[0].first == "a");
+  }
+  auto nothing = [] {};
+  CHECK_THROWS_AS(StepGraph(stages, {{"a", nothing}, {"b", nothing}, {"c", nothing}},
+                            Schedule::Graph),
+                  std::logic_error);  // d has no body
+  CHECK_THROWS_AS(StepGraph({{"a", "", {}}}, {{"a", nothing}, {"x", nothing}}, Schedule::Graph),
+                  std::logic_error);  // x has no stage
+  CHECK_THROWS_AS(StepGraph({{"a", "", {"b"}}, {"b", "", {}}}, {{"a", nothing}, {"b", nothing}},
+                            Schedule::Graph),
+                  std::logic_error);  // a waits for a stage listed after it
+}
+
+namespace {
+
+// The state of a coupled bed after some steps, as bytes: particles, sphere, gas, the records.
+std::vector<double> coupled_bytes(bool overlap, Schedule schedule, int threads, int steps) {
+  std::vector<double> out;
+  tbb::task_arena arena(threads);
+  arena.execute([&] {
+    std::size_t n = 0;
+    CoupledSimulation sim = small_bed(1000.0, n, overlap, 0.008, {6, 6, 14}, false, schedule);
+    for (int s = 0; s < steps; ++s) {
+      const StepRecord r = sim.step();
+      REQUIRE(sim.trouble().empty());
+      out.push_back(r.kinetic_energy_J);
+      out.push_back(r.inlet_pressure_Pa);
+      out.push_back(r.continuity_residual);
+      for (int d = 0; d < 3; ++d)
+        out.push_back(r.spheres[0].fluid_force[d]), out.push_back(sim.exchange().solids_gain[d]);
+    }
+    const auto& p = sim.dem().particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (int d = 0; d < 3; ++d)
+        out.push_back(p.position[i][d]), out.push_back(p.velocity[i][d]),
+            out.push_back(p.omega[i][d]);
+    const auto& b = sim.dem().spheres()[0];
+    for (int d = 0; d < 3; ++d) out.push_back(b.position[d]), out.push_back(b.omega[d]);
+    for (double x : sim.gas().state().pressure_Pa) out.push_back(x);
+    for (int d = 0; d < 3; ++d)
+      for (double x : sim.gas().state().velocity[d]) out.push_back(x);
+  });
+  return out;
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("regression: serial and graph schedules, 1 and 2 threads give the same bits") {
+  for (const bool overlap : {false, true}) {
+    CAPTURE(overlap);
+    const auto reference = coupled_bytes(overlap, Schedule::Serial, 1, 30);
+    REQUIRE(reference.size() > 1000);
+    CHECK(same_bits(reference, coupled_bytes(overlap, Schedule::Graph, 1, 30)));
+    CHECK(same_bits(reference, coupled_bytes(overlap, Schedule::Serial, 2, 30)));
+    CHECK(same_bits(reference, coupled_bytes(overlap, Schedule::Graph, 2, 30)));
+  }
+  SUBCASE("a gas run with a fixed sphere") {
+    auto run = [](Schedule schedule, int threads) {
+      io::Scene scene =
+          io::load_scene(std::string(FICTIO_SOURCE_DIR) + "/cases/fixed_sphere_ideal.toml",
+                         {"grid.cell_size=0.01", "run.max_iterations=40", "output.fields=false"});
+      scene.config.run.schedule = schedule;
+      RunResult r;
+      tbb::task_arena arena(threads);
+      arena.execute([&] { r = Simulation(scene.config).run(); });
+      std::vector<double> out = r.monitor_history;
+      for (int d = 0; d < 3; ++d) out.push_back(r.spheres[0].fluid_force_N[d]);
+      return out;
+    };
+    const auto reference = run(Schedule::Serial, 1);
+    REQUIRE(reference.size() > 10);
+    CHECK(same_bits(reference, run(Schedule::Graph, 1)));
+    CHECK(same_bits(reference, run(Schedule::Graph, 2)));
+  }
+}
+
+TEST_CASE("stability: explicit coupling starts sequentially and follows the sequential scheme") {
+  std::size_t n = 0;
+  CoupledSimulation sequential = small_bed(1000.0, n, false);
+  CoupledSimulation lagged = small_bed(1000.0, n, true);
+  // the first step is the sequential one: its DEM used the forces of a solved gas field
+  const StepRecord s1 = sequential.step(), l1 = lagged.step();
+  for (int d = 0; d < 3; ++d) {
+    CHECK(s1.spheres[0].velocity[d] == l1.spheres[0].velocity[d]);
+    CHECK(s1.spheres[0].position[d] == l1.spheres[0].position[d]);
+  }
+  // over 0.1 s the trajectories agree within 1 mm
+  double worst = 0.0;
+  while (sequential.time_s() < 0.1 - 1e-9) {
+    const StepRecord s = sequential.step(), l = lagged.step();
+    REQUIRE(sequential.trouble().empty());
+    REQUIRE(lagged.trouble().empty());
+    worst = std::max(worst, dem::norm(s.spheres[0].position - l.spheres[0].position));
+  }
+  MESSAGE("largest sphere distance sequential - explicit over 0.1 s: " << worst << " m");
+  CHECK(worst < 1e-3);
+  SUBCASE("a free sphere at a beta factor of 1e5 stays stable") {
+    CoupledSimulation stiff = small_bed(1e5, n, true);
+    double fastest = 0.0;
+    for (int s = 0; s < 200; ++s) {
+      const StepRecord r = stiff.step();
+      REQUIRE(stiff.trouble().empty());
+      fastest = std::max(fastest, dem::norm(r.spheres[0].velocity));
+    }
+    MESSAGE("fastest sphere speed: " << fastest << " m/s");
+    CHECK(fastest < 1.0);  // it started at 0.11 m/s; a runaway would exceed this at once
+  }
+}
