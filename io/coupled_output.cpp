@@ -178,6 +178,10 @@ std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& si
     << ", \"end\": " << json_number(info.solids_volume_end_m3) << "},\n";
   o << "  \"momentum_exchange\": {\"max_abs_N\": " << json_number(info.max_exchange_N)
     << ", \"max_imbalance_N\": " << json_number(info.max_exchange_imbalance_N) << "},\n";
+  const ClippedVolume& clip = sim.clipped_volume();
+  o << "  \"particle_volume_clipped_in_sphere_cells\": {\"largest_share_per_step\": "
+    << json_number(clip.max_share) << ", \"mean_share_per_step\": "
+    << json_number(sim.steps() > 0 ? clip.share_sum / double(sim.steps()) : 0.0) << "},\n";
   o << "  \"kinetic_energy_J\": " << json_number(rows.empty() ? 0.0 : rows.back().kinetic_energy_J) << ",\n";
   if (info.u_mf_m_per_s >= 0.0) o << "  \"u_mf_m_per_s\": " << json_number(info.u_mf_m_per_s) << ",\n";
   o << "  \"spheres\": [";

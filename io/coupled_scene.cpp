@@ -33,7 +33,7 @@ CoupledScene coupled_scene(const Scene& s) {
   c.overlap_dem_with_gas = flag(s, "time.overlap");
   c.outer_iterations = sc.run.outer_iterations;
   c.tolerance = sc.run.tolerance;
-  c.max_particle_fraction = num(s, "coupling.max_particle_fraction");
+  c.max_particle_fraction = num(s, "bed.max_particle_fraction");
   c.subdivisions = sc.fpm.subdivisions;
   const double dp = cs.dem.particle_diameter_m;
   c.fpm.particle_diameter_m = dp;

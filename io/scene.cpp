@@ -96,6 +96,7 @@ const std::vector<KeySpec>& schema() {
       {"bed.particle_diameter", Type::Number, 2.0e-3, "m", "particle diameter d_p", positive()},
       {"bed.particle_fraction", Type::Number, 0.6, "", "particle volume fraction ε_p of the ideal bed", between(0.0, 1.0, true, false)},
       {"bed.height", Type::Number, 0.0, "m", "bed top; 0 fills the box", non_negative()},
+      {"bed.max_particle_fraction", Type::Number, 0.64, "", "packing limit in the part of a sphere cell outside the sphere: the deposited ε_p ≤ this × (1 − α_s) (frozen and DEM beds)", open_unit()},
       {"fpm.d_fic_over_dp", Type::Number, 0.5, "", "fictitious particle diameter d_fic / d_p (cut cells)", positive()},
       {"fpm.eps_fic", Type::Number, 0.74, "", "fictitious particle fraction ε_fic inside a sphere", open_unit()},
       {"fpm.beta_inside_factor", Type::Number, 1000.0, "", "β at α_s = 1 as a multiple of β_Ergun(0.4, d_p) [Eq. 30]", positive()},
@@ -152,7 +153,6 @@ const std::vector<KeySpec>& schema() {
       {"contact.sphere_wall.friction", Type::Number, 0.5, "", "sphere–wall Coulomb friction μ", non_negative()},
       // DEM–CFD coupling (bed.kind = "particles" and coupling.enabled): phases of §8.3
       {"coupling.enabled", Type::Bool, false, "", "DEM particles and free spheres in the transient gas (two-way FPM coupling)"},
-      {"coupling.max_particle_fraction", Type::Number, 0.64, "", "cap of the deposited ε_p in sphere cells, × (1 − α_s)", open_unit()},
       {"time.dem_substeps", Type::Integer, 1LL, "", "DEM steps per gas step (gas Δt = dem.dt × this)", at_least(1)},
       {"time.overlap", Type::Bool, false, "", "run each gas step's DEM sub-steps beside its SIMPLE iterations (gas forces lagged one gas step)"},
       {"phases.fluidize", Type::Number, 3.0, "s", "fluidization time at gas.superficial_velocity", non_negative()},
@@ -397,6 +397,7 @@ void resolve(Scene& s) {
   c.bed.particle_diameter_m = num(s, "bed.particle_diameter");
   c.bed.particle_fraction = num(s, "bed.particle_fraction");
   c.bed.height_m = num(s, "bed.height");
+  c.bed.max_particle_fraction = num(s, "bed.max_particle_fraction");
   if (c.bed.height_m > box[2])
     fail(entry(s, "bed.height").origin, "bed.height", "bed top above the box (" + format_value(box[2]) + " m)");
 

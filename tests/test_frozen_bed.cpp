@@ -67,3 +67,42 @@ TEST_CASE("physics: frozen DEM bed, pressure drop equals Ergun at the bed's meas
   CAPTURE(plane_mean(sim.void_fraction(), (k1 + k2) / 2));
   CHECK(measured == relative(expected, 0.05));
 }
+
+TEST_CASE("physics: frozen bed, ε_p in sphere cells capped at the packing limit 0.64 (1 − α_s)") {
+  // particles on a cubic lattice (ε_p = π/6 = 0.52) through a 30 mm sphere; those overlapping it
+  // are carved out, the kernel spreads the rest into the cut cells, where the cap is the packing
+  // limit of the part of the cell outside the sphere (bed.max_particle_fraction = 0.64), the cap
+  // of the coupled bed too. The old frozen cap (1 − ε_fic)(1 − α_s) = 0.26 (1 − α_s) took away
+  // particles from cells that had room for them.
+  const std::string src = FICTIO_SOURCE_DIR;
+  io::Scene gas = io::load_scene(src + "/cases/fixed_sphere_ideal.toml",
+                                 {"grid.box=[0.06, 0.06, 0.06]", "grid.cell_size=0.005",
+                                  "bed.particle_diameter=2e-3", "sphere.diameter=0.03",
+                                  "sphere.position=[0.03, 0.03, 0.03]", "output.fields=false"});
+  SimulationConfig config = gas.config;
+  REQUIRE(config.bed.max_particle_fraction == 0.64);
+  config.bed.kind = BedKind::Frozen;
+  config.bed.file = "(in memory)";
+  const double d = 2e-3;
+  for (double z = d / 2; z < 0.06; z += d)
+    for (double y = d / 2; y < 0.06; y += d)
+      for (double x = d / 2; x < 0.06; x += d) {
+        config.bed.frozen_centres_m.push_back({x, y, z});
+        config.bed.frozen_radii_m.push_back(d / 2);
+      }
+  auto highest_share = [](const Simulation& sim) {  // ε_p / (1 − α_s) in cells the sphere cuts
+    double highest = 0.0;
+    for (std::size_t c = 0; c < sim.sphere_fraction().size(); ++c) {
+      const double a = sim.sphere_fraction()[c];
+      if (a > 0.0 && a < 1.0) highest = std::max(highest, sim.particle_fraction()[c] / (1.0 - a));
+    }
+    return highest;
+  };
+  const double highest = highest_share(Simulation(config));
+  MESSAGE("largest ε_p / (1 − α_s) in cut cells: " << highest);
+  CHECK(highest > 0.4);  // above the old cap of 0.26: the lattice's 0.52 spread by the kernel
+  CHECK(highest <= 0.64 * (1.0 + 1e-12));
+  // a cap below what the kernel spreads binds exactly
+  config.bed.max_particle_fraction = 0.3;
+  CHECK(highest_share(Simulation(config)) == relative(0.3, 1e-12));
+}

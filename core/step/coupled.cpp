@@ -234,6 +234,13 @@ void CoupledSimulation::fractions() {
           solid > 0.0 ? (ep * particle_velocity_[d][c] + fic * u_sphere) / solid : 0.0;  // [Eq. 15]
     }
   });
+  // the particle volume the cap hid from the gas in this step, as a share of all of it
+  double raw = 0.0, clipped = 0.0;
+  for (std::size_t c = 0; c < nc; ++c) {
+    raw += particle_fraction_raw_[c];
+    clipped += particle_fraction_raw_[c] * (1.0 - deposit_share_[c]);
+  }
+  clip_.last_share = raw > 0.0 ? clipped / raw : 0.0;
   update_beta(*gas_, drag_law_, config_.fpm, particle_fraction_, sphere_fraction_, &solid_, beta_);
   if (config_.overlap_dem_with_gas) snapshot_solids();  // the solids as this step's gas sees them
 }
@@ -380,6 +387,8 @@ void CoupledSimulation::dem_substeps() {
 void CoupledSimulation::monitor() {
   exchange_.solids_gain = particle_drag_ + sphere_drag_;
   if (!trouble_.empty()) return;
+  clip_.max_share = std::max(clip_.max_share, clip_.last_share);
+  clip_.share_sum += clip_.last_share;
   ++steps_;
   time_s_ += config_.gas.dt_s;
   const Grid& g = grid();

@@ -51,7 +51,7 @@ struct CoupledConfig {
   int dem_substeps = 1;                 // DEM steps per gas step (time.dem_substeps)
   int outer_iterations = 8;             // SIMPLE iterations per gas step (cap)
   double tolerance = 1e-4;              // continuity residual that ends the outer iterations
-  double max_particle_fraction = 0.64;  // ε_p ≤ this × (1 − α_s): the deposit's cap in sphere cells
+  double max_particle_fraction = 0.64;  // ε_p ≤ this × (1 − α_s) in sphere cells (bed.max_…)
   double velocity_limit_m_s = 50.0;  // |u| or |U_p| above this is numerical trouble
   // Prescribed particles at rest, as the ideal bed of §8.2: ε_p += this × (1 − α_s) below
   // ideal_bed_height_m (0: none). For tests of a free sphere without DEM particles.
@@ -88,6 +88,14 @@ struct StepRecord {
 // Momentum balance of the last exchange [N]: what the gas equations received, what the
 // solids were given, and what the boundaries took (the halves of the cells at the inlet and
 // the walls, whose faces the gas equations do not solve). The three sum to zero.
+// Particle volume that the deposit spread into sphere cells and the ε_p cap hid from the gas,
+// as a share of the particle volume deposited (the DEM keeps every particle).
+struct ClippedVolume {
+  double last_share = 0.0;  // of the last step
+  double max_share = 0.0;   // the largest of any step
+  double share_sum = 0.0;   // summed over the steps (mean = share_sum / steps)
+};
+
 struct ExchangeBalance {
   dem::V3 gas_gain, solids_gain, boundary_gain;  // drag parts (pressure-gradient terms excluded)
 };
@@ -135,6 +143,7 @@ class CoupledSimulation {
   const Field& beta() const { return beta_; }
   const SolidVelocityField& solid_velocity() const { return solid_; }
   const ExchangeBalance& exchange() const { return exchange_; }
+  const ClippedVolume& clipped_volume() const { return clip_; }
   const Plan& plan() const { return plan_; }
   // wall seconds per stage id (a DEM sub-step's stages as "dem.<id>"), in plan order
   std::vector<std::pair<std::string, double>> timings() const;
@@ -171,6 +180,7 @@ class CoupledSimulation {
   std::vector<SphereCells> sphere_cells_;
   DepositWork deposit_work_;
   ExchangeBalance exchange_;
+  ClippedVolume clip_;
   StepRecord record_;
   std::vector<dem::V3> contact_sum_;  // per sphere, over the sub-steps
   // overlap: the solids as the gas step saw them (the DEM moves on meanwhile)

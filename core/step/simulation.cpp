@@ -122,8 +122,9 @@ void Simulation::setup_fractions() {
 
 // Frozen bed: particles whose centre lies inside a sphere (grown by the particle radius) are
 // carved out; the rest are deposited by cloud-in-cell. Where the kernel spreads particle
-// volume into a cell the sphere fills, ε_p is clipped to ε_p,max (1 − α_s) with ε_p,max = 1 − ε_fic
-// so that ε [Eq. 8] stays ≥ 1 − ε_fic − ε_p,max(1 − α_s) > 0; the clipped share is reported.
+// volume into a sphere cell, ε_p is capped at the packing limit of the part of the cell outside
+// the sphere, bed.max_particle_fraction × (1 − α_s), as in the coupled bed; the clipped share
+// of the solids volume is reported.
 void Simulation::frozen_bed_fraction() {
   const Grid& g = config_.grid;
   const auto& centres = config_.bed.frozen_centres_m;
@@ -148,7 +149,7 @@ void Simulation::frozen_bed_fraction() {
         return Vec3{0, 0, 0};
       },
       work, particle_fraction_, nullptr);
-  const double max_fraction = 1.0 - config_.fpm.eps_fic;
+  const double max_fraction = config_.bed.max_particle_fraction;
   double total = 0.0, clipped = 0.0;
   for (std::size_t c = 0; c < particle_fraction_.size(); ++c) {
     total += particle_fraction_[c];

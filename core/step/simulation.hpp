@@ -27,6 +27,8 @@ struct BedConfig {
   double particle_diameter_m = 2e-3;
   double particle_fraction = 0.6;  // ε_p outside spheres
   double height_m = 0.0;           // bed top; 0 = fills the box
+  // packing limit in the part of a sphere cell outside the sphere: deposited ε_p ≤ this (1 − α_s)
+  double max_particle_fraction = 0.64;
   // Frozen: a packed bed (from `fictio pack`) held still and deposited onto the cells
   std::string file;
   std::vector<Vec3> frozen_centres_m;
