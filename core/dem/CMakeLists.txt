@@ -6,7 +6,6 @@ add_library(fictio_dem STATIC
   bodies.cpp
   contact_search.cpp
   dem_solver.cpp
-  dem_graph.cpp
   packing.cpp
 )
 target_link_libraries(fictio_dem PUBLIC fictio_core TBB::tbb)
@@ -36,7 +35,7 @@ target_link_libraries(fictio_dem_tests PRIVATE fictio_dem_io doctest::doctest)
 target_compile_definitions(fictio_dem_tests PRIVATE FICTIO_SOURCE_DIR="${FICTIO_ROOT}")
 
 # one ctest entry per doctest test suite, labelled
-foreach(suite IN ITEMS contact_law contact_search graph io)
+foreach(suite IN ITEMS contact_law contact_search io)
   add_test(NAME dem_${suite} COMMAND fictio_dem_tests --test-suite=dem_${suite})
   set_tests_properties(dem_${suite} PROPERTIES LABELS unit)
 endforeach()

@@ -4,7 +4,6 @@
 
 #include <random>
 
-#include "core/dem/dem_graph.hpp"
 #include "helpers.hpp"
 
 using namespace fictio::dem;
@@ -51,37 +50,3 @@ TEST_SUITE("dem_energy") {
   }
 }
 
-TEST_SUITE("dem_graph") {
-  TEST_CASE("the flow-graph nodes run the same step") {
-    DemSolver a = gas_of_particles(80, 1.0 / 20, 3, false);
-    DemSolver b = gas_of_particles(80, 1.0 / 20, 3, false);
-    tbb::flow::graph g;
-    tbb::flow::broadcast_node<tbb::flow::continue_msg> start(g);
-    DemNodes nodes = make_dem_nodes(g, b);
-    tbb::flow::make_edge(start, nodes.first());
-    for (int k = 0; k < 200; ++k) {
-      a.step();
-      start.try_put(tbb::flow::continue_msg());
-      g.wait_for_all();
-    }
-    for (std::size_t i = 0; i < a.particles().size(); ++i)
-      CHECK(norm(a.particles().position[i] - b.particles().position[i]) == 0.0);
-    CHECK(a.timings().steps == b.timings().steps);
-  }
-
-  TEST_CASE("run(n), with its fused kicks, is n times step() bit for bit") {
-    DemSolver a = gas_of_particles(80, 1.0 / 20, 5, true);
-    DemSolver b = gas_of_particles(80, 1.0 / 20, 5, true);
-    a.run(300);
-    for (int k = 0; k < 300; ++k) b.step();
-    for (std::size_t i = 0; i < a.particles().size(); ++i) {
-      CHECK(norm(a.particles().position[i] - b.particles().position[i]) == 0.0);
-      CHECK(norm(a.particles().velocity[i] - b.particles().velocity[i]) == 0.0);
-      CHECK(norm(a.particles().omega[i] - b.particles().omega[i]) == 0.0);
-    }
-    CHECK(norm(a.spheres()[0].position - b.spheres()[0].position) == 0.0);
-    CHECK(norm(a.spheres()[0].velocity - b.spheres()[0].velocity) == 0.0);
-    CHECK(a.timings().steps == b.timings().steps);
-    CHECK(a.time_s() == b.time_s());
-  }
-}
