@@ -2,6 +2,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
 #include <tbb/partitioner.h>
 
@@ -338,7 +339,10 @@ GasIteration GasSolver::iterate(const Field& eps, const Field& beta,
   state_.pressure_prev = state_.pressure_Pa;
   update_face_fields(eps);
 
-  for (int d = 0; d < 3; ++d) momentum(d, beta, solid);
+  // the three components side by side: each reads the previous iterate and writes only its own
+  // velocity and coefficients, so the result is the same, bit for bit, as one after another
+  tbb::parallel_invoke([&] { momentum(0, beta, solid); }, [&] { momentum(1, beta, solid); },
+                       [&] { momentum(2, beta, solid); });
 
   // continuity of the predicted velocities
   mass_imbalance(eps, state_.mass_imbalance);
