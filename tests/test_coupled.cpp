@@ -161,7 +161,9 @@ TEST_CASE(
   }
 }
 
-TEST_CASE("physics: a free sphere in a fixed ideal bed at Re_s = 10 feels the fixed-sphere drag") {
+TEST_CASE(
+    "physics: a free and a fixed sphere in the coupled plan, in an ideal bed at Re_s = 10, feel the "
+    "fixed-sphere drag") {
   // §8.2 at Re_s = 10 on the coarse grid (d_s/Δx = 4): the steady fixed-sphere F_D against the
   // coupled solver's transient, free (but heavy, so at rest) sphere in the same prescribed bed
   const double u0 = 3.76e-3, h = 0.01, dp = 2e-3;
@@ -189,16 +191,23 @@ TEST_CASE("physics: a free sphere in a fixed ideal bed at Re_s = 10 feels the fi
   c.dem_substeps = 2;
   c.outer_iterations = 20;
   c.tolerance = 1e-6;
-  std::vector<dem::SphereBody> spheres{
-      dem::SphereBody::make({0.075, 0.075, 0.2}, 0.02, 1e9, false)};
-  CoupledSimulation sim(c, dem::ParticleStore{}, spheres);
-  StepRecord last;
-  while (sim.time_s() < 0.02) last = sim.step();
-  REQUIRE(sim.trouble().empty());
-  const double fd_free = last.spheres[0].fluid_force.z;
-  MESSAGE("fixed-sphere F_D = " << fd_fixed << " N, free sphere " << fd_free << " N");
-  CHECK(fd_free == relative(fd_fixed, 0.01));
-  CHECK(std::abs(sim.dem().spheres()[0].velocity.z) < 1e-9);  // heavy: still at rest
+  // free (but heavy) and fixed: the coupled plan with the sphere subdivided each step, and with
+  // it subdivided once at set-up
+  for (const bool held : {false, true}) {
+    CAPTURE(held);
+    std::vector<dem::SphereBody> spheres{
+        dem::SphereBody::make({0.075, 0.075, 0.2}, 0.02, 1e9, held)};
+    CoupledSimulation sim(c, dem::ParticleStore{}, spheres);
+    const auto step = sim.plan().step_ids();
+    CHECK((std::find(step.begin(), step.end(), stage::subdivision) != step.end()) == !held);
+    StepRecord last;
+    while (sim.time_s() < 0.02) last = sim.step();
+    REQUIRE(sim.trouble().empty());
+    const double fd = last.spheres[0].fluid_force.z;
+    MESSAGE("fixed-sphere F_D = " << fd_fixed << " N, coupled plan " << fd << " N");
+    CHECK(fd == relative(fd_fixed, 0.01));
+    CHECK(std::abs(sim.dem().spheres()[0].velocity.z) < 1e-9);  // heavy or held: at rest
+  }
 }
 
 namespace {
