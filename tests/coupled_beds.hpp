@@ -25,8 +25,8 @@ inline CoupledConfig base_config(std::array<int, 3> n, double h, double u0) {
 
 // A small fluidized bed: particles on a jittered lattice moving at random, and a free sphere.
 inline CoupledSimulation small_bed(double beta_factor, std::size_t& count, bool overlap = false,
-                            double rs = 0.008, std::array<int, 3> cells = {6, 6, 14},
-                            bool fixed_sphere = false, Schedule schedule = Schedule::Graph) {
+                                   double rs = 0.008, std::array<int, 3> cells = {6, 6, 14},
+                                   bool fixed_sphere = false, Schedule schedule = Schedule::Graph) {
   const double h = 5.56e-3, dp = 2.3e-3;
   CoupledConfig c = base_config(cells, h, 1.4);
   c.fpm.particle_diameter_m = dp;

@@ -46,7 +46,7 @@ Plan plan_of(const std::string& file, const std::vector<std::string>& sets = {})
   return make_plan(plan_scene(scene.config));
 }
 
-const Ids kCoupledSphere{"deposit",         "subdivision",   "fractions", "gas",     "exchange",
+const Ids kCoupledSphere{"deposit",         "subdivision",   "fractions", "gas",    "exchange",
                          "particle_forces", "sphere_forces", "dem",       "monitor"};
 const Ids kSubstep{"integration", "contact_search", "contact_forces"};
 
@@ -65,15 +65,17 @@ TEST_CASE("unit: every scene in cases/ builds exactly the plan expected of it") 
       {"bubbling_bed_sphere.toml", {"coupled", {}, kCoupledSphere}},
       {"bubbling_bed_sphere_quick.toml", {"coupled", {}, kCoupledSphere}},
       {"min_fluidization.toml",
-       {"coupled", {}, {"deposit", "fractions", "gas", "exchange", "particle_forces", "dem",
-                        "monitor"}}},
+       {"coupled",
+        {},
+        {"deposit", "fractions", "gas", "exchange", "particle_forces", "dem", "monitor"}}},
       {"dem_small_bed.toml",
        {"dem", {}, {"integration", "contact_search", "contact_forces", "monitor", "output"}}},
   };
   // every case has an expectation: a new scene needs its plan stated here
-  for (const auto& f : std::filesystem::directory_iterator(std::string(FICTIO_SOURCE_DIR) + "/cases"))
-    if (f.path().extension() == ".toml") CHECK_MESSAGE(expected.count(f.path().filename().string()),
-                                                       f.path().filename().string());
+  for (const auto& f :
+       std::filesystem::directory_iterator(std::string(FICTIO_SOURCE_DIR) + "/cases"))
+    if (f.path().extension() == ".toml")
+      CHECK_MESSAGE(expected.count(f.path().filename().string()), f.path().filename().string());
   for (const auto& [file, e] : expected) {
     CAPTURE(file);
     const Plan p = plan_of(file);
@@ -90,7 +92,7 @@ TEST_CASE("unit: every scene in cases/ builds exactly the plan expected of it") 
     CHECK(ids(p.step) == Ids{"deposit", "subdivision", "fractions", "gas", "dem", "exchange",
                              "particle_forces", "sphere_forces", "monitor"});
     const auto& dem = p.step[4];
-    CHECK(dem.after == Ids{"fractions"});  // beside the gas
+    CHECK(dem.after == Ids{"fractions"});         // beside the gas
     CHECK(p.step[5].after == Ids{"gas", "dem"});  // new forces once the DEM used the old ones
   }
   SUBCASE("a fixed sphere in the coupled bed is subdivided once, at set-up") {
@@ -134,9 +136,9 @@ TEST_CASE("unit: a plan's graph runs each stage once per step, after every stage
     CHECK(g.seconds()[0].first == "a");
   }
   auto nothing = [] {};
-  CHECK_THROWS_AS(StepGraph(stages, {{"a", nothing}, {"b", nothing}, {"c", nothing}},
-                            Schedule::Graph),
-                  std::logic_error);  // d has no body
+  CHECK_THROWS_AS(
+      StepGraph(stages, {{"a", nothing}, {"b", nothing}, {"c", nothing}}, Schedule::Graph),
+      std::logic_error);  // d has no body
   CHECK_THROWS_AS(StepGraph({{"a", "", {}}}, {{"a", nothing}, {"x", nothing}}, Schedule::Graph),
                   std::logic_error);  // x has no stage
   CHECK_THROWS_AS(StepGraph({{"a", "", {"b"}}, {"b", "", {}}}, {{"a", nothing}, {"b", nothing}},

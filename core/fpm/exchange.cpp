@@ -36,8 +36,9 @@ void cell_exchange(const GasSolver& gas_solver, const Field& void_fraction, cons
           const int count = int(lo) + int(hi);
           out.pressure_gradient[d][c] = count > 0 ? gradient / count : 0.0;
           out.gas_velocity[d][c] =
-              count > 0 ? 0.5 * (vel[d][g.face(d, i, j, k)] + vel[d][g.face(d, up[0], up[1], up[2])])
-                        : 0.0;
+              count > 0
+                  ? 0.5 * (vel[d][g.face(d, i, j, k)] + vel[d][g.face(d, up[0], up[1], up[2])])
+                  : 0.0;
         }
       }
   });

@@ -21,8 +21,8 @@
 namespace fictio {
 
 struct CellExchange {
-  Field kappa;                            // κ_c = β_c / (1 − ε_c) (0 where there are no solids)
-  std::array<Field, 3> gas_velocity;      // ũ_c
+  Field kappa;                        // κ_c = β_c / (1 − ε_c) (0 where there are no solids)
+  std::array<Field, 3> gas_velocity;  // ũ_c
   std::array<Field, 3> pressure_gradient;  // ∇p_c
   // directions with solved faces (not a single cell between two walls): only these carry drag
   std::array<bool, 3> active{true, true, true};

@@ -64,8 +64,8 @@ PlanScene plan_scene(const CoupledConfig& c, int fixed_spheres, int moving_spher
   PlanScene s;
   s.solids = PlanScene::Solids::Dem;
   s.gas = PlanScene::Gas::Transient;
-  s.coupling = c.overlap_dem_with_gas ? PlanScene::Coupling::Explicit
-                                      : PlanScene::Coupling::Sequential;
+  s.coupling =
+      c.overlap_dem_with_gas ? PlanScene::Coupling::Explicit : PlanScene::Coupling::Sequential;
   s.fixed_spheres = fixed_spheres;
   s.moving_spheres = moving_spheres;
   s.ideal_bed_too = c.ideal_bed_fraction > 0.0;
@@ -86,37 +86,44 @@ void CoupledSimulation::build_graphs() {
         {stage::dem, [this] { dem_substeps(); }},
         {stage::monitor, [this] { monitor(); }},
     };
-    if (plan_.has(stage::subdivision)) b.push_back({stage::subdivision, [this] { subdivide(true); }});
-    if (plan_.has(stage::sphere_forces)) b.push_back({stage::sphere_forces, [this] { sphere_forces(); }});
+    if (plan_.has(stage::subdivision))
+      b.push_back({stage::subdivision, [this] { subdivide(true); }});
+    if (plan_.has(stage::sphere_forces))
+      b.push_back({stage::sphere_forces, [this] { sphere_forces(); }});
     return b;
   };
   const auto subdivision_in_step = [](const std::vector<Stage>& v) {
-    return std::any_of(v.begin(), v.end(), [](const Stage& s) { return s.id == stage::subdivision; });
+    return std::any_of(v.begin(), v.end(),
+                       [](const Stage& s) { return s.id == stage::subdivision; });
   };
   auto for_stages = [&](const std::vector<Stage>& v) {
     auto b = bodies();
     if (!subdivision_in_step(v))  // only fixed spheres: subdivided once, at set-up
-      b.erase(std::remove_if(b.begin(), b.end(), [](const auto& x) { return x.id == stage::subdivision; }), b.end());
+      b.erase(std::remove_if(b.begin(), b.end(),
+                             [](const auto& x) { return x.id == stage::subdivision; }),
+              b.end());
     return std::make_unique<StepGraph>(v, std::move(b), config_.schedule, trace_);
   };
   graph_ = for_stages(plan_.step);
   if (!plan_.first_step.empty()) first_graph_ = for_stages(plan_.first_step);
   substep_graph_ = std::make_unique<StepGraph>(
       plan_.substep,
-      std::vector<StepGraph::Body>{
-          {stage::integration,
-           [this] {
-             // the second half kick of a sub-step fused with the first of the next (same bits)
-             if (substep_ == 0) dem_->kick_drift();
-             else dem_->kick_kick_drift();
-           }},
-          {stage::contact_search, [this] { dem_->search(); }},
-          {stage::contact_forces,
-           [this] {
-             dem_->contact_forces();
-             for (std::size_t b = 0; b < contact_sum_.size(); ++b)
-               contact_sum_[b] += dem_->spheres()[b].force;
-           }}},
+      std::vector<StepGraph::Body>{{stage::integration,
+                                    [this] {
+                                      // the second half kick of a sub-step fused with the first of
+                                      // the next (same bits)
+                                      if (substep_ == 0)
+                                        dem_->kick_drift();
+                                      else
+                                        dem_->kick_kick_drift();
+                                    }},
+                                   {stage::contact_search, [this] { dem_->search(); }},
+                                   {stage::contact_forces,
+                                    [this] {
+                                      dem_->contact_forces();
+                                      for (std::size_t b = 0; b < contact_sum_.size(); ++b)
+                                        contact_sum_[b] += dem_->spheres()[b].force;
+                                    }}},
       Schedule::Serial, trace_);  // a chain: nothing to run side by side
 }
 

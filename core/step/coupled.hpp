@@ -20,12 +20,12 @@
 
 #include "core/dem/dem_solver.hpp"
 #include "core/drag/drag_law.hpp"
+#include "core/fpm/exchange.hpp"
 #include "core/fpm/fpm.hpp"
 #include "core/fractions/particle_deposit.hpp"
 #include "core/fractions/sphere_fraction.hpp"
 #include "core/gas/simple.hpp"
 #include "core/grid/grid.hpp"
-#include "core/fpm/exchange.hpp"
 #include "core/step/plan.hpp"
 #include "core/step/step_graph.hpp"
 
@@ -52,7 +52,7 @@ struct CoupledConfig {
   int outer_iterations = 8;             // SIMPLE iterations per gas step (cap)
   double tolerance = 1e-4;              // continuity residual that ends the outer iterations
   double max_particle_fraction = 0.64;  // ε_p ≤ this × (1 − α_s) in sphere cells (bed.max_…)
-  double velocity_limit_m_s = 50.0;  // |u| or |U_p| above this is numerical trouble
+  double velocity_limit_m_s = 50.0;     // |u| or |U_p| above this is numerical trouble
   // Prescribed particles at rest, as the ideal bed of §8.2: ε_p += this × (1 − α_s) below
   // ideal_bed_height_m (0: none). For tests of a free sphere without DEM particles.
   double ideal_bed_fraction = 0.0;

@@ -10,20 +10,20 @@ using S = PlanScene;
 
 std::string solids_label(const PlanScene& s) {
   switch (s.solids) {
-    case S::Solids::Ideal: return "ideal bed, prescribed ε_p (1 − α_s) below the bed top [§8.2]";
+    case S::Solids::Ideal:
+      return "ideal bed, prescribed ε_p (1 − α_s) below the bed top [§8.2]";
     case S::Solids::Frozen:
       return "frozen packed bed, particles inside a sphere carved out, cloud-in-cell ε_p [§9]";
-    default: return "";
+    default:
+      return "";
   }
 }
 
 // The DEM sub-step, run time.dem_substeps times by the `dem` stage (or once per step alone).
 std::vector<Stage> dem_substep() {
   return {
-      {stage::integration, "half kick and drift (velocity Verlet, gravity) [Eq. 23]",
-       {}},
-      {stage::contact_search, "cell-linked lists, neighbour lists with skin",
-       {stage::integration}},
+      {stage::integration, "half kick and drift (velocity Verlet, gravity) [Eq. 23]", {}},
+      {stage::contact_search, "cell-linked lists, neighbour lists with skin", {stage::integration}},
       {stage::contact_forces,
        "linear spring, dash-pot, Coulomb slider [Eqs. 24, 26]",
        {stage::contact_search}},
@@ -48,8 +48,7 @@ std::vector<Stage> coupled_step(const PlanScene& s, bool explicit_dem) {
                       "[Eqs. 10-14, §6]") +
               (s.ideal_bed_too ? ", plus the prescribed bed at rest" : ""),
           before_fractions});
-  add(v, {stage::gas, "SIMPLEC outer iterations (transient) [Eqs. 1-7, 9]",
-          {stage::fractions}});
+  add(v, {stage::gas, "SIMPLEC outer iterations (transient) [Eqs. 1-7, 9]", {stage::fractions}});
   const std::string dem_label =
       "DEM sub-steps (integration, contact search, contact forces) with the gas forces of the " +
       std::string(explicit_dem ? "step before, beside the gas" : "gas step just solved");
@@ -59,19 +58,18 @@ std::vector<Stage> coupled_step(const PlanScene& s, bool explicit_dem) {
   if (explicit_dem) before_exchange.push_back(stage::dem);
   add(v, {stage::exchange, "per cell κ = β/(1 − ε), ũ, ∇p, the boundary share [Eq. 9]",
           before_exchange});
-  add(v, {stage::particle_forces, "drag and pressure gradient [Eq. 25]",
-          {stage::exchange}});
+  add(v, {stage::particle_forces, "drag and pressure gradient [Eq. 25]", {stage::exchange}});
   std::vector<std::string> before_dem{stage::particle_forces};
   if (s.fixed_spheres + s.moving_spheres > 0) {
-    add(v, {stage::sphere_forces, "sphere forces and torques [Eqs. 27, 28], beside the particles'",
+    add(v, {stage::sphere_forces,
+            "sphere forces and torques [Eqs. 27, 28], beside the particles'",
             {stage::exchange}});
     before_dem.push_back(stage::sphere_forces);
   }
   if (!explicit_dem) add(v, {stage::dem, dem_label, before_dem});
   const std::vector<std::string> before_monitor =
       explicit_dem ? before_dem : std::vector<std::string>{stage::dem};
-  add(v, {stage::monitor, "trajectory, numerical trouble, phase, settle rule",
-          before_monitor});
+  add(v, {stage::monitor, "trajectory, numerical trouble, phase, settle rule", before_monitor});
   if (s.output)
     add(v, {stage::output,
             std::string("output when due: particles, spheres, gas fields") +
@@ -104,8 +102,8 @@ void write_cluster(std::ostringstream& o, const std::string& name, const std::st
   for (const Stage& s : v)
     o << "    " << name << "_" << s.id << " [label=" << quoted(s.id + "\n" + s.label) << "];\n";
   for (const Stage& s : v)
-    for (const auto& a : s.after) o << "    " << name << "_" << a << " -> " << name << "_" << s.id
-                                    << ";\n";
+    for (const auto& a : s.after)
+      o << "    " << name << "_" << a << " -> " << name << "_" << s.id << ";\n";
   o << "  }\n";
 }
 }  // namespace
@@ -119,18 +117,17 @@ Plan make_plan(const PlanScene& s) {
     add(p.step, {stage::monitor,
                  s.packing ? "kinetic energy, settle rule" : "kinetic energy",
                  {stage::contact_forces}});
-    if (s.output)
-      add(p.step, {stage::output, "output when due: particles", {stage::monitor}});
+    if (s.output) add(p.step, {stage::output, "output when due: particles", {stage::monitor}});
     return p;
   }
   // the coupled bed
   if (s.solids == S::Solids::Dem) {
     p.kind = "coupled";
     if (s.fixed_spheres > 0)
-      add(p.setup, {stage::subdivision_once,
-                    "ε_sj of the " + std::to_string(s.fixed_spheres) +
-                        " fixed sphere(s), once [Eq. 18]",
-                    {}});
+      add(p.setup,
+          {stage::subdivision_once,
+           "ε_sj of the " + std::to_string(s.fixed_spheres) + " fixed sphere(s), once [Eq. 18]",
+           {}});
     const bool explicit_dem = s.coupling == S::Coupling::Explicit;
     p.step = coupled_step(s, explicit_dem);
     if (explicit_dem) p.first_step = coupled_step(s, false);
@@ -161,16 +158,15 @@ Plan make_plan(const PlanScene& s) {
                {stage::beta}});
   std::vector<std::string> before_monitor{stage::gas};
   if (s.fixed_spheres > 0) {
-    add(p.step, {stage::exchange, "per cell κ = β/(1 − ε), ũ, ∇p [Eq. 9]",
-                 {stage::gas}});
-    add(p.step, {stage::sphere_forces, "sphere forces and torques [Eqs. 27, 28]",
-                 {stage::exchange}});
+    add(p.step, {stage::exchange, "per cell κ = β/(1 − ε), ũ, ∇p [Eq. 9]", {stage::gas}});
+    add(p.step,
+        {stage::sphere_forces, "sphere forces and torques [Eqs. 27, 28]", {stage::exchange}});
     before_monitor = {stage::sphere_forces};
   }
-  add(p.step, {stage::monitor,
-               steady ? "residual, force change (steady convergence)"
-                      : "residual, force or inlet pressure",
-               before_monitor});
+  add(p.step,
+      {stage::monitor,
+       steady ? "residual, force change (steady convergence)" : "residual, force or inlet pressure",
+       before_monitor});
   if (s.output)
     add(p.step, {stage::output,
                  std::string("output when due: gas fields") +

@@ -80,7 +80,8 @@ PlanScene plan_scene(const SimulationConfig& c) {
              : c.bed.kind == BedKind::Frozen ? PlanScene::Solids::Frozen
                                              : PlanScene::Solids::None;
   s.gas = c.gas.transient ? PlanScene::Gas::Transient : PlanScene::Gas::Steady;
-  if (c.bed.kind == BedKind::Particles) s.solids = PlanScene::Solids::Dem, s.gas = PlanScene::Gas::None;
+  if (c.bed.kind == BedKind::Particles)
+    s.solids = PlanScene::Solids::Dem, s.gas = PlanScene::Gas::None;
   s.fixed_spheres = int(c.spheres.size());
   s.output = c.output.fields;
   s.isosurface = c.output.isosurface_level > 0.0;
@@ -92,19 +93,19 @@ void Simulation::setup_fractions() {
   const Grid& g = config_.grid;
   std::vector<StepGraph::Body> bodies;
   if (plan_.has(stage::subdivision_once))
-    bodies.push_back({stage::subdivision_once, [&] {
-                        sphere_cells_.resize(config_.spheres.size());
-                        tbb::parallel_for(std::size_t(0), config_.spheres.size(), [&](std::size_t s) {
-                          const SphereConfig& sc = config_.spheres[s];
-                          sphere_cells_[s] = fictio::sphere_cells(
-                              g, SphereShape{sc.position_m, 0.5 * sc.diameter_m},
-                              config_.fpm.subdivisions);
-                        });
-                        // α_s = Σ ε_sj [Eq. 18], at most 1 where spheres overlap
-                        std::fill(sphere_fraction_.begin(), sphere_fraction_.end(), 0.0);
-                        for (const auto& sc : sphere_cells_) add_sphere_fraction(sc, sphere_fraction_);
-                        for (double& a : sphere_fraction_) a = std::min(a, 1.0);
-                      }});
+    bodies.push_back(
+        {stage::subdivision_once, [&] {
+           sphere_cells_.resize(config_.spheres.size());
+           tbb::parallel_for(std::size_t(0), config_.spheres.size(), [&](std::size_t s) {
+             const SphereConfig& sc = config_.spheres[s];
+             sphere_cells_[s] = fictio::sphere_cells(
+                 g, SphereShape{sc.position_m, 0.5 * sc.diameter_m}, config_.fpm.subdivisions);
+           });
+           // α_s = Σ ε_sj [Eq. 18], at most 1 where spheres overlap
+           std::fill(sphere_fraction_.begin(), sphere_fraction_.end(), 0.0);
+           for (const auto& sc : sphere_cells_) add_sphere_fraction(sc, sphere_fraction_);
+           for (double& a : sphere_fraction_) a = std::min(a, 1.0);
+         }});
   if (plan_.has(stage::solids_once))
     bodies.push_back({stage::solids_once, [&] {
                         if (config_.bed.kind == BedKind::Ideal)
@@ -255,12 +256,13 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
         {stage::exchange, [&] { cell_exchange(*gas_, void_fraction_, beta_, exchange); }});
   if (plan_.has(stage::sphere_forces))
     bodies.push_back({stage::sphere_forces, [&] {
-                        tbb::parallel_for(std::size_t(0), config_.spheres.size(), [&](std::size_t s) {
-                          SphereMotion motion;  // fixed
-                          motion.centre_m = config_.spheres[s].position_m;
-                          force_history[s].push_back(sphere_load(g, exchange, sphere_cells_[s],
-                                                                 motion, fpm_.fictitious_fraction));
-                        });
+                        tbb::parallel_for(
+                            std::size_t(0), config_.spheres.size(), [&](std::size_t s) {
+                              SphereMotion motion;  // fixed
+                              motion.centre_m = config_.spheres[s].position_m;
+                              force_history[s].push_back(sphere_load(
+                                  g, exchange, sphere_cells_[s], motion, fpm_.fictitious_fraction));
+                            });
                       }});
   bodies.push_back({stage::monitor, [&] {
                       if (!config_.spheres.empty()) {

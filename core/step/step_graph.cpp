@@ -44,8 +44,8 @@ std::string Trace::json() const {
   return o.str();
 }
 
-StepGraph::StepGraph(const std::vector<Stage>& stages, std::vector<Body> bodies,
-                     Schedule schedule, Trace* trace)
+StepGraph::StepGraph(const std::vector<Stage>& stages, std::vector<Body> bodies, Schedule schedule,
+                     Trace* trace)
     : schedule_(schedule), trace_(trace) {
   // bodies in plan order; each stage has exactly one
   for (const Stage& s : stages) {
@@ -60,8 +60,8 @@ StepGraph::StepGraph(const std::vector<Stage>& stages, std::vector<Body> bodies,
     throw std::logic_error("body '" + bodies.front().id + "' has no stage in the plan");
   if (schedule_ == Schedule::Serial) return;
   for (std::size_t n = 0; n < stages.size(); ++n)
-    nodes_.push_back(std::make_unique<Node>(
-        graph_, [this, n](const tbb::flow::continue_msg&) { timed(n); }));
+    nodes_.push_back(
+        std::make_unique<Node>(graph_, [this, n](const tbb::flow::continue_msg&) { timed(n); }));
   for (std::size_t n = 0; n < stages.size(); ++n) {
     if (stages[n].after.empty()) tbb::flow::make_edge(start_, *nodes_[n]);
     for (const std::string& a : stages[n].after) {
@@ -97,8 +97,10 @@ void add_seconds(std::vector<std::pair<std::string, double>>& into,
                  const std::vector<std::pair<std::string, double>>& more) {
   for (const auto& [id, s] : more) {
     auto it = std::find_if(into.begin(), into.end(), [&](const auto& p) { return p.first == id; });
-    if (it == into.end()) into.emplace_back(id, s);
-    else it->second += s;
+    if (it == into.end())
+      into.emplace_back(id, s);
+    else
+      it->second += s;
   }
 }
 
