@@ -42,14 +42,28 @@ add_library(fictio_core STATIC
 target_include_directories(fictio_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(fictio_core PUBLIC TBB::tbb Eigen3::Eigen)
 
+# The version and git commit every summary.json and `fictio --version` state: the header is
+# regenerated at each build (cmake/version_info.cmake; rewritten only when the commit changes),
+# "unknown" outside a git tree
+set(FICTIO_VERSION_HEADER ${PROJECT_BINARY_DIR}/generated/fictio_version.hpp)
+add_custom_target(fictio_version_info
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${FICTIO_VERSION_HEADER}
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/version_info.cmake
+  BYPRODUCTS ${FICTIO_VERSION_HEADER}
+  COMMENT "fictio version and git commit")
+
 # io: scenes, VTK, summaries
 add_library(fictio_io STATIC
   io/scene.cpp
   io/vtk_writer.cpp
   io/summary.cpp
+  io/program.cpp
+  io/plan_scene.cpp
 )
 target_link_libraries(fictio_io PUBLIC fictio_core tomlplusplus::tomlplusplus
   VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOXML)
+add_dependencies(fictio_io fictio_version_info)
+target_include_directories(fictio_io PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
 # app: the fictio command line
 add_executable(fictio app/main.cpp app/run.cpp app/sweep.cpp app/keys.cpp)

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "core/step/plan.hpp"
 #include "core/step/simulation.hpp"
 #include "io/scene.hpp"
 
@@ -31,6 +32,12 @@ struct SweepOptions {
 int run_sweep(const SweepOptions& options);  // exit status
 
 std::string default_out_dir(const std::string& scene_path);
+
+// The plan a loaded scene runs: gas, coupled, DEM alone, or (packing) `fictio pack`.
+Plan plan_of(const io::Scene& scene, bool packing = false);
+// Keys the plan does not use (io/plan_scene.hpp): refused ones throw io::SceneError, idle ones
+// print a warning line each on stderr.
+void vet_keys(const io::Scene& scene, const Plan& plan);
 
 // fictio keys: every scene key starting with prefix, plain aligned text or a Markdown table;
 // throws io::SceneError when none does.

@@ -17,6 +17,8 @@
 #include "io/coupled_scene.hpp"
 #include "io/dem/bed_file.hpp"
 #include "io/dem/particle_vtp.hpp"
+#include "io/plan_scene.hpp"
+#include "io/program.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace fictio::app {
@@ -25,18 +27,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-dem::ParticleStore load_bed(const std::string& path, const io::CoupledScene& cs, const std::string& key_origin,
+// A bed file checked against the scene (io/dem/bed_file.hpp: box, diameter, density).
+dem::ParticleStore load_bed(const io::Scene& scene, const std::string& key, const std::string& path,
                             std::vector<dem::ContactHistory>& histories) {
-  io::BedFile b;
-  try {
-    b = io::read_bed_file(path);
-  } catch (const std::exception& e) {
-    throw io::SceneError(key_origin + ": " + e.what());
-  }
-  for (int k = 0; k < 3; ++k)
-    if (std::abs(b.box[k] - cs.dem.params.domain.box[k]) > 1e-9)
-      throw io::SceneError(key_origin + ": " + path + " was packed in a box of " + std::to_string(b.box.x) + " x " +
-                           std::to_string(b.box.y) + " x " + std::to_string(b.box.z) + " m; grid.box differs");
+  io::BedFile b = io::load_scene_bed(scene, key, path, true);
   histories = std::move(b.histories);
   return std::move(b.particles);
 }
@@ -47,11 +41,12 @@ dem::ParticleStore obtain_bed(const io::Scene& scene, const io::CoupledScene& cs
                               double& pack_s, std::vector<dem::ContactHistory>& histories) {
   if (!cs.dem.bed_file.empty()) {
     source = cs.dem.bed_file;
-    return load_bed(cs.dem.bed_file, cs, scene.entries.at("bed.file").origin + ": key 'bed.file'", histories);
+    return load_bed(scene, "bed.file", cs.dem.bed_file, histories);
   }
   if (!cs.pack_cache.empty() && std::filesystem::exists(cs.pack_cache)) {
     source = cs.pack_cache;
-    return load_bed(cs.pack_cache, cs, scene.entries.at("bed.pack_cache").origin + ": key 'bed.pack_cache'", histories);
+    if (!quiet) std::fprintf(stderr, "bed from the pack cache %s\n", cs.pack_cache.c_str());
+    return load_bed(scene, "bed.pack_cache", cs.pack_cache, histories);
   }
   const auto t0 = Clock::now();
   dem::DemSolver packer(cs.dem.params, dem::rain(cs.dem.rain), {});
@@ -77,7 +72,8 @@ dem::ParticleStore obtain_bed(const io::Scene& scene, const io::CoupledScene& cs
                        {{"seed", std::to_string(cs.dem.rain.seed)},
                         {"bed_height_m", std::to_string(r.metrics.bed_height_m)},
                         {"packing_fraction", std::to_string(r.metrics.packing_fraction)},
-                        {"scene", scene.path}},
+                        {"scene", scene.path},
+                        {"packed_by", io::version_line()}},
                        histories);
     source += ", cached in " + cs.pack_cache;
   }
@@ -101,6 +97,9 @@ void check_coupled(const io::Scene& scene) { (void)io::coupled_scene(scene); }
 
 CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
   io::CoupledScene cs = io::coupled_scene(scene);  // bad input: before anything is written
+  vet_keys(scene, make_plan(io::plan_scene(cs, scene.config.output)));
+  const double end_time_s = scene.config.run.end_time_s;  // 0: no limit
+  const double gas_dt_s = cs.config.dem_substeps * cs.config.dem.dt_s;
   CoupledOutcome outcome;
   io::CoupledRunInfo info;
   info.scene_path = scene.path;
@@ -161,6 +160,11 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     auto last_print = start - std::chrono::seconds(10);
     std::vector<double> ramp_u, ramp_dp;
     while (!sim.done()) {
+      // run.end_time stops the run whatever its phase: at the first gas step at or past it
+      if (end_time_s > 0.0 && sim.time_s() >= end_time_s - 1e-6 * gas_dt_s) {
+        info.stopped_by = "run.end_time";
+        break;
+      }
       const StepRecord rec = sim.step();
       if (!sim.trouble().empty()) break;
       rows.push_back(rec);
@@ -180,7 +184,9 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       }
       if (!opt.quiet && since(last_print) >= (tty ? 0.5 : 10.0)) {
         last_print = Clock::now();
-        const double el = since(start), t = sim.time_s(), t_end = likely_end.end_s();
+        const double el = since(start), t = sim.time_s();
+        const double t_end =
+            end_time_s > 0.0 ? std::min(end_time_s, likely_end.end_s()) : likely_end.end_s();
         const double eta = t > 0 ? std::max(0.0, el * (t_end - t) / t) : 0.0;
         char line[256];
         std::snprintf(line, sizeof line, "t = %.3f / ~%.3f s (%s)  %.1f gas steps/s  %.3g s wall per s  ETA ~%.0f s%s",
@@ -201,6 +207,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     info.solids_volume_end_m3 = sim.particle_volume_m3();
     for (std::size_t s = 0; s < sim.dem().spheres().size(); ++s)
       info.trajectory_files.push_back(io::write_trajectory(rows, s, opt.out_dir));
+    if (!sim.trouble().empty()) info.stopped_by = "trouble";
     io::write_coupled_history(rows, opt.out_dir);
     if (cs.config.phases.ramp_to_m_s > 0.0) info.u_mf_m_per_s = minimum_fluidization_velocity(ramp_u, ramp_dp);
     io::write_file_atomically(opt.out_dir + "/summary.json", io::coupled_summary_json(scene, sim, rows, info));

@@ -9,13 +9,18 @@
 #include "app/commands.hpp"
 #include "app/coupled_run.hpp"
 #include "app/dem/dem_commands.hpp"
+#include "io/coupled_scene.hpp"
+#include "io/program.hpp"
 #include "io/summary.hpp"
+#include "io/vtk_writer.hpp"
 
 using namespace fictio;
 
 int main(int argc, char** argv) {
+  io::record_command_line(argc, argv);  // summary.json "command"
   CLI::App cli{"fictio: DEM-CFD with the fictitious particle method"};
   cli.require_subcommand(1);
+  cli.set_version_flag("--version", io::version_line(), "print name, version and git commit");
   const int hw = int(tbb::info::default_concurrency());
 
   std::string scene_path, out_dir;
@@ -31,9 +36,14 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "output folder (default runs/<scene name>)");
   run->add_flag("--quiet", quiet, "no progress output");
 
-  auto* check = cli.add_subcommand("check", "validate a scene and print its resolved parameters");
+  std::string dot_path;
+  auto* check = cli.add_subcommand(
+      "check", "validate a scene; print its resolved parameters, time steps and plan");
   check->add_option("scene", scene_path, "scene file (TOML)")->required();
   check->add_option("--set", sets, "override a scene key: key=value (repeatable)")->allow_extra_args(false);
+  check->add_option("--dot", dot_path,
+                    "also write the plan (its stages and their edges) as Graphviz to this file "
+                    "(dot -Tsvg FILE > plan.svg)");
 
   auto* sweep = cli.add_subcommand("sweep", "run the Cartesian product of varied keys");
   sweep->add_option("scene", scene_path, "scene file (TOML)")->required();
@@ -64,6 +74,8 @@ int main(int argc, char** argv) {
     return cli.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return cli.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return cli.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "error: " << e.what() << "\n  (fictio --help, fictio " << "<command> --help)\n";
     return 2;
@@ -75,7 +87,26 @@ int main(int argc, char** argv) {
       const io::Scene scene = io::load_scene(scene_path, sets);
       if (app::is_dem_scene(scene)) app::check_dem(scene);  // DEM keys resolved: errors now, not at run
       if (app::is_coupled_scene(scene)) app::check_coupled(scene);
-      std::cout << io::describe_scene(scene);
+      const Plan plan = app::plan_of(scene);
+      app::vet_keys(scene, plan);  // refused keys throw; idle ones are warned about
+      if (!dot_path.empty()) {
+        try {
+          io::write_file_atomically(dot_path, plan.dot());
+        } catch (const std::exception& e) {
+          std::cerr << "error: --dot " << dot_path << ": " << e.what() << "\n";
+          return 2;
+        }
+      }
+      std::cout << io::describe_scene(scene, plan);
+      if (app::is_coupled_scene(scene)) {
+        const std::string cache = io::coupled_scene(scene).pack_cache;
+        if (!cache.empty())
+          std::cout << "\npack cache: " << cache
+                    << (std::filesystem::exists(cache) ? " (present: the run loads it)"
+                                                       : " (absent: the run packs the bed there)")
+                    << "\n";
+      }
+      if (!dot_path.empty()) std::cout << "\nplan written to " << dot_path << " (Graphviz)\n";
       return 0;
     }
     if (*run) {

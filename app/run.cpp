@@ -9,8 +9,11 @@
 #include <iostream>
 
 #include "app/commands.hpp"
-#include "io/summary.hpp"
+#include "io/coupled_scene.hpp"
 #include "io/dem/bed_file.hpp"
+#include "io/dem/dem_scene.hpp"
+#include "io/plan_scene.hpp"
+#include "io/summary.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace fictio::app {
@@ -19,39 +22,35 @@ std::string default_out_dir(const std::string& scene_path) {
   return "runs/" + std::filesystem::path(scene_path).stem().string();
 }
 
+Plan plan_of(const io::Scene& scene, bool packing) {
+  if (io::is_coupled_scene(scene))
+    return make_plan(io::plan_scene(io::coupled_scene(scene), scene.config.output));
+  if (io::is_dem_scene(scene)) return make_plan(io::plan_scene_dem(packing));
+  return make_plan(io::plan_scene(scene.config));
+}
+
+void vet_keys(const io::Scene& scene, const Plan& plan) {
+  for (const std::string& w : io::unused_key_warnings(scene, plan)) std::cerr << w << "\n";
+}
+
 // The scene's config, with a frozen bed's particles loaded from its file (before anything is
 // written: a bad file is bad input).
 SimulationConfig prepared_config(const io::Scene& scene) {
   SimulationConfig config = scene.config;
   BedConfig& bed = config.bed;
   if (bed.kind != BedKind::Frozen) return config;
-  const std::string where = scene.entries.at("bed.file").origin + ": key 'bed.file'";
-  io::BedFile file;
-  try {
-    file = io::read_bed_file(bed.file);
-  } catch (const std::exception& e) {
-    throw io::SceneError(where + ": " + e.what());
-  }
-  const Vec3 box = config.grid.box_m();
-  for (int d = 0; d < 3; ++d)
-    if (std::abs(file.box[d] - box[d]) > 1e-9 * box[d])
-      throw io::SceneError(where + ": the bed was packed in a box of " + std::to_string(file.box[0]) + " x " +
-                           std::to_string(file.box[1]) + " x " + std::to_string(file.box[2]) +
-                           " m; grid.box must be the same");
+  // box and diameter (io/dem/bed_file.hpp); a frozen bed's density is not used
+  const io::BedFile file = io::load_scene_bed(scene, "bed.file", bed.file, false);
   const auto& p = file.particles;
-  double mean_d = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     bed.frozen_centres_m.push_back(p.position[i].array());
     bed.frozen_radii_m.push_back(p.radius[i]);
-    mean_d += 2.0 * p.radius[i] / double(p.size());
   }
-  if (p.size() == 0 || std::abs(mean_d - bed.particle_diameter_m) > 0.01 * bed.particle_diameter_m)
-    throw io::SceneError(where + ": its particles have a mean diameter of " + std::to_string(mean_d) +
-                         " m; expected bed.particle_diameter = " + std::to_string(bed.particle_diameter_m) + " m");
   return config;
 }
 
 RunResult run_scene(const io::Scene& scene, const RunOptions& options) {
+  vet_keys(scene, plan_of(scene));
   const SimulationConfig config = prepared_config(scene);
   std::filesystem::create_directories(options.out_dir);
   io::PvdSeries series(options.out_dir, "fields"), iso_series(options.out_dir, "void_iso");

@@ -16,6 +16,7 @@
 
 #include "io/dem/dem_summary.hpp"
 #include "io/json.hpp"
+#include "io/plan_scene.hpp"
 #include "io/summary.hpp"
 #include "io/vtk_writer.hpp"
 
@@ -147,18 +148,51 @@ void write_coupled_history(const std::vector<StepRecord>& rows, const std::strin
   write_file_atomically(dir + "/history.csv", csv.str());
 }
 
+Plan coupled_plan(const Scene& scene, const CoupledSimulation& sim) {
+  int fixed = 0, moving = 0;
+  for (const auto& b : sim.dem().spheres()) ++(b.fixed ? fixed : moving);
+  return make_plan(plan_scene(sim.config(), fixed, moving, scene.config.output));
+}
+
+namespace {
+// Today's CoupledSimulation nodes by the plan's stage ids; the forces node computes the exchange
+// and the particle and sphere forces ("+" joins the ids of one node's stages).
+std::vector<Timing> coupled_timings(const CoupledSimulation& sim, const CoupledRunInfo& info) {
+  const CoupledTimings& t = sim.timings();
+  const auto& d = sim.dem().timings();
+  const std::string forces =
+      std::string(stage::exchange) + "+" + stage::particle_forces + "+" + stage::sphere_forces;
+  Timing step{"step",
+              0.0,
+              {{stage::deposit, t.deposit},
+               {stage::subdivision, t.subdivision},
+               {stage::fractions, t.fractions},
+               {stage::gas, t.gas},
+               {forces, t.forces},
+               {stage::dem,
+                t.dem,
+                {{stage::integration, d.integration},
+                 {stage::contact_search, d.contact_search},
+                 {stage::contact_forces, d.contact_forces}}},
+               {stage::monitor, t.monitor}}};
+  for (const Timing& s : step.parts) step.seconds += s.seconds;
+  return {{"total", info.wall_time_s + info.pack_s},
+          {"setup", info.pack_s, {{"pack", info.pack_s}}},
+          step,
+          {stage::output, info.output_s}};
+}
+}  // namespace
+
 std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& sim,
                                  const std::vector<StepRecord>& rows, const CoupledRunInfo& info) {
-  const CoupledTimings& t = sim.timings();
   const auto& dt = sim.dem().timings();
-  const double coupling = t.deposit + t.subdivision + t.fractions + t.forces + t.monitor;
   const double simulated = sim.time_s();
+  const Plan plan = coupled_plan(scene, sim);
+  const std::string status = sim.trouble().empty() ? "done" : "trouble";
   std::ostringstream o;
-  o << "{\n";
-  o << "  \"scene\": " << json_string(info.scene_path) << ",\n";
-  o << "  \"command\": \"run\",\n";
+  o << summary_header_json({scene, plan, status, info.threads, coupled_timings(sim, info)});
   o << "  \"coupled\": true,\n";
-  o << "  \"threads\": " << info.threads << ",\n";
+  o << "  \"stopped_by\": " << json_string(info.stopped_by) << ",\n";
   o << "  \"gas_steps\": " << sim.steps() << ",\n";
   o << "  \"dem_steps\": " << dt.steps << ",\n";
   o << "  \"dem_neighbour_rebuilds\": " << dt.rebuilds << ",\n";
@@ -199,23 +233,11 @@ std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& si
       << "\n  }";
   }
   o << "],\n";
-  o << "  \"timings_s\": {\"dem\": " << json_number(t.dem) << ", \"dem_contact_search\": " << json_number(dt.contact_search)
-    << ", \"dem_contact_forces\": " << json_number(dt.contact_forces) << ", \"dem_integration\": " << json_number(dt.integration)
-    << ", \"gas\": " << json_number(t.gas) << ", \"coupling\": " << json_number(coupling)
-    << ", \"deposit\": " << json_number(t.deposit) << ", \"subdivision\": " << json_number(t.subdivision)
-    << ", \"fractions_beta\": " << json_number(t.fractions) << ", \"forces\": " << json_number(t.forces)
-    << ", \"monitor\": " << json_number(t.monitor) << ", \"output\": " << json_number(info.output_s)
-    << ", \"pack\": " << json_number(info.pack_s) << "},\n";
-  o << "  \"graph\": [";
-  const auto mods = sim.modules();
-  for (std::size_t m = 0; m < mods.size(); ++m) o << (m ? ", " : "") << json_string(mods[m]);
-  o << "],\n";
   o << "  \"peak_memory_bytes\": " << peak_memory_bytes() << ",\n";
   o << "  \"fields_pvd\": " << json_string(info.fields_pvd) << ",\n";
   o << "  \"void_iso_pvd\": " << json_string(info.iso_pvd) << ",\n";
   o << "  \"particles_pvd\": " << json_string(info.particles_pvd) << ",\n";
-  o << "  \"spheres_pvd\": " << json_string(info.spheres_pvd) << ",\n";
-  o << "  \"parameters\": " << parameters_json(scene) << "\n}\n";
+  o << "  \"spheres_pvd\": " << json_string(info.spheres_pvd) << "\n}\n";
   return o.str();
 }
 

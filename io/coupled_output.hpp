@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/step/coupled.hpp"
+#include "core/step/plan.hpp"
 #include "io/scene.hpp"
 
 namespace fictio::io {
@@ -31,8 +32,13 @@ struct CoupledRunInfo {
   double u_mf_m_per_s = -1.0;  // < 0: not measured
   std::vector<std::string> trajectory_files;
   std::string bed_source;      // file loaded or "rained and packed"
+  std::string stopped_by = "phases";  // "phases", "run.end_time" or "trouble"
   std::size_t particles_carved = 0;
 };
+
+// The plan of a coupled run: its spheres (fixed or moving) and coupling from the simulation,
+// the output keys from the scene.
+Plan coupled_plan(const Scene& scene, const CoupledSimulation& sim);
 
 std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& sim,
                                  const std::vector<StepRecord>& rows, const CoupledRunInfo& info);

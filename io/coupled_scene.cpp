@@ -2,6 +2,9 @@
 
 #include <cstdio>
 
+#include "io/dem/bed_file.hpp"
+#include "io/plan_scene.hpp"
+
 namespace fictio::io {
 
 namespace {
@@ -53,17 +56,8 @@ CoupledScene coupled_scene(const Scene& s) {
                                      " s is too long for cells of " + format_value(c.grid.cell_size_m) +
                                      " m (expected ≤ cell_size / 10 m/s)");
   if (sc.spheres.size() > 1) fail(s, "sphere.enabled", "one sphere per scene is supported");
-  cs.pack_cache = str(s, "bed.pack_cache");
-  if (!cs.pack_cache.empty()) {  // the name carries what the bed depends on: another bed never matches
-    const std::string stem = cs.pack_cache.size() > 5 && cs.pack_cache.ends_with(".fbed")
-                                 ? cs.pack_cache.substr(0, cs.pack_cache.size() - 5) : cs.pack_cache;
-    const auto& b = cs.dem.params.domain.box;
-    char tag[160];
-    std::snprintf(tag, sizeof tag, "_N%zu_seed%llu_d%.4gmm_box%.4gx%.4gx%.4gmm.fbed", cs.dem.rain.count,
-                  static_cast<unsigned long long>(cs.dem.rain.seed), 1e3 * cs.dem.particle_diameter_m, 1e3 * b.x,
-                  1e3 * b.y, 1e3 * b.z);
-    cs.pack_cache = stem + tag;
-  }
+  // the name carries a hash of every key that shapes the bed: another bed never matches
+  cs.pack_cache = pack_cache_path(s, cs.dem.rain.count);
   cs.place_on_bed = str(s, "sphere.place") == "bed-surface";
   cs.seed = std::uint64_t(integer(s, "run.seed"));
   cs.output_interval_s = sc.output.interval_s;
@@ -71,6 +65,12 @@ CoupledScene coupled_scene(const Scene& s) {
   cs.write_fields = sc.output.fields;
   cs.write_particles = flag(s, "output.particles");
   return cs;
+}
+
+PlanScene plan_scene(const CoupledScene& cs, const OutputConfig& output) {
+  int fixed = 0, moving = 0;
+  for (const auto& b : cs.dem.spheres) ++(b.fixed ? fixed : moving);
+  return plan_scene(cs.config, fixed, moving, output);
 }
 
 }  // namespace fictio::io

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/step/coupled.hpp"
+#include "core/step/plan.hpp"
 #include "io/dem/dem_scene.hpp"
 #include "io/scene.hpp"
 
@@ -23,5 +24,7 @@ struct CoupledScene {
 
 bool is_coupled_scene(const Scene& scene);
 CoupledScene coupled_scene(const Scene& scene);  // throws SceneError
+// What the coupled scene activates (its fixed and moving spheres, coupling, output).
+PlanScene plan_scene(const CoupledScene& cs, const OutputConfig& output);
 
 }  // namespace fictio::io

@@ -32,6 +32,14 @@ inline std::string json_number(double x) {
   return o.str();
 }
 
+// A real number always with a fraction or an exponent ("1000.0", not "1000"): a reader tells
+// reals (scene numbers, seconds) from integers by the JSON alone.
+inline std::string json_real(double x) {
+  std::string t = json_number(x);
+  if (t != "null" && t.find_first_of(".en") == std::string::npos) t += ".0";
+  return t;
+}
+
 // Appended piece by piece: `"[" + std::string&&` (an insert at the front) trips a false
 // -Wrestrict in GCC 12's libstdc++ at -O3.
 inline std::string json_vec(const Vec3& v) {

@@ -4,13 +4,23 @@
 #include <iomanip>
 #include <sstream>
 
-#include "core/step/coupled.hpp"
 #include "io/json.hpp"
+#include "io/plan_scene.hpp"
+#include "io/program.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace fictio::io {
 
 namespace {
+
+std::string json_vec_real(const Vec3& x) {
+  std::string a = "[";  // piece by piece: see json_vec
+  for (int d = 0; d < 3; ++d) {
+    if (d) a += ", ";
+    a += json_real(x[d]);
+  }
+  return a + "]";
+}
 
 std::string json_value(const SceneValue& v) {
   return std::visit(
@@ -18,8 +28,8 @@ std::string json_value(const SceneValue& v) {
         using T = std::decay_t<decltype(x)>;
         if constexpr (std::is_same_v<T, bool>) return x ? "true" : "false";
         else if constexpr (std::is_same_v<T, std::string>) return json_string(x);
-        else if constexpr (std::is_same_v<T, Vec3>) return json_vec(x);
-        else if constexpr (std::is_same_v<T, double>) return json_number(x);
+        else if constexpr (std::is_same_v<T, Vec3>) return json_vec_real(x);
+        else if constexpr (std::is_same_v<T, double>) return json_real(x);
         else return std::to_string(x);
       },
       v);
@@ -38,15 +48,83 @@ std::string parameters_json(const Scene& scene) {
   return o.str();
 }
 
-std::string summary_json(const Scene& scene, const RunResult& r, const RunInfo& info) {
-  const DerivedParameters d = derive(scene.config);
+std::string timings_json(const std::vector<Timing>& timings) {
+  std::string o = "{";
+  for (std::size_t t = 0; t < timings.size(); ++t) {
+    const Timing& x = timings[t];
+    if (t) o += ", ";  // appended piece by piece: see json_vec (a false -Wrestrict otherwise)
+    o += json_string(x.id);
+    o += ": ";
+    if (x.parts.empty()) {
+      o += json_real(x.seconds);
+      continue;
+    }
+    std::vector<Timing> with_total{{"total", x.seconds}};
+    with_total.insert(with_total.end(), x.parts.begin(), x.parts.end());
+    o += timings_json(with_total);
+  }
+  return o + "}";
+}
+
+std::string summary_header_json(const SummaryHeader& h) {
+  const ProgramInfo& p = program_info();
   std::ostringstream o;
   o << "{\n";
-  o << "  \"scene\": " << json_string(info.scene_path) << ",\n";
+  o << "  \"schema\": " << json_string(summary_schema) << ",\n";
+  o << "  \"program\": {\"name\": " << json_string(p.name)
+    << ", \"version\": " << json_string(p.version) << ", \"commit\": " << json_string(p.commit)
+    << "},\n";
+  o << "  \"command\": " << json_string(command_line()) << ",\n";
+  o << "  \"date\": " << json_string(utc_now_iso8601()) << ",\n";
+  o << "  \"scene\": " << json_string(h.scene.path) << ",\n";
+  o << "  \"threads\": " << h.threads << ",\n";
+  o << "  \"kind\": " << json_string(h.plan.kind) << ",\n";
+  o << "  \"status\": " << json_string(h.status) << ",\n";
+  o << "  \"plan\": " << plan_json(h.plan, 4) << ",\n";
+  o << "  \"parameters\": " << parameters_json(h.scene) << ",\n";
+  o << "  \"timings_s\": " << timings_json(h.timings) << ",\n";
+  o << "  \"peak_memory_MiB\": " << json_real(double(peak_memory_bytes()) / (1024.0 * 1024.0))
+    << ",\n";
+  return o.str();
+}
+
+namespace {
+// Today's graph nodes of Simulation (RunResult::timings_s) by the plan's stage ids; one node
+// that computes several stages is named by their ids joined with "+".
+std::string gas_stage_id(const std::string& node) {
+  if (node == "drag coefficients") return stage::beta;
+  if (node == "gas SIMPLEC") return stage::gas;
+  if (node == "sphere forces") return std::string(stage::exchange) + "+" + stage::sphere_forces;
+  return node;
+}
+
+std::vector<Timing> gas_timings(const RunResult& r) {
+  Timing setup{"setup"}, step{"step"}, output{"output"};
+  for (const auto& [node, s] : r.timings_s) {
+    if (node == "setup")
+      setup.seconds = s;
+    else if (node == "output")
+      output.seconds = s;
+    else {
+      step.parts.push_back({gas_stage_id(node), s});
+      step.seconds += s;
+    }
+  }
+  return {{"total", r.wall_time_s}, setup, step, output};
+}
+}  // namespace
+
+std::string summary_json(const Scene& scene, const RunResult& r, const RunInfo& info) {
+  const DerivedParameters d = derive(scene.config);
+  const Plan plan = make_plan(plan_scene(scene.config));
+  const std::string status = !r.trouble.empty()                            ? "trouble"
+                             : !scene.config.gas.transient && !r.converged ? "not_converged"
+                                                                           : "done";
+  std::ostringstream o;
+  o << summary_header_json({scene, plan, status, info.threads, gas_timings(r)});
   o << "  \"steps\": " << r.steps << ",\n";
   o << "  \"simulated_time_s\": " << json_number(r.simulated_time_s) << ",\n";
   o << "  \"wall_time_s\": " << json_number(r.wall_time_s) << ",\n";
-  o << "  \"threads\": " << info.threads << ",\n";
   o << "  \"converged\": " << (r.converged ? "true" : "false") << ",\n";
   o << "  \"continuity_residual\": " << json_number(r.continuity_residual) << ",\n";
   o << "  \"trouble\": " << (r.trouble.empty() ? "null" : json_string(r.trouble)) << ",\n";
@@ -54,12 +132,8 @@ std::string summary_json(const Scene& scene, const RunResult& r, const RunInfo& 
   if (scene.config.bed.kind == BedKind::Frozen)
     o << "  \"frozen_bed\": {\"particles_carved_out\": " << r.frozen_particles_removed
       << ", \"solids_volume_clipped\": " << json_number(r.frozen_volume_clipped) << "},\n";
-  o << "  \"fields_pvd\": " << (info.fields_pvd.empty() ? "null" : json_string(info.fields_pvd)) << ",\n";
-  o << "  \"timings_s\": {";
-  for (std::size_t t = 0; t < r.timings_s.size(); ++t)
-    o << (t ? ", " : "") << json_string(r.timings_s[t].first) << ": " << json_number(r.timings_s[t].second);
-  o << "},\n";
-  o << "  \"parameters\": " << parameters_json(scene) << ",\n";
+  o << "  \"fields_pvd\": " << (info.fields_pvd.empty() ? "null" : json_string(info.fields_pvd))
+    << ",\n";
   o << "  \"derived\": {\n";
   o << "    \"cells\": [" << scene.config.grid.n[0] << ", " << scene.config.grid.n[1] << ", " << scene.config.grid.n[2] << "],\n";
   o << "    \"cell_count\": " << d.cells << ",\n";
@@ -96,7 +170,35 @@ void write_summary(const std::string& dir, const Scene& scene, const RunResult& 
   write_file_atomically(dir + "/history.csv", h.str());
 }
 
-std::string describe_scene(const Scene& scene) {
+namespace {
+// The gas Δt in every mode (and the DEM Δt where there is a DEM), as `fictio check` shows them.
+std::string time_steps_text(const Scene& scene) {
+  auto num = [&](const char* k) { return std::get<double>(scene.entries.at(k).value); };
+  const bool dem = scene.config.bed.kind == BedKind::Particles;
+  const bool coupled = dem && std::get<bool>(scene.entries.at("coupling.enabled").value);
+  std::ostringstream o;
+  o.precision(6);
+  if (coupled) {
+    const long long sub = std::get<long long>(scene.entries.at("time.dem_substeps").value);
+    o << "  gas dt = dem.dt x time.dem_substeps = " << num("dem.dt") << " s x " << sub << " = "
+      << num("dem.dt") * double(sub) << " s\n";
+  } else if (dem) {
+    o << "  gas dt: none (DEM alone)\n";
+  } else if (scene.config.gas.transient) {
+    o << "  gas dt = run.dt = " << scene.config.gas.dt_s
+      << " s, to run.end_time = " << scene.config.run.end_time_s << " s\n";
+  } else {
+    o << "  gas dt: none (steady: pseudo-time SIMPLEC iterations, at most run.max_iterations = "
+      << scene.config.run.max_iterations << ")\n";
+  }
+  if (dem) o << "  DEM dt = dem.dt = " << num("dem.dt") << " s\n";
+  const double end = scene.config.run.end_time_s;
+  if ((coupled || dem) && end > 0.0) o << "  stops at run.end_time = " << end << " s\n";
+  return o.str();
+}
+}  // namespace
+
+std::string describe_scene(const Scene& scene, const Plan& plan) {
   std::ostringstream o;
   o << "scene " << scene.path << "\n\nparameters:\n";
   for (const auto& k : scene_keys()) {
@@ -120,14 +222,8 @@ std::string describe_scene(const Scene& scene) {
       << scene.config.fpm.beta_inside_factor << " x beta_Ergun(0.4, d_p), Eq. 30]\n";
     o << "  bed dp/dz (drag law at the bed's eps) = " << d.ergun_dpdz_Pa_m << " Pa/m\n";
   }
-  o << "\nphysics this scene activates:\n";
-  if (scene.config.bed.kind == BedKind::Particles && std::get<bool>(scene.entries.at("coupling.enabled").value)) {
-    const long long sub = std::get<long long>(scene.entries.at("time.dem_substeps").value);
-    o << "  coupled DEM-CFD-FPM step (tbb::flow::graph), one gas step = " << sub << " DEM step(s):\n";
-    for (const auto& m : coupled_modules(!scene.config.spheres.empty())) o << "  - " << m << "\n";
-    return o.str();
-  }
-  for (const auto& m : active_modules(scene.config)) o << "  - " << m << "\n";
+  o << "\ntime steps:\n" << time_steps_text(scene);
+  o << "\n" << plan.text();
   return o.str();
 }
 

@@ -57,3 +57,9 @@ set_tests_properties(cli_install PROPERTIES LABELS regression)
 add_test(NAME cli_bulk_density COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bulk_density.sh $<TARGET_FILE:fictio>
   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
 set_tests_properties(cli_bulk_density PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)
+# one summary.json header for gas, dem, pack and coupled runs; the plan in fictio check (--dot);
+# run.end_time; keys the plan refuses or flags; bed files checked against the scene; the pack
+# cache's key (cli_summary.sh)
+add_test(NAME cli_summary COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_summary.sh $<TARGET_FILE:fictio>
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dem_bed ${PROJECT_VERSION})
+set_tests_properties(cli_summary PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)

@@ -16,7 +16,7 @@ for f in summary.json history.csv fields.pvd void_iso.pvd particles.pvd spheres.
   [ -s "$r/$f" ] || { echo "FAIL: $f missing"; ls "$r"; exit 1; }
 done
 for k in settled_height_over_Hi final_position_m final_velocity_m_per_s trajectory_file kinetic_energy_J \
-         wall_s_per_simulated_s '"dem"' '"gas"' '"coupling"'; do
+         wall_s_per_simulated_s '"dem"' '"gas"' '"deposit"' '"fractions"'; do
   grep -q "$k" "$r/summary.json" || { echo "FAIL: summary.json lacks $k"; exit 1; }
 done
 grep -q '"trouble": null' "$r/summary.json" || { echo "FAIL: trouble"; grep trouble "$r/summary.json"; exit 1; }

@@ -24,12 +24,12 @@ fails = []
 def check(ok, what):
     if not ok: fails.append(what)
 
-for k in ["command", "particles", "steps", "dt_s", "simulated_time_s", "kinetic_energy_J", "bed_height_m",
+for k in ["kind", "particles", "steps", "dt_s", "simulated_time_s", "kinetic_energy_J", "bed_height_m",
           "packing_fraction", "particles_outside_box", "contact_histories", "bed_file", "particles_pvd"]:
     check(k in s, "summary.json lacks " + k)
 if fails: sys.exit("FAIL: " + "; ".join(fails))
 n = int(header["particles"])
-check(s["command"] == "run" and s["bed_file"] == bed, "command %s, bed_file %s" % (s["command"], s["bed_file"]))
+check(s["kind"] == "dem" and s["bed_file"] == bed, "kind %s, bed_file %s" % (s["kind"], s["bed_file"]))
 check(s["particles"] == n == 4000, "particles %s, the file holds %d" % (s["particles"], n))
 check(s["steps"] == int(keys["dem.steps"]) == 2000, "steps %s, dem.steps %s" % (s["steps"], keys["dem.steps"]))
 check(abs(s["simulated_time_s"] - s["steps"] * s["dt_s"]) <= 1e-9, "simulated time %s" % s["simulated_time_s"])
@@ -61,6 +61,6 @@ rc=0
 "$FICTIO" run "$SRC/cases/dem_small_bed.toml" --set "bed.file=$BED" --set "grid.box=[0.04, 0.04, 0.12]" --quiet \
   --out "$tmp/bad" 2> "$tmp/err" || rc=$?
 [ $rc -eq 2 ] || { cat "$tmp/err"; echo "FAIL: a bed of another box: exit $rc, expected 2"; exit 1; }
-grep -q "bed.file = .*packed in a box of" "$tmp/err" || { cat "$tmp/err"; echo "FAIL: message names no key"; exit 1; }
+grep -q "key 'bed.file' = .*packed in a box of" "$tmp/err" || { cat "$tmp/err"; echo "FAIL: message names no key"; exit 1; }
 [ ! -e "$tmp/bad" ] || { echo "FAIL: output written for bad input"; exit 1; }
 echo "ok: another box refused, nothing written"

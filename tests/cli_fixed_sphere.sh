@@ -88,7 +88,14 @@ if rows:
 # the fields the summary names exist
 check(s["fields_pvd"] == "fields.pvd" and os.path.isfile(os.path.join(run, "fields.pvd")), "fields.pvd")
 check(os.path.isfile(os.path.join(run, "fields_final.vti")), "fields_final.vti missing")
-check(s["wall_time_s"] > 0 and all(t >= 0 for t in s["timings_s"].values()), "timings")
+# timings_s: total, setup, step (per stage id of the plan: beta, gas, ...), output
+t = s["timings_s"]
+step_ids = {st["id"] for st in s["plan"]["step"]}
+check(s["wall_time_s"] > 0 and t["total"] > 0 and t["setup"] >= 0 and t["output"] >= 0, "timings %s" % t)
+check("gas" in t["step"] and "beta" in t["step"] and all(v >= 0 for v in t["step"].values()),
+      "step timings %s" % t["step"])
+check(all(p in step_ids for k in t["step"] if k != "total" for p in k.split("+")),
+      "step timings %s not named by the plan's stage ids %s" % (list(t["step"]), sorted(step_ids)))
 
 if fails: sys.exit("FAIL: " + "; ".join(fails))
 print("ok: F_D = %.5g N in [%.4f, %.4f], %d steps, residual %.2e, volume ratio %.5f"

@@ -32,5 +32,5 @@ out=$("$FICTIO" check "$SRC/cases/fixed_sphere_ideal.toml" --set grid.cell_size=
 echo "$out" | grep -q "cells = 15 x 15 x 60 = 13500" || { echo "FAIL: check cells"; exit 1; }
 echo "$out" | grep -q "Re_s = u0 d_s / nu = 3001" || { echo "FAIL: check Re_s"; exit 1; }
 echo "$out" | grep -q "(--set grid.cell_size=0.01)" || { echo "FAIL: check origin"; exit 1; }
-echo "$out" | grep -q "gas SIMPLEC (steady)" || { echo "FAIL: check modules"; exit 1; }
+echo "$out" | grep -q "^    gas: gas: one SIMPLEC iteration (steady)" || { echo "FAIL: check plan"; exit 1; }
 echo "ok: sweep.csv and check"

@@ -13,6 +13,7 @@
 
 #include "io/coupled_scene.hpp"
 #include "io/dem/dem_scene.hpp"
+#include "io/plan_scene.hpp"
 #include "io/scene.hpp"
 
 using namespace fictio;
@@ -28,13 +29,15 @@ std::string empty_scene() {
   return path.string();
 }
 
-// The error of loading a scene and, for DEM and coupled scenes, reading their DEM part.
+// The error of loading a scene and, for DEM and coupled scenes, reading their DEM part (and for
+// coupled scenes the keys their plan refuses).
 std::string error_of(const std::string& path, const std::vector<std::string>& sets) {
   try {
     const io::Scene s = io::load_scene(path, sets);
-    if (io::is_coupled_scene(s))
-      (void)io::coupled_scene(s);
-    else if (io::is_dem_scene(s))
+    if (io::is_coupled_scene(s)) {
+      const io::CoupledScene cs = io::coupled_scene(s);
+      (void)io::unused_key_warnings(s, make_plan(io::plan_scene(cs, s.config.output)));
+    } else if (io::is_dem_scene(s))
       (void)io::dem_scene(s);
   } catch (const io::SceneError& e) {
     return e.what();
@@ -120,6 +123,8 @@ TEST_CASE("unit: keys: each check made outside the range refuses on its key") {
       {"sphere.position", {kFixed, {"sphere.position=[0.01, 0.075, 0.2]"}}},
       {"sphere.fixed", {kFixed, {"sphere.fixed=false"}}},
       {"run.end_time", {kFixed, {"gas.mode=transient"}}},
+      {"run.dt", {kQuick, {"run.dt=1e-4"}}},
+      {"gas.mode", {kQuick, {"gas.mode=steady"}}},
       {"bed.particle_count", {kQuick, {"bed.height=0"}}},
       {"dem.dt", {kQuick, {"dem.dt=1e-3"}}},
       {"dem.walls", {kQuick, {"dem.walls=x0 q"}}},

@@ -4,14 +4,17 @@
 #include <tbb/task_arena.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 
+#include "app/commands.hpp"  // vet_keys
 #include "io/dem/bed_file.hpp"
 #include "io/dem/dem_scene.hpp"
 #include "io/dem/dem_summary.hpp"
 #include "io/dem/particle_vtp.hpp"
+#include "io/plan_scene.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace fictio::app {
@@ -22,19 +25,14 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 // Particles of the scene: the bed file or a fresh rain, minus the particles overlapping a sphere;
 // the bed file's contact histories, renamed to the kept particles, into `histories`.
-dem::ParticleStore initial_particles(const io::DemScene& d, bool& rained, std::vector<dem::ContactHistory>& histories) {
+dem::ParticleStore initial_particles(const io::Scene& scene, const io::DemScene& d, bool& rained,
+                                     std::vector<dem::ContactHistory>& histories) {
   rained = d.bed_file.empty();
   io::BedFile b;
-  if (rained) {
+  if (rained)
     b.particles = dem::rain(d.rain);
-  } else {
-    b = io::read_bed_file(d.bed_file);
-    for (int k = 0; k < 3; ++k)
-      if (std::abs(b.box[k] - d.params.domain.box[k]) > 1e-9)
-        throw io::SceneError("bed.file = " + d.bed_file + ": packed in a box of " + std::to_string(b.box.x) +
-                             " x " + std::to_string(b.box.y) + " x " + std::to_string(b.box.z) +
-                             " m, the scene's grid.box differs");
-  }
+  else
+    b = io::load_scene_bed(scene, "bed.file", d.bed_file, true);  // box, diameter, density
   histories = std::move(b.histories);
   if (d.spheres.empty()) return std::move(b.particles);
   dem::ParticleStore kept;
@@ -92,8 +90,9 @@ bool is_dem_scene(const io::Scene& scene) { return io::is_dem_scene(scene); }
 void check_dem(const io::Scene& scene) { (void)io::dem_scene(scene); }
 
 int run_pack(const io::Scene& scene, const DemOptions& opt) {
+  Session s(scene, opt, "pack");  // bad input: before anything is written
+  vet_keys(scene, make_plan(io::plan_scene_dem(true)));
   std::filesystem::create_directories(opt.out_dir);
-  Session s(scene, opt, "pack");
   int rc = 0;
   tbb::task_arena arena(opt.threads);
   arena.execute([&] {
@@ -101,7 +100,7 @@ int run_pack(const io::Scene& scene, const DemOptions& opt) {
     d.bed_file.clear();  // pack always rains
     bool rained = true;
     std::vector<dem::ContactHistory> none;
-    dem::DemSolver solver(d.params, initial_particles(d, rained, none), d.spheres);
+    dem::DemSolver solver(d.params, initial_particles(scene, d, rained, none), d.spheres);
     if (!opt.quiet) std::fprintf(stderr, "raining %zu particles\n", solver.particles().size());
     s.snapshot(solver, "rain");
     s.pack(solver);
@@ -126,12 +125,15 @@ int run_pack(const io::Scene& scene, const DemOptions& opt) {
 
 int run_dem(const io::Scene& scene, const DemOptions& opt) {
   Session s(scene, opt, "run");
+  vet_keys(scene, make_plan(io::plan_scene_dem(false)));
+  const double end_time_s = scene.config.run.end_time_s;  // 0: no limit
   tbb::task_arena arena(opt.threads);
   arena.execute([&] {
     const auto t_load = Clock::now();
     bool rained = false;
     std::vector<dem::ContactHistory> histories;
-    dem::ParticleStore particles = initial_particles(s.d, rained, histories);  // a bad bed file: nothing written
+    dem::ParticleStore particles =
+        initial_particles(scene, s.d, rained, histories);  // a bad bed file: nothing written
     std::filesystem::create_directories(opt.out_dir);
     dem::DemSolver solver(s.d.params, std::move(particles), s.d.spheres);
     if (!histories.empty()) s.info.contact_histories = long(solver.set_contact_histories(histories));
@@ -140,10 +142,16 @@ int run_dem(const io::Scene& scene, const DemOptions& opt) {
     if (rained) s.pack(solver);
     solver.reset_timings();
     s.snapshot(solver, "initial");
-    const long every = s.d.output_every, total = s.d.steps;
+    const long every = s.d.output_every;
+    long total = s.d.steps;
     long done = 0;
     double wall = 0.0;
     auto last = Clock::now();
+    // dem.steps, or fewer where run.end_time comes first (the first step at or past it)
+    if (end_time_s > 0.0) {
+      const double left = (end_time_s - solver.time_s()) / s.d.params.dt_s;
+      total = std::min(total, std::max(0L, long(std::ceil(left - 1e-6))));
+    }
     while (done < total) {
       const long chunk = every > 0 ? std::min(every, total - done) : std::min<long>(100, total - done);
       const auto t0 = Clock::now();

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -101,6 +102,85 @@ BedFile read_bed_file(const std::string& path) {
       throw std::runtime_error(path + ": bad contact history " + std::to_string(k));
   }
   return b;
+}
+
+namespace {
+std::string box_text(const dem::V3& b) {
+  char t[96];
+  std::snprintf(t, sizeof t, "%f x %f x %f m", b.x, b.y, b.z);
+  return t;
+}
+}  // namespace
+
+BedFile load_scene_bed(const Scene& scene, const std::string& key, const std::string& path,
+                       bool check_density) {
+  const std::string where = scene.entries.at(key).origin + ": key '" + key + "' = " + path;
+  BedFile b;
+  try {
+    b = read_bed_file(path);
+  } catch (const std::exception& e) {
+    throw SceneError(where + ": " + e.what());
+  }
+  const Vec3 box = scene.config.grid.box_m();
+  const SceneEntry& box_entry = scene.entries.at("grid.box");
+  for (int d = 0; d < 3; ++d)
+    if (std::abs(b.box[d] - box[d]) > 1e-9 * box[d])
+      throw SceneError(where + ": packed in a box of " + box_text(b.box) +
+                       "; grid.box must be the same (grid.box = " + format_value(box_entry.value) +
+                       ", " + box_entry.origin + ")");
+  const dem::ParticleStore& p = b.particles;
+  if (p.size() == 0) throw SceneError(where + ": the bed has no particles");
+  const SceneEntry& d_entry = scene.entries.at("bed.particle_diameter");
+  const double d_p = std::get<double>(d_entry.value);
+  double mean_d = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) mean_d += 2.0 * p.radius[i] / double(p.size());
+  if (std::abs(mean_d - d_p) > 0.01 * d_p)
+    throw SceneError(where + ": its particles have a mean diameter of " +
+                     format_value(SceneValue(mean_d)) + " m; expected bed.particle_diameter = " +
+                     format_value(d_entry.value) + " m (" + d_entry.origin + ") within 1 %");
+  if (check_density) {
+    const SceneEntry& rho_entry = scene.entries.at("bed.particle_density");
+    const double rho = std::get<double>(rho_entry.value);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double r = p.radius[i], rho_i = p.mass(i) / (4.0 / 3.0 * M_PI * r * r * r);
+      if (std::abs(rho_i - rho) > 1e-6 * rho)
+        throw SceneError(where + ": particle " + std::to_string(i) + " has a density of " +
+                         format_value(SceneValue(rho_i)) +
+                         " kg/m3; expected bed.particle_density = " +
+                         format_value(rho_entry.value) + " kg/m3 (" + rho_entry.origin + ")");
+    }
+  }
+  return b;
+}
+
+std::string pack_cache_key_text(const Scene& scene) {
+  auto shapes_bed = [](const std::string& k) {
+    auto starts = [&](const char* p) { return k.rfind(p, 0) == 0; };
+    if (k == "grid.box") return true;
+    if (starts("bed."))
+      return k != "bed.kind" && k != "bed.file" && k != "bed.pack_cache" &&
+             k != "bed.particle_fraction" && k != "bed.nominal_bulk_density";
+    if (starts("dem.")) return k != "dem.steps" && k != "dem.output_every";
+    return starts("contact.") || starts("pack.");
+  };
+  std::string text;
+  for (const KeyInfo& k : scene_keys())
+    if (shapes_bed(k.key))
+      text += k.key + " = " + format_value(scene.entries.at(k.key).value) + "\n";
+  return text;
+}
+
+std::string pack_cache_path(const Scene& scene, std::size_t particles) {
+  const std::string cache = std::get<std::string>(scene.entries.at("bed.pack_cache").value);
+  if (cache.empty()) return "";
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a, 64 bit
+  for (unsigned char c : pack_cache_key_text(scene)) h = (h ^ c) * 1099511628211ull;
+  const std::string stem =
+      cache.size() > 5 && cache.ends_with(".fbed") ? cache.substr(0, cache.size() - 5) : cache;
+  char tag[64];
+  std::snprintf(tag, sizeof tag, "_N%zu_%016llx.fbed", particles,
+                static_cast<unsigned long long>(h));
+  return stem + tag;
 }
 
 }  // namespace fictio::io

@@ -17,6 +17,7 @@
 #include "core/dem/bodies.hpp"
 #include "core/dem/dem_solver.hpp"
 #include "core/dem/renumber.hpp"
+#include "io/scene.hpp"
 
 namespace fictio::io {
 
@@ -34,6 +35,29 @@ void write_bed_file(const std::string& path, const dem::ParticleStore& particles
                     const std::vector<std::pair<std::string, std::string>>& info = {},
                     std::vector<dem::ContactHistory> histories = {});
 BedFile read_bed_file(const std::string& path);  // throws std::runtime_error naming the file
+
+// A bed file for a scene, read and checked in one place for every kind of run that loads one
+// (frozen gas bed, DEM run, coupled run, the coupled run's pack cache): the file `path`, named
+// by scene key `key` ("bed.file" or "bed.pack_cache"), must have been packed in grid.box
+// (relative 1e-9), its particles' mean diameter within 1 % of bed.particle_diameter, and with
+// `check_density` (DEM and coupled beds: the particles keep the file's mass) every particle's
+// density within 1e-6 of bed.particle_density. Throws SceneError naming the key's origin, the
+// key, the file and what was expected.
+BedFile load_scene_bed(const Scene& scene, const std::string& key, const std::string& path,
+                       bool check_density);
+
+// The pack cache of a coupled scene: bed.pack_cache with "_N<particles>_<hash>" in place of
+// ".fbed", the hash (64-bit FNV-1a, hex) of pack_cache_key_text(); `particles`: the number
+// rained (for the reader of the name). "" when bed.pack_cache is empty.
+std::string pack_cache_path(const Scene& scene, std::size_t particles);
+// Every resolved key that shapes a rained and packed bed, "key = value" a line, in schema
+// order: grid.box, bed.* (but bed.kind, bed.file, bed.pack_cache, bed.particle_fraction and
+// bed.nominal_bulk_density), dem.* (but dem.steps, dem.output_every), every contact.* (the
+// per-wall ones too) and pack.*. Gas, sphere, phase and output keys are not in it. Nor is the
+// program's commit: a bed is deterministic per binary, but a cache keyed by the commit would be
+// packed again after every commit (minutes to hours for the §8.3 bed); the file's header
+// records the commit that packed it instead.
+std::string pack_cache_key_text(const Scene& scene);
 
 // Renames the particles of history records (core/dem/renumber.hpp).
 using dem::kRemoved;

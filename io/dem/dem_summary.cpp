@@ -5,6 +5,8 @@
 #include <sstream>
 
 #include "io/json.hpp"
+#include "io/plan_scene.hpp"
+#include "io/summary.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace fictio::io {
@@ -37,23 +39,31 @@ double contacts_per_particle(const dem::DemSolver& solver) {
   return p.size() ? count / double(p.size()) : 0.0;
 }
 
-std::size_t peak_memory_bytes() {
-  std::ifstream f("/proc/self/status");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind("VmHWM:", 0) == 0) return std::size_t(std::stoull(line.substr(6))) * 1024;
-  return 0;
-}
-
 std::string dem_summary_json(const Scene& scene, const dem::DemSolver& solver, const DemRunInfo& info) {
   const dem::BedMetrics m = dem::measure_bed(solver);
   const dem::DemTimings& t = solver.timings();
   const double n = double(solver.particles().size());
+  const Plan plan = make_plan(plan_scene_dem(info.command == "pack"));
+  const std::string status = info.command == "pack" && !info.settled ? "not_settled" : "done";
+  // `fictio pack`: its steps are the packing (step.total: pack_s, the stages' sum and the
+  // settle checks); `fictio run`: packing a rained bed is set-up, its steps are dem.steps
+  const bool packing = info.command == "pack";
+  const Timing step{"step",
+                    packing ? info.pack_s : t.integration + t.contact_search + t.contact_forces,
+                    {{stage::integration, t.integration},
+                     {stage::contact_search, t.contact_search},
+                     {stage::contact_forces, t.contact_forces}}};
+  const Timing setup = packing ? Timing{"setup", info.load_s, {{"load", info.load_s}}}
+                               : Timing{"setup",
+                                        info.load_s + info.pack_s,
+                                        {{"load", info.load_s}, {"pack", info.pack_s}}};
+  const std::vector<Timing> timings{
+      {"total", info.load_s + info.pack_s + info.wall_time_s + info.output_s},
+      setup,
+      step,
+      {stage::output, info.output_s}};
   std::ostringstream o;
-  o << "{\n";
-  o << "  \"scene\": " << jstr(scene.path) << ",\n";
-  o << "  \"command\": " << jstr(info.command) << ",\n";
-  o << "  \"threads\": " << info.threads << ",\n";
+  o << summary_header_json({scene, plan, status, info.threads, timings});
   o << "  \"particles\": " << solver.particles().size() << ",\n";
   o << "  \"spheres\": " << solver.spheres().size() << ",\n";
   o << "  \"steps\": " << info.steps << ",\n";
@@ -67,9 +77,6 @@ std::string dem_summary_json(const Scene& scene, const dem::DemSolver& solver, c
   o << "  \"contacts_per_particle\": " << jnum(contacts_per_particle(solver)) << ",\n";
   o << "  \"particle_steps_per_s\": " << jnum(info.wall_time_s > 0 ? n * double(info.steps) / info.wall_time_s : 0.0) << ",\n";
   o << "  \"neighbour_rebuilds\": " << t.rebuilds << ",\n";
-  o << "  \"timings_s\": {\"contact_search\": " << jnum(t.contact_search) << ", \"contact_forces\": "
-    << jnum(t.contact_forces) << ", \"integration\": " << jnum(t.integration) << ", \"output\": "
-    << jnum(info.output_s) << ", \"pack\": " << jnum(info.pack_s) << ", \"load\": " << jnum(info.load_s) << "},\n";
   o << "  \"memory\": {\"solver_bytes_per_particle\": " << jnum(n > 0 ? double(solver.bytes()) / n : 0.0)
     << ", \"peak_rss_bytes\": " << peak_memory_bytes() << ", \"peak_rss_bytes_per_particle\": "
     << jnum(n > 0 ? double(peak_memory_bytes()) / n : 0.0) << "},\n";

@@ -1,14 +1,16 @@
-// summary.json of a DEM run or pack: bed metrics, throughput and the time per module.
+// summary.json of a DEM run or pack: the common header (io/summary.hpp), bed metrics,
+// throughput and the time per stage.
 #pragma once
 #include <string>
 
 #include "core/dem/packing.hpp"
+#include "io/program.hpp"  // peak_memory_bytes
 #include "io/scene.hpp"
 
 namespace fictio::io {
 
 struct DemRunInfo {
-  std::string command;     // "run" or "pack"
+  std::string command;  // "run" or "pack" (the plan's kind: "dem" or "pack")
   int threads = 1;
   long steps = 0;          // timed steps
   double wall_time_s = 0;  // of the timed steps (output excluded)
@@ -21,8 +23,6 @@ struct DemRunInfo {
 
 // Contacts (overlap > 0) per particle, counting each particle–particle contact for both.
 double contacts_per_particle(const dem::DemSolver& solver);
-// Peak resident memory of this process [bytes] (VmHWM), 0 when unknown.
-std::size_t peak_memory_bytes();
 
 std::string dem_summary_json(const Scene& scene, const dem::DemSolver& solver, const DemRunInfo& info);
 void write_dem_summary(const std::string& dir, const Scene& scene, const dem::DemSolver& solver,

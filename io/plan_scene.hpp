@@ -1,0 +1,39 @@
+// What a resolved scene activates, as core/step/plan.hpp needs it: one mapping per kind of run,
+// made here until Simulation and CoupledSimulation carry their own plan(), and the plan as JSON
+// (summary.json "plan").
+#pragma once
+#include <string>
+#include <vector>
+
+#include "core/step/coupled.hpp"
+#include "core/step/plan.hpp"
+#include "core/step/simulation.hpp"
+#include "io/scene.hpp"
+
+namespace fictio::io {
+
+// A gas run: ideal, frozen or no bed, fixed spheres, steady or transient.
+PlanScene plan_scene(const SimulationConfig& config);
+// The coupled bed with `fixed` and `moving` spheres; `output`: the scene's output keys
+// (snapshots are always written: at least the start and the end).
+PlanScene plan_scene(const CoupledConfig& config, int fixed, int moving,
+                     const OutputConfig& output);
+// DEM alone (`fictio run` of a gas-free DEM scene) or packing (`fictio pack`).
+PlanScene plan_scene_dem(bool packing);
+
+// {"kind": ..., "setup": [stage...], "first_step": [...], "step": [...]}; a stage is
+// {"id": ..., "label": ..., "after": [...]}. `indent`: the column of the object's keys.
+std::string plan_json(const Plan& plan, int indent = 4);
+
+// Keys the scene sets (in its file or by --set) that the plan does not use. Refused (throws
+// SceneError naming the place, the key and why) where running would contradict the key:
+//   coupled: run.dt (the gas Δt is dem.dt × time.dem_substeps), gas.mode = "steady" (the
+//   coupled gas is transient), dem.periodic (the gas has walls on all four sides: a periodic
+//   DEM beside it would carry particles through a gas wall)
+// Flagged otherwise: one warning line per key ("warning: FILE:LINE: key 'K': ..."), for keys
+// that are merely idle in this plan (steady-only keys in a transient run and the reverse, DEM
+// keys in a gas run, gas keys in a DEM run, ...): a scene shared between modes, or a sweep
+// that sets every key, stays valid.
+std::vector<std::string> unused_key_warnings(const Scene& scene, const Plan& plan);
+
+}  // namespace fictio::io
