@@ -63,3 +63,7 @@ set_tests_properties(cli_bulk_density PROPERTIES LABELS regression FIXTURES_REQU
 add_test(NAME cli_summary COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_summary.sh $<TARGET_FILE:fictio>
   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dem_bed ${PROJECT_VERSION})
 set_tests_properties(cli_summary PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)
+# the version header: git describe in the tree, "unknown" outside a git tree (cli_version.sh)
+add_test(NAME cli_version COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_version.sh ${CMAKE_COMMAND}
+  ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
+set_tests_properties(cli_version PROPERTIES LABELS unit)

@@ -27,6 +27,17 @@ for f in sweep.csv series.csv series_settled_height.png series_height_vs_time.pn
   [ -s "sw/$f" ] || { cat "$tmp/log"; echo "FAIL: sw/$f missing (plot script not found from the binary?)"; exit 1; }
 done
 head -c 8 sw/series_settled_height.png | od -An -c | grep -q "P   N   G" || { echo "FAIL: not a PNG"; exit 1; }
+# the installed binary knows the version and commit it was built from (compiled in): the build
+# tree's binary says the same, and so do the members' summary.json
+v=$("$prefix/bin/fictio" --version) || { echo "FAIL: installed fictio --version"; exit 1; }
+[ "$v" = "$("$BUILD/bin/fictio" --version)" ] || { echo "FAIL: installed --version '$v'"; exit 1; }
+/usr/bin/python3 - "$v" sw/member_000/summary.json <<'PY' || exit 1
+import json, sys
+v, path = sys.argv[1:3]
+p = json.load(open(path))["program"]
+if v != "%s %s (commit %s)" % (p["name"], p["version"], p["commit"]):
+    sys.exit("FAIL: summary.json program %r, --version %r" % (p, v))
+PY
 # the scripts removed from the prefix: no plots, a message naming where it looked
 rm -r "$prefix/share/fictio/tools"
 sweep sw2 2> "$tmp/log2" || { cat "$tmp/log2"; echo "FAIL: second sweep"; exit 1; }
