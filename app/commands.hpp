@@ -36,7 +36,7 @@ std::string default_out_dir(const std::string& scene_path);
 // The plan a loaded scene runs: gas, coupled, DEM alone, or (packing) `fictio pack`.
 Plan plan_of(const io::Scene& scene, bool packing = false);
 // Keys the plan does not use (io/plan_scene.hpp): refused ones throw io::SceneError, idle ones
-// print a warning line each on stderr.
+// print a warning line each on stderr (each distinct line once per process: sweep members).
 void vet_keys(const io::Scene& scene, const Plan& plan);
 
 // fictio keys: every scene key starting with prefix, plain aligned text or a Markdown table;

@@ -93,7 +93,11 @@ dem::ParticleStore obtain_bed(const io::Scene& scene, const io::CoupledScene& cs
 }  // namespace
 
 bool is_coupled_scene(const io::Scene& scene) { return io::is_coupled_scene(scene); }
-void check_coupled(const io::Scene& scene) { (void)io::coupled_scene(scene); }
+void check_coupled(const io::Scene& scene) {
+  // the keys the plan refuses too (sweep validates its members with this before any runs)
+  const io::CoupledScene cs = io::coupled_scene(scene);
+  (void)io::unused_key_warnings(scene, make_plan(io::plan_scene(cs, scene.config.output)));
+}
 
 CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
   io::CoupledScene cs = io::coupled_scene(scene);  // bad input: before anything is written

@@ -22,7 +22,8 @@ struct CoupledOutcome {
 };
 
 bool is_coupled_scene(const io::Scene& scene);
-void check_coupled(const io::Scene& scene);  // resolves the coupled keys (throws SceneError)
+// Resolves the coupled keys and refuses the keys its plan contradicts (throws SceneError).
+void check_coupled(const io::Scene& scene);
 CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& options);
 
 }  // namespace fictio::app

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <mutex>
+#include <set>
 
 #include "app/commands.hpp"
 #include "io/coupled_scene.hpp"
@@ -30,7 +32,13 @@ Plan plan_of(const io::Scene& scene, bool packing) {
 }
 
 void vet_keys(const io::Scene& scene, const Plan& plan) {
-  for (const std::string& w : io::unused_key_warnings(scene, plan)) std::cerr << w << "\n";
+  const std::vector<std::string> warnings = io::unused_key_warnings(scene, plan);
+  // each line once per process: the members of a sweep share their scene's warnings
+  static std::mutex mutex;
+  static std::set<std::string> printed;
+  const std::lock_guard<std::mutex> lock(mutex);
+  for (const std::string& w : warnings)
+    if (printed.insert(w).second) std::cerr << w << "\n";
 }
 
 // The scene's config, with a frozen bed's particles loaded from its file (before anything is

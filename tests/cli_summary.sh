@@ -171,6 +171,12 @@ refused "gas.mode = steady in a coupled run" "key 'gas.mode': a coupled run's ga
   "$quick" "${small[@]}" --set gas.mode=steady
 refused "dem.periodic in a coupled run" "key 'dem.periodic': the coupled gas has walls" \
   "$quick" "${small[@]}" --set dem.periodic=xy
+# a sweep validates its members before any runs: a refused key is refused there
+rc=0
+"$FICTIO" sweep "$quick" "${small[@]}" --vary run.dt=1e-4,2e-4 --quiet --out "$tmp/refused" >/dev/null 2>"$tmp/err" || rc=$?
+[ $rc = 2 ] && grep -q "^error: --set run.dt=1e-4: key 'run.dt': not used by a coupled run" "$tmp/err" ||
+  bad "sweep of run.dt in a coupled scene: exit $rc, $(cat "$tmp/err")"
+[ ! -e "$tmp/refused" ] || { bad "sweep: output written for a refused key"; rm -rf "$tmp/refused"; }
 # a bed file of another diameter or density than the scene's
 refused "a bed of another diameter" "key 'bed.file' = $BED: its particles have a mean diameter of 0.0023 m; expected bed.particle_diameter = 0.002 m (--set bed.particle_diameter=2e-3)" \
   "$quick" "${small[@]}" --set bed.particle_diameter=2e-3
