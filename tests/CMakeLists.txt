@@ -13,6 +13,7 @@ add_executable(fictio_tests
   test_start_state.cpp
   test_keys.cpp
   test_settle_eta.cpp
+  test_plan_scene.cpp
 )
 target_link_libraries(fictio_tests PRIVATE fictio_io fictio_dem_io fictio_coupled_io doctest::doctest)
 target_compile_definitions(fictio_tests PRIVATE FICTIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
