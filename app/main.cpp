@@ -98,6 +98,8 @@ int main(int argc, char** argv) {
         }
       }
       std::cout << io::describe_scene(scene, plan);
+      if (app::is_dem_scene(scene) && !app::is_coupled_scene(scene))
+        std::cout << "\nfictio pack of this scene: " << app::plan_of(scene, true).text();
       if (app::is_coupled_scene(scene)) {
         const std::string cache = io::coupled_scene(scene).pack_cache;
         if (!cache.empty())
