@@ -22,8 +22,8 @@ struct CoupledOutcome {
 };
 
 bool is_coupled_scene(const io::Scene& scene);
-// Resolves the coupled keys (throws SceneError); returns the plan's text.
-std::string check_coupled(const io::Scene& scene);
+// Resolves the coupled keys and refuses the keys its plan contradicts (throws SceneError).
+void check_coupled(const io::Scene& scene);
 CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& options);
 
 }  // namespace fictio::app

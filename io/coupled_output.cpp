@@ -16,6 +16,7 @@
 
 #include "io/dem/dem_summary.hpp"
 #include "io/json.hpp"
+#include "io/plan_scene.hpp"
 #include "io/summary.hpp"
 #include "io/vtk_writer.hpp"
 
@@ -147,16 +148,39 @@ void write_coupled_history(const std::vector<StepRecord>& rows, const std::strin
   write_file_atomically(dir + "/history.csv", csv.str());
 }
 
+namespace {
+// The run's wall seconds: packing, the plan's stages (the DEM sub-step's inside `dem`), output.
+std::vector<Timing> coupled_timings(const CoupledSimulation& sim, const CoupledRunInfo& info) {
+  Timing step{"step"}, dem{stage::dem};
+  for (const auto& [id, seconds] : sim.timings()) {
+    if (id.rfind("dem.", 0) == 0) {
+      dem.parts.push_back({id.substr(4), seconds});
+    } else if (id == stage::dem) {
+      dem.seconds = seconds;
+    } else if (id != stage::output) {  // the output stage's time is info.output_s
+      step.parts.push_back({id, seconds});
+      step.seconds += seconds;
+    }
+  }
+  step.seconds += dem.seconds;
+  step.parts.push_back(dem);
+  return {{"total", info.wall_time_s + info.pack_s},
+          {"setup", info.pack_s, {{"pack", info.pack_s}}},
+          step,
+          {stage::output, info.output_s}};
+}
+}  // namespace
+
 std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& sim,
                                  const std::vector<StepRecord>& rows, const CoupledRunInfo& info) {
   const auto& dt = sim.dem().timings();
   const double simulated = sim.time_s();
+  const Plan& plan = sim.plan();
+  const std::string status = sim.trouble().empty() ? "done" : "trouble";
   std::ostringstream o;
-  o << "{\n";
-  o << "  \"scene\": " << json_string(info.scene_path) << ",\n";
-  o << "  \"command\": \"run\",\n";
+  o << summary_header_json({scene, plan, status, info.threads, coupled_timings(sim, info)});
   o << "  \"coupled\": true,\n";
-  o << "  \"threads\": " << info.threads << ",\n";
+  o << "  \"stopped_by\": " << json_string(info.stopped_by) << ",\n";
   o << "  \"gas_steps\": " << sim.steps() << ",\n";
   o << "  \"dem_steps\": " << dt.steps << ",\n";
   o << "  \"dem_neighbour_rebuilds\": " << dt.rebuilds << ",\n";
@@ -201,21 +225,11 @@ std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& si
       << "\n  }";
   }
   o << "],\n";
-  // wall seconds per plan stage (a DEM sub-step's stages as "dem.<id>"), then output and packing
-  o << "  \"timings_s\": {";
-  for (const auto& [id, sec] : sim.timings()) o << json_string(id) << ": " << json_number(sec) << ", ";
-  o << "\"output\": " << json_number(info.output_s) << ", \"pack\": " << json_number(info.pack_s)
-    << "},\n";
-  o << "  \"graph\": [";
-  const auto ids = sim.plan().step_ids();
-  for (std::size_t m = 0; m < ids.size(); ++m) o << (m ? ", " : "") << json_string(ids[m]);
-  o << "],\n";
   o << "  \"peak_memory_bytes\": " << peak_memory_bytes() << ",\n";
   o << "  \"fields_pvd\": " << json_string(info.fields_pvd) << ",\n";
   o << "  \"void_iso_pvd\": " << json_string(info.iso_pvd) << ",\n";
   o << "  \"particles_pvd\": " << json_string(info.particles_pvd) << ",\n";
-  o << "  \"spheres_pvd\": " << json_string(info.spheres_pvd) << ",\n";
-  o << "  \"parameters\": " << parameters_json(scene) << "\n}\n";
+  o << "  \"spheres_pvd\": " << json_string(info.spheres_pvd) << "\n}\n";
   return o.str();
 }
 

@@ -14,6 +14,7 @@ add_executable(fictio_tests
   test_keys.cpp
   test_settle_eta.cpp
   test_step.cpp
+  test_plan_scene.cpp
 )
 target_link_libraries(fictio_tests PRIVATE fictio_io fictio_dem_io fictio_coupled_io doctest::doctest)
 target_compile_definitions(fictio_tests PRIVATE FICTIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -58,3 +59,13 @@ set_tests_properties(cli_install PROPERTIES LABELS regression)
 add_test(NAME cli_bulk_density COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bulk_density.sh $<TARGET_FILE:fictio>
   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
 set_tests_properties(cli_bulk_density PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)
+# one summary.json header for gas, dem, pack and coupled runs; the plan in fictio check (--dot);
+# run.end_time; keys the plan refuses or flags; bed files checked against the scene; the pack
+# cache's key (cli_summary.sh)
+add_test(NAME cli_summary COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_summary.sh $<TARGET_FILE:fictio>
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dem_bed ${PROJECT_VERSION})
+set_tests_properties(cli_summary PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)
+# the version header: git describe in the tree, "unknown" outside a git tree (cli_version.sh)
+add_test(NAME cli_version COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_version.sh ${CMAKE_COMMAND}
+  ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
+set_tests_properties(cli_version PROPERTIES LABELS unit)

@@ -18,6 +18,7 @@
 #include "core/step/simulation.hpp"
 #include "core/step/step_graph.hpp"
 #include "io/coupled_scene.hpp"
+#include "io/plan_scene.hpp"
 #include "io/scene.hpp"
 #include "tests/coupled_beds.hpp"
 
@@ -37,17 +38,13 @@ Ids ids(const std::vector<Stage>& v) {
 // The plan a scene file builds, as `fictio check` and `fictio run` build it.
 Plan plan_of(const std::string& file, const std::vector<std::string>& sets = {}) {
   const io::Scene scene = io::load_scene(std::string(FICTIO_SOURCE_DIR) + "/cases/" + file, sets);
-  if (io::is_coupled_scene(scene)) {
-    const io::CoupledScene cs = io::coupled_scene(scene);
-    int fixed = 0;
-    for (const auto& b : cs.dem.spheres) fixed += b.fixed ? 1 : 0;
-    return make_plan(plan_scene(cs.config, fixed, int(cs.dem.spheres.size()) - fixed));
-  }
+  if (io::is_coupled_scene(scene))  // with the output stage the run adds
+    return make_plan(io::plan_scene(io::coupled_scene(scene), scene.config.output));
   return make_plan(plan_scene(scene.config));
 }
 
-const Ids kCoupledSphere{"deposit",         "subdivision",   "fractions", "gas",    "exchange",
-                         "particle_forces", "sphere_forces", "dem",       "monitor"};
+const Ids kCoupledSphere{"deposit",         "subdivision",   "fractions", "gas",     "exchange",
+                         "particle_forces", "sphere_forces", "dem",       "monitor", "output"};
 const Ids kSubstep{"integration", "contact_search", "contact_forces"};
 
 }  // namespace
@@ -67,7 +64,8 @@ TEST_CASE("unit: every scene in cases/ builds exactly the plan expected of it") 
       {"min_fluidization.toml",
        {"coupled",
         {},
-        {"deposit", "fractions", "gas", "exchange", "particle_forces", "dem", "monitor"}}},
+        {"deposit", "fractions", "gas", "exchange", "particle_forces", "dem", "monitor",
+         "output"}}},
       {"dem_small_bed.toml",
        {"dem", {}, {"integration", "contact_search", "contact_forces", "monitor", "output"}}},
   };
@@ -90,7 +88,7 @@ TEST_CASE("unit: every scene in cases/ builds exactly the plan expected of it") 
     const Plan p = plan_of("bubbling_bed_sphere_quick.toml", {"time.overlap=true"});
     CHECK(ids(p.first_step) == kCoupledSphere);
     CHECK(ids(p.step) == Ids{"deposit", "subdivision", "fractions", "gas", "dem", "exchange",
-                             "particle_forces", "sphere_forces", "monitor"});
+                             "particle_forces", "sphere_forces", "monitor", "output"});
     const auto& dem = p.step[4];
     CHECK(dem.after == Ids{"fractions"});         // beside the gas
     CHECK(p.step[5].after == Ids{"gas", "dem"});  // new forces once the DEM used the old ones

@@ -60,7 +60,19 @@ CoupledSimulation::CoupledSimulation(CoupledConfig config, dem::ParticleStore pa
   build_graphs();
 }
 
-PlanScene plan_scene(const CoupledConfig& c, int fixed_spheres, int moving_spheres) {
+void CoupledSimulation::set_output(std::function<void(const StepRecord&)> write,
+                                   bool isosurface) {
+  output_ = std::move(write);
+  isosurface_ = isosurface;
+  int fixed = 0;
+  for (const auto& b : dem_->spheres()) fixed += b.fixed ? 1 : 0;
+  plan_ = make_plan(plan_scene(config_, fixed, int(dem_->spheres().size()) - fixed, bool(output_),
+                               isosurface_));
+  build_graphs();
+}
+
+PlanScene plan_scene(const CoupledConfig& c, int fixed_spheres, int moving_spheres, bool output,
+                     bool isosurface) {
   PlanScene s;
   s.solids = PlanScene::Solids::Dem;
   s.gas = PlanScene::Gas::Transient;
@@ -69,7 +81,8 @@ PlanScene plan_scene(const CoupledConfig& c, int fixed_spheres, int moving_spher
   s.fixed_spheres = fixed_spheres;
   s.moving_spheres = moving_spheres;
   s.ideal_bed_too = c.ideal_bed_fraction > 0.0;
-  s.output = false;  // the coupled run writes its snapshots between steps (app/coupled_run.cpp)
+  s.output = output;
+  s.isosurface = output && isosurface;
   return s;
 }
 
@@ -86,6 +99,10 @@ void CoupledSimulation::build_graphs() {
         {stage::dem, [this] { dem_substeps(); }},
         {stage::monitor, [this] { monitor(); }},
     };
+    if (plan_.has(stage::output))
+      b.push_back({stage::output, [this] {
+                     if (trouble_.empty() && output_) output_(record_);
+                   }});
     if (plan_.has(stage::subdivision))
       b.push_back({stage::subdivision, [this] { subdivide(true); }});
     if (plan_.has(stage::sphere_forces))

@@ -101,7 +101,10 @@ struct ExchangeBalance {
 };
 
 // What a coupled bed activates, for its plan.
-PlanScene plan_scene(const CoupledConfig& config, int fixed_spheres, int moving_spheres);
+// What a coupled bed activates, for its plan; `output`: snapshots written by the output stage
+// (CoupledSimulation::set_output), `isosurface`: with the void-fraction isosurface.
+PlanScene plan_scene(const CoupledConfig& config, int fixed_spheres, int moving_spheres,
+                     bool output = false, bool isosurface = false);
 
 class CoupledSimulation {
  public:
@@ -148,6 +151,9 @@ class CoupledSimulation {
   // wall seconds per stage id (a DEM sub-step's stages as "dem.<id>"), in plan order
   std::vector<std::pair<std::string, double>> timings() const;
   void set_trace(Trace* trace);  // before the first step: each stage's start and end, per step
+  // Before the first step: the output stage, after the monitor of each step that did not fail,
+  // calls `write` with the step's record (the writer decides whether a snapshot is due).
+  void set_output(std::function<void(const StepRecord&)> write, bool isosurface);
 
  private:
   void build_graphs();
@@ -169,6 +175,8 @@ class CoupledSimulation {
   std::unique_ptr<dem::DemSolver> dem_;
   Plan plan_;
   Trace* trace_ = nullptr;
+  std::function<void(const StepRecord&)> output_;
+  bool isosurface_ = false;
   std::unique_ptr<StepGraph> graph_, first_graph_, substep_graph_;
   int substep_ = 0;
   Field particle_fraction_, particle_fraction_raw_, deposit_share_, sphere_fraction_,

@@ -384,7 +384,9 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
                 {{stage::output,
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count()}});
   }
-  result.timings_s.emplace_back("setup", setup_s);
+  double setup_total = setup_s;  // the set-up stages (constructor) and the start state (here)
+  for (const auto& t : setup_seconds_) setup_total += t.second;
+  result.timings_s.emplace_back("setup", setup_total);
   for (const auto& [id, sec] : setup_seconds_) result.timings_s.emplace_back("setup." + id, sec);
   for (const auto& t : seconds) result.timings_s.push_back(t);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
