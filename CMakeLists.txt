@@ -52,7 +52,8 @@ target_link_libraries(fictio_io PUBLIC fictio_core tomlplusplus::tomlplusplus
   VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOXML)
 
 # app: the fictio command line
-add_executable(fictio app/main.cpp app/run.cpp app/sweep.cpp app/keys.cpp)
+add_executable(fictio app/main.cpp app/run.cpp app/sweep.cpp app/sweep_collect.cpp app/sweep_slurm.cpp
+  app/keys.cpp)
 target_link_libraries(fictio PRIVATE fictio_io CLI11::CLI11)
 
 enable_testing()

@@ -18,6 +18,17 @@ struct RunOptions {
 // Runs one loaded scene into out_dir (created); writes fields, summary.json, history.csv.
 RunResult run_scene(const io::Scene& scene, const RunOptions& options);
 
+// `fictio sweep --emit slurm DIR`: the job array's requests. Time and memory come from the
+// cost model (app/sweep_slurm.cpp, docs/scaling.md) unless given.
+struct SlurmOptions {
+  int cpus = 2;                      // --cpus-per-task, the run's --threads
+  std::string time;                  // --time as Slurm takes it; "" from the cost model
+  std::string mem;                   // --mem as Slurm takes it; "" from the cost model
+  double cost_particle_step_s = 0;   // core-seconds per particle and DEM step; 0: default
+  double cost_cell_iteration_s = 0;  // core-seconds per cell and gas outer iteration; 0: default
+  std::vector<std::string> sbatch;   // extra #SBATCH options (--partition=..., --account=...)
+};
+
 struct SweepOptions {
   std::string scene_path;
   std::vector<std::string> sets;     // fixed overrides for every member
@@ -27,6 +38,9 @@ struct SweepOptions {
   int jobs = 0;                      // concurrent members (0: as many as threads)
   std::string out_dir;
   bool quiet = false;
+  std::string emit_dir;              // --emit slurm DIR: write the folder and job.sh, run nothing
+  SlurmOptions slurm;
+  std::string command_line;          // recorded in members.toml and job.sh
 };
 int run_sweep(const SweepOptions& options);  // exit status
 

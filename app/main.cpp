@@ -9,6 +9,7 @@
 #include "app/commands.hpp"
 #include "app/coupled_run.hpp"
 #include "app/dem/dem_commands.hpp"
+#include "app/sweep.hpp"
 #include "io/summary.hpp"
 
 using namespace fictio;
@@ -35,15 +36,33 @@ int main(int argc, char** argv) {
   check->add_option("scene", scene_path, "scene file (TOML)")->required();
   check->add_option("--set", sets, "override a scene key: key=value (repeatable)")->allow_extra_args(false);
 
-  auto* sweep = cli.add_subcommand("sweep", "run the Cartesian product of varied keys");
-  sweep->add_option("scene", scene_path, "scene file (TOML)")->required();
-  sweep->add_option("--vary", varies, "key=v1,v2,... (repeatable)")->required()->allow_extra_args(false);
+  auto* sweep = cli.add_subcommand("sweep", "run the Cartesian product of varied keys (here, or as a Slurm job array)");
+  std::vector<std::string> emit;
+  std::string collect_dir;
+  app::SlurmOptions slurm;
+  sweep->add_option("scene", scene_path, "scene file (TOML); not with --collect");
+  sweep->add_option("--vary", varies, "key=v1,v2,... (repeatable; required but with --collect)")->allow_extra_args(false);
   sweep->add_option("--set", sets, "override a scene key for every member (repeatable)")->allow_extra_args(false);
   sweep->add_option("--repeats", repeats, "runs per member")->check(CLI::Range(1, 1000));
   sweep->add_option("--threads", threads, "thread budget shared by the members")->check(threads_check);
   sweep->add_option("--jobs", jobs, "members run at once (default: one per thread)")->check(CLI::Range(0, 1024));
   sweep->add_option("--out", out_dir, "output folder (default runs/<scene name>_sweep)");
   sweep->add_flag("--quiet", quiet, "no progress output");
+  sweep->add_option("--emit", emit, "slurm DIR: write the members and a job array DIR/job.sh, run nothing")
+      ->expected(2)->allow_extra_args(false);
+  sweep->add_option("--collect", collect_dir, "DIR: sweep.csv, series.csv and plots of the finished members; "
+                    "list the others and the line that reruns them");
+  sweep->add_option("--cpus", slurm.cpus, "--emit: cpus per array task (the run's --threads)")->check(threads_check);
+  sweep->add_option("--time", slurm.time, "--emit: Slurm time limit per task (default: from the cost model)");
+  sweep->add_option("--mem", slurm.mem, "--emit: Slurm memory per task, e.g. 4G (default: from the cost model)");
+  sweep->add_option("--cost-particle-step", slurm.cost_particle_step_s,
+                    "--emit: core-seconds per particle and DEM step (default: measured, docs/scaling.md)")
+      ->check(CLI::PositiveNumber);
+  sweep->add_option("--cost-cell-iteration", slurm.cost_cell_iteration_s,
+                    "--emit: core-seconds per cell and gas iteration (default: measured, docs/scaling.md)")
+      ->check(CLI::PositiveNumber);
+  sweep->add_option("--sbatch", slurm.sbatch, "--emit: one more #SBATCH option, e.g. --partition=long (repeatable)")
+      ->allow_extra_args(false);
 
   auto* pack = cli.add_subcommand("pack", "DEM: rain the scene's particles into the box and let them settle");
   pack->add_option("scene", scene_path, "scene file (TOML, bed.kind = \"particles\")")->required();
@@ -97,9 +116,40 @@ int main(int argc, char** argv) {
       return app::run_pack(scene, {out_dir.empty() ? app::default_out_dir(scene_path) + "_pack" : out_dir, threads, quiet});
     }
     if (*sweep) {
+      auto given = [&](std::initializer_list<const char*> flags) {
+        std::string out;
+        for (const char* f : flags)
+          if (sweep->count(f)) out += (out.empty() ? "" : ", ") + std::string(f);
+        return out;
+      };
+      const std::string slurm_flags = given({"--cpus", "--time", "--mem", "--cost-particle-step", "--cost-cell-iteration", "--sbatch"});
+      if (!collect_dir.empty()) {
+        const std::string other = given({"scene", "--vary", "--set", "--repeats", "--threads", "--jobs", "--out", "--emit"});
+        if (!other.empty() || !slurm_flags.empty())
+          throw io::SceneError("--collect DIR takes no other flags but --quiet (got " + other +
+                               (other.empty() || slurm_flags.empty() ? "" : ", ") + slurm_flags + ")");
+        return app::collect_sweep(collect_dir, quiet);
+      }
+      if (scene_path.empty()) throw io::SceneError("sweep: expected a scene file (or --collect DIR)");
+      if (varies.empty()) throw io::SceneError("sweep: --vary key=v1,v2,... is required");
+      if (!emit.empty()) {
+        if (emit[0] != "slurm") throw io::SceneError("--emit " + emit[0] + ": expected --emit slurm DIR");
+        const std::string local = given({"--threads", "--jobs", "--out"});
+        if (!local.empty())
+          throw io::SceneError(local + ": not used with --emit slurm DIR (each array task runs one member on --cpus)");
+      } else if (!slurm_flags.empty()) {
+        throw io::SceneError(slurm_flags + ": only with --emit slurm DIR");
+      }
+      std::string command;
+      for (int a = 0; a < argc; ++a) {
+        const std::string w = a == 0 ? "fictio" : argv[a];
+        const bool plain = w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.,/=:+@%") == std::string::npos;
+        command += (a ? " " : "") + (plain && !w.empty() ? w : "'" + w + "'");
+      }
       tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
       app::SweepOptions opt{scene_path, sets, varies, repeats, threads, jobs,
-                            out_dir.empty() ? app::default_out_dir(scene_path) + "_sweep" : out_dir, quiet};
+                            out_dir.empty() ? app::default_out_dir(scene_path) + "_sweep" : out_dir, quiet,
+                            emit.empty() ? "" : emit[1], slurm, command};
       return app::run_sweep(opt);
     }
   } catch (const io::SceneError& e) {

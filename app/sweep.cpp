@@ -1,37 +1,36 @@
-// `fictio sweep`: the Cartesian product of --vary values, members run concurrently within
-// the thread budget (each in its own task_arena), one folder per member, sweep.csv.
-#include <tbb/task_arena.h>
+// `fictio sweep`: the Cartesian product of --vary values. A local sweep runs the members
+// concurrently within the thread budget (each in its own task_arena); `--emit slurm` writes
+// them as a job array instead (app/sweep_slurm.cpp). Either way the folder is the one of
+// app/sweep.hpp, and sweep.csv / series.csv / the plots are made from the members' summary.json
+// by the one function collect_sweep (app/sweep_collect.cpp).
+#include "app/sweep.hpp"
+
+#include <toml++/toml.h>
 
 #include <atomic>
-#include <cmath>
-#include <cstdlib>
+#include <charconv>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <map>
 #include <mutex>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
-#include "app/commands.hpp"
 #include "app/coupled_run.hpp"
-#include "app/resources.hpp"
-#include "io/series_stats.hpp"
+#include "io/json.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace fictio::app {
 
 namespace {
 
-struct Axis {
-  std::string key;
-  std::vector<std::string> values;
-};
-
-Axis parse_vary(const std::string& text) {
+SweepAxis parse_vary(const std::string& text) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
     throw io::SceneError("--vary " + text + ": expected key=v1,v2,...");
-  Axis a{text.substr(0, eq), {}};
+  SweepAxis a{text.substr(0, eq), {}};
   std::stringstream ss(text.substr(eq + 1));
   std::string v;
   while (std::getline(ss, v, ','))
@@ -40,106 +39,49 @@ Axis parse_vary(const std::string& text) {
   return a;
 }
 
-struct Member {
-  std::vector<std::string> values;  // one per axis
-  int repeat = 0;
-  io::Scene scene;
-  std::string dir;
-  RunResult result;
-  CoupledOutcome coupled;
-  int threads = 1;
-  long long seed = 0;
-};
-
-std::string csv_escape(const std::string& s) {
-  return s.find(',') == std::string::npos ? s : "\"" + s + "\"";
+// shortest text that reads back as the same double (TOML accepts inf and nan as written)
+std::string round_trip(double x) {
+  char b[64];
+  const auto r = std::to_chars(b, b + sizeof b, x);
+  return std::string(b, r.ptr);
 }
 
-// Coupled sweeps: sweep.csv (one row per run) and series.csv (per combination of varied values:
-// mean and sample standard deviation of the settled height / H_i; ρ_s/ρ_b with the scene's
-// nominal ρ_b and with each run's measured one), then the plots.
-int write_coupled_sweep(const SweepOptions& o, const std::vector<Axis>& axes, const std::vector<Member>& members) {
-  std::ostringstream csv;
-  csv.precision(10);
-  csv << "member,repeat,seed";
-  for (const auto& a : axes) csv << "," << a.key;
-  csv << ",settled_height_over_Hi,bulk_density_kg_m3,rho_s_over_rho_b,rho_s_over_rho_b_measured,"
-         "final_phase,simulated_time_s,gas_steps,wall_time_s,threads,trouble\n";
-  struct Group {
-    std::vector<double> values, ratio_measured, rho_b;
-    std::vector<bool> ok;
-    double ratio_nominal = NAN, rho_b_nominal = NAN;
-  };
-  std::map<std::vector<std::string>, Group> groups;
-  std::vector<std::vector<std::string>> order;
-  int failures = 0;
-  for (const auto& m : members) {
-    const CoupledOutcome& r = m.coupled;
-    const double h = r.settled_height_over_Hi.empty() ? NAN : r.settled_height_over_Hi[0];
-    const double rho_s =
-        m.scene.config.spheres.empty() ? NAN : m.scene.config.spheres[0].density_kg_m3;
-    const double rho_b_nominal =
-        std::get<double>(m.scene.entries.at("bed.nominal_bulk_density").value);
-    const double measured = rho_s / r.bulk_density_kg_m3;
-    csv << std::filesystem::path(m.dir).filename().string() << "," << m.repeat << "," << m.seed;
-    for (const auto& v : m.values) csv << "," << csv_escape(v);
-    csv << "," << h << "," << r.bulk_density_kg_m3 << "," << rho_s / rho_b_nominal << ","
-        << measured << "," << r.final_phase << "," << r.simulated_time_s << "," << r.gas_steps
-        << "," << r.wall_time_s << "," << m.threads << "," << csv_escape(r.trouble) << "\n";
-    if (!groups.count(m.values)) order.push_back(m.values);
-    auto& g = groups[m.values];
-    g.values.push_back(h);
-    g.ok.push_back(r.trouble.empty());
-    g.ratio_measured.push_back(measured);  // ρ_b is the loaded bed's: known even after trouble
-    g.rho_b.push_back(r.bulk_density_kg_m3);
-    g.ratio_nominal = rho_s / rho_b_nominal, g.rho_b_nominal = rho_b_nominal;
-    failures += !r.trouble.empty();
-  }
-  io::write_file_atomically(o.out_dir + "/sweep.csv", csv.str());
-  std::ostringstream series;
-  series.precision(6);
-  for (const auto& a : axes) series << a.key << ",";
-  series << "rho_s_over_rho_b,runs,settled_height_over_Hi_mean,settled_height_over_Hi_std,"
-            "settled_height_over_Hi_min,settled_height_over_Hi_max,rho_s_over_rho_b_measured_mean,"
-            "rho_s_over_rho_b_measured_std,bulk_density_kg_m3_mean,nominal_bulk_density_kg_m3\n";
-  for (const auto& values : order) {
-    const Group& g = groups[values];
-    const io::SeriesStats st = io::series_stats(g.values, g.ok);
-    const std::vector<bool> all(g.ok.size(), true);
-    const io::SeriesStats ratio = io::series_stats(g.ratio_measured, all),
-                          rho_b = io::series_stats(g.rho_b, all);
-    for (const auto& v : values) series << csv_escape(v) << ",";
-    series << g.ratio_nominal << "," << st.runs << "," << st.mean << "," << st.sd << "," << st.min
-           << "," << st.max << "," << ratio.mean << "," << ratio.sd << "," << rho_b.mean << ","
-           << g.rho_b_nominal << "\n";
-  }
-  io::write_file_atomically(o.out_dir + "/series.csv", series.str());
-  if (!o.quiet) std::cerr << "sweep.csv, series.csv: " << o.out_dir << "\n";
-  // plots (Debian's python3-matplotlib); the sweep's results stand without them
-  std::string searched;
-  const std::string script = find_data_file("tools/plot_series.py", &searched).string();
-  if (!script.empty() && std::filesystem::exists("/usr/bin/python3")) {
-    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + o.out_dir + "'" +
-                            (o.quiet ? " >/dev/null 2>&1" : "");
-    if (std::system(cmd.c_str()) != 0 && !o.quiet)
-      std::cerr << "plots not made: " << cmd << " failed\n";
-  } else if (!o.quiet) {
-    std::cerr << "plots not made: "
-              << (script.empty() ? "tools/plot_series.py not found (looked at " + searched + ")"
-                                 : std::string("no /usr/bin/python3"))
-              << "; plot later with python3 tools/plot_series.py " << o.out_dir << "\n";
-  }
-  return failures ? 3 : 0;
+std::string toml_value(const io::SceneValue& v) {
+  return std::visit(
+      [](const auto& x) -> std::string {
+        using T = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<T, bool>)
+          return x ? "true" : "false";
+        else if constexpr (std::is_same_v<T, std::string>)
+          return io::json_string(x);                   // a TOML basic string
+        else if constexpr (std::is_same_v<T, Vec3>) {  // piece by piece: GCC 12 -Wrestrict
+                                                       // (io/json.hpp)
+          std::string s = "[";
+          for (int d = 0; d < 3; ++d) s += (d ? ", " : "") + round_trip(x[d]);
+          return s + "]";
+        } else if constexpr (std::is_same_v<T, double>)
+          return round_trip(x);
+        else
+          return std::to_string(x);
+      },
+      v);
+}
+
+// the keys that name files, read against the working folder of the run
+bool is_path_key(const std::string& key) { return key == "bed.file" || key == "bed.pack_cache"; }
+
+std::string toml_string_array(const std::vector<std::string>& v) {
+  std::string s = "[";
+  for (std::size_t m = 0; m < v.size(); ++m) s += (m ? ", " : "") + io::json_string(v[m]);
+  return s + "]";
 }
 
 }  // namespace
 
-int run_sweep(const SweepOptions& o) {
-  std::vector<Axis> axes;
-  for (const auto& v : o.varies) axes.push_back(parse_vary(v));
-
-  // every member is validated before anything is written
-  std::vector<Member> members;
+SweepPlan plan_sweep(const SweepOptions& o) {
+  SweepPlan plan;
+  for (const auto& v : o.varies) plan.axes.push_back(parse_vary(v));
+  const auto& axes = plan.axes;
   std::vector<std::size_t> idx(axes.size(), 0);
   int serial = 0;
   while (true) {
@@ -157,7 +99,7 @@ int run_sweep(const SweepOptions& o) {
     for (int r = 0; r < o.repeats; ++r) {
       char name[32];
       std::snprintf(name, sizeof name, "member_%03d", serial++);
-      Member m{values, r, scene, o.out_dir + "/" + name, {}, {}, 1, 0};
+      SweepMember m{name, values, r, 0, scene};
       if (o.repeats > 1 && is_coupled_scene(scene)) {  // repeats differ by the start's perturbation
         auto seeded = sets;
         seeded.push_back("run.seed=" + std::to_string(r + 1));
@@ -165,7 +107,7 @@ int run_sweep(const SweepOptions& o) {
         m.seed = r + 1;
       }
       if (is_coupled_scene(m.scene)) check_coupled(m.scene);
-      members.push_back(std::move(m));
+      plan.members.push_back(std::move(m));
     }
     std::size_t a = 0;
     for (; a < axes.size(); ++a) {
@@ -174,10 +116,97 @@ int run_sweep(const SweepOptions& o) {
     }
     if (a == axes.size()) break;
   }
+  plan.coupled = !plan.members.empty() && is_coupled_scene(plan.members[0].scene);
+  return plan;
+}
 
+std::string resolved_scene_toml(const io::Scene& scene, const std::string& header) {
+  // keys grouped by their section, sections in the order the schema first names them (a TOML
+  // table may be opened once)
+  std::vector<std::string> sections;
+  std::map<std::string, std::string> body;
+  for (const auto& k : io::scene_keys()) {
+    const auto dot = k.key.rfind('.');
+    const std::string section = dot == std::string::npos ? "" : k.key.substr(0, dot);
+    io::SceneValue v = scene.entries.at(k.key).value;
+    if (is_path_key(k.key))
+      if (auto* p = std::get_if<std::string>(&v); p && !p->empty())
+        *p = std::filesystem::absolute(*p).lexically_normal().string();
+    if (!body.count(section)) sections.push_back(section);
+    body[section] += k.key.substr(dot + 1) + " = " + toml_value(v) + "\n";
+  }
+  std::string out = header;
+  for (const auto& s : sections) out += (s.empty() ? "" : "\n[" + s + "]\n") + body[s];
+  return out;
+}
+
+std::string member_scene_text(const io::Scene& scene, const std::string& name,
+                              const std::string& dir, const std::string& command_line) {
+  const std::string header =
+      "# " + name + " of the sweep in " + dir +
+      ", every key resolved: `fictio run scene.toml` runs this member. Made by:\n#   " +
+      command_line + "\n";
+  return resolved_scene_toml(scene, header);
+}
+
+std::vector<std::string> member_overrides(const io::Scene& scene) {
+  std::vector<std::string> out;
+  for (const auto& k : io::scene_keys()) {
+    const io::SceneEntry& e = scene.entries.at(k.key);
+    if (e.origin.rfind("--set", 0) != 0 && !is_path_key(k.key)) continue;
+    io::SceneValue v = e.value;
+    if (auto* p = std::get_if<std::string>(&v); p && is_path_key(k.key) && !p->empty())
+      *p = std::filesystem::absolute(*p).lexically_normal().string();
+    out.push_back(k.key + "=" + toml_value(v));
+  }
+  return out;
+}
+
+std::uint64_t text_hash(const std::string& text) {  // FNV-1a, the same in every build
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+void write_sweep_folder(const SweepPlan& plan, const std::string& out_dir, const SweepOptions& o) {
+  namespace fs = std::filesystem;
+  const std::string dir = fs::absolute(out_dir).lexically_normal().string();
+  const std::string base = fs::absolute(o.scene_path).lexically_normal().string();
+  std::ostringstream manifest;
+  manifest << "# The members of a fictio sweep, read by `fictio sweep --collect`. Made by:\n#   "
+           << o.command_line << "\n";
+  manifest << "command = " << io::json_string(o.command_line) << "\n";
+  manifest << "scene = " << io::json_string(base) << "\n";
+  std::vector<std::string> keys;
+  for (const auto& a : plan.axes) keys.push_back(a.key);
+  manifest << "axes = " << toml_string_array(keys) << "\n";
+  for (const auto& m : plan.members) {
+    const std::string text = member_scene_text(m.scene, m.name, dir, o.command_line);
+    const std::string path = dir + "/" + m.name + "/scene.toml";
+    const auto overrides = member_overrides(m.scene);
+    fs::create_directories(dir + "/" + m.name);
+    io::write_file_atomically(path, text);
+    // read back, and rebuilt from the scene file and the overrides as --collect would: both
+    // must resolve to the same keys (a failure here is a bug, not bad input)
+    if (member_scene_text(io::load_scene(path), m.name, dir, o.command_line) != text ||
+        member_scene_text(io::load_scene(base, overrides), m.name, dir, o.command_line) != text)
+      throw std::logic_error(path + " does not reproduce the member's resolved keys");
+    manifest << "\n[[member]]\nname = \"" << m.name << "\"\nrepeat = " << m.repeat
+             << "\nseed = " << m.seed << "\nvalues = " << toml_string_array(m.values)
+             << "\noverrides = " << toml_string_array(overrides) << "\nscene_hash = \"" << std::hex
+             << text_hash(text) << std::dec << "\"\n";
+  }
+  io::write_file_atomically(dir + "/members.toml", manifest.str());
+}
+
+int run_sweep(const SweepOptions& o) {
+  const SweepPlan plan = plan_sweep(o);  // every member is validated before anything is written
+  if (!o.emit_dir.empty()) return emit_slurm(o, plan);
+  const auto& axes = plan.axes;
+  const auto& members = plan.members;
   const int jobs = std::max(1, std::min<int>(o.jobs > 0 ? o.jobs : o.threads, int(members.size())));
   const int per_member = std::max(1, o.threads / jobs);
-  std::filesystem::create_directories(o.out_dir);
+  write_sweep_folder(plan, o.out_dir, o);
   if (!o.quiet)
     std::cerr << "sweep: " << members.size() << " runs, " << jobs << " at a time, " << per_member
               << " thread(s) each\n";
@@ -189,57 +218,32 @@ int run_sweep(const SweepOptions& o) {
   for (int w = 0; w < jobs; ++w)
     workers.emplace_back([&] {
       for (std::size_t m; (m = next++) < members.size();) {
-        Member& mem = members[m];
-        mem.threads = per_member;
+        const SweepMember& mem = members[m];
+        const std::string dir = o.out_dir + "/" + mem.name;
+        std::ostringstream line;
+        for (std::size_t a = 0; a < axes.size(); ++a)
+          line << " " << axes[a].key << "=" << mem.values[a];
         if (is_coupled_scene(mem.scene)) {
-          mem.coupled = run_coupled(mem.scene, RunOptions{mem.dir, per_member, true});
-          std::lock_guard<std::mutex> lock(print);
-          if (!o.quiet) {
-            std::cerr << "[" << ++done << "/" << members.size() << "] " << mem.dir;
-            for (std::size_t a = 0; a < axes.size(); ++a) std::cerr << " " << axes[a].key << "=" << mem.values[a];
-            std::cerr << " seed " << mem.seed << ": ";
-            if (!mem.coupled.trouble.empty()) std::cerr << "TROUBLE " << mem.coupled.trouble;
-            else if (!mem.coupled.settled_height_over_Hi.empty())
-              std::cerr << "height/H_i " << mem.coupled.settled_height_over_Hi[0];
-            std::cerr << " (" << mem.coupled.wall_time_s << " s)\n";
-          }
-          continue;
+          const CoupledOutcome r = run_coupled(mem.scene, RunOptions{dir, per_member, true});
+          line << " seed " << mem.seed << ": ";
+          if (!r.trouble.empty())
+            line << "TROUBLE " << r.trouble;
+          else if (!r.settled_height_over_Hi.empty())
+            line << "height/H_i " << r.settled_height_over_Hi[0];
+          line << " (" << r.wall_time_s << " s)";
+        } else {
+          const RunResult r = run_scene(mem.scene, RunOptions{dir, per_member, true});
+          line << (r.converged ? " converged" : " NOT converged") << " in " << r.steps << " steps, "
+               << r.wall_time_s << " s";
         }
-        mem.result = run_scene(mem.scene, RunOptions{mem.dir, per_member, true});
         std::lock_guard<std::mutex> lock(print);
-        if (!o.quiet) {
-          std::cerr << "[" << ++done << "/" << members.size() << "] " << mem.dir;
-          for (std::size_t a = 0; a < axes.size(); ++a) std::cerr << " " << axes[a].key << "=" << mem.values[a];
-          std::cerr << (mem.result.converged ? " converged" : " NOT converged") << " in "
-                    << mem.result.steps << " steps, " << mem.result.wall_time_s << " s\n";
-        }
+        ++done;
+        if (!o.quiet)
+          std::cerr << "[" << done << "/" << members.size() << "] " << dir << line.str() << "\n";
       }
     });
   for (auto& t : workers) t.join();
-
-  if (!members.empty() && is_coupled_scene(members[0].scene)) return write_coupled_sweep(o, axes, members);
-
-  std::ostringstream csv;
-  csv.precision(10);
-  csv << "member,repeat";
-  for (const auto& a : axes) csv << "," << a.key;
-  csv << ",cells,steps,converged,fluid_force_x_N,fluid_force_y_N,fluid_force_z_N,"
-         "max_uz_inside_over_u0,bed_dpdz_Pa_per_m,continuity_residual,wall_time_s,threads\n";
-  int failures = 0;
-  for (const auto& m : members) {
-    csv << std::filesystem::path(m.dir).filename().string() << "," << m.repeat;
-    for (const auto& v : m.values) csv << "," << csv_escape(v);
-    const RunResult& r = m.result;
-    const SphereResult s = r.spheres.empty() ? SphereResult{} : r.spheres[0];
-    csv << "," << m.scene.config.grid.cell_count() << "," << r.steps << "," << (r.converged ? 1 : 0) << ","
-        << s.fluid_force_N[0] << "," << s.fluid_force_N[1] << "," << s.fluid_force_N[2] << ","
-        << s.max_uz_inside_over_u0 << "," << r.bed_dpdz_Pa_m << "," << r.continuity_residual << ","
-        << r.wall_time_s << "," << m.threads << "\n";
-    failures += !r.trouble.empty();
-  }
-  io::write_file_atomically(o.out_dir + "/sweep.csv", csv.str());
-  if (!o.quiet) std::cerr << "sweep.csv: " << o.out_dir << "/sweep.csv\n";
-  return failures ? 3 : 0;
+  return collect_sweep(o.out_dir, o.quiet);
 }
 
 }  // namespace fictio::app
