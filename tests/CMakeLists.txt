@@ -13,6 +13,7 @@ add_executable(fictio_tests
   test_start_state.cpp
   test_keys.cpp
   test_settle_eta.cpp
+  test_json_read.cpp
 )
 target_link_libraries(fictio_tests PRIVATE fictio_io fictio_dem_io fictio_coupled_io doctest::doctest)
 target_compile_definitions(fictio_tests PRIVATE FICTIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -57,3 +58,8 @@ set_tests_properties(cli_install PROPERTIES LABELS regression)
 add_test(NAME cli_bulk_density COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bulk_density.sh $<TARGET_FILE:fictio>
   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
 set_tests_properties(cli_bulk_density PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)
+# fictio sweep --emit slurm / --collect without Slurm: the array's tasks run here as Slurm runs
+# them; the collected sweep.csv = a local sweep's; removed, killed, troubled members listed
+add_test(NAME cli_sweep_emit_collect COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_emit_collect.sh $<TARGET_FILE:fictio>
+  ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_sweep_emit_collect PROPERTIES LABELS regression)
