@@ -31,11 +31,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Measured 2026-12-16, docs/scaling.md "Cost model": core-seconds = wall seconds × 2 threads.
-constexpr double kParticleStepCoreS = 1.0e-6;   // DEM, per particle and DEM step
-constexpr double kCellIterationCoreS = 1.0e-6;  // gas, per cell and outer iteration
-constexpr double kPackParticleCoreS = 3.0e-3;   // packing a bed, per particle
-constexpr double kBaseMemoryB = 64e6, kParticleMemoryB = 1000, kCellMemoryB = 1000;
+// Measured 2026-12-16 on the development VM (2 vCPUs, AMD EPYC), docs/scaling.md "Cost model":
+// the quick bed (44,226 particles, 7,840 cells), 0.25 s simulated on 2 threads, CPU seconds of
+// the process split by summary.json's timings. The particle term holds the DEM, the deposit and
+// the particle forces; the cell term the gas, the fractions and the monitor.
+constexpr double kParticleStepCoreS = 1.8e-7;   // per particle and DEM step
+constexpr double kCellIterationCoreS = 3.5e-7;  // per cell and gas outer iteration
+constexpr double kPackParticleCoreS = 1.3e-3;   // packing a bed, per particle
+// peak resident memory: libraries, then per particle and per cell (README: 251-279 B per cell)
+constexpr double kBaseMemoryB = 32e6, kParticleMemoryB = 600, kCellMemoryB = 300;
 
 struct Cost {
   double core_s = 0, memory_B = 0;
@@ -198,11 +202,11 @@ int emit_slurm(const SweepOptions& o, const SweepPlan& plan) {
     std::sort(first.begin(), first.end());
     for (int m = 0; m <= last; ++m)
       if (!std::binary_search(first.begin(), first.end(), m)) rest.push_back(m);
-    std::cout
-        << packers.size() << " bed(s) not packed yet (bed.pack_cache): members "
-        << array_spec(first)
-        << " pack and cache them, the others wait for them:\n  jid=$(sbatch --parsable --array="
-        << array_spec(first) << " " << job_path << ")";
+    std::cout << packers.size() << " bed(s) not packed yet (bed.pack_cache): member(s) "
+              << array_spec(first)
+              << " pack and cache them, the others start when those are done:\n  jid=$(sbatch "
+                 "--parsable --array="
+              << array_spec(first) << " " << job_path << ")";
     if (!rest.empty())
       std::cout << " && sbatch --dependency=afterok:${jid%%;*} --array=" << array_spec(rest) << " "
                 << job_path;

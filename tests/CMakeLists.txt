@@ -63,3 +63,8 @@ set_tests_properties(cli_bulk_density PROPERTIES LABELS regression FIXTURES_REQU
 add_test(NAME cli_sweep_emit_collect COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_emit_collect.sh $<TARGET_FILE:fictio>
   ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_sweep_emit_collect PROPERTIES LABELS regression)
+# a sweep through a one-node Slurm cluster started on this machine (root: installs slurm-wlm and
+# munge): equal to the same sweep run here. Labelled validation too, so that the default
+# `ctest -LE validation` (README, .ci/run) leaves it out; run it with `ctest -L cluster`.
+add_test(NAME cluster_slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster_slurm.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cluster_slurm PROPERTIES LABELS "cluster;validation" SKIP_RETURN_CODE 77 TIMEOUT 1800)
