@@ -50,13 +50,6 @@ struct Cost {
   std::string pack_cache;  // the cache it fills, "" none
 };
 
-double number(const io::Scene& s, const char* key) {
-  return std::get<double>(s.entries.at(key).value);
-}
-long long integer(const io::Scene& s, const char* key) {
-  return std::get<long long>(s.entries.at(key).value);
-}
-
 // particles of a bed file: its header line "particles N"
 double bed_file_particles(const std::string& path) {
   std::ifstream f(path);
@@ -88,9 +81,9 @@ Cost member_cost(const io::Scene& s, const SlurmOptions& o) {
   } else {
     const bool transient = s.config.gas.transient;
     c.cell_iterations =
-        cells * (transient ? std::ceil(number(s, "run.end_time") / number(s, "run.dt")) *
-                                 double(integer(s, "run.outer_iterations"))
-                           : double(integer(s, "run.max_iterations")));
+        cells * (transient ? std::ceil(s.config.run.end_time_s / s.config.gas.dt_s) *
+                                 double(s.config.run.outer_iterations)
+                           : double(s.config.run.max_iterations));
     c.core_s = cg * c.cell_iterations;
   }
   c.memory_B = kBaseMemoryB + kParticleMemoryB * c.particles + kCellMemoryB * cells;
