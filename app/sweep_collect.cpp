@@ -352,7 +352,12 @@ int collect_sweep(const std::string& dir_text, bool quiet) {
       done.push_back(r);
     } else {
       rerun.push_back(r.index);
-      const std::string restored = restore_scene(r, dir, scene, command);
+      std::string restored;
+      try {
+        restored = restore_scene(r, dir, scene, command);
+      } catch (const io::SceneError& e) {  // the scene file moved or changed: say so, go on
+        restored = "cannot restore its scene.toml: " + std::string(e.what());
+      }
       if (!restored.empty()) notes.push_back(r.name + ": " + restored);
     }
   }
