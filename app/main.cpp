@@ -3,6 +3,7 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
@@ -55,12 +56,23 @@ int main(int argc, char** argv) {
   sweep->add_option("--cpus", slurm.cpus, "--emit: cpus per array task (the run's --threads)")->check(threads_check);
   sweep->add_option("--time", slurm.time, "--emit: Slurm time limit per task (default: from the cost model)");
   sweep->add_option("--mem", slurm.mem, "--emit: Slurm memory per task, e.g. 4G (default: from the cost model)");
+  const CLI::Validator core_seconds(
+      [](std::string& text) -> std::string {
+        std::size_t used = 0;
+        double x = 0;
+        try {
+          x = std::stod(text, &used);
+        } catch (const std::exception&) {
+        }
+        return used == text.size() && x > 0 && std::isfinite(x) ? "" : "expected core-seconds > 0, got " + text;
+      },
+      "CORE_SECONDS > 0");
   sweep->add_option("--cost-particle-step", slurm.cost_particle_step_s,
                     "--emit: core-seconds per particle and DEM step (default: measured, docs/scaling.md)")
-      ->check(CLI::PositiveNumber);
+      ->check(core_seconds);
   sweep->add_option("--cost-cell-iteration", slurm.cost_cell_iteration_s,
                     "--emit: core-seconds per cell and gas iteration (default: measured, docs/scaling.md)")
-      ->check(CLI::PositiveNumber);
+      ->check(core_seconds);
   sweep->add_option("--sbatch", slurm.sbatch, "--emit: one more #SBATCH option, e.g. --partition=long (repeatable)")
       ->allow_extra_args(false);
 

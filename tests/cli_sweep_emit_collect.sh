@@ -103,7 +103,13 @@ expect2 "$scene" "${args[@]}" --emit pbs "$tmp/bad"; grep -q "expected --emit sl
 expect2 "$scene" "${args[@]}" --emit slurm "$tmp/bad" --threads 2; grep -q -- "--threads" "$tmp/bad.out" || fail "--threads message"
 expect2 "$scene" "${args[@]}" --mem 4G --out "$tmp/bad"; grep -q "only with --emit" "$tmp/bad.out" || fail "--mem alone"
 expect2 "$scene" --vary fpm.d_fic_over_dp=1,-1 --emit slurm "$tmp/bad"; grep -q "fpm.d_fic_over_dp" "$tmp/bad.out" || fail "bad --vary value"
+expect2 "$scene" "${args[@]}" --emit slurm "$tmp/bad" --cost-particle-step 0; grep -q "expected core-seconds > 0" "$tmp/bad.out" || fail "--cost message"
 [ ! -e "$tmp/bad" ] || fail "bad input wrote $tmp/bad"
+# the cost model's constants are overridable: steady members cost cells × run.max_iterations
+"$FICTIO" sweep "$scene" "${args[@]}" --emit slurm "$tmp/em3" --cost-cell-iteration 2e-6 > /dev/null
+iters=$("$FICTIO" check "$scene" | sed -n 's/^  run.max_iterations = \([0-9]*\).*/\1/p')
+expect=$(awk -v n="$iters" 'BEGIN { printf "%.3g", 13500 * n * 2e-6 }')
+grep -q "= $expect core-s" "$tmp/em3/job.sh" || { grep "^# Req" "$tmp/em3/job.sh"; fail "cost not $expect core-s"; }
 
 # a coupled scene whose bed is not packed yet: its paths made absolute in the members' scenes,
 # and the first member packs the bed before the others start (a dependent second submission)
