@@ -69,7 +69,8 @@ add_dependencies(fictio_io fictio_version_info)
 target_include_directories(fictio_io PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
 # app: the fictio command line
-add_executable(fictio app/main.cpp app/run.cpp app/sweep.cpp app/keys.cpp)
+add_executable(fictio app/main.cpp app/run.cpp app/sweep.cpp app/sweep_collect.cpp app/sweep_slurm.cpp
+  app/keys.cpp)
 target_link_libraries(fictio PRIVATE fictio_io CLI11::CLI11)
 
 enable_testing()

@@ -15,6 +15,7 @@ add_executable(fictio_tests
   test_settle_eta.cpp
   test_step.cpp
   test_plan_scene.cpp
+  test_json_read.cpp
 )
 target_link_libraries(fictio_tests PRIVATE fictio_io fictio_dem_io fictio_coupled_io doctest::doctest)
 target_compile_definitions(fictio_tests PRIVATE FICTIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -69,3 +70,13 @@ set_tests_properties(cli_summary PROPERTIES LABELS regression FIXTURES_REQUIRED 
 add_test(NAME cli_version COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_version.sh ${CMAKE_COMMAND}
   ${PROJECT_SOURCE_DIR} ${PROJECT_VERSION})
 set_tests_properties(cli_version PROPERTIES LABELS unit)
+# fictio sweep --emit slurm / --collect without Slurm: the array's tasks run here as Slurm runs
+# them; the collected sweep.csv = a local sweep's; removed, killed, troubled members listed
+add_test(NAME cli_sweep_emit_collect COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep_emit_collect.sh $<TARGET_FILE:fictio>
+  ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_sweep_emit_collect PROPERTIES LABELS regression)
+# a sweep through a one-node Slurm cluster started on this machine (root: installs slurm-wlm and
+# munge): equal to the same sweep run here. Labelled validation too, so that the default
+# `ctest -LE validation` (README, .ci/run) leaves it out; run it with `ctest -L cluster`.
+add_test(NAME cluster_slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster_slurm.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cluster_slurm PROPERTIES LABELS "cluster;validation" SKIP_RETURN_CODE 77 TIMEOUT 1800)
