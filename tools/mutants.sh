@@ -105,8 +105,8 @@ mutation umf-top-quarter core/step/min_fluidization.hpp \
   'u_mf: the plateau is the median over the top half of the ramp instead of the top quarter'
 
 mutation umf-fixed-bed-threshold core/step/min_fluidization.hpp \
-  'if (!(dp[i] < 0.7 * plateau) || u[i] <= 0.0) continue;' \
-  'if (!(dp[i] < 0.9 * plateau) || u[i] <= 0.0) continue;' \
+  'fit_fixed_bed(u, dp, n, 0.7 * plateau)' \
+  'fit_fixed_bed(u, dp, n, 0.9 * plateau)' \
   'u_mf: fixed-bed branch taken below 0.9 instead of 0.7 of the plateau'
 
 mutation pressure-force-dropped core/step/coupled.cpp \
