@@ -1,8 +1,8 @@
 // The likely end of a coupled run, for the progress line's ETA. The settle phase ends at the
 // first gas step past phases.settle_min with KE/N below phases.settle_kinetic_energy, or at its
 // cap phases.settle (core/step/coupled.cpp). The estimate of its end:
-//   - before settling: fluidize + settle_min (the quick bed's runs settled after 0.100 to
-//     0.117 s, docs/density-series/2026-12-15-five-beds/sweep.csv);
+//   - before settling: fluidize (+ ramp_down) + settle_min (the quick bed's runs settled after
+//     0.100 to 0.117 s, docs/density-series/2026-12-15-five-beds/sweep.csv);
 //   - settling, KE/N above the threshold and falling: the later of start + settle_min and the
 //     time at which ln(KE/N), extrapolated on its least-squares slope over the last
 //     kWindow_s of simulated time, reaches the threshold;
@@ -26,7 +26,7 @@ class SettleEstimate {
   static constexpr double kWindow_s = 0.02;
   explicit SettleEstimate(const PhaseConfig& phases) : ph_(phases) {}
 
-  // One gas step: its time, phase ("fluidize", "settle", "done") and KE / N [J].
+  // One gas step: its time, phase ("fluidize", "defluidize", "settle", "done") and KE / N [J].
   void add(double t, const std::string& phase, double ke_per_particle) {
     t_ = t;
     ke_ = ke_per_particle;
@@ -38,9 +38,9 @@ class SettleEstimate {
 
   // Estimated simulated end time [s].
   double end_s() const {
-    const double cap = ph_.fluidize_s + std::max(ph_.settle_s, 0.0);
+    const double cap = ph_.gas_off_s() + std::max(ph_.settle_s, 0.0);
     if (ph_.settle_s <= 0.0) return std::max(t_, cap);
-    const double start = start_ < 0.0 ? ph_.fluidize_s : start_;
+    const double start = start_ < 0.0 ? ph_.gas_off_s() : start_;
     const double earliest = std::min(start + ph_.settle_min_s, cap);
     double end = earliest;
     if (start_ >= 0.0 && ke_ >= ph_.settle_ke_per_particle_J) {

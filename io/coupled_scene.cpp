@@ -42,6 +42,10 @@ CoupledScene coupled_scene(const Scene& s) {
   c.fpm.beta_inside = beta_inside_from_factor(sc.fpm.beta_inside_factor, dp, sc.gas.superficial_velocity_m_s, sc.gas.gas);
   c.phases.fluidize_s = num(s, "phases.fluidize");
   c.phases.ramp_to_m_s = num(s, "phases.ramp_to");
+  c.phases.ramp_down_s = num(s, "phases.ramp_down");
+  if (c.phases.ramp_down_s > 0.0 && !(c.phases.ramp_to_m_s > 0.0 && c.phases.fluidize_s > 0.0))
+    fail(s, "phases.ramp_down",
+         "a falling ramp needs a rising one: phases.ramp_to > 0 and phases.fluidize > 0");
   c.phases.settle_s = num(s, "phases.settle");
   c.phases.settle_ke_per_particle_J = num(s, "phases.settle_kinetic_energy");
   if (c.phases.fluidize_s + c.phases.settle_s <= 0.0)

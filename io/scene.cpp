@@ -157,6 +157,7 @@ const std::vector<KeySpec>& schema() {
       {"time.overlap", Type::Bool, false, "", "run each gas step's DEM sub-steps beside its SIMPLE iterations (gas forces lagged one gas step)"},
       {"phases.fluidize", Type::Number, 3.0, "s", "fluidization time at gas.superficial_velocity", non_negative()},
       {"phases.ramp_to", Type::Number, 0.0, "m/s", "> 0: u0 ramps linearly from gas.superficial_velocity to this over phases.fluidize", non_negative()},
+      {"phases.ramp_down", Type::Number, 0.0, "s", "> 0: after phases.fluidize, u0 ramps linearly from phases.ramp_to back to gas.superficial_velocity over this time (defluidize)", non_negative()},
       {"phases.settle", Type::Number, 1.0, "s", "after the gas is stopped (inflow 0): settle at most this long (0: no settling phase)", non_negative()},
       {"phases.settle_kinetic_energy", Type::Number, 1.0e-9, "J", "settled when the particles' KE / N falls below this", positive()},
       {"sphere.place", Type::String, std::string("position"), "", "position (sphere.position) or bed-surface (x, y of sphere.position, resting on the loaded bed's top)", {}, {"position", "bed-surface"}},
@@ -195,6 +196,7 @@ const std::map<std::string, std::string>& checked_elsewhere() {
       {"dem.periodic", "x, y, z"},
       {"time.dem_substeps", "dem.dt × this at most grid.cell_size / (10 m/s)"},
       {"phases.fluidize", "phases.fluidize + phases.settle > 0"},
+      {"phases.ramp_down", "> 0 needs phases.ramp_to > 0 and phases.fluidize > 0"},
   };
   return words;
 }

@@ -449,6 +449,51 @@ TEST_CASE(
   }
 }
 
+TEST_CASE("regression: phases.ramp_down ramps the inflow back down before the gas stops") {
+  // fluidize 0.01 s with u0 ramped 0.2 → 1.2 m/s, then ramp_down 0.01 s back to 0.2 m/s
+  // ("defluidize", linear in the time at the start of each gas step), then inflow 0; no settle
+  // phase: the run is done when the falling ramp ends
+  const double dp = 2e-3;
+  CoupledConfig c = base_config({3, 3, 10}, 0.005, 0.2);
+  c.fpm.particle_diameter_m = dp;
+  c.fpm.fictitious_diameter_m = dp / 2;
+  c.dem.dt_s = 5e-5;
+  c.dem_substeps = 4;
+  c.phases.fluidize_s = 0.01;
+  c.phases.ramp_to_m_s = 1.2;
+  c.phases.ramp_down_s = 0.01;
+  c.phases.settle_s = 0.0;
+  dem::ParticleStore p;
+  for (int i = 0; i < 3; ++i) p.add({0.003 + 0.0045 * i, 0.007, 0.004}, dp / 2, 2500.0);
+  CoupledSimulation sim(c, std::move(p), std::vector<dem::SphereBody>{});
+  const PhaseConfig& ph = sim.config().phases;
+  int rising = 0, falling = 0;
+  while (!sim.done()) {
+    const double t0 = sim.time_s();
+    const StepRecord r = sim.step();
+    REQUIRE(sim.trouble().empty());
+    REQUIRE(rising + falling < 10000);
+    if (t0 < ph.fluidize_s - 1e-12) {
+      CHECK(r.superficial_velocity_m_s == relative(0.2 + 1.0 * t0 / ph.fluidize_s, 1e-12));
+      ++rising;
+    } else {
+      CHECK(r.superficial_velocity_m_s ==
+            relative(1.2 - 1.0 * (t0 - ph.fluidize_s) / ph.ramp_down_s, 1e-12));
+      CHECK(t0 < ph.fluidize_s + ph.ramp_down_s - 1e-12);  // the gas stops when the ramp ends
+      ++falling;
+    }
+    // the record's phase is the one the step ended in
+    const double t1 = sim.time_s();
+    CHECK(r.phase == (t1 < ph.fluidize_s - 1e-12                    ? "fluidize"
+                      : t1 < ph.fluidize_s + ph.ramp_down_s - 1e-12 ? "defluidize"
+                                                                    : "done"));
+  }
+  const double dt = sim.config().gas.dt_s;
+  CHECK(rising == int(std::lround(ph.fluidize_s / dt)));
+  CHECK(falling == int(std::lround(ph.ramp_down_s / dt)));
+  CHECK(sim.time_s() == relative(ph.fluidize_s + ph.ramp_down_s, 1e-9));
+}
+
 TEST_CASE(
     "physics: a bed at rest below u_mf, the gas pushes its solids with the pressure drop times the "
     "area") {

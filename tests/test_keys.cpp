@@ -126,6 +126,7 @@ TEST_CASE("unit: keys: each check made outside the range refuses on its key") {
       {"dem.periodic", {kQuick, {"dem.periodic=w"}}},
       {"time.dem_substeps", {kQuick, {"time.dem_substeps=100"}}},
       {"phases.fluidize", {kQuick, {"phases.fluidize=0", "phases.settle=0"}}},
+      {"phases.ramp_down", {kQuick, {"phases.ramp_to=0", "phases.ramp_down=1"}}},
   };
   std::set<std::string> worded;
   for (const auto& k : io::scene_keys())

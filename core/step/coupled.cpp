@@ -146,15 +146,18 @@ double CoupledSimulation::particle_volume_m3() const {
 std::string CoupledSimulation::phase() const {
   const PhaseConfig& ph = config_.phases;
   if (time_s_ < ph.fluidize_s - 1e-12) return "fluidize";
-  if (ph.settle_s <= 0.0 || settled_ || time_s_ >= ph.fluidize_s + ph.settle_s - 1e-12)
+  if (time_s_ < ph.gas_off_s() - 1e-12) return "defluidize";
+  if (ph.settle_s <= 0.0 || settled_ || time_s_ >= ph.gas_off_s() + ph.settle_s - 1e-12)
     return "done";
   return "settle";
 }
 
 double CoupledSimulation::inflow_now() const {
   const PhaseConfig& ph = config_.phases;
-  if (time_s_ >= ph.fluidize_s - 1e-12) return 0.0;  // gas stopped
+  if (time_s_ >= ph.gas_off_s() - 1e-12) return 0.0;  // gas stopped
   const double u0 = config_.gas.superficial_velocity_m_s;
+  if (time_s_ >= ph.fluidize_s - 1e-12)  // falling ramp: ramp_to back to u0 over ramp_down_s
+    return ph.ramp_to_m_s + (u0 - ph.ramp_to_m_s) * (time_s_ - ph.fluidize_s) / ph.ramp_down_s;
   if (ph.ramp_to_m_s > 0.0 && ph.fluidize_s > 0.0)
     return u0 + (ph.ramp_to_m_s - u0) * time_s_ / ph.fluidize_s;
   return u0;

@@ -37,14 +37,17 @@
 
 namespace fictio {
 
-// Phases of a run [§8.3]: fluidize at u0 (or ramp u0 linearly to ramp_to over the phase), then
-// stop the gas (inflow 0) and let everything settle.
+// Phases of a run [§8.3]: fluidize at u0 (or ramp u0 linearly to ramp_to over the phase, and
+// with ramp_down_s > 0 back to u0 over that time: "defluidize"), then stop the gas (inflow 0)
+// and let everything settle.
 struct PhaseConfig {
   double fluidize_s = 3.0;
   double ramp_to_m_s = 0.0;                // > 0: u0 ramps from gas.superficial_velocity to this
+  double ramp_down_s = 0.0;                // > 0 (with ramp_to): then back to u0 over this time
   double settle_s = 1.0;                   // cap of the settling phase (0: no settling phase)
   double settle_ke_per_particle_J = 1e-9;  // settled when KE / N falls below this
   double settle_min_s = 0.1;               // settle at least this long after the gas stops
+  double gas_off_s() const { return fluidize_s + ramp_down_s; }  // the gas stops here
 };
 
 struct CoupledConfig {
