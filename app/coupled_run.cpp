@@ -159,7 +159,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     const double n_particles = double(std::max<std::size_t>(sim.dem().particles().size(), 1));
     const auto start = Clock::now();
     auto last_print = start - std::chrono::seconds(10);
-    std::vector<double> ramp_u, ramp_dp;
+    std::vector<double> ramp_u, ramp_dp, fall_u, fall_dp;
     while (!sim.done()) {
       const StepRecord rec = sim.step();
       if (!sim.trouble().empty()) break;
@@ -173,6 +173,9 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       if (sim.time_s() <= cs.config.phases.fluidize_s + 1e-12) {  // the pressure-drop curve
         ramp_u.push_back(rec.superficial_velocity_m_s);
         ramp_dp.push_back(rec.inlet_pressure_Pa);
+      } else if (sim.time_s() <= cs.config.phases.gas_off_s() + 1e-12) {  // its falling branch
+        fall_u.push_back(rec.superficial_velocity_m_s);
+        fall_dp.push_back(rec.inlet_pressure_Pa);
       }
       if (sim.time_s() >= next_output - 1e-12) {
         write_snapshot(label_of(snapshot++), rec);
@@ -202,7 +205,20 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     for (std::size_t s = 0; s < sim.dem().spheres().size(); ++s)
       info.trajectory_files.push_back(io::write_trajectory(rows, s, opt.out_dir));
     io::write_coupled_history(rows, opt.out_dir);
-    if (cs.config.phases.ramp_to_m_s > 0.0) info.u_mf_m_per_s = minimum_fluidization_velocity(ramp_u, ramp_dp);
+    if (cs.config.phases.ramp_to_m_s > 0.0) {
+      info.u_mf_m_per_s = minimum_fluidization_velocity(ramp_u, ramp_dp);
+      // the bed's weight per unit of the box's cross-section (no buoyancy: the gas momentum
+      // equation carries no gravity, docs/model.md §2, so ∇p has no hydrostatic part)
+      io::MinFluidizationInfo& mf = info.min_fluidization;
+      const auto& box = cs.config.dem.domain.box;
+      mf.measured = true;
+      mf.weight_per_area_Pa = cs.dem.particle_density_kg_m3 * dem::norm(cs.config.dem.gravity) *
+                              info.solids_volume_start_m3 / (box.x * box.y);
+      mf.rising = fluidization_intersection(ramp_u, ramp_dp, mf.weight_per_area_Pa);
+      mf.has_falling = cs.config.phases.ramp_down_s > 0.0;
+      if (mf.has_falling)
+        mf.falling = fluidization_intersection(fall_u, fall_dp, mf.weight_per_area_Pa);
+    }
     io::write_file_atomically(opt.out_dir + "/summary.json", io::coupled_summary_json(scene, sim, rows, info));
 
     outcome.trouble = sim.trouble();
@@ -225,6 +241,15 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       for (std::size_t s = 0; s < outcome.settled_height_over_Hi.size(); ++s)
         std::cerr << "; sphere " << s << " height / H_i = " << outcome.settled_height_over_Hi[s];
       if (outcome.u_mf_m_per_s > 0) std::cerr << "; u_mf = " << outcome.u_mf_m_per_s << " m/s";
+      const io::MinFluidizationInfo& mf = info.min_fluidization;
+      if (mf.measured) {
+        auto said = [](const FluidizationIntersection& r) {
+          return r.not_found.empty() ? std::to_string(r.u_mf_m_per_s) + " m/s"
+                                     : "not found (" + r.not_found + ")";
+        };
+        std::cerr << "; u_mf at the plateau: rising " << said(mf.rising);
+        if (mf.has_falling) std::cerr << ", falling " << said(mf.falling);
+      }
       std::cerr << "; bed bulk density " << outcome.bulk_density_kg_m3 << " kg/m3";
       std::cerr << "\n  output: " << opt.out_dir << "/summary.json\n";
     }

@@ -22,6 +22,35 @@
 namespace fictio::io {
 
 namespace {
+// "min_fluidization": both branches of a ramped run by the intersection construction
+// (core/step/min_fluidization.hpp); a branch not found has u_mf null and says why
+std::string branch_json(const FluidizationIntersection& r) {
+  std::ostringstream o;
+  const bool found = r.not_found.empty();
+  o << "{\"u_mf_m_per_s\": " << (found ? json_number(r.u_mf_m_per_s) : "null")
+    << ", \"not_found\": " << (found ? "null" : json_string(r.not_found))
+    << ", \"plateau_Pa\": " << json_number(r.plateau_Pa)
+    << ", \"window_points\": " << r.window_points
+    << ",\n      \"fixed_bed_a_Pa_s_per_m\": " << json_number(r.fixed_bed.a)
+    << ", \"fixed_bed_b_Pa_s2_per_m2\": " << json_number(r.fixed_bed.b)
+    << ", \"fixed_bed_points\": " << r.fixed_bed.points
+    << ", \"points_past_u_mf\": " << r.fluidized_points
+    << ", \"points_past_u_mf_in_window\": " << r.fluidized_in_window << "}";
+  return o.str();
+}
+
+std::string min_fluidization_json(const MinFluidizationInfo& m) {
+  std::ostringstream o;
+  o << "  \"min_fluidization\": {\n    \"construction\": "
+    << json_string(
+           "fixed-bed fit dp = a u + b u^2 (points below 0.7 plateau) meets the plateau, "
+           "the mean dp within 5 % of the bed weight per area")
+    << ",\n    \"bed_weight_per_area_Pa\": " << json_number(m.weight_per_area_Pa)
+    << ",\n    \"rising\": " << branch_json(m.rising)
+    << ",\n    \"falling\": " << (m.has_falling ? branch_json(m.falling) : "null") << "\n  },\n";
+  return o.str();
+}
+
 vtkNew<vtkDoubleArray> vector_array(const char* name, vtkIdType n) {
   vtkNew<vtkDoubleArray> a;
   a->SetName(name);
@@ -182,6 +211,7 @@ std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& si
     << ", \"max_imbalance_N\": " << json_number(info.max_exchange_imbalance_N) << "},\n";
   o << "  \"kinetic_energy_J\": " << json_number(rows.empty() ? 0.0 : rows.back().kinetic_energy_J) << ",\n";
   if (info.u_mf_m_per_s >= 0.0) o << "  \"u_mf_m_per_s\": " << json_number(info.u_mf_m_per_s) << ",\n";
+  if (info.min_fluidization.measured) o << min_fluidization_json(info.min_fluidization);
   o << "  \"spheres\": [";
   const auto& spheres = sim.dem().spheres();
   for (std::size_t s = 0; s < spheres.size(); ++s) {

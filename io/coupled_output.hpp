@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/step/coupled.hpp"
+#include "core/step/min_fluidization.hpp"
 #include "io/scene.hpp"
 
 namespace fictio::io {
@@ -22,13 +23,22 @@ std::string write_trajectory(const std::vector<StepRecord>& rows, std::size_t sp
 // DIR/history.csv: one row per gas step (time, phase, u0, inlet pressure, KE, residual, ...).
 void write_coupled_history(const std::vector<StepRecord>& rows, const std::string& dir);
 
+// u_mf of a ramped run (phases.ramp_to > 0) by fluidization_intersection, per branch
+struct MinFluidizationInfo {
+  bool measured = false;
+  double weight_per_area_Pa = 0.0;  // ρ_p |g| V_p / (box x · box y)
+  FluidizationIntersection rising, falling;
+  bool has_falling = false;  // phases.ramp_down > 0
+};
+
 struct CoupledRunInfo {
   std::string scene_path, fields_pvd, particles_pvd, spheres_pvd, iso_pvd;
   int threads = 1;
   double wall_time_s = 0.0, output_s = 0.0, pack_s = 0.0;
   double solids_volume_start_m3 = 0.0, solids_volume_end_m3 = 0.0;
   double max_exchange_imbalance_N = 0.0, max_exchange_N = 0.0;
-  double u_mf_m_per_s = -1.0;  // < 0: not measured
+  double u_mf_m_per_s = -1.0;  // < 0: not measured (rising ramp, minimum_fluidization_velocity)
+  MinFluidizationInfo min_fluidization;
   std::vector<std::string> trajectory_files;
   std::string bed_source;      // file loaded or "rained and packed"
   std::size_t particles_carved = 0;
