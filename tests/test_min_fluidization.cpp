@@ -170,6 +170,26 @@ TEST_CASE("unit: u_mf at the plateau: the plateau is the mean over the 5 % windo
                               c.dp.begin(), c.dp.end(), [&](double p) { return p >= 0.95 * w; })));
 }
 
+TEST_CASE(
+    "unit: u_mf at the plateau: dips of the fluidized bed below 0.7 Δp_fl are not the fixed bed") {
+  // a dense rising ramp, flat at W past the knee but for a dip to 0.6 W over 1.95 … 1.99 m/s (a
+  // bubble bursting at the top of the ramp, as in the quick bed's run): the fixed bed is the
+  // points below 0.7 Δp_fl at velocities under the window's lowest, so u_mf stays where the
+  // Ergun branch meets the plateau
+  const Curve flat = ramp([](double) { return kPlateau; });
+  Curve c = ramp([](double u) { return u >= 1.95 && u <= 1.99 ? 0.6 * kPlateau : kPlateau; });
+  const FluidizationIntersection r0 = fluidization_intersection(flat.u, flat.dp, kPlateau);
+  const FluidizationIntersection r = fluidization_intersection(c.u, c.dp, kPlateau);
+  REQUIRE(r.not_found.empty());
+  CHECK(r.fixed_bed.points == r0.fixed_bed.points);
+  CHECK(r.fixed_bed.a == doctest::Approx(kA).epsilon(1e-9));
+  CHECK(r.fixed_bed.b == doctest::Approx(kB).epsilon(1e-9));
+  CHECK(r.u_mf_m_per_s == doctest::Approx(exact_umf(r.plateau_Pa)).epsilon(1e-9));
+  // the top-quarter rule takes the dip into its fit (every point below 0.7 of its plateau)
+  CHECK(minimum_fluidization_velocity(c.u, c.dp) !=
+        doctest::Approx(minimum_fluidization_velocity(flat.u, flat.dp)).epsilon(1e-3));
+}
+
 TEST_CASE("unit: u_mf at the plateau: not found, and why") {
   auto why = [](const Curve& c, double w) { return fluidization_intersection(c.u, c.dp, w); };
   // the ramp stops short: the bed never carries its weight (fixed bed up to 0.93 W)

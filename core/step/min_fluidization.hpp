@@ -5,12 +5,16 @@
 // minimum_fluidization_velocity (the rising ramp, since 2026-12-15): the plateau Δp_fl is the
 // median Δp over the top quarter of the ramp; u_mf solves a u + b u² = Δp_fl. Returns −1 when the
 // curve has no plateau (the top quarter rises by more than 10 % of Δp_fl across it, by its
-// least-squares slope, or u_mf lies inside the top quarter) or too few fixed-bed points.
+// least-squares slope, or u_mf lies inside the top quarter) or too few fixed-bed points. Its
+// fixed bed is every point below 0.7 Δp_fl, at any u: on the quick bed the bubbling dips near the
+// top of the ramp join the fit, bend it (b < 0), and it finds no root (docs/bubbling-bed.md).
 //
 // fluidization_intersection (either branch; the common practice reads the falling one, Kunii &
 // Levenspiel, Fluidization Engineering, 2nd ed., §3.3): with W the bed weight per area,
 //   plateau:   Δp_fl = mean Δp over the window |Δp − W| ≤ 0.05 W
-//   fixed bed: the points with Δp < 0.7 Δp_fl and u > 0, fitted as above
+//   fixed bed: the points with Δp < 0.7 Δp_fl and 0 < u < u_w, fitted as above, u_w the lowest
+//              velocity in the window: a fluidized bed's Δp that dips below 0.7 Δp_fl (a bubble
+//              bursting, near the top of the ramp) is not the fixed bed
 //   u_mf:      where the fixed-bed line meets the plateau, a u + b u² = Δp_fl
 // Not found (u_mf = −1, `not_found` says why) when W ≤ 0 or the curve has fewer than 8 points;
 // fewer than 3 points lie in the window (the bed never carried its weight); fewer than 4 fixed-bed
@@ -27,7 +31,7 @@
 namespace fictio {
 
 // Δp = a u + b u² through the origin, least squares over the points with Δp below `below` and
-// u > 0 (the fixed bed); `solve` gives the positive u where it reaches `dp`, −1 if none.
+// 0 < u < u_below (the fixed bed); `solve` gives the positive u where it reaches `dp`, −1 if none.
 struct ErgunFit {
   double a = 0.0, b = 0.0;  // Pa/(m/s), Pa/(m/s)²
   std::size_t points = 0;
@@ -46,12 +50,12 @@ struct ErgunFit {
 };
 
 inline ErgunFit fit_fixed_bed(const std::vector<double>& u, const std::vector<double>& dp,
-                              std::size_t n, double below) {
+                              std::size_t n, double below, double u_below = HUGE_VAL) {
   // normal equations of dp = a u + b u²
   double s2 = 0, s3 = 0, s4 = 0, t1 = 0, t2 = 0;
   ErgunFit fit;
   for (std::size_t i = 0; i < n; ++i) {
-    if (!(dp[i] < below) || u[i] <= 0.0) continue;
+    if (!(dp[i] < below) || u[i] <= 0.0 || !(u[i] < u_below)) continue;
     const double x = u[i];
     s2 += x * x, s3 += x * x * x, s4 += x * x * x * x, t1 += x * dp[i], t2 += x * x * dp[i];
     ++fit.points;
@@ -114,12 +118,13 @@ inline FluidizationIntersection fluidization_intersection(const std::vector<doub
   const double w = weight_per_area_Pa;
   if (!(w > 0.0)) return none("bed weight per area not positive");
   if (n < 8) return none("fewer than 8 points");
-  double sum = 0.0;
+  double sum = 0.0, u_window = HUGE_VAL;  // the lowest velocity in the window
   for (std::size_t i = 0; i < n; ++i)
-    if (std::abs(dp[i] - w) <= 0.05 * w) sum += dp[i], ++r.window_points;
+    if (std::abs(dp[i] - w) <= 0.05 * w)
+      sum += dp[i], ++r.window_points, u_window = std::min(u_window, u[i]);
   if (r.window_points < 3) return none("fewer than 3 points within 5 % of the bed weight per area");
   r.plateau_Pa = sum / double(r.window_points);
-  r.fixed_bed = fit_fixed_bed(u, dp, n, 0.7 * r.plateau_Pa);
+  r.fixed_bed = fit_fixed_bed(u, dp, n, 0.7 * r.plateau_Pa, u_window);
   const double root = r.fixed_bed.solve(r.plateau_Pa);
   if (!(root > 0.0))
     return none(r.fixed_bed.points < 4 ? "fewer than 4 fixed-bed points"
