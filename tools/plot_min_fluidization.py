@@ -41,8 +41,8 @@ def main(run, png):
             branches[name][1].append(float(r["inlet_pressure_Pa"]))
     mf = summ.get("min_fluidization")
     box = par["grid.box"]
-    weight = (mf["bed_weight_per_area_Pa"] if mf else
-              par["bed.particle_density"] * summ["solids_volume_m3"]["start"] * 9.81 / (box[0] * box[1]))
+    weight = (mf["bed_weight_per_area_Pa"] if mf else par["bed.particle_density"] *
+              summ["solids_volume_m3"]["start"] * 9.81 / (box[0] * box[1]))
     fig, ax = plt.subplots(figsize=(7, 4.8))
     colours = {"rising": "tab:blue", "falling": "tab:orange"}
     for name, (u, dp) in branches.items():
@@ -54,26 +54,32 @@ def main(run, png):
         if not b:
             continue
         if b["u_mf_m_per_s"] is not None:
-            a2, b2, umf = b["fixed_bed_a_Pa_s_per_m"], b["fixed_bed_b_Pa_s2_per_m2"], b["u_mf_m_per_s"]
+            a2, b2 = b["fixed_bed_a_Pa_s_per_m"], b["fixed_bed_b_Pa_s2_per_m2"]
+            umf = b["u_mf_m_per_s"]
             xs = [umf * i / 100 for i in range(101)]
             ax.plot(xs, [a2 * x + b2 * x * x for x in xs], color=c, ls="--", lw=0.8)
             ax.plot([umf, max(u)], [b["plateau_Pa"]] * 2, color=c, ls=":", lw=1)
-            ax.axvline(umf, color=c, lw=1.2,
-                       label=f"u_mf {name} = {umf:.3f} m/s (fixed-bed fit meets plateau {b['plateau_Pa']:.0f} Pa)")
+            ax.axvline(umf, color=c, lw=1.2, label=f"u_mf {name} = {umf:.3f} m/s "
+                       f"(fixed-bed fit meets plateau {b['plateau_Pa']:.0f} Pa)")
         else:
             ax.plot([], [], " ", label=f"u_mf {name}: not found ({b['not_found']})")
-    ax.axhline(weight, color="k", ls="--", lw=1, label=f"bed weight / area W = {weight:.0f} Pa (window ±5 %)")
+    ax.axhline(weight, color="k", ls="--", lw=1,
+               label=f"bed weight / area W = {weight:.0f} Pa (window ±5 %)")
     ax.axhspan(0.95 * weight, 1.05 * weight, color="k", alpha=0.06)
     old = summ.get("u_mf_m_per_s")
     if old and old > 0:
-        ax.axvline(old, color="tab:red", lw=0.8, ls="-.", label=f"u_mf rising, top-quarter rule = {old:.3f} m/s")
+        ax.axvline(old, color="tab:red", lw=0.8, ls="-.",
+                   label=f"u_mf rising, top-quarter rule = {old:.3f} m/s")
+    else:
+        ax.plot([], [], " ", label="u_mf rising, top-quarter rule: not found")
     wy = wen_yu_umf(par)
     ax.axvline(wy, color="grey", lw=0.8, ls="--", label=f"Wen & Yu = {wy:.3f} m/s")
     ax.set_xlabel("superficial velocity u0 [m/s]")
     ax.set_ylabel("Δp [Pa]")
     down = par.get("phases.ramp_down", 0.0)
     ramp = f"up over {t_up:g} s" + (f", down over {down:g} s" if down > 0 else "")
-    ax.set_title(f"{summ['particles']} particles, u0 {par['gas.superficial_velocity']:g} ↔ "
+    arrow = "↔" if down > 0 else "→"
+    ax.set_title(f"{summ['particles']} particles, u0 {par['gas.superficial_velocity']:g} {arrow} "
                  f"{par['phases.ramp_to']:g} m/s {ramp}", fontsize=10)
     ax.set_ylim(0, 1.35 * weight)
     ax.legend(fontsize=7, loc="lower right")
