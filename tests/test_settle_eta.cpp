@@ -39,3 +39,14 @@ TEST_CASE("unit: ETA: the likely end of the settle phase, not its cap") {
   ph.settle_s = 0.0;
   CHECK(app::SettleEstimate(ph).end_s() == doctest::Approx(1.0));
 }
+
+TEST_CASE("unit: ETA: a falling ramp (phases.ramp_down) delays the gas stop") {
+  PhaseConfig ph;
+  ph.fluidize_s = 1.0, ph.ramp_to_m_s = 2.0, ph.ramp_down_s = 0.5, ph.settle_s = 0.6;
+  ph.settle_min_s = 0.1;
+  app::SettleEstimate e(ph);
+  e.add(1.2, "defluidize", 1e-3);
+  CHECK(e.end_s() == doctest::Approx(1.6));  // fluidize + ramp_down + settle_min
+  ph.settle_s = 0.0;
+  CHECK(app::SettleEstimate(ph).end_s() == doctest::Approx(1.5));  // no settling: the gas stop
+}
