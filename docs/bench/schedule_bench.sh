@@ -8,8 +8,8 @@
 #     ROUNDS   rounds (3 for medians of 3)
 #     THREADS  thread counts beside 1 (default: 2); each gives serial and graph rows
 #   extra scene keys for every run: SETS="--set bed.file=/path/bed.fbed" docs/bench/schedule_bench.sh …
-# Per run: the step's wall seconds (the plan's stages summed, from summary.json timings_s; bed
-# loading, packing and output excluded) / gas steps. FICTIO (default build/bin/fictio) picks the
+# Per run: the steps' wall seconds (summary.json wall_time_s, which starts after the bed is
+# loaded or packed, less timings_s.output) / gas steps. FICTIO (default build/bin/fictio) picks the
 # binary, WORKDIR (default /tmp/fictio_schedule_bench) the scratch folder.
 set -eu
 SCENE=$1; SIM=$2; ROUNDS=$3; shift 3
@@ -37,8 +37,8 @@ for r in $(seq "$ROUNDS"); do
       /usr/bin/python3 - "$out/summary.json" "$r,$scheme,$schedule,$threads" >> "$rows" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
-t = d["timings_s"]
-step = sum(v for k, v in t.items() if k not in ("output", "pack") and not k.startswith("dem."))
+# the steps' wall time (the stages' seconds would count stages that ran side by side twice)
+step = d["wall_time_s"] - d["timings_s"]["output"]
 print(f'{sys.argv[2]},{d["gas_steps"]},{step / d["gas_steps"]:.6f},{d["wall_time_s"]:.2f}')
 PY
       tail -1 "$rows"
