@@ -74,25 +74,20 @@ mutation difelice-exponent core/drag/drag_law.cpp \
   'const double chi = 2.7 - 0.65' \
   'Di Felice exponent chi = 3.7 - 0.65 exp(..) becomes 2.7 - 0.65 exp(..)'
 
-mutation half-drag-bottom core/step/coupled.cpp \
-  'kappa[d][c] = solids > 0.0 ? beta_[c] / solids : 0.0;' \
-  'kappa[d][c] = (k == 0 ? 0.5 : 1.0) * (solids > 0.0 ? beta_[c] / solids : 0.0);' \
-  'coupled forces(): the drag coefficient kappa of the solids halved in the bottom cell layer (k == 0)'
+mutation half-drag-bottom core/fpm/exchange.cpp \
+  'out.kappa[c] = solids > 0.0 ? beta[c] / solids : 0.0;' \
+  'out.kappa[c] = (k == 0 ? 0.5 : 1.0) * (solids > 0.0 ? beta[c] / solids : 0.0);' \
+  'the exchange: the drag coefficient kappa of the solids halved in the bottom cell layer (k == 0)'
 
 mutation half-beta-bottom core/fpm/fpm.cpp \
   'beta[c] = fpm_beta(law, fpm, gas, ep, sphere_fraction[c], speed);' \
   'beta[c] = (k == 0 ? 0.5 : 1.0) * fpm_beta(law, fpm, gas, ep, sphere_fraction[c], speed);' \
   'update_beta(): beta_FPM halved in the bottom cell layer (gas momentum source and solids alike)'
 
-mutation torque-sign core/step/coupled.cpp \
-  'torque += cross(r, f);' \
-  'torque -= cross(r, f);' \
-  'coupled run: sphere fluid torque sum r x f with the wrong sign'
-
-mutation torque-sign-fixed core/fpm/fpm.cpp \
+mutation torque-sign core/fpm/exchange.cpp \
   $'    load.torque_Nm[0] += r[1] * f[2] - r[2] * f[1];\n    load.torque_Nm[1] += r[2] * f[0] - r[0] * f[2];\n    load.torque_Nm[2] += r[0] * f[1] - r[1] * f[0];' \
   $'    load.torque_Nm[0] -= r[1] * f[2] - r[2] * f[1];\n    load.torque_Nm[1] -= r[2] * f[0] - r[0] * f[2];\n    load.torque_Nm[2] -= r[0] * f[1] - r[1] * f[0];' \
-  'fixed-sphere driver (sphere_fluid_load): fluid torque with the wrong sign'
+  'sphere_load [Eq. 27] (fixed-sphere and coupled runs alike): fluid torque with the wrong sign'
 
 mutation beta-inside-ignored core/fpm/fpm.cpp \
   'if (sphere_fraction >= 1.0) return fpm.beta_inside;' \
@@ -130,7 +125,7 @@ mutation sweep-sd-over-n 'io/series_stats.hpp|app/sweep.cpp' \
   'series.csv: standard deviation over n instead of n - 1'
 
 mutation output-before-forces core/step/coupled.cpp \
-  'record_.spheres[s].fluid_force = force;' \
+  'record_.spheres[s].fluid_force = dem::V3(load.force_N);' \
   'record_.spheres[s].fluid_force = live.external_force;' \
   'the step record (trajectory, spheres .vtp) takes the sphere force before this step'"'"'s forces() overwrote it (the previous step'"'"'s; zero at the first step and for a fixed sphere)'
 
@@ -140,10 +135,10 @@ mutation difelice-voidage core/drag/drag_law.cpp \
   'std::pow(void_fraction, -chi)' \
   'Di Felice in the Re form of Eq. 11 with eps^(-chi) instead of eps^(1 - chi) (1/eps too much drag)'
 
-mutation boundary-half-drag core/step/coupled.cpp \
-  'kappa[d][c] = solids > 0.0 ? beta_[c] / solids : 0.0;' \
-  'kappa[d][c] = solids > 0.0 ? beta_[c] * 0.5 * count / solids : 0.0;' \
-  'coupled forces(): the solids of a boundary cell (inlet layer, wall cells) lose the drag of the unsolved face half (as before 2026-12-16)'
+mutation boundary-half-drag core/fpm/exchange.cpp \
+  '? 0.5 * (vel[d][g.face(d, i, j, k)] + vel[d][g.face(d, up[0], up[1], up[2])])' \
+  '? ((lo ? vel[d][g.face(d, i, j, k)] : 0.0) + (hi ? vel[d][g.face(d, up[0], up[1], up[2])] : 0.0)) / 2.0' \
+  'the exchange: u~ of a boundary cell (inlet layer, wall cells) leaves out the unsolved face, so its solids lose that half of the drag (as before 2026-12-16)'
 
 mutation last-good-one-iterate core/step/coupled.cpp \
   'gas_->restore_time_step();  // the gas as the step began' \
@@ -159,6 +154,23 @@ mutation umf-rising-plateau core/step/min_fluidization.hpp \
   'slope * (u_max - top_start) > 0.1 * plateau' \
   'slope * (u_max - top_start) > 10.0 * plateau' \
   'u_mf: a top quarter that still rises is taken as a plateau (a pure Ergun curve gives a u_mf)'
+
+# the step engine (issue 10)
+mutation explicit-first-step-lagged core/step/coupled.cpp \
+  'const bool first = steps_ == 0 && first_graph_;' \
+  'const bool first = false && first_graph_;' \
+  'explicit coupling: the first step lagged too (its DEM with the forces of the guessed start field)'
+
+mutation graph-edges-dropped core/step/step_graph.cpp \
+  '      tbb::flow::make_edge(*nodes_[std::size_t(it - stages.begin())], *nodes_[n]);' \
+  '      (void)it, tbb::flow::make_edge(start_, *nodes_[n]);' \
+  'the plan turned into a graph without its edges: every stage starts at once'
+
+mutation frozen-cap-old core/step/simulation.cpp \
+  'const double max_fraction = config_.bed.max_particle_fraction;' \
+  'const double max_fraction = 1.0 - config_.fpm.eps_fic;' \
+  'the frozen bed capped at (1 - eps_fic)(1 - alpha_s) = 0.26 (1 - alpha_s) again, not the packing limit 0.64'
+
 
 # ---------------------------------------------------------------------------------------------
 
