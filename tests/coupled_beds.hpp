@@ -23,6 +23,19 @@ inline CoupledConfig base_config(std::array<int, 3> n, double h, double u0) {
   return c;
 }
 
+// A short 3 × 3 × 10 column of 5 mm cells for particles of diameter dp: fluidized 0.01 s with u0
+// ramped 0.2 → 1.2 m/s, 4 DEM sub-steps of 5e-5 s per gas step (the phase tests).
+inline CoupledConfig ramp_column(double dp) {
+  CoupledConfig c = base_config({3, 3, 10}, 0.005, 0.2);
+  c.fpm.particle_diameter_m = dp;
+  c.fpm.fictitious_diameter_m = dp / 2;
+  c.dem.dt_s = 5e-5;
+  c.dem_substeps = 4;
+  c.phases.fluidize_s = 0.01;
+  c.phases.ramp_to_m_s = 1.2;
+  return c;
+}
+
 // A small fluidized bed: particles on a jittered lattice moving at random, and a free sphere.
 inline CoupledSimulation small_bed(double beta_factor, std::size_t& count, bool overlap = false,
                                    double rs = 0.008, std::array<int, 3> cells = {6, 6, 14},

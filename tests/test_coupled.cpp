@@ -355,13 +355,7 @@ TEST_CASE(
   // settles: done at the first step with t − t_settle ≥ settle_min and KE/N < the threshold
   auto column = [](double ke_threshold) {
     const double dp = 2e-3;
-    CoupledConfig c = base_config({3, 3, 10}, 0.005, 0.2);
-    c.fpm.particle_diameter_m = dp;
-    c.fpm.fictitious_diameter_m = dp / 2;
-    c.dem.dt_s = 5e-5;
-    c.dem_substeps = 4;
-    c.phases.fluidize_s = 0.01;
-    c.phases.ramp_to_m_s = 1.2;
+    CoupledConfig c = fictio::test::ramp_column(dp);
     c.phases.settle_s = 0.2;
     c.phases.settle_min_s = 0.02;
     c.phases.settle_ke_per_particle_J = ke_threshold;
@@ -415,13 +409,7 @@ TEST_CASE("regression: phases.ramp_down ramps the inflow back down before the ga
   // ("defluidize", linear in the time at the start of each gas step), then inflow 0; no settle
   // phase: the run is done when the falling ramp ends
   const double dp = 2e-3;
-  CoupledConfig c = base_config({3, 3, 10}, 0.005, 0.2);
-  c.fpm.particle_diameter_m = dp;
-  c.fpm.fictitious_diameter_m = dp / 2;
-  c.dem.dt_s = 5e-5;
-  c.dem_substeps = 4;
-  c.phases.fluidize_s = 0.01;
-  c.phases.ramp_to_m_s = 1.2;
+  CoupledConfig c = fictio::test::ramp_column(dp);
   c.phases.ramp_down_s = 0.01;
   c.phases.settle_s = 0.0;
   dem::ParticleStore p;
