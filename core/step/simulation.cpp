@@ -11,6 +11,7 @@
 #include "core/fpm/exchange.hpp"
 #include "core/fractions/particle_deposit.hpp"
 #include "core/step/gas_stage.hpp"
+#include "core/step/stop_rules.hpp"
 
 namespace fictio {
 
@@ -287,9 +288,15 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
   // runaway: 10³ × the largest plug-flow interstitial velocity
   const double velocity_limit = 1e3 * config_.gas.superficial_velocity_m_s /
                                 *std::min_element(void_fraction_.begin(), void_fraction_.end());
+  // transient: the steps up to the first at or past run.end_time (end_time_reached)
   const int max_steps =
-      transient ? int(std::ceil(rc.end_time_s / config_.gas.dt_s - 1e-9)) : rc.max_iterations;
+      transient ? int(std::ceil(rc.end_time_s / config_.gas.dt_s - 1e-6)) : rc.max_iterations;
   double next_output_time = config_.output.interval_s;
+  // steady: F_D (or, without a sphere, the inlet pressure, scaled by at least ρ u0²) settled
+  const double u0_in = config_.gas.superficial_velocity_m_s;
+  SteadyConvergence steady(
+      rc.min_iterations, rc.tolerance, rc.force_tolerance,
+      config_.spheres.empty() ? config_.gas.gas.density_kg_m3 * u0_in * u0_in : 1e-30);
   for (step = 1; step <= max_steps; ++step) {
     if (transient) {
       time_s = step * config_.gas.dt_s;
@@ -316,23 +323,9 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
       on_progress(Progress{step, time_s, last_iteration.mass_residual,
                            result.monitor_history.back(), max_steps, rc.end_time_s});
 
-    if (!transient && step >= rc.min_iterations && last_iteration.mass_residual < rc.tolerance) {
-      // F_D steady: change < force_tolerance over the last tenth of the iterations
-      const auto& h = result.monitor_history;
-      const std::size_t window = std::max<std::size_t>(h.size() / 10, 5);
-      const double ref = h.back();
-      double change = 0.0;
-      for (std::size_t m = h.size() - std::min(window, h.size()); m < h.size(); ++m)
-        change = std::max(change, std::abs(h[m] - ref));
-      // relative change; without a sphere the monitor is a pressure, scaled by at least ρu0²
-      const double u0 = config_.gas.superficial_velocity_m_s;
-      const double floor =
-          config_.spheres.empty() ? config_.gas.gas.density_kg_m3 * u0 * u0 : 1e-30;
-      const double scale = std::max(std::abs(ref), floor);
-      if (change <= rc.force_tolerance * scale) {
-        result.converged = true;
-        break;
-      }
+    if (!transient && steady.add(monitor, last_iteration.mass_residual)) {
+      result.converged = true;
+      break;
     }
   }
   if (transient && result.trouble.empty()) result.converged = true;
