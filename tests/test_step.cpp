@@ -17,6 +17,7 @@
 #include "core/step/plan.hpp"
 #include "core/step/simulation.hpp"
 #include "core/step/step_graph.hpp"
+#include "core/step/stop_rules.hpp"
 #include "io/coupled_scene.hpp"
 #include "io/plan_scene.hpp"
 #include "io/scene.hpp"
@@ -242,4 +243,30 @@ TEST_CASE("stability: explicit coupling starts sequentially and follows the sequ
     MESSAGE("fastest sphere speed: " << fastest << " m/s");
     CHECK(fastest < 1.0);  // it started at 0.11 m/s; a runaway would exceed this at once
   }
+}
+
+TEST_CASE("unit: stop rules: the end time and steady convergence") {
+  const double dt = 2.8e-4;
+  CHECK_FALSE(end_time_reached(1.0, 0.0, dt));  // no end time
+  CHECK_FALSE(end_time_reached(0.05 - 0.5 * dt, 0.05, dt));
+  CHECK(end_time_reached(0.05 - 1e-9 * dt, 0.05, dt));  // a sum of steps just short of the end
+  CHECK(end_time_reached(0.05 + 0.5 * dt, 0.05, dt));
+  // a settled monitor converges at the minimum iteration count, not before
+  SteadyConvergence settled(10, 1e-5, 1e-3, 1e-30);
+  int converged_at = 0;
+  for (int it = 1; it <= 30 && !converged_at; ++it)
+    if (settled.add(0.9, 1e-6)) converged_at = it;
+  CHECK(converged_at == 10);
+  // a residual above the tolerance never converges; nor does a monitor still moving by 1 % per
+  // iteration with a 0.1 % tolerance
+  SteadyConvergence wet(10, 1e-5, 1e-3, 1e-30), moving(10, 1e-5, 1e-3, 1e-30);
+  bool any = false;
+  for (int it = 1; it <= 50; ++it)
+    any |= wet.add(0.9, 1e-4) || moving.add(0.9 * (1.0 + 0.01 * it), 1e-6);
+  CHECK_FALSE(any);
+  // the floor scales the change of a monitor near zero (the inlet pressure of a bed-free run)
+  SteadyConvergence floored(5, 1e-5, 1e-3, 1.0);
+  bool ok = false;
+  for (int it = 1; it <= 5; ++it) ok = floored.add(1e-4 * it, 1e-6);
+  CHECK(ok);  // changes of 4e-4 against max(|5e-4|, 1) × 1e-3
 }
