@@ -80,7 +80,8 @@ add_subdirectory(tests)
 add_subdirectory(core/dem)
 
 # the coupled DEM–CFD–FPM step, its scene reader and output, and `fictio run` of coupled scenes
-add_library(fictio_coupled STATIC core/step/coupled.cpp core/step/start_state.cpp)
+add_library(fictio_coupled STATIC core/step/coupled.cpp core/step/dem_steps.cpp
+  core/step/start_state.cpp)
 target_link_libraries(fictio_coupled PUBLIC fictio_dem fictio_core)
 add_library(fictio_coupled_io STATIC io/coupled_scene.cpp io/coupled_output.cpp)
 target_link_libraries(fictio_coupled_io PUBLIC fictio_coupled fictio_dem_io fictio_io

@@ -14,6 +14,7 @@
 #include "io/dem/dem_scene.hpp"
 #include "io/dem/dem_summary.hpp"
 #include "io/dem/particle_vtp.hpp"
+#include "core/step/dem_steps.hpp"
 #include "io/plan_scene.hpp"
 #include "io/vtk_writer.hpp"
 
@@ -141,6 +142,8 @@ int run_dem(const io::Scene& scene, const DemOptions& opt) {
     s.info.load_s = since(t_load);
     if (rained) s.pack(solver);
     solver.reset_timings();
+    // the plan's DEM sub-step through the graph builder (the same bits as DemSolver::run)
+    DemSteps dem_steps(solver, dem_substep_stages());
     s.snapshot(solver, "initial");
     const long every = s.d.output_every;
     long total = s.d.steps;
@@ -155,7 +158,7 @@ int run_dem(const io::Scene& scene, const DemOptions& opt) {
     while (done < total) {
       const long chunk = every > 0 ? std::min(every, total - done) : std::min<long>(100, total - done);
       const auto t0 = Clock::now();
-      solver.run(chunk);
+      dem_steps.run(chunk, done + chunk);
       wall += since(t0);
       done += chunk;
       if (every > 0 && done < total) s.snapshot(solver, "step_" + std::to_string(done));

@@ -60,14 +60,13 @@ CoupledSimulation::CoupledSimulation(CoupledConfig config, dem::ParticleStore pa
   build_graphs();
 }
 
-void CoupledSimulation::set_output(std::function<void(const StepRecord&)> write,
-                                   bool isosurface) {
+void CoupledSimulation::set_output(std::function<void(const StepRecord&)> write, bool isosurface) {
   output_ = std::move(write);
   isosurface_ = isosurface;
   int fixed = 0;
   for (const auto& b : dem_->spheres()) fixed += b.fixed ? 1 : 0;
-  plan_ = make_plan(plan_scene(config_, fixed, int(dem_->spheres().size()) - fixed, bool(output_),
-                               isosurface_));
+  plan_ = make_plan(
+      plan_scene(config_, fixed, int(dem_->spheres().size()) - fixed, bool(output_), isosurface_));
   build_graphs();
 }
 
@@ -123,25 +122,10 @@ void CoupledSimulation::build_graphs() {
   };
   graph_ = for_stages(plan_.step);
   if (!plan_.first_step.empty()) first_graph_ = for_stages(plan_.first_step);
-  substep_graph_ = std::make_unique<StepGraph>(
-      plan_.substep,
-      std::vector<StepGraph::Body>{{stage::integration,
-                                    [this] {
-                                      // the second half kick of a sub-step fused with the first of
-                                      // the next (same bits)
-                                      if (substep_ == 0)
-                                        dem_->kick_drift();
-                                      else
-                                        dem_->kick_kick_drift();
-                                    }},
-                                   {stage::contact_search, [this] { dem_->search(); }},
-                                   {stage::contact_forces,
-                                    [this] {
-                                      dem_->contact_forces();
-                                      for (std::size_t b = 0; b < contact_sum_.size(); ++b)
-                                        contact_sum_[b] += dem_->spheres()[b].force;
-                                    }}},
-      Schedule::Serial, trace_);  // a chain: nothing to run side by side
+  dem_steps_ = std::make_unique<DemSteps>(*dem_, plan_.substep, trace_, [this] {
+    for (std::size_t b = 0; b < contact_sum_.size(); ++b)
+      contact_sum_[b] += dem_->spheres()[b].force;
+  });
 }
 
 void CoupledSimulation::set_trace(Trace* trace) {
@@ -153,7 +137,7 @@ std::vector<std::pair<std::string, double>> CoupledSimulation::timings() const {
   std::vector<std::pair<std::string, double>> t;
   if (first_graph_) add_seconds(t, first_graph_->seconds());
   add_seconds(t, graph_->seconds());
-  for (const auto& [id, sec] : substep_graph_->seconds()) t.emplace_back("dem." + id, sec);
+  for (const auto& [id, sec] : dem_steps_->seconds()) t.emplace_back("dem." + id, sec);
   return t;
 }
 
@@ -407,8 +391,7 @@ double CoupledSimulation::boundary_share(int d) const {
 void CoupledSimulation::dem_substeps() {
   if (!lagged_step_ && !trouble_.empty()) return;  // (explicit, it runs beside the gas)
   std::fill(contact_sum_.begin(), contact_sum_.end(), dem::V3{});
-  for (substep_ = 0; substep_ < config_.dem_substeps; ++substep_) substep_graph_->run(steps_ + 1);
-  dem_->kick();
+  dem_steps_->run(config_.dem_substeps, steps_ + 1);
 }
 
 void CoupledSimulation::monitor() {

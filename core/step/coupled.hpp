@@ -26,6 +26,7 @@
 #include "core/fractions/sphere_fraction.hpp"
 #include "core/gas/simple.hpp"
 #include "core/grid/grid.hpp"
+#include "core/step/dem_steps.hpp"
 #include "core/step/plan.hpp"
 #include "core/step/step_graph.hpp"
 
@@ -180,8 +181,8 @@ class CoupledSimulation {
   Trace* trace_ = nullptr;
   std::function<void(const StepRecord&)> output_;
   bool isosurface_ = false;
-  std::unique_ptr<StepGraph> graph_, first_graph_, substep_graph_;
-  int substep_ = 0;
+  std::unique_ptr<StepGraph> graph_, first_graph_;
+  std::unique_ptr<DemSteps> dem_steps_;
   Field particle_fraction_, particle_fraction_raw_, deposit_share_, sphere_fraction_,
       void_fraction_, beta_;
   std::array<Field, 3> particle_velocity_;

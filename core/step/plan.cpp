@@ -19,8 +19,10 @@ std::string solids_label(const PlanScene& s) {
   }
 }
 
+}  // namespace
+
 // The DEM sub-step, run time.dem_substeps times by the `dem` stage (or once per step alone).
-std::vector<Stage> dem_substep() {
+std::vector<Stage> dem_substep_stages() {
   return {
       {stage::integration, "half kick and drift (velocity Verlet, gravity) [Eq. 23]", {}},
       {stage::contact_search, "cell-linked lists, neighbour lists with skin", {stage::integration}},
@@ -29,6 +31,8 @@ std::vector<Stage> dem_substep() {
        {stage::contact_search}},
   };
 }
+
+namespace {
 
 void add(std::vector<Stage>& v, Stage s) { v.push_back(std::move(s)); }
 
@@ -113,7 +117,7 @@ Plan make_plan(const PlanScene& s) {
   // DEM alone, packing
   if (s.gas == S::Gas::None) {
     p.kind = s.packing ? "pack" : "dem";
-    p.step = dem_substep();
+    p.step = dem_substep_stages();
     add(p.step, {stage::monitor,
                  s.packing ? "kinetic energy, settle rule" : "kinetic energy",
                  {stage::contact_forces}});
@@ -131,7 +135,7 @@ Plan make_plan(const PlanScene& s) {
     const bool explicit_dem = s.coupling == S::Coupling::Explicit;
     p.step = coupled_step(s, explicit_dem);
     if (explicit_dem) p.first_step = coupled_step(s, false);
-    p.substep = dem_substep();
+    p.substep = dem_substep_stages();
     return p;
   }
   // a gas run with a prescribed (ideal or frozen) bed and fixed spheres

@@ -52,6 +52,10 @@ struct Plan {
 
 Plan make_plan(const PlanScene& scene);
 
+// The DEM sub-step's stages: integration → contact search → contact forces (a coupled plan's
+// `substep`, the head of a DEM-alone plan's step).
+std::vector<Stage> dem_substep_stages();
+
 // Stage ids (the only spelling of each).
 namespace stage {
 inline constexpr const char* subdivision_once = "subdivision";  // setup: fixed spheres

@@ -21,8 +21,10 @@ class SteadyConvergence {
  public:
   SteadyConvergence(int min_iterations, double tolerance, double monitor_tolerance,
                     double monitor_floor)
-      : min_iterations_(min_iterations), tolerance_(tolerance),
-        monitor_tolerance_(monitor_tolerance), floor_(monitor_floor) {}
+      : min_iterations_(min_iterations),
+        tolerance_(tolerance),
+        monitor_tolerance_(monitor_tolerance),
+        floor_(monitor_floor) {}
 
   // Adds this iteration's monitor value and residual; true when the run has converged.
   bool add(double monitor, double residual) {
