@@ -17,6 +17,7 @@
 #include "io/coupled_scene.hpp"
 #include "io/dem/bed_file.hpp"
 #include "io/dem/particle_vtp.hpp"
+#include "core/step/dem_steps.hpp"
 #include "io/plan_scene.hpp"
 #include "io/program.hpp"
 #include "io/vtk_writer.hpp"
@@ -54,11 +55,16 @@ dem::ParticleStore obtain_bed(const io::Scene& scene, const io::CoupledScene& cs
                            static_cast<unsigned long long>(cs.dem.rain.seed));
   auto last = Clock::now();
   const double n = double(std::max<std::size_t>(1, packer.particles().size()));
-  const dem::PackResult r = dem::pack(packer, cs.dem.pack, [&](long step, double ke, char stage) {
-    if (quiet || since(last) < 5.0) return;
-    last = Clock::now();
-    std::fprintf(stderr, "  pack stage %c: step %ld  KE/N %.3e J\n", stage, step, ke / n);
-  });
+  DemSteps steps(packer, dem_substep_stages());  // the pack plan's DEM sub-step
+  long packed = 0;
+  const dem::PackResult r = dem::pack(
+      packer, cs.dem.pack,
+      [&](long step, double ke, char stage) {
+        if (quiet || since(last) < 5.0) return;
+        last = Clock::now();
+        std::fprintf(stderr, "  pack stage %c: step %ld  KE/N %.3e J\n", stage, step, ke / n);
+      },
+      [&](long k) { steps.run(k, packed += k); });
   pack_s = since(t0);
   if (!quiet)
     std::fprintf(stderr, "packed in %.1f s: height %.4f m, packing fraction %.3f%s\n", pack_s, r.metrics.bed_height_m,

@@ -70,12 +70,17 @@ struct Session {
     const auto t0 = Clock::now();
     const double n = double(std::max<std::size_t>(1, solver.particles().size()));
     auto last = Clock::now();
-    dem::PackResult r = dem::pack(solver, d.pack, [&](long step, double ke, char stage) {
-      if (opt.quiet || since(last) < 2.0) return;
-      last = Clock::now();
-      std::fprintf(stderr, "pack stage %c: step %ld  KE/N %.3e J (threshold %.1e)\n", stage, step, ke / n,
-                   d.pack.ke_per_particle_J);
-    });
+    DemSteps steps(solver, dem_substep_stages());  // the pack plan's DEM sub-step
+    long packed = 0;
+    dem::PackResult r = dem::pack(
+        solver, d.pack,
+        [&](long step, double ke, char stage) {
+          if (opt.quiet || since(last) < 2.0) return;
+          last = Clock::now();
+          std::fprintf(stderr, "pack stage %c: step %ld  KE/N %.3e J (threshold %.1e)\n", stage,
+                       step, ke / n, d.pack.ke_per_particle_J);
+        },
+        [&](long k) { steps.run(k, packed += k); });
     info.pack_s += since(t0);
     info.pack_steps_a = r.steps_a, info.pack_steps_b = r.steps_b;
     info.settled = r.settled;

@@ -22,7 +22,8 @@ ParticleStore rain(const RainSpec& s) {
   const double column = s.count * vp / (s.loose_fraction * (s.box.x - d) * (s.box.y - d));
   if (column + d > s.box.z)
     throw std::invalid_argument("rain: a loose column of " + std::to_string(column) +
-                                " m does not fit under the box top " + std::to_string(s.box.z) + " m");
+                                " m does not fit under the box top " + std::to_string(s.box.z) +
+                                " m");
   std::mt19937_64 rng(s.seed);
   std::uniform_real_distribution<double> ux(r, s.box.x - r), uy(r, s.box.y - r), uz(r, r + column),
       uv(-s.speed_m_s, s.speed_m_s);
@@ -38,7 +39,8 @@ ParticleStore rain(const RainSpec& s) {
   p.reserve(s.count);
   std::size_t tries = 0;
   while (p.size() < s.count) {
-    if (++tries > 200 * s.count + 1000) throw std::runtime_error("rain: could not place the particles");
+    if (++tries > 200 * s.count + 1000)
+      throw std::runtime_error("rain: could not place the particles");
     const V3 x{ux(rng), uy(rng), uz(rng)};
     int c[3];
     cell(x, c);
@@ -53,7 +55,8 @@ ParticleStore rain(const RainSpec& s) {
             }
     if (!free) continue;
     const V3 v{uv(rng), uv(rng), uv(rng)};
-    grid[c[0] + std::size_t(nx) * (c[1] + std::size_t(ny) * c[2])].push_back(std::uint32_t(p.size()));
+    grid[c[0] + std::size_t(nx) * (c[1] + std::size_t(ny) * c[2])].push_back(
+        std::uint32_t(p.size()));
     p.add(x, r, s.density_kg_m3, v);
   }
   return p;
@@ -102,14 +105,18 @@ BedMetrics measure_bed(const DemSolver& solver, double inset_m) {
   return m;
 }
 
-PackResult pack(DemSolver& solver, const PackSpec& spec, const PackProgress& progress) {
+PackResult pack(DemSolver& solver, const PackSpec& spec, const PackProgress& progress,
+                const PackAdvance& advance) {
   PackResult res;
   const ContactTable laws = solver.parameters().laws;
   const WallSet walls = solver.parameters().walls;
   const double n = std::max<double>(1.0, double(solver.particles().size()));
   auto settle = [&](char stage, long min_steps, long& steps) {
     while (steps < spec.max_steps) {
-      solver.run(spec.check_every);
+      if (advance)
+        advance(spec.check_every);
+      else
+        solver.run(spec.check_every);
       steps += spec.check_every;
       const double ke = solver.kinetic_energy();
       if (progress) progress(steps, ke, stage);

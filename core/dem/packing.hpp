@@ -57,6 +57,10 @@ struct PackResult {
   BedMetrics metrics;
 };
 using PackProgress = std::function<void(long step, double ke_J, char stage)>;
-PackResult pack(DemSolver& solver, const PackSpec& spec, const PackProgress& progress = {});
+// `advance(n)`: n DEM steps (default: solver.run(n); fictio runs the plan's DEM sub-step through
+// its graph builder, core/step/dem_steps.hpp, the same bits).
+using PackAdvance = std::function<void(long steps)>;
+PackResult pack(DemSolver& solver, const PackSpec& spec, const PackProgress& progress = {},
+                const PackAdvance& advance = {});
 
 }  // namespace fictio::dem
