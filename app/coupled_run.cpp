@@ -115,12 +115,16 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     std::vector<dem::ContactHistory> histories;
     dem::ParticleStore bed = obtain_bed(scene, cs, opt.quiet, info.bed_source, info.pack_s, histories);
     std::filesystem::create_directories(opt.out_dir);
-    // the run's start: place the sphere, perturb (run.seed), carve particles out of the sphere
+    // the run's start: place the spheres, perturb (run.seed), carve particles out of them
     StartState initial = start_state(bed, cs.dem.spheres, std::move(histories),
                                      StartSpec{cs.place_on_bed, cs.seed, cs.dem.particle_diameter_m,
                                                cs.dem.particle_density_kg_m3});
     bed = {};
     info.particles_carved = initial.carved;
+    for (std::size_t j = 0; j < initial.spheres.size(); ++j) {
+      info.sphere_start_m.push_back(initial.spheres[j].position);
+      info.sphere_place.push_back(cs.place_on_bed[j] ? "bed-surface" : "position");
+    }
     histories = std::move(initial.histories);
 
     cs.config.schedule = opt.schedule;

@@ -125,7 +125,7 @@ std::string resolved_scene_toml(const io::Scene& scene, const std::string& heade
   // table may be opened once)
   std::vector<std::string> sections;
   std::map<std::string, std::string> body;
-  for (const auto& k : io::scene_keys()) {
+  for (const auto& k : io::resolved_keys(scene)) {
     const auto dot = k.key.rfind('.');
     const std::string section = dot == std::string::npos ? "" : k.key.substr(0, dot);
     io::SceneValue v = scene.entries.at(k.key).value;
@@ -151,7 +151,7 @@ std::string member_scene_text(const io::Scene& scene, const std::string& name,
 
 std::vector<std::string> member_overrides(const io::Scene& scene) {
   std::vector<std::string> out;
-  for (const auto& k : io::scene_keys()) {
+  for (const auto& k : io::resolved_keys(scene)) {
     const io::SceneEntry& e = scene.entries.at(k.key);
     if (e.origin.rfind("--set", 0) != 0 && !is_path_key(k.key)) continue;
     io::SceneValue v = e.value;

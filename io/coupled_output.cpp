@@ -3,6 +3,7 @@
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkIdTypeArray.h>
+#include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -79,6 +80,10 @@ std::string write_spheres_vtp(const CoupledSimulation& sim, const StepRecord& la
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
   points->SetNumberOfPoints(n);
+  vtkNew<vtkIntArray>
+      id;  // sphere j of the scene, as in trajectory_sphere<j> and summary.spheres[j]
+  id->SetName("id");
+  id->SetNumberOfTuples(n);
   vtkNew<vtkDoubleArray> radius, diameter;
   radius->SetName("radius");
   diameter->SetName("diameter");
@@ -90,6 +95,7 @@ std::string write_spheres_vtp(const CoupledSimulation& sim, const StepRecord& la
   for (vtkIdType s = 0; s < n; ++s) {
     const auto& b = spheres[std::size_t(s)];
     points->SetPoint(s, b.position.x, b.position.y, b.position.z);
+    id->SetValue(s, int(s));
     radius->SetValue(s, b.radius);
     diameter->SetValue(s, 2.0 * b.radius);
     velocity->SetTuple3(s, b.velocity.x, b.velocity.y, b.velocity.z);
@@ -105,7 +111,8 @@ std::string write_spheres_vtp(const CoupledSimulation& sim, const StepRecord& la
   vtkNew<vtkPolyData> poly;
   poly->SetPoints(points);
   poly->SetVerts(verts);
-  for (vtkDataArray* a : {static_cast<vtkDataArray*>(radius), static_cast<vtkDataArray*>(diameter),
+  for (vtkDataArray* a : {static_cast<vtkDataArray*>(id), static_cast<vtkDataArray*>(radius),
+                          static_cast<vtkDataArray*>(diameter),
                           static_cast<vtkDataArray*>(velocity), static_cast<vtkDataArray*>(omega),
                           static_cast<vtkDataArray*>(fluid), static_cast<vtkDataArray*>(contact)})
     poly->GetPointData()->AddArray(a);
@@ -240,19 +247,41 @@ std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& si
   if (info.min_fluidization.measured) o << min_fluidization_json(info.min_fluidization);
   o << "  \"spheres\": [";
   const auto& spheres = sim.dem().spheres();
+  const double h_i = sim.initial_bed_height_m();
   for (std::size_t s = 0; s < spheres.size(); ++s) {
     const auto& b = spheres[s];
     const double rho_s =
         b.mass / (4.0 / 3.0 * 3.14159265358979323846 * b.radius * b.radius * b.radius);
-    o << (s ? ", " : "") << "{\n    \"diameter_m\": " << json_number(2 * b.radius)
-      << ", \"density_kg_m3\": " << json_number(rho_s)
+    // over the run: the lowest and highest centre, the last step's loads
+    double z_min = b.position.z, z_max = b.position.z;
+    SphereState last;
+    for (const StepRecord& r : rows)
+      if (s < r.spheres.size()) {
+        z_min = std::min(z_min, r.spheres[s].position.z);
+        z_max = std::max(z_max, r.spheres[s].position.z);
+        last = r.spheres[s];
+      }
+    const bool have_start = s < info.sphere_start_m.size();
+    o << (s ? ", " : "") << "{\n    \"id\": " << s
+      << ", \"fixed\": " << (b.fixed ? "true" : "false")
+      << ", \"place\": " << json_string(s < info.sphere_place.size() ? info.sphere_place[s] : "")
+      << ",\n    \"diameter_m\": " << json_number(2 * b.radius)
+      << ", \"density_kg_m3\": " << json_number(rho_s) << ", \"mass_kg\": " << json_number(b.mass)
+      << ",\n    \"start_position_m\": " << (have_start ? json_v3(info.sphere_start_m[s]) : "null")
+      << ",\n    \"min_height_over_Hi\": " << json_number(z_min / h_i)
+      << ", \"max_height_over_Hi\": " << json_number(z_max / h_i)
+      << ",\n    \"final_angular_velocity_rad_per_s\": " << json_v3(b.omega)
+      << ",\n    \"final_fluid_force_N\": " << json_v3(last.fluid_force)
+      << ", \"final_contact_force_N\": " << json_v3(last.contact_force)
+      << ", \"weight_N\": " << json_number(last.weight_N)
       << ",\n    \"density_over_bulk_density\": " << json_number(rho_s / rho_b)
       << ", \"density_over_nominal_bulk_density\": " << json_number(rho_s / rho_b_nominal)
-      << ",\n    \"settled_height_over_Hi\": " << json_number(b.position.z / sim.initial_bed_height_m())
+      << ",\n    \"settled_height_over_Hi\": "
+      << json_number(b.position.z / sim.initial_bed_height_m())
       << ",\n    \"final_position_m\": " << json_v3(b.position)
       << ",\n    \"final_velocity_m_per_s\": " << json_v3(b.velocity)
-      << ",\n    \"trajectory_file\": " << json_string(s < info.trajectory_files.size() ? info.trajectory_files[s] : "")
-      << "\n  }";
+      << ",\n    \"trajectory_file\": "
+      << json_string(s < info.trajectory_files.size() ? info.trajectory_files[s] : "") << "\n  }";
   }
   o << "],\n";
   o << "  \"peak_memory_bytes\": " << peak_memory_bytes() << ",\n";

@@ -12,8 +12,8 @@
 
 namespace fictio::io {
 
-// DIR/spheres_<label>.vtp: one vertex per sphere with radius, diameter, velocity,
-// angular_velocity, fluid_force, contact_force; returns the file name.
+// DIR/spheres_<label>.vtp: one vertex per sphere with id (j of the scene), radius, diameter,
+// velocity, angular_velocity, fluid_force, contact_force; returns the file name.
 std::string write_spheres_vtp(const CoupledSimulation& sim, const StepRecord& last, const std::string& dir,
                               const std::string& label);
 
@@ -41,6 +41,8 @@ struct CoupledRunInfo {
   double u_mf_m_per_s = -1.0;  // < 0: not measured (rising ramp, minimum_fluidization_velocity)
   MinFluidizationInfo min_fluidization;
   std::vector<std::string> trajectory_files;
+  std::vector<dem::V3> sphere_start_m;    // each sphere's centre as the run starts (placed)
+  std::vector<std::string> sphere_place;  // each sphere's sphere.<j>.place
   std::string bed_source;      // file loaded or "rained and packed"
   std::string stopped_by = "phases";  // "phases", "run.end_time" or "trouble"
   std::size_t particles_carved = 0;

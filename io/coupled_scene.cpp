@@ -12,7 +12,6 @@ const SceneEntry& at(const Scene& s, const std::string& key) { return s.entries.
 double num(const Scene& s, const std::string& k) { return std::get<double>(at(s, k).value); }
 long long integer(const Scene& s, const std::string& k) { return std::get<long long>(at(s, k).value); }
 bool flag(const Scene& s, const std::string& k) { return std::get<bool>(at(s, k).value); }
-const std::string& str(const Scene& s, const std::string& k) { return std::get<std::string>(at(s, k).value); }
 [[noreturn]] void fail(const Scene& s, const std::string& key, const std::string& what) {
   throw SceneError(at(s, key).origin + ": key '" + key + "': " + what);
 }
@@ -56,13 +55,13 @@ CoupledScene coupled_scene(const Scene& s) {
   // the gas step must not let a particle cross more than a cell per step at 10 m/s
   const double gas_dt = c.dem_substeps * c.dem.dt_s;
   if (gas_dt * 10.0 > c.grid.cell_size_m)
-    fail(s, "time.dem_substeps", "gas step dem.dt × time.dem_substeps = " + format_value(gas_dt) +
-                                     " s is too long for cells of " + format_value(c.grid.cell_size_m) +
-                                     " m (expected ≤ cell_size / 10 m/s)");
-  if (sc.spheres.size() > 1) fail(s, "sphere.enabled", "one sphere per scene is supported");
+    fail(s, "time.dem_substeps",
+         "gas step dem.dt × time.dem_substeps = " + format_value(gas_dt) +
+             " s is too long for cells of " + format_value(c.grid.cell_size_m) +
+             " m (expected ≤ cell_size / 10 m/s)");
   // the name carries a hash of every key that shapes the bed: another bed never matches
   cs.pack_cache = pack_cache_path(s, cs.dem.rain.count);
-  cs.place_on_bed = str(s, "sphere.place") == "bed-surface";
+  for (const SphereConfig& one : sc.spheres) cs.place_on_bed.push_back(one.place_on_bed);
   cs.seed = std::uint64_t(integer(s, "run.seed"));
   cs.output_interval_s = sc.output.interval_s;
   cs.iso_level = sc.output.isosurface_level;

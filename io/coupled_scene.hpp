@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "core/step/coupled.hpp"
 #include "core/step/plan.hpp"
@@ -15,7 +16,7 @@ struct CoupledScene {
   CoupledConfig config;
   DemScene dem;                 // particles (bed file or rain + pack), spheres, DEM laws
   std::string pack_cache;       // bed.pack_cache
-  bool place_on_bed = false;    // sphere.place = "bed-surface"
+  std::vector<bool> place_on_bed;  // per sphere: sphere.<j>.place = "bed-surface"
   std::uint64_t seed = 0;       // run.seed: perturbation of the start (0: none)
   double output_interval_s = 0.0;
   double iso_level = 0.8;

@@ -85,7 +85,8 @@ std::string idle_reason(const Scene& s, const std::string& key, const std::strin
   if (gas) {
     for (const char* k : dem_only)
       if (starts(key, k)) return "DEM and coupled runs only (bed.kind = \"" + bed + "\")";
-    if (key == "sphere.density") return "a gas run holds its spheres fixed";
+    if (key == "sphere.density" || key == "sphere.velocity" || key == "sphere.angular_velocity")
+      return "a gas run holds its spheres fixed";
     if (key == "bed.particle_fraction" && bed != "ideal") return "the ideal bed only";
     if (key == "bed.file" && bed != "frozen") return "frozen and DEM beds only";
   }
@@ -141,10 +142,11 @@ std::vector<std::string> unused_key_warnings(const Scene& s, const Plan& plan) {
                        "(expected \"\")");
   }
   std::vector<std::string> out;
-  for (const KeyInfo& k : scene_keys()) {
+  for (const KeyInfo& k : resolved_keys(s)) {
     const SceneEntry& e = s.entries.at(k.key);
     if (!set_by_scene(e) || k.key == "sphere.enabled") continue;
-    const std::string why = idle_reason(s, k.key, plan.kind);
+    const std::string one = sphere_template_key(k.key);  // a sphere's key: as its template
+    const std::string why = idle_reason(s, one.empty() ? k.key : one, plan.kind);
     if (!why.empty())
       out.push_back("warning: " + place(k.key) + ": not used by this " + plan.kind +
                     " run: " + why);

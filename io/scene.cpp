@@ -101,11 +101,15 @@ const std::vector<KeySpec>& schema() {
       {"fpm.eps_fic", Type::Number, 0.74, "", "fictitious particle fraction ε_fic inside a sphere", open_unit()},
       {"fpm.beta_inside_factor", Type::Number, 1000.0, "", "β at α_s = 1 as a multiple of β_Ergun(0.4, d_p) [Eq. 30]", positive()},
       {"fpm.subdivisions", Type::Integer, 10LL, "", "sub-cells per direction for the sphere volume fraction", between(1, 64, true, true)},
-      {"sphere.enabled", Type::Bool, false, "", "a large sphere is present (true when [sphere] is given)"},
-      {"sphere.diameter", Type::Number, 0.04, "m", "sphere diameter d_s", positive()},
-      {"sphere.density", Type::Number, 1530.0, "kg/m3", "sphere density ρ_s", positive()},
-      {"sphere.position", Type::Vector, Vec3{0.075, 0.075, 0.2}, "m", "sphere centre"},
-      {"sphere.fixed", Type::Bool, true, "", "sphere held fixed"},
+      // large spheres: [sphere] is one, each [[sphere]] table (or [sphere.<j>]) one more; the
+      // keys below are every sphere's defaults, sphere.<j>.<leaf> (j from 0) one sphere's own
+      {"sphere.enabled", Type::Bool, false, "", "large spheres are present (true when [sphere] or [[sphere]] is given; false: none)"},
+      {"sphere.diameter", Type::Number, 0.04, "m", "sphere diameter d_s (one sphere's: sphere.<j>.diameter, j from 0 in [[sphere]] order; unset, this)", positive()},
+      {"sphere.density", Type::Number, 1530.0, "kg/m3", "sphere density ρ_s (sphere.<j>.density)", positive()},
+      {"sphere.position", Type::Vector, Vec3{0.075, 0.075, 0.2}, "m", "sphere centre (sphere.<j>.position)"},
+      {"sphere.fixed", Type::Bool, true, "", "sphere held fixed (sphere.<j>.fixed)"},
+      {"sphere.velocity", Type::Vector, Vec3{0.0, 0.0, 0.0}, "m/s", "DEM and coupled runs: a free sphere's initial velocity (sphere.<j>.velocity)"},
+      {"sphere.angular_velocity", Type::Vector, Vec3{0.0, 0.0, 0.0}, "rad/s", "DEM and coupled runs: a free sphere's initial spin ω (sphere.<j>.angular_velocity)"},
       {"run.end_time", Type::Number, 0.0, "s", "stop at this simulated time, whatever the phase (0: no limit; a transient gas run needs > 0; coupled and DEM runs stop at the first step at or past it)", non_negative()},
       {"run.dt", Type::Number, 1.0e-5, "s", "transient: gas time step", positive()},
       {"run.max_iterations", Type::Integer, 2000LL, "", "steady: iteration cap", at_least(1)},
@@ -160,7 +164,7 @@ const std::vector<KeySpec>& schema() {
       {"phases.ramp_down", Type::Number, 0.0, "s", "> 0: after phases.fluidize, u0 ramps linearly from phases.ramp_to back to gas.superficial_velocity over this time (defluidize)", non_negative()},
       {"phases.settle", Type::Number, 1.0, "s", "after the gas is stopped (inflow 0): settle at most this long (0: no settling phase)", non_negative()},
       {"phases.settle_kinetic_energy", Type::Number, 1.0e-9, "J", "settled when the particles' KE / N falls below this", positive()},
-      {"sphere.place", Type::String, std::string("position"), "", "position (sphere.position) or bed-surface (x, y of sphere.position, resting on the loaded bed's top)", {}, {"position", "bed-surface"}},
+      {"sphere.place", Type::String, std::string("position"), "", "position (sphere.position) or bed-surface (x, y of sphere.position, resting on the loaded bed's top) (sphere.<j>.place)", {}, {"position", "bed-surface"}},
       {"run.seed", Type::Integer, 0LL, "", "coupled runs: > 0 perturbs the start (sphere x, y within ±d_p/2, particle velocities ±1 mm/s); fictio sweep --repeats sets it", at_least(0)},
       {"bed.pack_cache", Type::String, std::string(""), "", "coupled runs: packed-bed file reused between runs, packed and written there when missing; its name gets the particle count and a hash of every key that shapes the bed (grid.box, bed.*, dem.*, contact.*, pack.*) appended: another bed never matches"},
       {"bed.nominal_bulk_density", Type::Number, 1530.0, "kg/m3", "coupled runs: nominal bed bulk density ρ_b of the ratio ρ_s/ρ_b reported beside the measured one (docs/model.md §8.3: 1530)", positive()},
@@ -187,7 +191,9 @@ const std::map<std::string, std::string>& checked_elsewhere() {
        "packed in grid.box, mean diameter within 1 % of bed.particle_diameter, (DEM and coupled) "
        "density = bed.particle_density"},
       {"bed.height", "at most the box height"},
-      {"sphere.position", "at least the radius inside grid.box"},
+      {"sphere.position",
+       "at least the radius inside grid.box; spheres placed at their position do not overlap, "
+       "nor do two resting on the bed surface"},
       {"sphere.fixed", "false needs bed.kind = particles"},
       {"run.end_time", "> 0 when gas.mode = transient"},
       {"run.dt", "unset in a coupled run (its gas Δt is dem.dt × time.dem_substeps)"},
@@ -210,6 +216,34 @@ const KeySpec* find_spec(const std::string& key) {
   return nullptr;
 }
 
+// The keys each sphere has of its own: sphere.<j>.<leaf>, unset taking sphere.<leaf>'s value.
+const std::vector<std::string>& sphere_leaves() {
+  static const std::vector<std::string> leaves = {
+      "diameter", "density", "position", "fixed", "velocity", "angular_velocity", "place"};
+  return leaves;
+}
+
+// "sphere.<j>" or "sphere.<j>.<leaf>" → j and the leaf ("" for the section); nullopt otherwise.
+std::optional<std::size_t> sphere_index(const std::string& key, std::string* leaf = nullptr) {
+  if (key.rfind("sphere.", 0) != 0) return std::nullopt;
+  const std::size_t dot = key.find('.', 7);
+  const std::string digits = key.substr(7, dot == std::string::npos ? std::string::npos : dot - 7);
+  if (digits.empty() || digits.size() > 6 ||
+      !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return std::nullopt;
+  if (leaf) *leaf = dot == std::string::npos ? "" : key.substr(dot + 1);
+  return std::size_t(std::stoul(digits));
+}
+
+// A schema key, or a sphere's own key (sphere.<j>.<leaf>) with its template's spec.
+const KeySpec* find_any_spec(const std::string& key) {
+  if (const KeySpec* s = find_spec(key)) return s;
+  std::string leaf;
+  if (!sphere_index(key, &leaf)) return nullptr;
+  const auto& l = sphere_leaves();
+  return std::find(l.begin(), l.end(), leaf) == l.end() ? nullptr : find_spec("sphere." + leaf);
+}
+
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
@@ -223,6 +257,17 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 }
 
 std::string did_you_mean(const std::string& key, bool section = false) {
+  std::string own;
+  if (const auto j = sphere_index(key, &own)) {  // one sphere's key: the nearest leaf
+    std::string best;
+    std::size_t best_d = 1000;
+    for (const auto& l : sphere_leaves())
+      if (const std::size_t d = edit_distance(own, l); d < best_d) best_d = d, best = l;
+    if (best_d <= 3) return " (did you mean 'sphere." + std::to_string(*j) + "." + best + "'?)";
+    std::string list;
+    for (const auto& l : sphere_leaves()) list += (list.empty() ? "" : ", ") + l;
+    return " (a sphere's own keys: " + list + ")";
+  }
   std::vector<std::string> names;
   const auto depth = std::count(key.begin(), key.end(), '.');
   for (const auto& s : schema()) {
@@ -307,13 +352,16 @@ std::string describe_node(const toml::node& node) {
   return o.str();
 }
 
-void set_entry(Scene& scene, const KeySpec& spec, const toml::node& node, const std::string& where) {
+// `key`: the spec's own, or one sphere's (sphere.<j>.<leaf>) for its template's spec
+void set_entry(Scene& scene, const KeySpec& spec, const toml::node& node, const std::string& where,
+               const std::string& key) {
   auto v = convert(spec, node);
-  if (!v) fail(where, spec.key, "expected " + type_name(spec.type) + ", got " + describe_node(node));
+  if (!v) fail(where, key, "expected " + type_name(spec.type) + ", got " + describe_node(node));
   if (spec.range.ok) {
     auto check = [&](double x) {
       if (!spec.range.ok(x))
-        fail(where, spec.key, "expected a value " + spec.range.words + ", got " + format_value(SceneValue(x)));
+        fail(where, key,
+             "expected a value " + spec.range.words + ", got " + format_value(SceneValue(x)));
     };
     if (auto* d = std::get_if<double>(&*v)) check(*d);
     if (auto* i = std::get_if<long long>(&*v)) check(double(*i));
@@ -325,28 +373,51 @@ void set_entry(Scene& scene, const KeySpec& spec, const toml::node& node, const 
     if (std::find(spec.choices.begin(), spec.choices.end(), s) == spec.choices.end()) {
       std::string list;
       for (const auto& c : spec.choices) list += (list.empty() ? "" : ", ") + c;
-      fail(where, spec.key, "expected one of " + list + ", got \"" + s + "\"");
+      fail(where, key, "expected one of " + list + ", got \"" + s + "\"");
     }
   }
-  scene.entries[spec.key] = SceneEntry{*v, where};
+  scene.entries[key] = SceneEntry{*v, where};
 }
 
-void walk(Scene& scene, const toml::table& table, const std::string& prefix) {
+// The file's spheres: index → where its table begins ([[sphere]] or [sphere.<j>])
+using SphereTables = std::map<std::size_t, std::string>;
+
+void walk(Scene& scene, const toml::table& table, const std::string& prefix,
+          SphereTables& spheres) {
   for (const auto& [name, node] : table) {
     const std::string key = prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
     const std::string where = scene.path + ":" + std::to_string(node.source().begin.line);
+    if (key == "sphere" && node.is_array_of_tables()) {  // [[sphere]]: one sphere per table
+      scene.entries["sphere.enabled"] = SceneEntry{true, where};
+      const toml::array& a = *node.as_array();
+      for (std::size_t j = 0; j < a.size(); ++j) {
+        const toml::table& t = *a.get(j)->as_table();
+        const std::string at = scene.path + ":" + std::to_string(t.source().begin.line);
+        spheres[j] = at;
+        walk(scene, t, "sphere." + std::to_string(j), spheres);
+      }
+      continue;
+    }
+    std::string leaf;
+    const auto j = sphere_index(key, &leaf);
+    if (const toml::table* t = node.as_table(); t && j && leaf.empty()) {  // [sphere.<j>]
+      scene.entries["sphere.enabled"] = SceneEntry{true, where};
+      spheres.emplace(*j, where);
+      walk(scene, *t, key, spheres);
+      continue;
+    }
     if (const toml::table* t = node.as_table()) {
       bool is_section = false;
       for (const auto& s : schema())
         if (s.key.rfind(key + ".", 0) == 0) is_section = true;
       if (!is_section) fail(where, key, "unknown section" + did_you_mean(key, true));
       if (key == "sphere") scene.entries["sphere.enabled"] = SceneEntry{true, where};
-      walk(scene, *t, key);
+      walk(scene, *t, key, spheres);
       continue;
     }
-    const KeySpec* spec = find_spec(key);
+    const KeySpec* spec = find_any_spec(key);
     if (!spec) fail(where, key, "unknown key" + did_you_mean(key));
-    set_entry(scene, *spec, node, where);
+    set_entry(scene, *spec, node, where, key);
   }
 }
 
@@ -356,6 +427,76 @@ long long integer(const Scene& s, const std::string& key) { return std::get<long
 bool flag(const Scene& s, const std::string& key) { return std::get<bool>(entry(s, key).value); }
 const std::string& str(const Scene& s, const std::string& key) { return std::get<std::string>(entry(s, key).value); }
 Vec3 vec(const Scene& s, const std::string& key) { return std::get<Vec3>(entry(s, key).value); }
+
+// Where a key was set and under which name: one sphere's key left unset names its template
+// (the key the scene did set, or the default).
+std::pair<std::string, std::string> set_at(const Scene& s, const std::string& key) {
+  const SceneEntry& e = entry(s, key);
+  const std::string inherited = "inherited from ";
+  if (e.origin.rfind(inherited, 0) == 0) {
+    const std::string from = e.origin.substr(inherited.size());
+    return {entry(s, from).origin, from};
+  }
+  return {e.origin, key};
+}
+[[noreturn]] void fail_at(const Scene& s, const std::string& key, const std::string& what) {
+  const auto [where, name] = set_at(s, key);
+  fail(where, name, what);
+}
+
+// The spheres, each from its own keys sphere.<j>.*: inside the box, free only in a DEM bed, and
+// no two overlapping where the scene fixes both places (at their positions, or both on the
+// bed surface: their x, y).
+std::vector<SphereConfig> resolve_spheres(const Scene& s, const Vec3& box) {
+  std::vector<SphereConfig> out;
+  const bool dem_bed = str(s, "bed.kind") == "particles";  // DEM moves free spheres
+  for (std::size_t j = 0; j < s.sphere_count; ++j) {
+    const std::string p = "sphere." + std::to_string(j) + ".", name = "sphere " + std::to_string(j);
+    SphereConfig sc;
+    sc.diameter_m = num(s, p + "diameter");
+    sc.density_kg_m3 = num(s, p + "density");
+    sc.position_m = vec(s, p + "position");
+    sc.fixed = flag(s, p + "fixed");
+    sc.velocity_m_s = vec(s, p + "velocity");
+    sc.angular_velocity_rad_s = vec(s, p + "angular_velocity");
+    sc.place_on_bed = str(s, p + "place") == "bed-surface";
+    const double r = 0.5 * sc.diameter_m;
+    for (int d = 0; d < 3; ++d)
+      if (sc.position_m[d] - r < 0.0 || sc.position_m[d] + r > box[d]) {
+        std::ostringstream o;
+        o << "sphere outside the box (" << name << "): centre "
+          << "xyz"[d] << " = " << sc.position_m[d] << " m with radius " << r << " m needs " << r
+          << " <= "
+          << "xyz"[d] << " <= " << box[d] - r << " m";
+        fail_at(s, p + "position", o.str());
+      }
+    if (!sc.fixed && !dem_bed)
+      fail_at(s, p + "fixed",
+              "a free sphere needs a DEM bed (bed.kind = \"particles\", coupling.enabled = true); "
+              "expected true");
+    for (std::size_t i = 0; i < out.size(); ++i) {
+      const SphereConfig& o = out[i];
+      if (o.place_on_bed != sc.place_on_bed) continue;  // the bed's height is known at the run only
+      double d2 = 0.0;
+      for (int d = 0; d < (sc.place_on_bed ? 2 : 3); ++d)
+        d2 += (sc.position_m[d] - o.position_m[d]) * (sc.position_m[d] - o.position_m[d]);
+      const double reach = r + 0.5 * o.diameter_m;
+      if (d2 < reach * reach) {
+        std::ostringstream m;
+        m << name << " overlaps sphere " << i << " at the start"
+          << (sc.place_on_bed ? " (both rest on the bed surface)" : "") << ": centres "
+          << std::sqrt(d2) << " m apart" << (sc.place_on_bed ? " in x, y" : "")
+          << ", expected at least the sum of their radii, " << reach << " m";
+        fail_at(s, p + "position", m.str());
+      }
+    }
+    out.push_back(sc);
+  }
+  if (!out.empty() && str(s, "bed.kind") == "none" && !dem_bed)
+    fail(entry(s, "bed.kind").origin, "bed.kind",
+         "a sphere needs a bed: β inside it is set from the bed's particle diameter [Eq. 30]");
+  return out;
+}
 
 void resolve(Scene& s) {
   SimulationConfig c;
@@ -411,30 +552,7 @@ void resolve(Scene& s) {
   c.fpm.beta_inside_factor = num(s, "fpm.beta_inside_factor");
   c.fpm.subdivisions = int(integer(s, "fpm.subdivisions"));
 
-  if (flag(s, "sphere.enabled")) {
-    SphereConfig sc;
-    sc.diameter_m = num(s, "sphere.diameter");
-    sc.density_kg_m3 = num(s, "sphere.density");
-    sc.position_m = vec(s, "sphere.position");
-    sc.fixed = flag(s, "sphere.fixed");
-    const double r = 0.5 * sc.diameter_m;
-    for (int d = 0; d < 3; ++d)
-      if (sc.position_m[d] - r < 0.0 || sc.position_m[d] + r > box[d]) {
-        std::ostringstream o;
-        o << "sphere outside the box: centre " << "xyz"[d] << " = " << sc.position_m[d]
-          << " m with radius " << r << " m needs " << r << " <= " << "xyz"[d] << " <= "
-          << box[d] - r << " m";
-        fail(entry(s, "sphere.position").origin, "sphere.position", o.str());
-      }
-    const bool dem_bed = str(s, "bed.kind") == "particles";  // DEM moves free spheres
-    if (!sc.fixed && !dem_bed)
-      fail(entry(s, "sphere.fixed").origin, "sphere.fixed",
-           "a free sphere needs a DEM bed (bed.kind = \"particles\", coupling.enabled = true); expected true");
-    if (c.bed.kind == BedKind::None && !dem_bed)
-      fail(entry(s, "bed.kind").origin, "bed.kind",
-           "a sphere needs a bed: β inside it is set from the bed's particle diameter [Eq. 30]");
-    c.spheres.push_back(sc);
-  }
+  c.spheres = resolve_spheres(s, box);
   if (c.bed.kind == BedKind::Ideal && c.bed.particle_fraction + 0.0 >= 1.0)
     fail(entry(s, "bed.particle_fraction").origin, "bed.particle_fraction", "expected < 1");
 
@@ -484,6 +602,32 @@ std::vector<KeyInfo> scene_keys() {
   return out;
 }
 
+std::vector<KeyInfo> resolved_keys(const Scene& scene) {
+  const std::vector<KeyInfo> all = scene_keys();
+  auto info = [&](const std::string& key) {
+    return *std::find_if(all.begin(), all.end(), [&](const KeyInfo& k) { return k.key == key; });
+  };
+  std::vector<KeyInfo> out;
+  for (const KeyInfo& k : all) {
+    out.push_back(k);
+    if (k.key != "sphere.angular_velocity") continue;     // the last of the sphere block
+    for (std::size_t j = 0; j < scene.sphere_count; ++j)  // each sphere's own keys
+      for (const auto& leaf : sphere_leaves()) {
+        KeyInfo one = info("sphere." + leaf);
+        one.key = "sphere." + std::to_string(j) + "." + leaf;
+        one.description = "sphere " + std::to_string(j) + ": " + one.description;
+        out.push_back(std::move(one));
+      }
+  }
+  return out;
+}
+
+std::string sphere_template_key(const std::string& key) {
+  std::string leaf;
+  if (!sphere_index(key, &leaf) || !find_any_spec(key)) return "";
+  return "sphere." + leaf;
+}
+
 std::string allowed_in_words(const KeyInfo& k) {
   std::string w;
   if (!k.range.empty()) w = (k.type == "3 numbers" ? "each " : "") + k.range;
@@ -507,15 +651,32 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     throw SceneError(path + ":" + std::to_string(src.begin.line) + ": TOML syntax error: " +
                      std::string(e.description()));
   }
-  walk(scene, table, "");
+  SphereTables tables;
+  walk(scene, table, "", tables);
+  for (const auto& [j, where] : tables)  // counted from 0 without gaps, as the outputs are
+    if (j >= tables.size())
+      fail(where, "sphere." + std::to_string(j),
+           "spheres are counted from 0 without gaps: expected sphere." +
+               std::to_string(tables.size() - 1) + " or lower here (" +
+               std::to_string(tables.size()) + " sphere tables)");
+  scene.sphere_count = tables.size();
   for (const auto& o : overrides) {
     const auto eq = o.find('=');
     if (eq == std::string::npos || eq == 0)
       throw SceneError("--set " + o + ": expected key=value");
     const std::string key = o.substr(0, eq), text = o.substr(eq + 1);
-    const KeySpec* spec = find_spec(key);
+    const KeySpec* spec = find_any_spec(key);
     const std::string where = "--set " + o;
     if (!spec) fail(where, key, "unknown key" + did_you_mean(key));
+    if (const auto j = sphere_index(key)) {  // one sphere of the scene's (one when it has none)
+      const std::size_t n = std::max<std::size_t>(scene.sphere_count, 1);
+      if (*j >= n)
+        fail(where, key,
+             "unknown key: the scene has " + std::to_string(scene.sphere_count) + " sphere" +
+                 (scene.sphere_count == 1 ? "" : "s") + "; expected sphere.0" +
+                 (n > 1 ? " … sphere." + std::to_string(n - 1) : "") +
+                 " (each [[sphere]] table of the scene is one, counted from 0)");
+    }
     toml::table parsed;
     try {
       parsed = toml::parse("v = " + text);
@@ -524,7 +685,7 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
         fail(where, key, "expected " + type_name(spec->type) + ", got '" + text + "'");
       parsed.insert("v", text);  // bare word for a string key
     }
-    set_entry(scene, *spec, *parsed.get("v"), where);
+    set_entry(scene, *spec, *parsed.get("v"), where, key);
     if (key.rfind("sphere.", 0) == 0 && key != "sphere.enabled" &&
         scene.entries["sphere.enabled"].origin == "default")
       scene.entries["sphere.enabled"] = SceneEntry{true, where};
@@ -532,6 +693,18 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   for (const auto& s : schema())  // unset optional keys take their general key's value
     if (!s.inherits.empty() && scene.entries[s.key].origin == "default")
       scene.entries[s.key] = SceneEntry{scene.entries.at(s.inherits).value, "inherited from " + s.inherits};
+  // each sphere's own keys; unset, the sphere takes sphere.<leaf>'s value (sphere.enabled =
+  // false: no spheres, their keys dropped)
+  const bool on = std::get<bool>(scene.entries.at("sphere.enabled").value);
+  scene.sphere_count = on ? std::max<std::size_t>(scene.sphere_count, 1) : 0;
+  for (auto it = scene.entries.begin(); it != scene.entries.end();)
+    it = sphere_index(it->first) && !on ? scene.entries.erase(it) : std::next(it);
+  for (std::size_t j = 0; j < scene.sphere_count; ++j)
+    for (const auto& leaf : sphere_leaves()) {
+      const std::string key = "sphere." + std::to_string(j) + "." + leaf, from = "sphere." + leaf;
+      if (!scene.entries.count(key))
+        scene.entries[key] = SceneEntry{scene.entries.at(from).value, "inherited from " + from};
+    }
   resolve(scene);
   return scene;
 }

@@ -23,9 +23,14 @@ struct SceneEntry {
   std::string origin;  // "file.toml:12", "--set", or "default"
 };
 
+// Large spheres: `[sphere]` is one, each `[[sphere]]` table (or `[sphere.<j>]`) one, counted
+// from 0. Each sphere j has its own keys sphere.<j>.<leaf> (diameter, density, position, fixed,
+// velocity, angular_velocity, place), set in its table or by `--set sphere.<j>.<leaf>=…`;
+// unset, they take the value of sphere.<leaf>, every sphere's default.
 struct Scene {
   std::string path;
-  std::map<std::string, SceneEntry> entries;  // every schema key, resolved
+  std::map<std::string, SceneEntry> entries;  // every schema key and each sphere's, resolved
+  std::size_t sphere_count = 0;               // spheres 0 … sphere_count − 1
   SimulationConfig config;
 };
 
@@ -43,6 +48,12 @@ struct KeyInfo {
   std::string inherits;              // unset: takes this key's value
 };
 std::vector<KeyInfo> scene_keys();
+// Every key a loaded scene resolves: the schema's, each sphere's own keys (sphere.<j>.<leaf>,
+// with their template's type, unit and words) after the sphere keys. What `fictio check` shows
+// and a sweep member's scene.toml holds.
+std::vector<KeyInfo> resolved_keys(const Scene& scene);
+// "sphere.<j>.<leaf>" → "sphere.<leaf>"; "" for any other key.
+std::string sphere_template_key(const std::string& key);
 
 // A key's allowed values in words: its range or choices, then checked_elsewhere.
 std::string allowed_in_words(const KeyInfo& k);

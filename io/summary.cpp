@@ -196,7 +196,7 @@ std::string time_steps_text(const Scene& scene) {
 std::string describe_scene(const Scene& scene, const Plan& plan) {
   std::ostringstream o;
   o << "scene " << scene.path << "\n\nparameters:\n";
-  for (const auto& k : scene_keys()) {
+  for (const auto& k : resolved_keys(scene)) {
     const auto& e = scene.entries.at(k.key);
     std::string line = "  " + k.key + " = " + format_value(e.value);
     if (line.size() < 44) line.resize(44, ' ');

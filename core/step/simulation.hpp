@@ -47,6 +47,9 @@ struct SphereConfig {
   double density_kg_m3 = 1530.0;
   Vec3 position_m{0.075, 0.075, 0.2};
   bool fixed = true;
+  // DEM and coupled runs only (a gas run holds its spheres fixed):
+  Vec3 velocity_m_s{0, 0, 0}, angular_velocity_rad_s{0, 0, 0};  // a free sphere's start
+  bool place_on_bed = false;  // sphere.place = "bed-surface": resting on the loaded bed
 };
 
 struct RunConfig {

@@ -1,5 +1,6 @@
 #include "core/step/start_state.hpp"
 
+#include <algorithm>
 #include <random>
 
 #include "core/dem/packing.hpp"
@@ -13,8 +14,12 @@ StartState start_state(const dem::ParticleStore& bed, std::vector<dem::SphereBod
   std::mt19937_64 rng(spec.seed);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const double dp = spec.particle_diameter_m;
-  for (dem::SphereBody& s : spheres) {
-    if (spec.place_on_bed) s.position.z = dem::bed_height(bed) + s.radius;
+  const bool any_on_bed = std::find(spec.place_on_bed.begin(), spec.place_on_bed.end(), true) !=
+                          spec.place_on_bed.end();
+  const double top = any_on_bed ? dem::bed_height(bed) : 0.0;
+  for (std::size_t j = 0; j < spheres.size(); ++j) {
+    dem::SphereBody& s = spheres[j];
+    if (j < spec.place_on_bed.size() && spec.place_on_bed[j]) s.position.z = top + s.radius;
     if (spec.seed > 0) s.position.x += 0.5 * dp * unit(rng), s.position.y += 0.5 * dp * unit(rng);
   }
   out.particles.reserve(bed.size());

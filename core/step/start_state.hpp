@@ -1,7 +1,7 @@
 // The start of a coupled run [docs/model.md §8.3], without I/O: the loaded bed and the scene's
 // spheres become the particles and spheres the coupled simulation starts from.
-//   1. each sphere with `place_on_bed` rests on the bed: its bottom at dem::bed_height(bed)
-//      (x, y as given);
+//   1. each sphere j with `place_on_bed[j]` rests on the bed: its bottom at
+//      dem::bed_height(bed) (x, y as given); the others stay where they are;
 //   2. seed > 0 perturbs the start (std::mt19937_64 from the seed): each sphere's x and y by
 //      up to ±d_p/2, each kept particle's velocity by up to ±1 mm/s per component;
 //   3. particles whose centre lies within (sphere radius + particle radius) of a sphere's centre
@@ -19,7 +19,7 @@
 namespace fictio {
 
 struct StartSpec {
-  bool place_on_bed = false;         // sphere.place = "bed-surface"
+  std::vector<bool> place_on_bed;    // per sphere: sphere.<j>.place = "bed-surface"
   std::uint64_t seed = 0;            // run.seed (0: no perturbation)
   double particle_diameter_m = 0.0;  // d_p: the spheres' x, y move by up to ±d_p/2
   double particle_density_kg_m3 = 2500.0;

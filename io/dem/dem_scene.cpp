@@ -78,8 +78,12 @@ DemScene dem_scene(const Scene& s) {
       check_dt(p.walls[w].particle_law, m, std::string("particle–wall ") + wall_names[w] + " (contact.wall_" +
                                                wall_names[w] + ")");
 
-  for (const SphereConfig& sc : s.config.spheres)
-    d.spheres.push_back(SphereBody::make(V3(sc.position_m), 0.5 * sc.diameter_m, sc.density_kg_m3, sc.fixed));
+  for (const SphereConfig& sc : s.config.spheres) {  // in scene order: sphere j is spheres[j]
+    SphereBody b =
+        SphereBody::make(V3(sc.position_m), 0.5 * sc.diameter_m, sc.density_kg_m3, sc.fixed);
+    if (!sc.fixed) b.velocity = V3(sc.velocity_m_s), b.omega = V3(sc.angular_velocity_rad_s);
+    d.spheres.push_back(b);
+  }
 
   d.bed_file = str(s, "bed.file");
   RainSpec& r = d.rain;
