@@ -16,6 +16,7 @@ add_executable(fictio_tests
   test_step.cpp
   test_plan_scene.cpp
   test_json_read.cpp
+  test_spheres.cpp
 )
 target_link_libraries(fictio_tests PRIVATE fictio_io fictio_dem_io fictio_coupled_io doctest::doctest)
 target_compile_definitions(fictio_tests PRIVATE FICTIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -80,3 +81,7 @@ set_tests_properties(cli_sweep_emit_collect PROPERTIES LABELS regression)
 # `ctest -LE validation` (README, .ci/run) leaves it out; run it with `ctest -L cluster`.
 add_test(NAME cluster_slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cluster_slurm.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cluster_slurm PROPERTIES LABELS "cluster;validation" SKIP_RETURN_CODE 77 TIMEOUT 1800)
+# several spheres: check shows each sphere's keys, a short two-sphere run writes both everywhere,
+# a sweep varies one sphere's key, bad per-sphere input refused (cli_spheres.sh)
+add_test(NAME cli_spheres COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_spheres.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_spheres PROPERTIES LABELS regression)

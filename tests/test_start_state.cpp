@@ -58,7 +58,7 @@ TEST_CASE(
   // 99.5th percentile of z + r: the top layer holds 1/12 of the particles, so it lies there
   CHECK(std::abs(h - (kTop + kRadius)) <= kJitter);
   StartSpec spec;
-  spec.place_on_bed = true;
+  spec.place_on_bed = {true};
   spec.particle_diameter_m = 2 * kRadius;
   const StartState s = start_state(bed, {sphere_at({0.0175, 0.0175, 0.5})}, {}, spec);
   REQUIRE(s.spheres.size() == 1);
@@ -74,7 +74,7 @@ TEST_CASE(
   for (std::size_t i = 0; i < s.particles.size(); ++i)
     CHECK_FALSE(overlaps(s.particles.position[i], s.particles.radius[i], s.spheres[0]));
 
-  spec.place_on_bed = false;  // sphere.place = "position": z as given
+  spec.place_on_bed = {false};  // sphere.place = "position": z as given
   const StartState t = start_state(bed, {sphere_at({0.0175, 0.0175, 0.5})}, {}, spec);
   CHECK(t.spheres[0].position.z == 0.5);
   CHECK(t.carved == 0);
