@@ -61,6 +61,7 @@ TEST_CASE("unit: every scene in cases/ builds exactly the plan expected of it") 
         {"beta", "gas", "exchange", "sphere_forces", "monitor", "output"}}},
       {"bubbling_bed_sphere.toml", {"coupled", {}, kCoupledSphere}},
       {"bubbling_bed_sphere_quick.toml", {"coupled", {}, kCoupledSphere}},
+      {"two_spheres_quick.toml", {"coupled", {}, kCoupledSphere}},  // two free spheres
       {"min_fluidization.toml",
        {"coupled",
         {},
