@@ -123,7 +123,8 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     info.particles_carved = initial.carved;
     for (std::size_t j = 0; j < initial.spheres.size(); ++j) {
       info.sphere_start_m.push_back(initial.spheres[j].position);
-      info.sphere_place.push_back(cs.place_on_bed[j] ? "bed-surface" : "position");
+      info.sphere_place.push_back(
+          std::get<std::string>(scene.entries.at("sphere." + std::to_string(j) + ".place").value));
     }
     histories = std::move(initial.histories);
 

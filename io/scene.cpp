@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <random>
 #include <sstream>
 
 namespace fictio::io {
@@ -164,7 +165,8 @@ const std::vector<KeySpec>& schema() {
       {"phases.ramp_down", Type::Number, 0.0, "s", "> 0: after phases.fluidize, u0 ramps linearly from phases.ramp_to back to gas.superficial_velocity over this time (defluidize)", non_negative()},
       {"phases.settle", Type::Number, 1.0, "s", "after the gas is stopped (inflow 0): settle at most this long (0: no settling phase)", non_negative()},
       {"phases.settle_kinetic_energy", Type::Number, 1.0e-9, "J", "settled when the particles' KE / N falls below this", positive()},
-      {"sphere.place", Type::String, std::string("position"), "", "position (sphere.position) or bed-surface (x, y of sphere.position, resting on the loaded bed's top) (sphere.<j>.place)", {}, {"position", "bed-surface"}},
+      {"sphere.place", Type::String, std::string("position"), "", "position (sphere.position), bed-surface (x, y of sphere.position, resting on the loaded bed's top) or random (resting there at x, y drawn from sphere.place_seed, at least the radius from the side walls, clear of the other spheres on the surface) (sphere.<j>.place)", {}, {"position", "bed-surface", "random"}},
+      {"sphere.place_seed", Type::Integer, 1LL, "", "coupled runs: seed of the x, y of spheres placed at random (place = \"random\"), drawn in sphere order", at_least(0)},
       {"run.seed", Type::Integer, 0LL, "", "coupled runs: > 0 perturbs the start (sphere x, y within ±d_p/2, particle velocities ±1 mm/s); fictio sweep --repeats sets it", at_least(0)},
       {"bed.pack_cache", Type::String, std::string(""), "", "coupled runs: packed-bed file reused between runs, packed and written there when missing; its name gets the particle count and a hash of every key that shapes the bed (grid.box, bed.*, dem.*, contact.*, pack.*) appended: another bed never matches"},
       {"bed.nominal_bulk_density", Type::Number, 1530.0, "kg/m3", "coupled runs: nominal bed bulk density ρ_b of the ratio ρ_s/ρ_b reported beside the measured one (docs/model.md §8.3: 1530)", positive()},
@@ -195,6 +197,7 @@ const std::map<std::string, std::string>& checked_elsewhere() {
        "at least the radius inside grid.box; spheres placed at their position do not overlap, "
        "nor do two resting on the bed surface"},
       {"sphere.fixed", "false needs bed.kind = particles"},
+      {"sphere.place", "random: room on the bed surface clear of the spheres before it"},
       {"run.end_time", "> 0 when gas.mode = transient"},
       {"run.dt", "unset in a coupled run (its gas Δt is dem.dt × time.dem_substeps)"},
       {"gas.mode", "transient or unset in a coupled run"},
@@ -444,12 +447,40 @@ std::pair<std::string, std::string> set_at(const Scene& s, const std::string& ke
   fail(where, name, what);
 }
 
+// place = "random": x, y uniform in [r, L − r], drawn again while the sphere would overlap one
+// placed on the bed surface before it (their x, y closer than the sum of their radii).
+void draw_on_surface(const Scene& s, std::size_t j, const Vec3& box,
+                     const std::vector<SphereConfig>& placed, std::mt19937_64& rng,
+                     SphereConfig& sc) {
+  const double r = 0.5 * sc.diameter_m;
+  const std::string key = "sphere." + std::to_string(j) + ".place";
+  if (2 * r > box[0] || 2 * r > box[1])
+    fail_at(s, key,
+            "sphere " + std::to_string(j) +
+                " is wider than the box; expected a diameter of at most the box's x and y");
+  std::uniform_real_distribution<double> x(r, box[0] - r), y(r, box[1] - r);
+  for (int attempt = 0; attempt < 10000; ++attempt) {
+    sc.position_m[0] = x(rng), sc.position_m[1] = y(rng);
+    bool clear = true;
+    for (const SphereConfig& o : placed) {
+      const double dx = sc.position_m[0] - o.position_m[0], dy = sc.position_m[1] - o.position_m[1];
+      const double reach = r + 0.5 * o.diameter_m;
+      clear = clear && (!o.place_on_bed || dx * dx + dy * dy >= reach * reach);
+    }
+    if (clear) return;
+  }
+  fail_at(s, key,
+          "no room on the bed surface for sphere " + std::to_string(j) +
+              " clear of the spheres before it (10000 draws from sphere.place_seed)");
+}
+
 // The spheres, each from its own keys sphere.<j>.*: inside the box, free only in a DEM bed, and
 // no two overlapping where the scene fixes both places (at their positions, or both on the
 // bed surface: their x, y).
 std::vector<SphereConfig> resolve_spheres(const Scene& s, const Vec3& box) {
   std::vector<SphereConfig> out;
   const bool dem_bed = str(s, "bed.kind") == "particles";  // DEM moves free spheres
+  std::mt19937_64 rng(std::uint64_t(integer(s, "sphere.place_seed")));
   for (std::size_t j = 0; j < s.sphere_count; ++j) {
     const std::string p = "sphere." + std::to_string(j) + ".", name = "sphere " + std::to_string(j);
     SphereConfig sc;
@@ -459,8 +490,10 @@ std::vector<SphereConfig> resolve_spheres(const Scene& s, const Vec3& box) {
     sc.fixed = flag(s, p + "fixed");
     sc.velocity_m_s = vec(s, p + "velocity");
     sc.angular_velocity_rad_s = vec(s, p + "angular_velocity");
-    sc.place_on_bed = str(s, p + "place") == "bed-surface";
+    const std::string place = str(s, p + "place");
+    sc.place_on_bed = place == "bed-surface" || (place == "random" && dem_bed);
     const double r = 0.5 * sc.diameter_m;
+    if (place == "random" && dem_bed) draw_on_surface(s, j, box, out, rng, sc);
     for (int d = 0; d < 3; ++d)
       if (sc.position_m[d] - r < 0.0 || sc.position_m[d] + r > box[d]) {
         std::ostringstream o;

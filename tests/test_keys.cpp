@@ -122,6 +122,7 @@ TEST_CASE("unit: keys: each check made outside the range refuses on its key") {
       {"bed.height", {kFixed, {"bed.height=1"}}},
       {"sphere.position", {kFixed, {"sphere.position=[0.01, 0.075, 0.2]"}}},
       {"sphere.fixed", {kFixed, {"sphere.fixed=false"}}},
+      {"sphere.place", {kQuick, {"sphere.place=random", "sphere.diameter=0.078"}}},
       {"run.end_time", {kFixed, {"gas.mode=transient"}}},
       {"run.dt", {kQuick, {"run.dt=1e-4"}}},
       {"gas.mode", {kQuick, {"gas.mode=steady"}}},

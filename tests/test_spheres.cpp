@@ -296,3 +296,48 @@ TEST_CASE("unit: bad per-sphere input names the file, line and key") {
       write_scene("gap.toml", "[sphere.0]\ndiameter = 0.02\n[sphere.2]\ndiameter = 0.02\n"));
   CHECK(has(e, "gap.toml:3: key 'sphere.2': spheres are counted from 0 without gaps"));
 }
+
+TEST_CASE("unit: spheres placed at random rest on the bed surface, clear of each other, by seed") {
+  // the quick bed's box, 0.07784 × 0.07784 m: a small sphere in a corner, two 30 mm ones at random
+  const std::string quick =
+      std::string(FICTIO_SOURCE_DIR) + "/cases/bubbling_bed_sphere_quick.toml";
+  const std::string path =
+      write_scene("random.toml",
+                  "[bed]\nkind = \"particles\"\nparticle_count = 10\n[grid]\nbox = [0.07784, "
+                  "0.07784, 0.2224]\ncell_size = 0.00556\n[[sphere]]\nplace = \"bed-surface\"\n"
+                  "diameter = 0.01\nposition = [0.005, 0.005, 0.1]\n[[sphere]]\n"
+                  "place = \"random\"\ndiameter = 0.03\nfixed = false\n[[sphere]]\n"
+                  "place = \"random\"\ndiameter = 0.03\nfixed = false\n");
+  auto placed = [&](const std::vector<std::string>& sets) {
+    return io::load_scene(path, sets).config.spheres;
+  };
+  for (int seed : {1, 2, 3, 4, 5}) {
+    CAPTURE(seed);
+    const auto sp = placed({"sphere.place_seed=" + std::to_string(seed)});
+    REQUIRE(sp.size() == 3);
+    CHECK(sp[0].position_m[0] == 0.005);  // bed-surface: x, y as given
+    for (std::size_t j = 1; j < 3; ++j) {
+      CHECK(sp[j].place_on_bed);
+      for (int d = 0; d < 2; ++d) {
+        CHECK(sp[j].position_m[d] >= 0.015);
+        CHECK(sp[j].position_m[d] <= 0.07784 - 0.015);
+      }
+    }
+    for (std::size_t a = 0; a < 3; ++a)
+      for (std::size_t b = a + 1; b < 3; ++b) {
+        const double dx = sp[a].position_m[0] - sp[b].position_m[0],
+                     dy = sp[a].position_m[1] - sp[b].position_m[1];
+        CHECK(std::sqrt(dx * dx + dy * dy) >= 0.5 * (sp[a].diameter_m + sp[b].diameter_m));
+      }
+  }
+  // the same seed, the same places (a sweep member's scene.toml resolves as its scene)
+  CHECK(placed({})[1].position_m == placed({})[1].position_m);
+  CHECK(placed({"sphere.place_seed=2"})[1].position_m != placed({})[1].position_m);
+  // no room: a sphere as wide as the box
+  const std::string e = error_of(quick, {"sphere.place=random", "sphere.0.diameter=0.078"});
+  CHECK(has(e, "key 'sphere.place'"));
+  CHECK(has(e, "sphere 0 is wider than the box"));
+  const std::string full =
+      error_of(path, {"sphere.2.place=random", "sphere.2.diameter=0.07"});  // beside a 30 mm one
+  CHECK(has(full, "--set sphere.2.place=random: key 'sphere.2.place': no room on the bed surface"));
+}
