@@ -205,6 +205,7 @@ TEST_CASE(
     REQUIRE(touched);
     REQUIRE(gap() >= 0);
     const double after = b[1].velocity.x - b[0].velocity.x;
+    MESSAGE("e = " << e << ": v_after / v_before = " << after / before);
     CHECK(after / before == relative(e, 0.01));
     CHECK(b[0].mass * b[0].velocity.x + b[1].mass * b[1].velocity.x == relative(momentum, 1e-12));
     CHECK(std::abs(b[0].velocity.y) + std::abs(b[0].velocity.z) < 1e-15);  // head-on: along x
