@@ -62,6 +62,7 @@ add_library(fictio_io STATIC
   io/summary.cpp
   io/program.cpp
   io/plan_scene.cpp
+  io/appended_file.cpp
 )
 target_link_libraries(fictio_io PUBLIC fictio_core tomlplusplus::tomlplusplus
   VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore VTK::IOXML)
@@ -70,7 +71,7 @@ target_include_directories(fictio_io PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
 # app: the fictio command line
 add_executable(fictio app/main.cpp app/run.cpp app/sweep.cpp app/sweep_collect.cpp app/sweep_slurm.cpp
-  app/keys.cpp)
+  app/keys.cpp app/signals.cpp app/run_log.cpp app/out_dir.cpp)
 target_link_libraries(fictio PRIVATE fictio_io CLI11::CLI11)
 
 enable_testing()

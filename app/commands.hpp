@@ -20,6 +20,7 @@ struct RunOptions {
   bool quiet = false;
   Schedule schedule = Schedule::Graph;  // --schedule
   std::string trace_path;               // --trace: Chrome trace-event JSON ("" = none)
+  bool overwrite = false;               // --overwrite: replace a run in out_dir (app/out_dir.hpp)
 };
 
 // Writes the trace of a run (Chrome trace-event JSON, opens in Perfetto) where asked for.
@@ -51,6 +52,7 @@ struct SweepOptions {
   std::string emit_dir;              // --emit slurm DIR: write the folder and job.sh, run nothing
   SlurmOptions slurm;
   std::string command_line;          // recorded in members.toml and job.sh
+  bool overwrite = false;            // --overwrite: replace a sweep in out_dir
 };
 int run_sweep(const SweepOptions& options);  // exit status
 

@@ -8,11 +8,17 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <memory>
+#include <sstream>
 
+#include "app/out_dir.hpp"
+#include "app/run_log.hpp"
 #include "app/settle_eta.hpp"
+#include "app/signals.hpp"
 #include "core/dem/packing.hpp"
 #include "core/step/min_fluidization.hpp"
 #include "core/step/start_state.hpp"
+#include "io/appended_file.hpp"
 #include "io/coupled_output.hpp"
 #include "io/coupled_scene.hpp"
 #include "io/dem/bed_file.hpp"
@@ -37,32 +43,37 @@ dem::ParticleStore load_bed(const io::Scene& scene, const std::string& key, cons
 
 // The bed: bed.file, else bed.pack_cache when present, else rain and pack (and fill the cache);
 // its contact histories (particles named by index in the bed) into `histories`.
-dem::ParticleStore obtain_bed(const io::Scene& scene, const io::CoupledScene& cs, bool quiet, std::string& source,
-                              double& pack_s, std::vector<dem::ContactHistory>& histories) {
+dem::ParticleStore obtain_bed(const io::Scene& scene, const io::CoupledScene& cs, RunLog& log,
+                              std::string& source, double& pack_s,
+                              std::vector<dem::ContactHistory>& histories) {
   if (!cs.dem.bed_file.empty()) {
     source = cs.dem.bed_file;
     return load_bed(scene, "bed.file", cs.dem.bed_file, histories);
   }
   if (!cs.pack_cache.empty() && std::filesystem::exists(cs.pack_cache)) {
     source = cs.pack_cache;
-    if (!quiet) std::fprintf(stderr, "bed from the pack cache %s\n", cs.pack_cache.c_str());
+    log.say("bed from the pack cache " + cs.pack_cache);
     return load_bed(scene, "bed.pack_cache", cs.pack_cache, histories);
   }
   const auto t0 = Clock::now();
   dem::DemSolver packer(cs.dem.params, dem::rain(cs.dem.rain), {});
-  if (!quiet) std::fprintf(stderr, "packing %zu particles (seed %llu)...\n", packer.particles().size(),
-                           static_cast<unsigned long long>(cs.dem.rain.seed));
+  log.say("packing " + std::to_string(packer.particles().size()) + " particles (seed " +
+          std::to_string(cs.dem.rain.seed) + ")...");
   auto last = Clock::now();
   const double n = double(std::max<std::size_t>(1, packer.particles().size()));
   const dem::PackResult r = dem::pack(packer, cs.dem.pack, [&](long step, double ke, char stage) {
-    if (quiet || since(last) < 5.0) return;
+    if (since(last) < 5.0) return;
     last = Clock::now();
-    std::fprintf(stderr, "  pack stage %c: step %ld  KE/N %.3e J\n", stage, step, ke / n);
+    char line[96];
+    std::snprintf(line, sizeof line, "  pack stage %c: step %ld  KE/N %.3e J", stage, step, ke / n);
+    log.say(line);
   });
   pack_s = since(t0);
-  if (!quiet)
-    std::fprintf(stderr, "packed in %.1f s: height %.4f m, packing fraction %.3f%s\n", pack_s, r.metrics.bed_height_m,
-                 r.metrics.packing_fraction, r.settled ? "" : " (not settled: raise pack.max_steps)");
+  char line[160];
+  std::snprintf(line, sizeof line, "packed in %.1f s: height %.4f m, packing fraction %.3f%s",
+                pack_s, r.metrics.bed_height_m, r.metrics.packing_fraction,
+                r.settled ? "" : " (not settled: raise pack.max_steps)");
+  log.say(line);
   source = "rained and packed (seed " + std::to_string(cs.dem.rain.seed) + ")";
   histories = packer.contact_histories();
   if (!cs.pack_cache.empty()) {
@@ -90,6 +101,14 @@ dem::ParticleStore obtain_bed(const io::Scene& scene, const io::CoupledScene& cs
   return out;
 }
 
+// The guard.* keys into the step's config (core/step/coupled.hpp).
+void apply_guard(const io::Scene& scene, CoupledConfig& c) {
+  auto num = [&](const char* key) { return std::get<double>(scene.entries.at(key).value); };
+  c.velocity_limit_m_s = num("guard.max_speed");
+  c.min_void_fraction = num("guard.min_void_fraction");
+  c.max_kinetic_energy_per_particle_J = num("guard.max_kinetic_energy_per_particle");
+}
+
 }  // namespace
 
 bool is_coupled_scene(const io::Scene& scene) { return io::is_coupled_scene(scene); }
@@ -99,22 +118,70 @@ void check_coupled(const io::Scene& scene) {
   (void)io::unused_key_warnings(scene, make_plan(io::plan_scene(cs, scene.config.output)));
 }
 
+namespace {
+// The last lines of a run: trouble, interruption or error, the result, where the files are.
+void final_lines(RunLog& log, const CoupledSimulation& sim, const CoupledOutcome& outcome,
+                 const io::CoupledRunInfo& info, const std::string& out) {
+  if (!outcome.trouble.empty())
+    log.say(
+        "error: " + outcome.trouble + "\n  " +
+        (sim.holds_last_good_state()
+             ? "last good state: " + out + "/*_last_good.*"
+             : "state at the trouble: " + out +
+                   "/*_at_trouble.*; the last good one is the previous snapshot in fields.pvd"));
+  if (outcome.stop_signal != 0) {
+    std::ostringstream o;
+    o << "interrupted by " << info.stopped_by << " at t = " << sim.time_s() << " s (gas step "
+      << sim.steps() << "); kept in " << out
+      << ": history.csv and the trajectories up to this step, the snapshot *_final.* (in the "
+         ".pvd collections), run.log and summary.json (status \"interrupted\"). A new run "
+         "starts from the beginning (--overwrite); continuing from a checkpoint needs issue "
+         "11's checkpoints, not built yet";
+    log.say(o.str());
+  }
+  std::ostringstream o;
+  o << sim.steps() << " gas steps (" << sim.dem().timings().steps
+    << " DEM steps) to t = " << sim.time_s() << " s in " << info.wall_time_s << " s";
+  for (std::size_t s = 0; s < outcome.settled_height_over_Hi.size(); ++s)
+    o << "; sphere " << s << " height / H_i = " << outcome.settled_height_over_Hi[s];
+  if (outcome.u_mf_m_per_s > 0) o << "; u_mf = " << outcome.u_mf_m_per_s << " m/s";
+  const io::MinFluidizationInfo& mf = info.min_fluidization;
+  if (mf.measured) {
+    auto said = [](const FluidizationIntersection& r) {
+      return r.not_found.empty() ? std::to_string(r.u_mf_m_per_s) + " m/s"
+                                 : "not found (" + r.not_found + ")";
+    };
+    o << "; u_mf at the plateau: rising " << said(mf.rising);
+    if (mf.has_falling) o << ", falling " << said(mf.falling);
+  }
+  o << "; bed bulk density " << outcome.bulk_density_kg_m3 << " kg/m3";
+  o << "\n  output: " << out << "/summary.json";
+  log.say(o.str());
+}
+}  // namespace
+
 CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
   io::CoupledScene cs = io::coupled_scene(scene);  // bad input: before anything is written
-  vet_keys(scene, make_plan(io::plan_scene(cs, scene.config.output)));
+  apply_guard(scene, cs.config);
+  const Plan scene_plan = make_plan(io::plan_scene(cs, scene.config.output));
+  vet_keys(scene, scene_plan);
+  check_out_dir(opt.out_dir, opt.overwrite);  // used or unwritable: before anything is written
+  RunLog log(opt.quiet);
+  for (const std::string& w : io::unused_key_warnings(scene, scene_plan)) log.record(w);
   const double end_time_s = scene.config.run.end_time_s;  // 0: no limit
   const double gas_dt_s = cs.config.dem_substeps * cs.config.dem.dt_s;
   CoupledOutcome outcome;
   io::CoupledRunInfo info;
   info.scene_path = scene.path;
   info.threads = opt.threads;
-  const bool tty = isatty(fileno(stderr));
+  const std::string& out = opt.out_dir;
 
   tbb::task_arena arena(opt.threads);
   arena.execute([&] {
     std::vector<dem::ContactHistory> histories;
-    dem::ParticleStore bed = obtain_bed(scene, cs, opt.quiet, info.bed_source, info.pack_s, histories);
-    std::filesystem::create_directories(opt.out_dir);
+    dem::ParticleStore bed = obtain_bed(scene, cs, log, info.bed_source, info.pack_s, histories);
+    prepare_out_dir(out, opt.overwrite);  // --overwrite: the previous run's files go now
+    log.open(out);
     // the run's start: place the sphere, perturb (run.seed), carve particles out of the sphere
     StartState initial = start_state(bed, cs.dem.spheres, std::move(histories),
                                      StartSpec{cs.place_on_bed, cs.seed, cs.dem.particle_diameter_m,
@@ -129,116 +196,178 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     if (!opt.trace_path.empty()) sim.set_trace(&trace);
     if (!histories.empty()) {  // the packed bed's tangential springs, before the first step
       const std::size_t placed = sim.dem().set_contact_histories(histories);
-      if (!opt.quiet) std::fprintf(stderr, "contact histories: %zu of %zu placed\n", placed, histories.size());
+      log.say("contact histories: " + std::to_string(placed) + " of " +
+              std::to_string(histories.size()) + " placed");
       histories = {};
     }
     info.solids_volume_start_m3 = sim.particle_volume_m3();
-    io::PvdSeries fields(opt.out_dir, "fields"), iso(opt.out_dir, "void_iso"), parts(opt.out_dir, "particles"),
-        sph(opt.out_dir, "spheres");
+    io::PvdSeries fields(out, "fields"), iso(out, "void_iso"), parts(out, "particles"),
+        sph(out, "spheres");
     std::vector<StepRecord> rows;
+    // history.csv and the trajectories grow by whole lines: flushed at each snapshot, every
+    // second of wall time and at the end, so a run killed at any moment keeps its rows
+    io::AppendedFile history(out + "/history.csv");
+    history.add(io::history_csv_header());
+    std::vector<std::unique_ptr<io::AppendedFile>> trajectories;
+    for (std::size_t s = 0; s < sim.dem().spheres().size(); ++s) {
+      trajectories.push_back(std::make_unique<io::AppendedFile>(out + "/trajectory_sphere" +
+                                                                std::to_string(s) + ".csv"));
+      trajectories.back()->add(io::trajectory_csv_header());
+      info.trajectory_files.push_back("trajectory_sphere" + std::to_string(s) + ".csv");
+    }
+    auto last_flush = Clock::now();
+    auto flush_streams = [&] {
+      history.flush();
+      for (auto& t : trajectories) t->flush();
+      log.flush();
+      last_flush = Clock::now();
+    };
+    flush_streams();
     int snapshot = 0;
     auto write_snapshot = [&](const std::string& label, const StepRecord& last) {
+      flush_streams();  // the rows up to the snapshot are on disk before it
       const auto t0 = Clock::now();
       const double t = sim.time_s();
       if (cs.write_fields) {
         const auto files = io::write_gas_output(
-            io::GasFieldsView{sim.grid(), sim.gas(), sim.void_fraction(), sim.sphere_fraction(), &sim.particle_fraction(),
-                              sim.beta()},
-            opt.out_dir, label, cs.iso_level);
+            io::GasFieldsView{sim.grid(), sim.gas(), sim.void_fraction(), sim.sphere_fraction(),
+                              &sim.particle_fraction(), sim.beta()},
+            out, label, cs.iso_level);
         fields.add(t, files.fields);
         info.fields_pvd = "fields.pvd";
         if (!files.isosurface.empty()) iso.add(t, files.isosurface), info.iso_pvd = "void_iso.pvd";
       }
-      if (cs.write_particles) parts.add(t, io::write_particles_vtp(sim.dem(), opt.out_dir, label)), info.particles_pvd = "particles.pvd";
-      if (!sim.dem().spheres().empty()) sph.add(t, io::write_spheres_vtp(sim, last, opt.out_dir, label)), info.spheres_pvd = "spheres.pvd";
+      if (cs.write_particles)
+        parts.add(t, io::write_particles_vtp(sim.dem(), out, label)),
+            info.particles_pvd = "particles.pvd";
+      if (!sim.dem().spheres().empty())
+        sph.add(t, io::write_spheres_vtp(sim, last, out, label)), info.spheres_pvd = "spheres.pvd";
       info.output_s += since(t0);
     };
-    auto label_of = [](int n) {
-      char b[32];
-      std::snprintf(b, sizeof b, "%04d", n);
-      return std::string(b);
+    auto write_summary = [&] {
+      io::write_file_atomically(out + "/summary.json",
+                                io::coupled_summary_json(scene, sim, rows, info));
     };
-    write_snapshot(label_of(snapshot++), StepRecord{});
-    double next_output = cs.output_interval_s > 0 ? cs.output_interval_s : 1e300;
-    // the plan's output stage, after each step's monitor: a snapshot when one is due
-    sim.set_output(
-        [&](const StepRecord& rec) {
-          if (sim.time_s() < next_output - 1e-12) return;
-          write_snapshot(label_of(snapshot++), rec);
-          next_output += cs.output_interval_s;
-        },
-        cs.write_fields && cs.iso_level > 0.0);
+    try {
+      auto label_of = [](int n) {
+        char b[32];
+        std::snprintf(b, sizeof b, "%04d", n);
+        return std::string(b);
+      };
+      write_snapshot(label_of(snapshot++), StepRecord{});
+      double next_output = cs.output_interval_s > 0 ? cs.output_interval_s : 1e300;
+      // the plan's output stage, after each step's monitor: a snapshot when one is due
+      sim.set_output(
+          [&](const StepRecord& rec) {
+            if (sim.time_s() < next_output - 1e-12) return;
+            write_snapshot(label_of(snapshot++), rec);
+            next_output += cs.output_interval_s;
+          },
+          cs.write_fields && cs.iso_level > 0.0);
 
-    SettleEstimate likely_end(cs.config.phases);  // the ETA's end time
-    const double n_particles = double(std::max<std::size_t>(sim.dem().particles().size(), 1));
-    const auto start = Clock::now();
-    auto last_print = start - std::chrono::seconds(10);
-    std::vector<double> ramp_u, ramp_dp, fall_u, fall_dp;
-    while (!sim.done()) {
-      // run.end_time stops the run whatever its phase: at the first gas step at or past it
-      if (end_time_s > 0.0 && sim.time_s() >= end_time_s - 1e-6 * gas_dt_s) {
-        info.stopped_by = "run.end_time";
-        break;
+      SettleEstimate likely_end(cs.config.phases);  // the ETA's end time
+      const double n_particles = double(std::max<std::size_t>(sim.dem().particles().size(), 1));
+      const auto start = Clock::now();
+      std::vector<double> ramp_u, ramp_dp, fall_u, fall_dp;
+      while (!sim.done()) {
+        // run.end_time stops the run whatever its phase: at the first gas step at or past it
+        if (end_time_s > 0.0 && sim.time_s() >= end_time_s - 1e-6 * gas_dt_s) {
+          info.stopped_by = "run.end_time";
+          break;
+        }
+        if (stop_signal() != 0) {  // SIGINT, SIGTERM: between steps
+          info.stopped_by = stop_signal_name();
+          info.status = "interrupted";
+          outcome.stop_signal = stop_signal();
+          break;
+        }
+        const StepRecord rec = sim.step();
+        if (!sim.trouble().empty()) break;
+        rows.push_back(rec);
+        history.add(io::history_csv_row(rec));
+        for (std::size_t s = 0; s < trajectories.size(); ++s)
+          trajectories[s]->add(io::trajectory_csv_row(rec, s));
+        if (since(last_flush) >= 1.0) flush_streams();
+        likely_end.add(sim.time_s(), rec.phase, rec.kinetic_energy_J / n_particles);
+        const ExchangeBalance& ex = sim.exchange();
+        for (int d = 0; d < 3; ++d) {
+          info.max_exchange_N = std::max(info.max_exchange_N, std::abs(ex.gas_gain[d]));
+          info.max_exchange_imbalance_N =
+              std::max(info.max_exchange_imbalance_N,
+                       std::abs(ex.gas_gain[d] + ex.boundary_gain[d] + ex.solids_gain[d]));
+        }
+        if (sim.time_s() <= cs.config.phases.fluidize_s + 1e-12) {  // the pressure-drop curve
+          ramp_u.push_back(rec.superficial_velocity_m_s);
+          ramp_dp.push_back(rec.inlet_pressure_Pa);
+        } else if (sim.time_s() <= cs.config.phases.gas_off_s() + 1e-12) {  // its falling branch
+          fall_u.push_back(rec.superficial_velocity_m_s);
+          fall_dp.push_back(rec.inlet_pressure_Pa);
+        }
+        if (log.progress_due()) {
+          const double el = since(start), t = sim.time_s();
+          const double t_end =
+              end_time_s > 0.0 ? std::min(end_time_s, likely_end.end_s()) : likely_end.end_s();
+          const double eta = t > 0 ? std::max(0.0, el * (t_end - t) / t) : 0.0;
+          const std::string sphere =
+              rec.spheres.empty() ? ""
+                                  : "  sphere z/H_i " + std::to_string(rec.spheres[0].position.z /
+                                                                       sim.initial_bed_height_m())
+                                                            .substr(0, 5);
+          char line[256];
+          std::snprintf(line, sizeof line,
+                        "t = %.3f / ~%.3f s (%s)  %.1f gas steps/s  %.3g s wall per s  ETA ~%.0f "
+                        "s%s",
+                        t, t_end, rec.phase.c_str(), sim.steps() / std::max(el, 1e-9),
+                        el / std::max(t, 1e-12), eta, sphere.c_str());
+          log.progress(line);
+        }
       }
-      const StepRecord rec = sim.step();
-      if (!sim.trouble().empty()) break;
-      rows.push_back(rec);
-      likely_end.add(sim.time_s(), rec.phase, rec.kinetic_energy_J / n_particles);
-      const ExchangeBalance& ex = sim.exchange();
-      for (int d = 0; d < 3; ++d) {
-        info.max_exchange_N = std::max(info.max_exchange_N, std::abs(ex.gas_gain[d]));
-        info.max_exchange_imbalance_N = std::max(info.max_exchange_imbalance_N, std::abs(ex.gas_gain[d] + ex.boundary_gain[d] + ex.solids_gain[d]));
+      info.wall_time_s = since(start);
+      const StepRecord last = rows.empty() ? StepRecord{} : rows.back();
+      // after trouble: the restored state when the gas failed, else the bad state (the last
+      // good one is the previous snapshot)
+      const std::string final_label =
+          sim.trouble().empty() ? "final"
+                                : (sim.holds_last_good_state() ? "last_good" : "at_trouble");
+      write_snapshot(final_label, last);
+      info.solids_volume_end_m3 = sim.particle_volume_m3();
+      for (std::size_t s = 0; s < sim.dem().spheres().size(); ++s)
+        io::write_trajectory(rows, s, out, false);  // the .vtp; the CSV is streamed
+      if (!sim.trouble().empty()) info.stopped_by = "trouble";
+      if (cs.config.phases.ramp_to_m_s > 0.0) {
+        info.u_mf_m_per_s = minimum_fluidization_velocity(ramp_u, ramp_dp);
+        // the bed's weight per unit of the box's cross-section (no buoyancy: the gas momentum
+        // equation carries no gravity, docs/model.md §2, so ∇p has no hydrostatic part)
+        io::MinFluidizationInfo& mf = info.min_fluidization;
+        const auto& box = cs.config.dem.domain.box;
+        mf.measured = true;
+        mf.weight_per_area_Pa = cs.dem.particle_density_kg_m3 * dem::norm(cs.config.dem.gravity) *
+                                info.solids_volume_start_m3 / (box.x * box.y);
+        mf.rising = fluidization_intersection(ramp_u, ramp_dp, mf.weight_per_area_Pa);
+        mf.has_falling = cs.config.phases.ramp_down_s > 0.0;
+        if (mf.has_falling)
+          mf.falling = fluidization_intersection(fall_u, fall_dp, mf.weight_per_area_Pa);
       }
-      if (sim.time_s() <= cs.config.phases.fluidize_s + 1e-12) {  // the pressure-drop curve
-        ramp_u.push_back(rec.superficial_velocity_m_s);
-        ramp_dp.push_back(rec.inlet_pressure_Pa);
-      } else if (sim.time_s() <= cs.config.phases.gas_off_s() + 1e-12) {  // its falling branch
-        fall_u.push_back(rec.superficial_velocity_m_s);
-        fall_dp.push_back(rec.inlet_pressure_Pa);
+      flush_streams();
+      write_summary();
+      write_trace(trace, opt.trace_path);
+    } catch (const std::exception& e) {
+      // an error (a full disk, a failed write): the rows so far and summary.json (status
+      // "error") stay on disk where they can still be written; main reports the error
+      info.status = "error";
+      info.stopped_by = "error";
+      info.error = e.what();
+      try {
+        flush_streams();
+      } catch (const std::exception&) {
       }
-      if (!opt.quiet && since(last_print) >= (tty ? 0.5 : 10.0)) {
-        last_print = Clock::now();
-        const double el = since(start), t = sim.time_s();
-        const double t_end =
-            end_time_s > 0.0 ? std::min(end_time_s, likely_end.end_s()) : likely_end.end_s();
-        const double eta = t > 0 ? std::max(0.0, el * (t_end - t) / t) : 0.0;
-        char line[256];
-        std::snprintf(line, sizeof line, "t = %.3f / ~%.3f s (%s)  %.1f gas steps/s  %.3g s wall per s  ETA ~%.0f s%s",
-                      t, t_end, rec.phase.c_str(), sim.steps() / std::max(el, 1e-9), el / std::max(t, 1e-12), eta,
-                      rec.spheres.empty() ? "" : ("  sphere z/H_i " + std::to_string(rec.spheres[0].position.z / sim.initial_bed_height_m()).substr(0, 5)).c_str());
-        if (tty) std::fprintf(stderr, "\r%-110s", line);
-        else std::fprintf(stderr, "%s\n", line);
+      try {
+        write_summary();
+      } catch (const std::exception&) {
       }
+      log.record(std::string("error: ") + e.what());
+      throw;
     }
-    if (!opt.quiet && tty) std::fprintf(stderr, "\n");
-    info.wall_time_s = since(start);
-    const StepRecord last = rows.empty() ? StepRecord{} : rows.back();
-    // after trouble: the restored state when the gas failed, else the bad state (the last good
-    // one is the previous snapshot)
-    const std::string final_label =
-        sim.trouble().empty() ? "final" : (sim.holds_last_good_state() ? "last_good" : "at_trouble");
-    write_snapshot(final_label, last);
-    info.solids_volume_end_m3 = sim.particle_volume_m3();
-    for (std::size_t s = 0; s < sim.dem().spheres().size(); ++s)
-      info.trajectory_files.push_back(io::write_trajectory(rows, s, opt.out_dir));
-    if (!sim.trouble().empty()) info.stopped_by = "trouble";
-    io::write_coupled_history(rows, opt.out_dir);
-    if (cs.config.phases.ramp_to_m_s > 0.0) {
-      info.u_mf_m_per_s = minimum_fluidization_velocity(ramp_u, ramp_dp);
-      // the bed's weight per unit of the box's cross-section (no buoyancy: the gas momentum
-      // equation carries no gravity, docs/model.md §2, so ∇p has no hydrostatic part)
-      io::MinFluidizationInfo& mf = info.min_fluidization;
-      const auto& box = cs.config.dem.domain.box;
-      mf.measured = true;
-      mf.weight_per_area_Pa = cs.dem.particle_density_kg_m3 * dem::norm(cs.config.dem.gravity) *
-                              info.solids_volume_start_m3 / (box.x * box.y);
-      mf.rising = fluidization_intersection(ramp_u, ramp_dp, mf.weight_per_area_Pa);
-      mf.has_falling = cs.config.phases.ramp_down_s > 0.0;
-      if (mf.has_falling)
-        mf.falling = fluidization_intersection(fall_u, fall_dp, mf.weight_per_area_Pa);
-    }
-    io::write_file_atomically(opt.out_dir + "/summary.json", io::coupled_summary_json(scene, sim, rows, info));
-    write_trace(trace, opt.trace_path);
 
     outcome.trouble = sim.trouble();
     outcome.wall_time_s = info.wall_time_s;
@@ -247,31 +376,9 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     outcome.final_phase = sim.phase();
     outcome.u_mf_m_per_s = info.u_mf_m_per_s;
     outcome.bulk_density_kg_m3 = sim.initial_bulk_density_kg_m3();
-    for (const auto& b : sim.dem().spheres()) outcome.settled_height_over_Hi.push_back(b.position.z / sim.initial_bed_height_m());
-    if (!opt.quiet) {
-      if (!outcome.trouble.empty())
-        std::cerr << "error: " << outcome.trouble << "\n  "
-                  << (sim.holds_last_good_state() ? "last good state: " + opt.out_dir + "/*_last_good.*"
-                                                  : "state at the trouble: " + opt.out_dir +
-                                                        "/*_at_trouble.*; the last good one is the previous snapshot in fields.pvd")
-                  << "\n";
-      std::cerr << sim.steps() << " gas steps (" << sim.dem().timings().steps << " DEM steps) to t = " << sim.time_s()
-                << " s in " << info.wall_time_s << " s";
-      for (std::size_t s = 0; s < outcome.settled_height_over_Hi.size(); ++s)
-        std::cerr << "; sphere " << s << " height / H_i = " << outcome.settled_height_over_Hi[s];
-      if (outcome.u_mf_m_per_s > 0) std::cerr << "; u_mf = " << outcome.u_mf_m_per_s << " m/s";
-      const io::MinFluidizationInfo& mf = info.min_fluidization;
-      if (mf.measured) {
-        auto said = [](const FluidizationIntersection& r) {
-          return r.not_found.empty() ? std::to_string(r.u_mf_m_per_s) + " m/s"
-                                     : "not found (" + r.not_found + ")";
-        };
-        std::cerr << "; u_mf at the plateau: rising " << said(mf.rising);
-        if (mf.has_falling) std::cerr << ", falling " << said(mf.falling);
-      }
-      std::cerr << "; bed bulk density " << outcome.bulk_density_kg_m3 << " kg/m3";
-      std::cerr << "\n  output: " << opt.out_dir << "/summary.json\n";
-    }
+    for (const auto& b : sim.dem().spheres())
+      outcome.settled_height_over_Hi.push_back(b.position.z / sim.initial_bed_height_m());
+    final_lines(log, sim, outcome, info, out);
   });
   return outcome;
 }

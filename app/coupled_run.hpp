@@ -19,11 +19,16 @@ struct CoupledOutcome {
   double bulk_density_kg_m3 = NAN;             // ρ_b measured from the loaded bed
   double u_mf_m_per_s = -1.0;
   std::string final_phase;
+  int stop_signal = 0;  // SIGINT or SIGTERM when the run was interrupted (app/signals.hpp)
 };
 
 bool is_coupled_scene(const io::Scene& scene);
 // Resolves the coupled keys and refuses the keys its plan contradicts (throws SceneError).
 void check_coupled(const io::Scene& scene);
+// Refuses (io::SceneError) an output folder that holds a run unless options.overwrite; streams
+// history.csv, the trajectories and run.log; stops between steps on SIGINT / SIGTERM
+// (app/signals.hpp); writes summary.json however the run ends (status done, trouble,
+// interrupted, error; an error is rethrown after).
 CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& options);
 
 }  // namespace fictio::app

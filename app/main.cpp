@@ -1,8 +1,8 @@
 // fictio: command line. Parses flags (CLI11), loads the scene, hands over to app/commands.
-#include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -10,9 +10,11 @@
 #include "app/commands.hpp"
 #include "app/coupled_run.hpp"
 #include "app/dem/dem_commands.hpp"
+#include "app/out_dir.hpp"
+#include "app/signals.hpp"
+#include "app/sweep.hpp"
 #include "io/coupled_scene.hpp"
 #include "io/program.hpp"
-#include "app/sweep.hpp"
 #include "io/summary.hpp"
 #include "io/vtk_writer.hpp"
 
@@ -28,7 +30,9 @@ int main(int argc, char** argv) {
   std::string scene_path, out_dir;
   std::vector<std::string> sets, varies;
   int threads = hw, repeats = 1, jobs = 0;
-  bool quiet = false;
+  bool quiet = false, overwrite = false;
+  const char* overwrite_help =
+      "the output folder may hold a run: remove the files runs write there, then run";
   auto threads_check = CLI::Range(1, 1024);
 
   auto* run = cli.add_subcommand("run", "run a scene");
@@ -37,6 +41,7 @@ int main(int argc, char** argv) {
   run->add_option("--threads", threads, "worker threads")->check(threads_check);
   run->add_option("--out", out_dir, "output folder (default runs/<scene name>)");
   run->add_flag("--quiet", quiet, "no progress output");
+  run->add_flag("--overwrite", overwrite, overwrite_help);
   std::string schedule = "graph", trace_path;
   run->add_option("--schedule", schedule,
                   "graph: the plan's stages as a tbb::flow::graph (side by side where independent); "
@@ -66,6 +71,8 @@ int main(int argc, char** argv) {
   sweep->add_option("--jobs", jobs, "members run at once (default: one per thread)")->check(CLI::Range(0, 1024));
   sweep->add_option("--out", out_dir, "output folder (default runs/<scene name>_sweep)");
   sweep->add_flag("--quiet", quiet, "no progress output");
+  sweep->add_flag("--overwrite", overwrite,
+                  "the output folder may hold a sweep: remove its members and tables, then run");
   sweep->add_option("--emit", emit, "slurm DIR: write the members and a job array DIR/job.sh, run nothing")
       ->expected(2)->allow_extra_args(false);
   sweep->add_option("--collect", collect_dir, "DIR: sweep.csv, series.csv and plots of the finished members; "
@@ -99,6 +106,7 @@ int main(int argc, char** argv) {
   pack->add_option("--threads", threads, "worker threads")->check(threads_check);
   pack->add_option("--out", out_dir, "output folder (default runs/<scene name>_pack)");
   pack->add_flag("--quiet", quiet, "no progress output");
+  pack->add_flag("--overwrite", overwrite, overwrite_help);
 
   std::string key_prefix;
   bool markdown = false;
@@ -154,19 +162,27 @@ int main(int argc, char** argv) {
       tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
       app::RunOptions opt{out_dir.empty() ? app::default_out_dir(scene_path) : out_dir, threads, quiet,
                           schedule == "serial" ? Schedule::Serial : Schedule::Graph, trace_path};
+      opt.overwrite = overwrite;
+      app::check_out_dir(opt.out_dir, overwrite);  // a used or unwritable folder: exit 2
       if (app::is_coupled_scene(scene)) {  // DEM + gas + FPM
+        app::install_stop_handlers();      // SIGINT, SIGTERM: stop between steps
         const auto r = app::run_coupled(scene, opt);
-        return r.trouble.empty() ? 0 : 3;
+        return r.stop_signal != 0 ? 128 + r.stop_signal : r.trouble.empty() ? 0 : 3;
       }
-      if (app::is_dem_scene(scene))  // gas-free DEM scene: DEM alone
-        return app::run_dem(scene, {opt.out_dir, threads, quiet});
+      if (app::is_dem_scene(scene)) {  // gas-free DEM scene: DEM alone
+        app::install_stop_handlers();
+        return app::run_dem(scene, {opt.out_dir, threads, quiet, overwrite});
+      }
       const RunResult r = app::run_scene(scene, opt);
       return r.trouble.empty() ? 0 : 3;
     }
     if (*pack) {
       const io::Scene scene = io::load_scene(scene_path, sets);
       tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
-      return app::run_pack(scene, {out_dir.empty() ? app::default_out_dir(scene_path) + "_pack" : out_dir, threads, quiet});
+      const std::string dir =
+          out_dir.empty() ? app::default_out_dir(scene_path) + "_pack" : out_dir;
+      app::check_out_dir(dir, overwrite);
+      return app::run_pack(scene, {dir, threads, quiet, overwrite});
     }
     if (*sweep) {
       auto given = [&](std::initializer_list<const char*> flags) {
@@ -203,6 +219,13 @@ int main(int argc, char** argv) {
       app::SweepOptions opt{scene_path, sets, varies, repeats, threads, jobs,
                             out_dir.empty() ? app::default_out_dir(scene_path) + "_sweep" : out_dir, quiet,
                             emit.empty() ? "" : emit[1], slurm, command};
+      opt.overwrite = overwrite;
+      if (emit.empty()) {
+        app::check_out_dir(opt.out_dir, overwrite, app::OutKind::Sweep);
+        app::install_stop_handlers();  // members stop between steps; none starts after
+      } else if (overwrite) {
+        throw io::SceneError("--overwrite: not used with --emit slurm DIR (expected a new folder)");
+      }
       return app::run_sweep(opt);
     }
   } catch (const io::SceneError& e) {

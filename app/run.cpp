@@ -9,8 +9,11 @@
 #include <iostream>
 #include <mutex>
 #include <set>
+#include <sstream>
 
 #include "app/commands.hpp"
+#include "app/out_dir.hpp"
+#include "app/run_log.hpp"
 #include "io/coupled_scene.hpp"
 #include "io/dem/bed_file.hpp"
 #include "io/dem/dem_scene.hpp"
@@ -71,11 +74,16 @@ void write_trace(const Trace& trace, const std::string& path) {
 }
 
 RunResult run_scene(const io::Scene& scene, const RunOptions& options) {
-  vet_keys(scene, plan_of(scene));
+  const Plan plan = plan_of(scene);
+  vet_keys(scene, plan);
   SimulationConfig config = prepared_config(scene);
   config.run.schedule = options.schedule;
+  check_out_dir(options.out_dir, options.overwrite);
   Trace trace;
-  std::filesystem::create_directories(options.out_dir);
+  prepare_out_dir(options.out_dir, options.overwrite);
+  RunLog log(options.quiet);
+  log.open(options.out_dir);
+  for (const std::string& w : io::unused_key_warnings(scene, plan)) log.record(w);
   io::PvdSeries series(options.out_dir, "fields"), iso_series(options.out_dir, "void_iso");
   std::string pvd;
   auto on_output = [&](const Simulation& sim, int step, double time_s, const std::string& label) {
@@ -86,14 +94,10 @@ RunResult run_scene(const io::Scene& scene, const RunOptions& options) {
     pvd = "fields.pvd";
   };
 
-  const bool tty = isatty(fileno(stderr));
-  auto last_print = std::chrono::steady_clock::now();
-  const auto start = last_print;
+  const auto start = std::chrono::steady_clock::now();
   auto on_progress = [&](const Progress& p) {
+    if (!log.progress_due() && p.step != 1) return;
     const auto now = std::chrono::steady_clock::now();
-    const double since = std::chrono::duration<double>(now - last_print).count();
-    if (since < (tty ? 0.2 : 5.0) && p.step != 1) return;
-    last_print = now;
     const double elapsed = std::chrono::duration<double>(now - start).count();
     char line[256];
     if (p.end_time_s > 0.0 && scene.config.gas.transient) {
@@ -104,8 +108,7 @@ RunResult run_scene(const io::Scene& scene, const RunOptions& options) {
       std::snprintf(line, sizeof line, "iteration %d / %d  %.1f it/s  residual %.2e  monitor %.6g",
                     p.step, p.max_steps, p.step / std::max(elapsed, 1e-9), p.residual, p.monitor);
     }
-    if (tty) std::fprintf(stderr, "\r%-100s", line);
-    else std::fprintf(stderr, "%s\n", line);
+    log.progress(line, p.step == 1);
   };
 
   RunResult result;
@@ -113,24 +116,28 @@ RunResult run_scene(const io::Scene& scene, const RunOptions& options) {
   arena.execute([&] {
     Simulation sim(config);
     if (!options.trace_path.empty()) sim.set_trace(&trace);
-    result = sim.run(on_output, options.quiet ? Simulation::ProgressHook{} : Simulation::ProgressHook(on_progress));
+    result = sim.run(on_output, on_progress);  // (quiet: the log's progress lines only)
   });
-  if (!options.quiet && tty) std::fprintf(stderr, "\n");
 
   write_trace(trace, options.trace_path);
   io::RunInfo info{options.threads, scene.path, pvd};
   io::write_summary(options.out_dir, scene, result, info);
   if (!result.trouble.empty()) {
-    std::cerr << "error: " << result.trouble << "\n  last good state: " << options.out_dir
-              << "/fields_last_good.vti; summary: " << options.out_dir << "/summary.json\n";
-  } else if (!options.quiet) {
-    std::cerr << (result.converged ? "converged" : "not converged") << " after " << result.steps
-              << " steps in " << result.wall_time_s << " s";
+    const std::string text = "error: " + result.trouble +
+                             "\n  last good state: " + options.out_dir +
+                             "/fields_last_good.vti; summary: " + options.out_dir + "/summary.json";
+    if (options.quiet) std::cerr << text << "\n";  // shown even with --quiet, as before
+    log.say(text);
+  } else {
+    std::ostringstream o;
+    o << (result.converged ? "converged" : "not converged") << " after " << result.steps
+      << " steps in " << result.wall_time_s << " s";
     for (std::size_t s = 0; s < result.spheres.size(); ++s)
-      std::cerr << "; sphere " << s << " F = (" << result.spheres[s].fluid_force_N[0] << ", "
-                << result.spheres[s].fluid_force_N[1] << ", " << result.spheres[s].fluid_force_N[2]
-                << ") N";
-    std::cerr << "\n  output: " << options.out_dir << "/summary.json\n";
+      o << "; sphere " << s << " F = (" << result.spheres[s].fluid_force_N[0] << ", "
+        << result.spheres[s].fluid_force_N[1] << ", " << result.spheres[s].fluid_force_N[2]
+        << ") N";
+    o << "\n  output: " << options.out_dir << "/summary.json";
+    log.say(o.str());
   }
   return result;
 }

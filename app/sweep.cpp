@@ -19,6 +19,8 @@
 #include <thread>
 
 #include "app/coupled_run.hpp"
+#include "app/out_dir.hpp"
+#include "app/signals.hpp"
 #include "io/json.hpp"
 #include "io/vtk_writer.hpp"
 
@@ -206,6 +208,7 @@ int run_sweep(const SweepOptions& o) {
   const auto& members = plan.members;
   const int jobs = std::max(1, std::min<int>(o.jobs > 0 ? o.jobs : o.threads, int(members.size())));
   const int per_member = std::max(1, o.threads / jobs);
+  prepare_out_dir(o.out_dir, o.overwrite, OutKind::Sweep);  // --overwrite: the old members go
   write_sweep_folder(plan, o.out_dir, o);
   if (!o.quiet)
     std::cerr << "sweep: " << members.size() << " runs, " << jobs << " at a time, " << per_member
@@ -217,14 +220,16 @@ int run_sweep(const SweepOptions& o) {
   std::vector<std::thread> workers;
   for (int w = 0; w < jobs; ++w)
     workers.emplace_back([&] {
-      for (std::size_t m; (m = next++) < members.size();) {
+      for (std::size_t m; stop_signal() == 0 && (m = next++) < members.size();) {
         const SweepMember& mem = members[m];
         const std::string dir = o.out_dir + "/" + mem.name;
         std::ostringstream line;
         for (std::size_t a = 0; a < axes.size(); ++a)
           line << " " << axes[a].key << "=" << mem.values[a];
         if (is_coupled_scene(mem.scene)) {
-          const CoupledOutcome r = run_coupled(mem.scene, RunOptions{dir, per_member, true});
+          RunOptions member{dir, per_member, true};
+          member.overwrite = true;  // its folder is new, or cleared by --overwrite
+          const CoupledOutcome r = run_coupled(mem.scene, member);
           line << " seed " << mem.seed << ": ";
           if (!r.trouble.empty())
             line << "TROUBLE " << r.trouble;
@@ -232,7 +237,9 @@ int run_sweep(const SweepOptions& o) {
             line << "height/H_i " << r.settled_height_over_Hi[0];
           line << " (" << r.wall_time_s << " s)";
         } else {
-          const RunResult r = run_scene(mem.scene, RunOptions{dir, per_member, true});
+          RunOptions member{dir, per_member, true};
+          member.overwrite = true;
+          const RunResult r = run_scene(mem.scene, member);
           line << (r.converged ? " converged" : " NOT converged") << " in " << r.steps << " steps, "
                << r.wall_time_s << " s";
         }
@@ -243,7 +250,13 @@ int run_sweep(const SweepOptions& o) {
       }
     });
   for (auto& t : workers) t.join();
-  return collect_sweep(o.out_dir, o.quiet);
+  const int collected = collect_sweep(o.out_dir, o.quiet);
+  if (stop_signal() == 0) return collected;
+  if (!o.quiet)
+    std::cerr << "sweep interrupted by " << stop_signal_name() << ": the members that ran are "
+              << "in " << o.out_dir << " (summary.json status \"interrupted\" where one stopped); "
+              << "`fictio sweep --collect " << o.out_dir << "` lists them\n";
+  return stop_exit_status();
 }
 
 }  // namespace fictio::app

@@ -3,10 +3,11 @@
 // end and for `fictio sweep --collect DIR` of a job array's folder.
 //
 // A member is
-//   finished     summary.json without trouble (and, once runs write one, status "done")
+//   finished     summary.json without trouble, status "done"
 //   trouble      summary.json with trouble: its row is written, as a local sweep writes it, and
 //                it is left out of series.csv; not resubmitted (the run is deterministic)
-//   stopped      summary.json whose status says it did not end (interrupted, error)
+//   stopped      summary.json whose status says it did not end: "interrupted" (SIGINT, or
+//                Slurm's SIGTERM 120 s before the time limit) or "error"; resubmitted
 //   out of time  no summary.json, slurm.err says DUE TO TIME LIMIT
 //   cancelled    no summary.json, slurm.err says CANCELLED
 //   failed       no summary.json, but the job left slurm.out / slurm.err

@@ -180,7 +180,7 @@ int emit_slurm(const SweepOptions& o, const SweepPlan& plan) {
       << "cd \"$member\"\n"
       << "exec \"${FICTIO:-" << self
       << "}\" run \"$member/scene.toml\" --threads \"${SLURM_CPUS_PER_TASK:-1}\""
-      << " --out \"$member\"\n";
+      << " --out \"$member\" --overwrite\n";
   const std::string job_path = dir + "/job.sh";
   io::write_file_atomically(job_path, job.str());
   fs::permissions(job_path, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,

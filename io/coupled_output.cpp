@@ -114,23 +114,36 @@ std::string write_spheres_vtp(const CoupledSimulation& sim, const StepRecord& la
   return name;
 }
 
-std::string write_trajectory(const std::vector<StepRecord>& rows, std::size_t sphere, const std::string& dir) {
-  const std::string stem = "trajectory_sphere" + std::to_string(sphere);
+std::string trajectory_csv_header() {
+  return "t_s,phase,x_m,y_m,z_m,vx_m_per_s,vy_m_per_s,vz_m_per_s,wx_rad_per_s,wy_rad_per_s,"
+         "wz_rad_per_s,fluid_fx_N,fluid_fy_N,fluid_fz_N,contact_fx_N,contact_fy_N,contact_fz_N,"
+         "weight_N\n";
+}
+
+std::string trajectory_csv_row(const StepRecord& r, std::size_t sphere) {
+  if (sphere >= r.spheres.size()) return "";
+  const SphereState& s = r.spheres[sphere];
   std::ostringstream csv;
   csv.precision(9);
-  csv << "t_s,phase,x_m,y_m,z_m,vx_m_per_s,vy_m_per_s,vz_m_per_s,wx_rad_per_s,wy_rad_per_s,wz_rad_per_s,"
-         "fluid_fx_N,fluid_fy_N,fluid_fz_N,contact_fx_N,contact_fy_N,contact_fz_N,weight_N\n";
+  csv << r.time_s << "," << r.phase << "," << s.position.x << "," << s.position.y << ","
+      << s.position.z << "," << s.velocity.x << "," << s.velocity.y << "," << s.velocity.z << ","
+      << s.omega.x << "," << s.omega.y << "," << s.omega.z << "," << s.fluid_force.x << ","
+      << s.fluid_force.y << "," << s.fluid_force.z << "," << s.contact_force.x << ","
+      << s.contact_force.y << "," << s.contact_force.z << "," << s.weight_N << "\n";
+  return csv.str();
+}
+
+std::string write_trajectory(const std::vector<StepRecord>& rows, std::size_t sphere,
+                             const std::string& dir, bool csv_too) {
+  const std::string stem = "trajectory_sphere" + std::to_string(sphere);
+  std::string csv = trajectory_csv_header();
   std::vector<const StepRecord*> used;
   for (const StepRecord& r : rows) {
     if (sphere >= r.spheres.size()) continue;
-    const SphereState& s = r.spheres[sphere];
-    csv << r.time_s << "," << r.phase << "," << s.position.x << "," << s.position.y << "," << s.position.z << ","
-        << s.velocity.x << "," << s.velocity.y << "," << s.velocity.z << "," << s.omega.x << "," << s.omega.y << ","
-        << s.omega.z << "," << s.fluid_force.x << "," << s.fluid_force.y << "," << s.fluid_force.z << ","
-        << s.contact_force.x << "," << s.contact_force.y << "," << s.contact_force.z << "," << s.weight_N << "\n";
+    csv += trajectory_csv_row(r, sphere);
     used.push_back(&r);
   }
-  write_file_atomically(dir + "/" + stem + ".csv", csv.str());
+  if (csv_too) write_file_atomically(dir + "/" + stem + ".csv", csv);
 
   // polyline through the centres
   const vtkIdType n = vtkIdType(used.size());
@@ -165,16 +178,24 @@ std::string write_trajectory(const std::vector<StepRecord>& rows, std::size_t sp
   return stem + ".csv";
 }
 
-void write_coupled_history(const std::vector<StepRecord>& rows, const std::string& dir) {
+std::string history_csv_header() {
+  return "step,t_s,phase,superficial_velocity_m_per_s,inlet_pressure_Pa,kinetic_energy_J,"
+         "min_void_fraction,continuity_residual,outer_iterations\n";
+}
+
+std::string history_csv_row(const StepRecord& r) {
   std::ostringstream csv;
   csv.precision(9);
-  csv << "step,t_s,phase,superficial_velocity_m_per_s,inlet_pressure_Pa,kinetic_energy_J,min_void_fraction,"
-         "continuity_residual,outer_iterations\n";
-  for (const StepRecord& r : rows)
-    csv << r.step << "," << r.time_s << "," << r.phase << "," << r.superficial_velocity_m_s << ","
-        << r.inlet_pressure_Pa << "," << r.kinetic_energy_J << "," << r.min_void_fraction << ","
-        << r.continuity_residual << "," << r.outer_iterations << "\n";
-  write_file_atomically(dir + "/history.csv", csv.str());
+  csv << r.step << "," << r.time_s << "," << r.phase << "," << r.superficial_velocity_m_s << ","
+      << r.inlet_pressure_Pa << "," << r.kinetic_energy_J << "," << r.min_void_fraction << ","
+      << r.continuity_residual << "," << r.outer_iterations << "\n";
+  return csv.str();
+}
+
+void write_coupled_history(const std::vector<StepRecord>& rows, const std::string& dir) {
+  std::string csv = history_csv_header();
+  for (const StepRecord& r : rows) csv += history_csv_row(r);
+  write_file_atomically(dir + "/history.csv", csv);
 }
 
 namespace {
@@ -205,7 +226,7 @@ std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& si
   const auto& dt = sim.dem().timings();
   const double simulated = sim.time_s();
   const Plan& plan = sim.plan();
-  const std::string status = sim.trouble().empty() ? "done" : "trouble";
+  const std::string status = sim.trouble().empty() ? info.status : "trouble";
   std::ostringstream o;
   o << summary_header_json({scene, plan, status, info.threads, coupled_timings(sim, info)});
   o << "  \"coupled\": true,\n";
@@ -218,6 +239,7 @@ std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& si
   o << "  \"wall_time_s\": " << json_number(info.wall_time_s) << ",\n";
   o << "  \"wall_s_per_simulated_s\": " << json_number(simulated > 0 ? info.wall_time_s / simulated : 0.0) << ",\n";
   o << "  \"trouble\": " << (sim.trouble().empty() ? "null" : json_string(sim.trouble())) << ",\n";
+  o << "  \"error\": " << (info.error.empty() ? "null" : json_string(info.error)) << ",\n";
   o << "  \"particles\": " << sim.dem().particles().size() << ",\n";
   o << "  \"particles_carved_for_spheres\": " << info.particles_carved << ",\n";
   o << "  \"bed_source\": " << json_string(info.bed_source) << ",\n";

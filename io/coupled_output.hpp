@@ -17,12 +17,20 @@ namespace fictio::io {
 std::string write_spheres_vtp(const CoupledSimulation& sim, const StepRecord& last, const std::string& dir,
                               const std::string& label);
 
-// DIR/trajectory_sphere<j>.csv and .vtp (polyline through the centres, point arrays time,
-// velocity, fluid_force, contact_force). Returns the CSV name.
-std::string write_trajectory(const std::vector<StepRecord>& rows, std::size_t sphere, const std::string& dir);
+// DIR/trajectory_sphere<j>.vtp (polyline through the centres, point arrays time, velocity,
+// fluid_force, contact_force) and, with csv_too, .csv (a run streams the CSV instead: its
+// rows are those of trajectory_csv_row). Returns the CSV name.
+std::string write_trajectory(const std::vector<StepRecord>& rows, std::size_t sphere,
+                             const std::string& dir, bool csv_too = true);
+// The trajectory CSV: header, and the row of one gas step ("" when the step has no such sphere).
+std::string trajectory_csv_header();
+std::string trajectory_csv_row(const StepRecord& r, std::size_t sphere);
 
-// DIR/history.csv: one row per gas step (time, phase, u0, inlet pressure, KE, residual, ...).
+// DIR/history.csv: one row per gas step (time, phase, u0, inlet pressure, KE, residual, ...);
+// the header and one row as a run streams them.
 void write_coupled_history(const std::vector<StepRecord>& rows, const std::string& dir);
+std::string history_csv_header();
+std::string history_csv_row(const StepRecord& r);
 
 // u_mf of a ramped run (phases.ramp_to > 0) by fluidization_intersection, per branch
 struct MinFluidizationInfo {
@@ -42,7 +50,9 @@ struct CoupledRunInfo {
   MinFluidizationInfo min_fluidization;
   std::vector<std::string> trajectory_files;
   std::string bed_source;      // file loaded or "rained and packed"
-  std::string stopped_by = "phases";  // "phases", "run.end_time" or "trouble"
+  std::string stopped_by = "phases";  // "phases", "run.end_time", "trouble", "SIGINT", "SIGTERM"
+  std::string status = "done";  // summary.json "status" unless trouble: "interrupted", "error"
+  std::string error;            // what went wrong ("error"), summary.json "error"
   std::size_t particles_carved = 0;
 };
 

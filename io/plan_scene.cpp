@@ -85,6 +85,8 @@ std::string idle_reason(const Scene& s, const std::string& key, const std::strin
   if (gas) {
     for (const char* k : dem_only)
       if (starts(key, k)) return "DEM and coupled runs only (bed.kind = \"" + bed + "\")";
+    if (starts(key, "guard."))
+      return "coupled runs only (a gas run's own guard: |u| below 10^3 u0 / min ε)";
     if (key == "sphere.density") return "a gas run holds its spheres fixed";
     if (key == "bed.particle_fraction" && bed != "ideal") return "the ideal bed only";
     if (key == "bed.file" && bed != "frozen") return "frozen and DEM beds only";
@@ -110,7 +112,8 @@ std::string idle_reason(const Scene& s, const std::string& key, const std::strin
   if (dem) {
     for (const char* k :
          {"gas.", "fpm.", "phases.", "time.", "coupling.", "run.", "output.", "forces.",
-          "bed.particle_fraction", "bed.pack_cache", "bed.nominal_bulk_density", "sphere.place"})
+          "bed.particle_fraction", "bed.pack_cache", "bed.nominal_bulk_density", "sphere.place",
+          "guard."})
       if (starts(key, k) && key != "run.end_time" && key != "coupling.enabled")
         return "gas and coupled runs only (a DEM scene without gas)";
     // one DEM scene serves `fictio pack` and `fictio run` (dem.steps, pack.* are not flagged)

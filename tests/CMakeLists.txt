@@ -53,6 +53,11 @@ set_tests_properties(cli_frozen_bed PROPERTIES LABELS regression FIXTURES_REQUIR
 add_test(NAME cli_coupled_trouble COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_coupled_trouble.sh $<TARGET_FILE:fictio>
   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
 set_tests_properties(cli_coupled_trouble PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)
+# runs that survive (issue 11): SIGTERM / SIGINT mid-run, a used output folder, the guard keys,
+# an unwritable folder (cli_survive.sh)
+add_test(NAME cli_survive COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_survive.sh $<TARGET_FILE:fictio>
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
+set_tests_properties(cli_survive PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)
 # cmake --install into a temporary prefix; the installed binary plots a tiny sweep (cli_install.sh)
 add_test(NAME cli_install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_install.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR})
 set_tests_properties(cli_install PROPERTIES LABELS regression)

@@ -25,7 +25,7 @@ for line in "#SBATCH --array=0-2" "#SBATCH --ntasks=1" "#SBATCH --cpus-per-task=
 done
 grep -qE '^#SBATCH --time=[0-9]{2}:[0-9]{2}:00$' "$em/job.sh" || fail "job.sh --time"
 grep -qE '^#SBATCH --mem=[0-9]+M$' "$em/job.sh" || fail "job.sh --mem"
-grep -qE '^exec .* run "\$member/scene.toml" --threads "\$\{SLURM_CPUS_PER_TASK:-1\}" --out "\$member"$' "$em/job.sh" \
+grep -qE '^exec .* run "\$member/scene.toml" --threads "\$\{SLURM_CPUS_PER_TASK:-1\}" --out "\$member" --overwrite$' "$em/job.sh" \
   || fail "job.sh exec line"
 # the requests are overridable
 "$FICTIO" sweep "$scene" "${args[@]}" --emit slurm "$tmp/em2" --time 1-02:00:00 --mem 3G --quiet > /dev/null

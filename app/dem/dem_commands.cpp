@@ -10,6 +10,9 @@
 #include <iostream>
 
 #include "app/commands.hpp"  // vet_keys
+#include "app/out_dir.hpp"
+#include "app/run_log.hpp"
+#include "app/signals.hpp"
 #include "io/dem/bed_file.hpp"
 #include "io/dem/dem_scene.hpp"
 #include "io/dem/dem_summary.hpp"
@@ -92,7 +95,8 @@ void check_dem(const io::Scene& scene) { (void)io::dem_scene(scene); }
 int run_pack(const io::Scene& scene, const DemOptions& opt) {
   Session s(scene, opt, "pack");  // bad input: before anything is written
   vet_keys(scene, make_plan(io::plan_scene_dem(true)));
-  std::filesystem::create_directories(opt.out_dir);
+  check_out_dir(opt.out_dir, opt.overwrite);
+  prepare_out_dir(opt.out_dir, opt.overwrite);
   int rc = 0;
   tbb::task_arena arena(opt.threads);
   arena.execute([&] {
@@ -126,6 +130,8 @@ int run_pack(const io::Scene& scene, const DemOptions& opt) {
 int run_dem(const io::Scene& scene, const DemOptions& opt) {
   Session s(scene, opt, "run");
   vet_keys(scene, make_plan(io::plan_scene_dem(false)));
+  check_out_dir(opt.out_dir, opt.overwrite);
+  int rc = 0;
   const double end_time_s = scene.config.run.end_time_s;  // 0: no limit
   tbb::task_arena arena(opt.threads);
   arena.execute([&] {
@@ -134,7 +140,9 @@ int run_dem(const io::Scene& scene, const DemOptions& opt) {
     std::vector<dem::ContactHistory> histories;
     dem::ParticleStore particles =
         initial_particles(scene, s.d, rained, histories);  // a bad bed file: nothing written
-    std::filesystem::create_directories(opt.out_dir);
+    prepare_out_dir(opt.out_dir, opt.overwrite);
+    RunLog log(opt.quiet);
+    log.open(opt.out_dir);
     dem::DemSolver solver(s.d.params, std::move(particles), s.d.spheres);
     if (!histories.empty()) s.info.contact_histories = long(solver.set_contact_histories(histories));
     histories = {};
@@ -153,16 +161,23 @@ int run_dem(const io::Scene& scene, const DemOptions& opt) {
       total = std::min(total, std::max(0L, long(std::ceil(left - 1e-6))));
     }
     while (done < total) {
+      if (stop_signal() != 0) {  // SIGINT, SIGTERM: between chunks of steps
+        s.info.status = "interrupted";
+        rc = stop_exit_status();
+        break;
+      }
       const long chunk = every > 0 ? std::min(every, total - done) : std::min<long>(100, total - done);
       const auto t0 = Clock::now();
       solver.run(chunk);
       wall += since(t0);
       done += chunk;
       if (every > 0 && done < total) s.snapshot(solver, "step_" + std::to_string(done));
-      if (!opt.quiet && since(last) > 2.0) {
+      if (since(last) > 2.0) {
         last = Clock::now();
-        std::fprintf(stderr, "step %ld / %ld  %.3g particle-steps/s\n", done, total,
-                     double(solver.particles().size()) * done / std::max(wall, 1e-9));
+        char line[128];
+        std::snprintf(line, sizeof line, "step %ld / %ld  %.3g particle-steps/s", done, total,
+                      double(solver.particles().size()) * done / std::max(wall, 1e-9));
+        log.progress(line);
       }
     }
     s.snapshot(solver, "final");
@@ -170,16 +185,22 @@ int run_dem(const io::Scene& scene, const DemOptions& opt) {
     s.info.wall_time_s = wall;
     s.info.bed_file = s.d.bed_file;
     io::write_dem_summary(opt.out_dir, scene, solver, s.info);
-    if (!opt.quiet) {
-      const auto& t = solver.timings();
-      std::fprintf(stderr,
-                   "%ld steps of %zu particles in %.3f s: %.4g particle-steps/s (search %.3f s, forces %.3f s, "
-                   "integration %.3f s, %ld rebuilds)\n  output: %s/summary.json\n",
-                   done, solver.particles().size(), wall, double(solver.particles().size()) * done / std::max(wall, 1e-9),
-                   t.contact_search, t.contact_forces, t.integration, t.rebuilds, opt.out_dir.c_str());
-    }
+    if (rc != 0)
+      log.say(std::string("interrupted by ") + stop_signal_name() + " after step " +
+              std::to_string(done) + "; kept in " + opt.out_dir +
+              ": the snapshot particles_final.vtp (in particles.pvd), run.log and summary.json "
+              "(status \"interrupted\")");
+    const auto& t = solver.timings();
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "%ld steps of %zu particles in %.3f s: %.4g particle-steps/s (search %.3f s, "
+                  "forces %.3f s, integration %.3f s, %ld rebuilds)\n  output: %s/summary.json",
+                  done, solver.particles().size(), wall,
+                  double(solver.particles().size()) * done / std::max(wall, 1e-9), t.contact_search,
+                  t.contact_forces, t.integration, t.rebuilds, opt.out_dir.c_str());
+    log.say(line);
   });
-  return 0;
+  return rc;
 }
 
 }  // namespace fictio::app

@@ -10,6 +10,7 @@ struct DemOptions {
   std::string out_dir;
   int threads = 1;
   bool quiet = false;
+  bool overwrite = false;  // --overwrite: replace a run in out_dir (app/out_dir.hpp)
 };
 
 bool is_dem_scene(const io::Scene& scene);

@@ -287,8 +287,9 @@ void CoupledSimulation::gas_step() {
     update_beta(*gas_, drag_law_, config_.fpm, particle_fraction_, sphere_fraction_, &solid_,
                 beta_);
     trouble_in_gas_ = !lagged_step_;  // explicit, the solids have moved on beside the gas
-    trouble_ =
-        t + " (gas step " + std::to_string(steps_ + 1) + ", t = " + std::to_string(time_s_) + " s)";
+    trouble_ = t + " (gas step " + std::to_string(steps_ + 1) + ", t = " + std::to_string(time_s_) +
+               " s; the coupled gas's bound is guard.max_speed = " +
+               std::to_string(config_.velocity_limit_m_s) + " m/s)";
   }
 }
 
@@ -439,27 +440,67 @@ void CoupledSimulation::monitor() {
     st.contact_force = (1.0 / config_.dem_substeps) * contact_sum_[s];
     st.weight_N = spheres[s].mass * gnorm;
   }
-  // particles that ran away or left the box
+  // the numerical guard (scene keys guard.*): the first check that fails stops the run
   const dem::ParticleStore& ps = dem_->particles();
-  const double vmax2 = config_.velocity_limit_m_s * config_.velocity_limit_m_s;
-  for (std::size_t i = 0; i < ps.size(); ++i)
+  const double vmax = config_.velocity_limit_m_s, vmax2 = vmax * vmax;
+  auto fail = [&](const std::ostringstream& what) {
+    trouble_ = "numerical trouble at gas step " + std::to_string(steps_) +
+               " (t = " + std::to_string(time_s_) + " s): " + what.str();
+  };
+  for (std::size_t i = 0; i < ps.size() && trouble_.empty(); ++i)
     if (!(norm2(ps.velocity[i]) < vmax2)) {
       std::ostringstream o;
-      o << "numerical trouble at gas step " << steps_ << " (t = " << time_s_ << " s): particle "
-        << ps.id[i] << " at (" << ps.position[i].x << ", " << ps.position[i].y << ", "
-        << ps.position[i].z << ") m moves at " << norm(ps.velocity[i])
+      o << "particle " << ps.id[i] << " at (" << ps.position[i].x << ", " << ps.position[i].y
+        << ", " << ps.position[i].z << ") m moves at " << norm(ps.velocity[i])
+        << " m/s, faster than guard.max_speed = " << vmax
         << " m/s: probably too large a DEM time step for the contact stiffness (dem.dt) or too "
-           "many "
-           "sub-steps per gas step (time.dem_substeps) for the gas force";
-      trouble_ = o.str();
-      break;
+           "many sub-steps per gas step (time.dem_substeps) for the gas force";
+      fail(o);
     }
-  if (trouble_.empty() && !(rec.min_void_fraction > 0.0)) {
+  for (std::size_t s = 0; s < spheres.size() && trouble_.empty(); ++s)
+    if (!(norm2(spheres[s].velocity) < vmax2)) {
+      std::ostringstream o;
+      o << "sphere " << s << " at (" << spheres[s].position.x << ", " << spheres[s].position.y
+        << ", " << spheres[s].position.z << ") m moves at " << norm(spheres[s].velocity)
+        << " m/s, faster than guard.max_speed = " << vmax
+        << " m/s: probably a gas force too strong for its mass (gas.superficial_velocity, "
+           "fpm.beta_inside_factor) or a contact too stiff for dem.dt";
+      fail(o);
+    }
+  const double eps_min = config_.min_void_fraction;
+  for (std::size_t c = 0; c < void_fraction_.size() && trouble_.empty(); ++c) {
+    const double e = void_fraction_[c];
+    if (e >= eps_min && e > 0.0 && e <= 1.0 + 1e-12) continue;  // (NaN fails)
+    const int i = int(c % std::size_t(g.n[0])),
+              j = int(c / std::size_t(g.n[0]) % std::size_t(g.n[1])),
+              k = int(c / (std::size_t(g.n[0]) * std::size_t(g.n[1])));
+    const Vec3 x = g.cell_centre(i, j, k);
     std::ostringstream o;
-    o << "numerical trouble at gas step " << steps_ << ": void fraction " << rec.min_void_fraction
-      << " out of range (0, 1]: particles overlap too much (contact stiffness) or pile into a "
-         "sphere";
-    trouble_ = o.str();
+    o << "void fraction " << e << " in cell (" << i << ", " << j << ", " << k << ") at (" << x[0]
+      << ", " << x[1] << ", " << x[2] << ") m, outside [guard.min_void_fraction = " << eps_min
+      << ", 1]: ";
+    if (!std::isfinite(e))
+      o << "a particle's or a sphere's state is not finite";
+    else if (e > 1.0)
+      o << "negative solids volume: a particle outside the box (dem.walls)";
+    else if (sphere_fraction_[c] > 0.0)
+      o << "particles pile into a sphere's cells (bed.max_particle_fraction; ε inside a sphere is "
+           "1 - fpm.eps_fic)";
+    else
+      o << "particles overlap too much: contacts too soft for the weight and the gas force "
+           "(contact.*.stiffness_normal)";
+    fail(o);
+  }
+  const double ke = rec.kinetic_energy_J / double(std::max<std::size_t>(ps.size(), 1));
+  if (trouble_.empty() && !(ke <= config_.max_kinetic_energy_per_particle_J)) {
+    std::ostringstream o;
+    o << "the solids' kinetic energy per particle " << ke
+      << " J is above guard.max_kinetic_energy_per_particle = "
+      << config_.max_kinetic_energy_per_particle_J
+      << " J: the solids gain energy, probably too large a DEM time step for the contact "
+         "stiffness (dem.dt) or too strong a gas force (gas.superficial_velocity, "
+         "fpm.beta_inside_factor)";
+    fail(o);
   }
   rec.phase = phase();
   // settling: the gas is off and the kinetic energy is low

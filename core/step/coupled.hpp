@@ -55,7 +55,12 @@ struct CoupledConfig {
   int outer_iterations = 8;             // SIMPLE iterations per gas step (cap)
   double tolerance = 1e-4;              // continuity residual that ends the outer iterations
   double max_particle_fraction = 0.64;  // ε_p ≤ this × (1 − α_s) in sphere cells (bed.max_…)
-  double velocity_limit_m_s = 50.0;     // |u| or |U_p| above this is numerical trouble
+  // The numerical guard, every gas step (scene keys guard.*): trouble when the gas, a particle
+  // or a sphere is faster than velocity_limit_m_s, ε leaves [min_void_fraction, 1], or the
+  // solids' kinetic energy per particle exceeds max_kinetic_energy_per_particle_J.
+  double velocity_limit_m_s = 50.0;                 // guard.max_speed
+  double min_void_fraction = 0.05;                  // guard.min_void_fraction
+  double max_kinetic_energy_per_particle_J = 0.01;  // guard.max_kinetic_energy_per_particle
   // Prescribed particles at rest, as the ideal bed of §8.2: ε_p += this × (1 − α_s) below
   // ideal_bed_height_m (0: none). For tests of a free sphere without DEM particles.
   double ideal_bed_fraction = 0.0;

@@ -22,7 +22,7 @@ for cs in "${sizes[@]}"; do
     echo "$line" | sed -E 's/.*wall_s=([0-9.e+-]+).*sphere_force_z_N=([0-9.e+-]+).*/\1 \2/' >> "$out/foam_$cs"
     start=$(date +%s.%N)
     /usr/bin/time -f "%M" -o "$out/rss" build/bin/fictio run cases/fixed_sphere_ideal.toml \
-      --set grid.cell_size="$cs" --threads "$THREADS" --quiet --out "$out/fictio_run_$cs"
+      --set grid.cell_size="$cs" --threads "$THREADS" --quiet --overwrite --out "$out/fictio_run_$cs"
     end=$(date +%s.%N)
     read -r steps force cells < <(/usr/bin/python3 - "$out/fictio_run_$cs/summary.json" <<'PY'
 import json, sys

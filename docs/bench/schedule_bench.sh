@@ -23,7 +23,7 @@ rows="$WORK/rows.csv"
 echo "round,scheme,schedule,threads,gas_steps,s_per_gas_step,wall_s" > "$rows"
 # the bed once (packing or loading it is not what is measured)
 "$FICTIO" run "$SCENE" ${SETS:-} --set phases.fluidize=0 --set phases.settle=0 --quiet \
-  --threads "${THREADS[0]}" --out "$WORK/warm" > /dev/null 2>&1 || true
+  --threads "${THREADS[0]}" --overwrite --out "$WORK/warm" > /dev/null 2>&1 || true
 for r in $(seq "$ROUNDS"); do
   for scheme in sequential explicit; do
     overlap=false; [ $scheme = explicit ] && overlap=true
@@ -32,7 +32,7 @@ for r in $(seq "$ROUNDS"); do
       out="$WORK/$scheme-$schedule-$threads"
       "$FICTIO" run "$SCENE" ${SETS:-} --set phases.fluidize="$SIM" --set phases.settle=0 \
         --set output.interval=0 --set output.fields=false --set output.particles=false \
-        --set time.overlap=$overlap --schedule "$schedule" --threads "$threads" --quiet --out "$out" \
+        --set time.overlap=$overlap --schedule "$schedule" --threads "$threads" --quiet --overwrite --out "$out" \
         > "$out.log" 2>&1 || { cat "$out.log"; exit 1; }
       /usr/bin/python3 - "$out/summary.json" "$r,$scheme,$schedule,$threads" >> "$rows" <<'PY'
 import json, sys

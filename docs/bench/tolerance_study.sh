@@ -8,7 +8,7 @@ echo "tol,wall_s,wall_s_per_sim_s,gas_s,mean_outer,max_continuity,z_over_Hi_end,
 for tol in 1e-4 3e-4 1e-3; do
   out=/tmp/tol_quick_$tol
   build/bin/fictio run cases/bubbling_bed_sphere_quick.toml --set run.tolerance=$tol --set phases.fluidize=0.4 --set phases.settle=0 \
-     --set output.interval=0 --set output.fields=false --set output.particles=false --threads 2 --quiet --out $out
+     --set output.interval=0 --set output.fields=false --set output.particles=false --threads 2 --quiet --overwrite --out $out
   python3 - $out $tol <<'PY'
 import json, csv, sys
 d = json.load(open(sys.argv[1] + "/summary.json")); rows = list(csv.DictReader(open(sys.argv[1] + "/history.csv")))
@@ -25,7 +25,7 @@ for r in 1 2 3; do
     out=/tmp/tol_full_${tol}_$r
     build/bin/fictio run cases/bubbling_bed_sphere.toml --set bed.file=$BED --set phases.fluidize=0.042 \
       --set phases.settle=0 --set output.interval=0 --set output.fields=false --set output.particles=false --set run.tolerance=$tol \
-      --threads 2 --quiet --out $out
+      --threads 2 --quiet --overwrite --out $out
     python3 -c "import json; d=json.load(open('$out/summary.json')); t=d['timings_s']; print('$tol', $r, round(d['wall_s_per_simulated_s'],1), 'dem', round(t['dem'],2), 'gas', round(t['gas'],2), 'coupling', round(t['coupling'],2))"
   done
 done

@@ -44,7 +44,9 @@ std::string dem_summary_json(const Scene& scene, const dem::DemSolver& solver, c
   const dem::DemTimings& t = solver.timings();
   const double n = double(solver.particles().size());
   const Plan plan = make_plan(plan_scene_dem(info.command == "pack"));
-  const std::string status = info.command == "pack" && !info.settled ? "not_settled" : "done";
+  const std::string status = !info.status.empty()                      ? info.status
+                             : info.command == "pack" && !info.settled ? "not_settled"
+                                                                       : "done";
   // `fictio pack`: its steps are the packing (step.total: pack_s, the stages' sum and the
   // settle checks); `fictio run`: packing a rained bed is set-up, its steps are dem.steps
   const bool packing = info.command == "pack";

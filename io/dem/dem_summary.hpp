@@ -19,6 +19,7 @@ struct DemRunInfo {
   long pack_steps_a = 0, pack_steps_b = 0;
   bool settled = true;
   long contact_histories = 0;  // tangential springs written to (pack) or placed from (run) the bed file
+  std::string status;          // "" : done (or not_settled); "interrupted" (SIGINT, SIGTERM)
 };
 
 // Contacts (overlap > 0) per particle, counting each particle–particle contact for both.
