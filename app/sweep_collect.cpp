@@ -399,7 +399,7 @@ int collect_sweep(const std::string& dir_text, bool quiet) {
         std::snprintf(name, sizeof name, "member_%03d", i);
         const fs::path m = dir / name;
         std::cout << "  fictio run " << (m / "scene.toml").string() << " --out " << m.string()
-                  << "\n";
+                  << " --overwrite\n";  // what a stopped run left there goes
       }
     }
     std::cout << "then collect again:\n  fictio sweep --collect " << dir.string() << "\n";

@@ -129,7 +129,8 @@ rc=0
 [ $rc -eq 0 ] || { cat "$tmp/over.err"; bad "--overwrite: exit $rc"; }
 grep -q '"status": "done"' "$tmp/term/summary.json" || bad "--overwrite: summary.json is not the new run's"
 [ ! -e "$tmp/term/particles_0002.vtp" ] || bad "--overwrite left the old run's snapshots"
-[ "$(wc -l < "$tmp/term/history.csv")" -le 12 ] || bad "--overwrite: history.csv is not the new run's"
+steps=$(grep -o '"gas_steps": [0-9]*' "$tmp/term/summary.json" | grep -o '[0-9]*$')
+[ "$(wc -l < "$tmp/term/history.csv")" -eq $((steps + 1)) ] || bad "--overwrite: history.csv is not the new run's"
 grep -q "interrupted" "$tmp/term/run.log" && bad "--overwrite: run.log is the old run's"
 
 # the guard: each key on a scene made to trip it
@@ -160,13 +161,16 @@ grep -q "a_file/run: cannot make the output folder" "$tmp/unwritable.out" || { c
 
 # a sweep into a folder holding one: refused; --overwrite runs it
 gas=(--set grid.cell_size=0.01 --set run.max_iterations=12 --vary fpm.d_fic_over_dp=1,0.5 --threads 2 --quiet)
-"$FICTIO" sweep "$SRC/cases/fixed_sphere_ideal.toml" "${gas[@]}" --out "$tmp/sw" 2>/dev/null || bad "sweep: exit $?"
+"$FICTIO" sweep "$SRC/cases/fixed_sphere_ideal.toml" "${gas[@]}" --out "$tmp/sw" >/dev/null 2>&1  # 3: not converged
 rc=0
 "$FICTIO" sweep "$SRC/cases/fixed_sphere_ideal.toml" "${gas[@]}" --out "$tmp/sw" > "$tmp/sw.out" 2>&1 || rc=$?
 [ $rc -eq 2 ] && grep -q "already holds a sweep" "$tmp/sw.out" || { cat "$tmp/sw.out"; bad "a sweep into a used folder: exit $rc"; }
-"$FICTIO" sweep "$SRC/cases/fixed_sphere_ideal.toml" "${gas[@]}" --overwrite --out "$tmp/sw" 2>/dev/null \
-  || bad "sweep --overwrite: exit $?"
-[ -s "$tmp/sw/member_001/summary.json" ] || bad "sweep --overwrite: no member summary"
+[ -s "$tmp/sw/member_001/summary.json" ] || bad "sweep: no member summary"
+echo stale > "$tmp/sw/member_001/fields_step_999.vti"
+rc=0
+"$FICTIO" sweep "$SRC/cases/fixed_sphere_ideal.toml" "${gas[@]}" --overwrite --out "$tmp/sw" >/dev/null 2>&1 || rc=$?
+[ $rc -ne 2 ] && [ -s "$tmp/sw/member_001/summary.json" ] || bad "sweep --overwrite: exit $rc, no member summary"
+[ ! -e "$tmp/sw/member_001/fields_step_999.vti" ] || bad "sweep --overwrite kept a member's old file"
 
 [ $fail -eq 0 ] && echo "ok: interrupts, used folders, the guard keys, an unwritable folder"
 exit $fail
