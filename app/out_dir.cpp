@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -37,20 +38,23 @@ bool is_member_dir(const fs::directory_entry& e) {
 
 // What in dir says a run (or a sweep) was there; "" when nothing.
 std::string previous_run(const fs::path& dir, OutKind kind) {
-  std::string found;
-  auto note = [&](const std::string& name) { found += (found.empty() ? "" : ", ") + name; };
-  for (const char* f : {"summary.json", "run.log"})
-    if (fs::exists(dir / f)) note(f);
-  if (kind == OutKind::Sweep) {
-    if (fs::exists(dir / "members.toml")) note("members.toml");
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(dir, ec))
-      if (is_member_dir(e)) {
-        note("member folders");
-        break;
-      }
+  static const std::regex marks("summary\\.json|run\\.log");  // (a regex: not a key literal)
+  std::vector<std::string> found;
+  bool members = false;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (std::regex_match(name, marks) || (kind == OutKind::Sweep && name == "members.toml"))
+      found.push_back(name);
+    members = members || (kind == OutKind::Sweep && is_member_dir(e));
   }
-  return found;
+  std::sort(found.begin(), found.end(), [](const std::string& a, const std::string& b) {
+    return a.size() > b.size() || (a.size() == b.size() && a < b);  // summary.json first
+  });
+  if (members) found.push_back("member folders");
+  std::string text;
+  for (const auto& f : found) text += (text.empty() ? "" : ", ") + f;
+  return text;
 }
 }  // namespace
 

@@ -168,7 +168,7 @@ const std::vector<KeySpec>& schema() {
       // the numerical guard of coupled runs, checked every gas step (core/step/coupled.cpp)
       {"guard.max_speed", Type::Number, 50.0, "m/s", "coupled runs: numerical trouble (exit 3) when the gas on any face, a particle or a sphere moves faster than this", positive()},
       {"guard.min_void_fraction", Type::Number, 0.05, "", "coupled runs: numerical trouble (exit 3) when the void fraction ε of a cell falls below this (or rises above 1)", open_unit()},
-      {"guard.max_kinetic_energy_per_particle", Type::Number, 0.01, "J", "coupled runs: numerical trouble (exit 3) when the solids' kinetic energy (particles and spheres) per particle rises above this", positive()},
+      {"guard.max_kinetic_energy_per_particle", Type::Number, 0.01, "J", "coupled runs: numerical trouble (exit 3) when the solids' kinetic energy (particles and spheres) per particle rises above this (a bed without particles is not checked)", positive()},
       {"pack.kinetic_energy_per_particle", Type::Number, 1.0e-10, "J", "pack: settled when KE / N falls below this", positive()},
       {"pack.max_steps", Type::Integer, 200000LL, "", "pack: step cap of each settling stage", at_least(1)},
       {"pack.final_steps", Type::Integer, 1000LL, "", "pack: minimum steps of stage B (the scene's own laws)", at_least(0)},

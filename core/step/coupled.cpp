@@ -492,7 +492,7 @@ void CoupledSimulation::monitor() {
     fail(o);
   }
   const double ke = rec.kinetic_energy_J / double(std::max<std::size_t>(ps.size(), 1));
-  if (trouble_.empty() && !(ke <= config_.max_kinetic_energy_per_particle_J)) {
+  if (trouble_.empty() && ps.size() > 0 && !(ke <= config_.max_kinetic_energy_per_particle_J)) {
     std::ostringstream o;
     o << "the solids' kinetic energy per particle " << ke
       << " J is above guard.max_kinetic_energy_per_particle = "
