@@ -223,6 +223,15 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       last_flush = Clock::now();
     };
     flush_streams();
+    // a step's row, once: in the output stage when a snapshot is due (its row is on disk before
+    // the snapshot, and kept if the snapshot fails), else after the step
+    auto record = [&](const StepRecord& rec) {
+      if (!rows.empty() && rows.back().step == rec.step) return;
+      rows.push_back(rec);
+      history.add(io::history_csv_row(rec));
+      for (std::size_t s = 0; s < trajectories.size(); ++s)
+        trajectories[s]->add(io::trajectory_csv_row(rec, s));
+    };
     int snapshot = 0;
     auto write_snapshot = [&](const std::string& label, const StepRecord& last) {
       flush_streams();  // the rows up to the snapshot are on disk before it
@@ -260,6 +269,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       sim.set_output(
           [&](const StepRecord& rec) {
             if (sim.time_s() < next_output - 1e-12) return;
+            record(rec);
             write_snapshot(label_of(snapshot++), rec);
             next_output += cs.output_interval_s;
           },
@@ -283,10 +293,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
         }
         const StepRecord rec = sim.step();
         if (!sim.trouble().empty()) break;
-        rows.push_back(rec);
-        history.add(io::history_csv_row(rec));
-        for (std::size_t s = 0; s < trajectories.size(); ++s)
-          trajectories[s]->add(io::trajectory_csv_row(rec, s));
+        record(rec);
         if (since(last_flush) >= 1.0) flush_streams();
         likely_end.add(sim.time_s(), rec.phase, rec.kinetic_energy_J / n_particles);
         const ExchangeBalance& ex = sim.exchange();

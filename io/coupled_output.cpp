@@ -2,6 +2,7 @@
 
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
+#include <vtkErrorCode.h>
 #include <vtkIdTypeArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -66,7 +67,8 @@ void write_poly(vtkPolyData* poly, const std::string& path) {
   writer->SetInputData(poly);
   writer->SetDataModeToBinary();
   writer->SetCompressorTypeToZLib();
-  if (writer->Write() != 1) throw std::runtime_error("cannot write " + path);
+  if (writer->Write() != 1 || writer->GetErrorCode() != vtkErrorCode::NoError)
+    throw std::runtime_error("cannot write " + path);
   std::filesystem::rename(tmp, path);
 }
 std::string json_v3(const dem::V3& v) { return json_vec(v.array()); }

@@ -2,13 +2,14 @@
 
 #include <vtkCellData.h>
 #include <vtkCellDataToPointData.h>
-#include <vtkFlyingEdges3D.h>
-#include <vtkXMLPolyDataWriter.h>
 #include <vtkDoubleArray.h>
+#include <vtkErrorCode.h>
 #include <vtkFloatArray.h>
+#include <vtkFlyingEdges3D.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkXMLImageDataWriter.h>
+#include <vtkXMLPolyDataWriter.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -83,7 +84,8 @@ GasOutputFiles write_gas_output(const GasFieldsView& sim, const std::string& dir
   writer->SetInputData(image);
   writer->SetDataModeToBinary();  // inline binary: readable by VTK 9.1 with current libexpat
   writer->SetCompressorTypeToZLib();
-  if (writer->Write() != 1) throw std::runtime_error("cannot write " + path);
+  if (writer->Write() != 1 || writer->GetErrorCode() != vtkErrorCode::NoError)
+    throw std::runtime_error("cannot write " + path);
   std::filesystem::rename(tmp, path);
 
   if (iso_level > 0.0) {
@@ -108,7 +110,8 @@ GasOutputFiles write_gas_output(const GasFieldsView& sim, const std::string& dir
     iwriter->SetInputConnection(iso->GetOutputPort());
     iwriter->SetDataModeToBinary();
     iwriter->SetCompressorTypeToZLib();
-    if (iwriter->Write() != 1) throw std::runtime_error("cannot write " + ipath);
+    if (iwriter->Write() != 1 || iwriter->GetErrorCode() != vtkErrorCode::NoError)
+      throw std::runtime_error("cannot write " + ipath);
     std::filesystem::rename(itmp, ipath);
   }
   return files;

@@ -11,6 +11,7 @@
 #  - a second run into the same folder: exit 2, the message names the folder and --overwrite,
 #    the first run's files untouched (byte for byte); --overwrite replaces them (stale
 #    snapshots gone);
+#  - an error mid-run (a snapshot that cannot be written): exit 1, status "error", rows kept;
 #  - each guard key trips its check on a scene made to trip it: exit 3, status "trouble", the
 #    message names the key, the state at the trouble (or the last good one) on disk;
 #  - an output folder that cannot be made (a path through a file): exit 2, nothing written;
@@ -132,6 +133,23 @@ grep -q '"status": "done"' "$tmp/term/summary.json" || bad "--overwrite: summary
 steps=$(grep -o '"gas_steps": [0-9]*' "$tmp/term/summary.json" | grep -o '[0-9]*$')
 [ "$(wc -l < "$tmp/term/history.csv")" -eq $((steps + 1)) ] || bad "--overwrite: history.csv is not the new run's"
 grep -q "interrupted" "$tmp/term/run.log" && bad "--overwrite: run.log is the old run's"
+
+# an error mid-run (its third snapshot cannot be written: a folder where its temporary file
+# goes): exit 1, summary.json status "error" naming it, the rows up to the error kept
+mkdir -p "$tmp/err/fields_0002.vti.tmp.vti"
+rc=0
+"$FICTIO" run "$quick" "${small[@]}" "${long[@]}" --out "$tmp/err" > "$tmp/err.out" 2>&1 || rc=$?
+[ $rc -eq 1 ] && grep -q "^error: .*fields_0002" "$tmp/err.out" || { cat "$tmp/err.out"; bad "a failed write: exit $rc"; }
+/usr/bin/python3 - "$tmp/err" <<'PY' || fail=1
+import json, os, sys
+run = sys.argv[1]
+s = json.load(open(os.path.join(run, "summary.json")))
+rows = open(os.path.join(run, "history.csv")).read().splitlines()[1:]
+ok = (s["status"] == "error" and "fields_0002" in (s["error"] or "") and s["stopped_by"] == "error"
+      and s["gas_steps"] > 0 and len(rows) == s["gas_steps"])
+if not ok: sys.exit("FAIL: after an error: status %r, error %r, %d rows, %d gas steps" %
+                    (s["status"], s["error"], len(rows), s["gas_steps"]))
+PY
 
 # the guard: each key on a scene made to trip it
 guard() {  # key=value, the text its message must hold

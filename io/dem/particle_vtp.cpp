@@ -2,6 +2,7 @@
 
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
+#include <vtkErrorCode.h>
 #include <vtkIdTypeArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -86,7 +87,8 @@ std::string write_particles_vtp(const dem::DemSolver& solver, const std::string&
   writer->SetInputData(poly);
   writer->SetDataModeToBinary();  // inline binary: appended mode is unreadable by ParaView 5.11 on Debian 12
   writer->SetCompressorTypeToZLib();
-  if (writer->Write() != 1) throw std::runtime_error("cannot write " + path);
+  if (writer->Write() != 1 || writer->GetErrorCode() != vtkErrorCode::NoError)
+    throw std::runtime_error("cannot write " + path);
   std::filesystem::rename(tmp, path);
   return name;
 }
