@@ -173,8 +173,9 @@ int main(int argc, char** argv) {
         app::install_stop_handlers();
         return app::run_dem(scene, {opt.out_dir, threads, quiet, overwrite});
       }
+      app::install_stop_handlers();
       const RunResult r = app::run_scene(scene, opt);
-      return r.trouble.empty() ? 0 : 3;
+      return r.interrupted ? app::stop_exit_status() : r.trouble.empty() ? 0 : 3;
     }
     if (*pack) {
       const io::Scene scene = io::load_scene(scene_path, sets);

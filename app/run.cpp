@@ -14,6 +14,7 @@
 #include "app/commands.hpp"
 #include "app/out_dir.hpp"
 #include "app/run_log.hpp"
+#include "app/signals.hpp"
 #include "io/coupled_scene.hpp"
 #include "io/dem/bed_file.hpp"
 #include "io/dem/dem_scene.hpp"
@@ -116,7 +117,8 @@ RunResult run_scene(const io::Scene& scene, const RunOptions& options) {
   arena.execute([&] {
     Simulation sim(config);
     if (!options.trace_path.empty()) sim.set_trace(&trace);
-    result = sim.run(on_output, on_progress);  // (quiet: the log's progress lines only)
+    // (quiet: the log's progress lines only); SIGINT / SIGTERM end it between iterations
+    result = sim.run(on_output, on_progress, [] { return stop_signal() != 0; });
   });
 
   write_trace(trace, options.trace_path);
@@ -130,6 +132,10 @@ RunResult run_scene(const io::Scene& scene, const RunOptions& options) {
     log.say(text);
   } else {
     std::ostringstream o;
+    if (result.interrupted)
+      o << "interrupted by " << stop_signal_name() << "; kept in " << options.out_dir
+        << ": the snapshot fields_final.vti (in fields.pvd), run.log and summary.json (status "
+           "\"interrupted\"); a new run starts from the beginning (--overwrite)\n";
     o << (result.converged ? "converged" : "not converged") << " after " << result.steps
       << " steps in " << result.wall_time_s << " s";
     for (std::size_t s = 0; s < result.spheres.size(); ++s)

@@ -113,6 +113,7 @@ std::string summary_json(const Scene& scene, const RunResult& r, const RunInfo& 
   const DerivedParameters d = derive(scene.config);
   const Plan plan = make_plan(plan_scene(scene.config));
   const std::string status = !r.trouble.empty()                            ? "trouble"
+                             : r.interrupted                               ? "interrupted"
                              : !scene.config.gas.transient && !r.converged ? "not_converged"
                                                                            : "done";
   std::ostringstream o;

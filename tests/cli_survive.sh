@@ -6,7 +6,8 @@
 #    exit 143, summary.json status "interrupted" (stopped_by SIGTERM), history.csv and
 #    trajectory_sphere0.csv with one whole row per gas step up to the stop (= summary gas_steps,
 #    the last row at simulated_time_s), every .pvd valid XML naming files that exist, the final
-#    snapshot in them, run.log with the progress and the interrupted line; SIGINT: exit 130;
+#    snapshot in them, run.log with the progress and the interrupted line; SIGINT: exit 130; a
+#    transient gas run likewise (143, status "interrupted", fields_final.vti in fields.pvd);
 #  - a second signal right after the first: exits at once (143), the files still consistent;
 #  - a second run into the same folder: exit 2, the message names the folder and --overwrite,
 #    the first run's files untouched (byte for byte); --overwrite replaces them (stale
@@ -114,6 +115,17 @@ if os.path.exists(os.path.join(run, "summary.json")):
 if fails: sys.exit("FAIL: " + "; ".join(fails))
 print("ok: SIGTERM 143, SIGINT 130, status interrupted, rows up to the stop, valid .pvd, run.log")
 PY
+
+# a gas run (transient, long): SIGTERM ends it between steps with its final snapshot
+"$FICTIO" run "$SRC/cases/fixed_sphere_ideal.toml" --set grid.cell_size=0.01 --set gas.mode=transient \
+  --set run.end_time=1000 --set run.dt=1e-3 --set output.interval=0.01 --threads 2 --out "$tmp/gas" 2> "$tmp/gas.err" &
+pid=$!; waited=0
+while [ ! -f "$tmp/gas/fields_step_20.vti" ] && [ $waited -lt 600 ]; do sleep 0.1; waited=$((waited + 1)); done
+kill -TERM $pid; rc=0; wait $pid || rc=$?
+[ $rc -eq 143 ] || { cat "$tmp/gas.err"; bad "gas run, SIGTERM: exit $rc, expected 143"; }
+grep -q '"status": "interrupted"' "$tmp/gas/summary.json" 2>/dev/null || bad "gas run, SIGTERM: summary.json status"
+grep -q 'fields_final.vti' "$tmp/gas/fields.pvd" 2>/dev/null || bad "gas run, SIGTERM: no final snapshot in fields.pvd"
+grep -q "interrupted by SIGTERM" "$tmp/gas/run.log" || bad "gas run, SIGTERM: run.log"
 
 # a second run into a used folder: refused, the first run untouched; --overwrite replaces it
 ( cd "$tmp/term" && find . -type f | sort | xargs md5sum ) > "$tmp/before.md5"

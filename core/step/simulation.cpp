@@ -190,7 +190,7 @@ std::string numerical_trouble(const Grid& g, const GasState& st, double velocity
   return {};
 }
 
-RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
+RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress, StopHook stop) {
   const auto t0 = std::chrono::steady_clock::now();
   const Grid& g = config_.grid;
   const RunConfig& rc = config_.run;
@@ -291,6 +291,10 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
       transient ? int(std::ceil(rc.end_time_s / config_.gas.dt_s - 1e-9)) : rc.max_iterations;
   double next_output_time = config_.output.interval_s;
   for (step = 1; step <= max_steps; ++step) {
+    if (stop && stop()) {
+      result.interrupted = true;
+      break;
+    }
     if (transient) {
       time_s = step * config_.gas.dt_s;
       output_due = config_.output.interval_s > 0.0 && time_s + 1e-12 >= next_output_time;
@@ -335,7 +339,7 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
       }
     }
   }
-  if (transient && result.trouble.empty()) result.converged = true;
+  if (transient && result.trouble.empty() && !result.interrupted) result.converged = true;
   if (result.trouble.empty()) {
     result.continuity_residual = gas_->continuity_residual(void_fraction_);
   }

@@ -110,6 +110,7 @@ struct RunResult {
   std::vector<SphereResult> spheres;
   std::vector<double> monitor_history;  // F_D,z of the first sphere, or the inlet pressure
   std::string trouble;                  // non-empty when the run stopped on numerical trouble
+  bool interrupted = false;             // the stop hook asked the run to stop (a signal)
   double bed_dpdz_Pa_m = 0.0;           // mean −dp/dz between 10% and 25% of the bed height
   std::vector<std::pair<std::string, double>> timings_s;  // seconds per module (graph node)
   std::size_t frozen_particles_removed = 0;  // frozen bed: particles inside a sphere, carved out
@@ -134,7 +135,10 @@ class Simulation {
   using OutputHook =
       std::function<void(const Simulation&, int step, double time_s, const std::string& label)>;
   using ProgressHook = std::function<void(const Progress&)>;
-  RunResult run(OutputHook on_output = {}, ProgressHook on_progress = {});
+  // stop: polled before each step (iteration); true ends the run there, as done but
+  // `interrupted` (the final snapshot is written)
+  using StopHook = std::function<bool()>;
+  RunResult run(OutputHook on_output = {}, ProgressHook on_progress = {}, StopHook stop = {});
 
   const SimulationConfig& config() const { return config_; }
   const GasSolver& gas() const { return *gas_; }
