@@ -7,7 +7,7 @@
 #    trajectory_sphere0.csv with one whole row per gas step up to the stop (= summary gas_steps,
 #    the last row at simulated_time_s), every .pvd valid XML naming files that exist, the final
 #    snapshot in them, run.log with the progress and the interrupted line; SIGINT: exit 130; a
-#    transient gas run likewise (143, status "interrupted", fields_final.vti in fields.pvd);
+#    transient gas run and a DEM run likewise (143, status "interrupted", the final snapshot);
 #  - a second signal right after the first: exits at once (143), the files still consistent;
 #  - a second run into the same folder: exit 2, the message names the folder and --overwrite,
 #    the first run's files untouched (byte for byte); --overwrite replaces them (stale
@@ -126,6 +126,17 @@ kill -TERM $pid; rc=0; wait $pid || rc=$?
 grep -q '"status": "interrupted"' "$tmp/gas/summary.json" 2>/dev/null || bad "gas run, SIGTERM: summary.json status"
 grep -q 'fields_final.vti' "$tmp/gas/fields.pvd" 2>/dev/null || bad "gas run, SIGTERM: no final snapshot in fields.pvd"
 grep -q "interrupted by SIGTERM" "$tmp/gas/run.log" || bad "gas run, SIGTERM: run.log"
+
+# a DEM run (long): SIGTERM ends it between chunks of steps with its final snapshot
+"$FICTIO" run "$SRC/cases/dem_small_bed.toml" --set "bed.file=$BED" --set dem.steps=10000000 --threads 2 \
+  --out "$tmp/dem" 2> "$tmp/dem.err" &
+pid=$!; waited=0
+while [ ! -f "$tmp/dem/particles_initial.vtp" ] && [ $waited -lt 600 ]; do sleep 0.1; waited=$((waited + 1)); done
+sleep 0.5; kill -TERM $pid; rc=0; wait $pid || rc=$?
+[ $rc -eq 143 ] || { cat "$tmp/dem.err"; bad "DEM run, SIGTERM: exit $rc, expected 143"; }
+grep -q '"status": "interrupted"' "$tmp/dem/summary.json" 2>/dev/null || bad "DEM run, SIGTERM: summary.json status"
+grep -q 'particles_final.vtp' "$tmp/dem/particles.pvd" 2>/dev/null || bad "DEM run, SIGTERM: no final snapshot"
+grep -q "interrupted by SIGTERM" "$tmp/dem/run.log" || bad "DEM run, SIGTERM: run.log"
 
 # a second run into a used folder: refused, the first run untouched; --overwrite replaces it
 ( cd "$tmp/term" && find . -type f | sort | xargs md5sum ) > "$tmp/before.md5"
