@@ -8,6 +8,7 @@ add_executable(fictio_tests
   test_frozen_bed.cpp
   test_output.cpp
   test_coupled.cpp
+  test_guard.cpp
   test_min_fluidization.cpp
   test_series_stats.cpp
   test_start_state.cpp
