@@ -1,8 +1,8 @@
 // fictio: command line. Parses flags (CLI11), loads the scene, hands over to app/commands.
+#include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
-#include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
