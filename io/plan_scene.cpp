@@ -110,10 +110,10 @@ std::string idle_reason(const Scene& s, const std::string& key, const std::strin
       return "packing only (the bed comes from bed.file)";
   }
   if (dem) {
+    if (starts(key, "guard.")) return "coupled runs only (a DEM scene without gas)";
     for (const char* k :
          {"gas.", "fpm.", "phases.", "time.", "coupling.", "run.", "output.", "forces.",
-          "bed.particle_fraction", "bed.pack_cache", "bed.nominal_bulk_density", "sphere.place",
-          "guard."})
+          "bed.particle_fraction", "bed.pack_cache", "bed.nominal_bulk_density", "sphere.place"})
       if (starts(key, k) && key != "run.end_time" && key != "coupling.enabled")
         return "gas and coupled runs only (a DEM scene without gas)";
     // one DEM scene serves `fictio pack` and `fictio run` (dem.steps, pack.* are not flagged)
