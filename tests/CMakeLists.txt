@@ -8,6 +8,7 @@ add_executable(fictio_tests
   test_frozen_bed.cpp
   test_output.cpp
   test_coupled.cpp
+  test_guard.cpp
   test_min_fluidization.cpp
   test_series_stats.cpp
   test_start_state.cpp
@@ -54,6 +55,11 @@ set_tests_properties(cli_frozen_bed PROPERTIES LABELS regression FIXTURES_REQUIR
 add_test(NAME cli_coupled_trouble COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_coupled_trouble.sh $<TARGET_FILE:fictio>
   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
 set_tests_properties(cli_coupled_trouble PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)
+# runs that survive (issue 11): SIGTERM / SIGINT mid-run, a used output folder, the guard keys,
+# an unwritable folder (cli_survive.sh)
+add_test(NAME cli_survive COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_survive.sh $<TARGET_FILE:fictio>
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
+set_tests_properties(cli_survive PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)
 # cmake --install into a temporary prefix; the installed binary plots a tiny sweep (cli_install.sh)
 add_test(NAME cli_install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_install.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR})
 set_tests_properties(cli_install PROPERTIES LABELS regression)

@@ -191,7 +191,7 @@ std::string numerical_trouble(const Grid& g, const GasState& st, double velocity
   return {};
 }
 
-RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
+RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress, StopHook stop) {
   const auto t0 = std::chrono::steady_clock::now();
   const Grid& g = config_.grid;
   const RunConfig& rc = config_.run;
@@ -298,6 +298,10 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
       rc.min_iterations, rc.tolerance, rc.force_tolerance,
       config_.spheres.empty() ? config_.gas.gas.density_kg_m3 * u0_in * u0_in : 1e-30);
   for (step = 1; step <= max_steps; ++step) {
+    if (stop && stop()) {
+      result.interrupted = true;
+      break;
+    }
     if (transient) {
       time_s = step * config_.gas.dt_s;
       output_due = config_.output.interval_s > 0.0 && time_s + 1e-12 >= next_output_time;
@@ -328,7 +332,7 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress) {
       break;
     }
   }
-  if (transient && result.trouble.empty()) result.converged = true;
+  if (transient && result.trouble.empty() && !result.interrupted) result.converged = true;
   if (result.trouble.empty()) {
     result.continuity_residual = gas_->continuity_residual(void_fraction_);
   }
