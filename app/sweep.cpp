@@ -22,6 +22,7 @@
 #include "app/out_dir.hpp"
 #include "app/signals.hpp"
 #include "io/json.hpp"
+#include "io/plan_scene.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace fictio::app {
@@ -127,7 +128,14 @@ std::string resolved_scene_toml(const io::Scene& scene, const std::string& heade
   // table may be opened once)
   std::vector<std::string> sections;
   std::map<std::string, std::string> body;
+  // keys the member's plan does not use are left out (a coupled run refuses run.dt, say)
+  const Plan plan = plan_of(scene);
+  std::string left_out;
   for (const auto& k : io::resolved_keys(scene)) {
+    if (!io::key_used_by_plan(scene, k.key, plan)) {
+      left_out += (left_out.empty() ? "" : ", ") + k.key;
+      continue;
+    }
     const auto dot = k.key.rfind('.');
     const std::string section = dot == std::string::npos ? "" : k.key.substr(0, dot);
     io::SceneValue v = scene.entries.at(k.key).value;
@@ -138,6 +146,7 @@ std::string resolved_scene_toml(const io::Scene& scene, const std::string& heade
     body[section] += k.key.substr(dot + 1) + " = " + toml_value(v) + "\n";
   }
   std::string out = header;
+  if (!left_out.empty()) out += "# not used by this member's " + plan.kind + " plan: " + left_out + "\n";
   for (const auto& s : sections) out += (s.empty() ? "" : "\n[" + s + "]\n") + body[s];
   return out;
 }

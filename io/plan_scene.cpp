@@ -125,6 +125,12 @@ std::string idle_reason(const Scene& s, const std::string& key, const std::strin
 }
 }  // namespace
 
+bool key_used_by_plan(const Scene& s, const std::string& key, const Plan& plan) {
+  if (plan.kind == "coupled" && (key == "run.dt" || key == "gas.mode" || key == "dem.periodic"))
+    return false;  // the coupled plan's own: dem.dt × time.dem_substeps, transient, walls
+  return idle_reason(s, key, plan.kind).empty();
+}
+
 std::vector<std::string> unused_key_warnings(const Scene& s, const Plan& plan) {
   auto place = [&](const std::string& key) {
     return s.entries.at(key).origin + ": key '" + key + "'";

@@ -36,4 +36,8 @@ std::string plan_json(const Plan& plan, int indent = 4);
 // that sets every key, stays valid.
 std::vector<std::string> unused_key_warnings(const Scene& scene, const Plan& plan);
 
+// false for a key the plan does not use, whatever its value (the idle keys above, and the
+// coupled plan's run.dt, gas.mode, dem.periodic): a resolved member scene leaves such keys out.
+bool key_used_by_plan(const Scene& scene, const std::string& key, const Plan& plan);
+
 }  // namespace fictio::io

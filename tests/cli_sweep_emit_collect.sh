@@ -27,6 +27,18 @@ grep -qE '^#SBATCH --time=[0-9]{2}:[0-9]{2}:00$' "$em/job.sh" || fail "job.sh --
 grep -qE '^#SBATCH --mem=[0-9]+M$' "$em/job.sh" || fail "job.sh --mem"
 grep -qE '^exec .* run "\$member/scene.toml" --threads "\$\{SLURM_CPUS_PER_TASK:-1\}" --out "\$member" --overwrite$' "$em/job.sh" \
   || fail "job.sh exec line"
+# a coupled scene's members: their scene.toml leaves out the keys the coupled plan refuses
+# (run.dt, gas.mode), so that `fictio check` and `fictio run` of it accept it
+"$FICTIO" sweep "$SRC/cases/bubbling_bed_sphere_quick.toml" --vary sphere.density=1148,1530 \
+  --emit slurm "$tmp/emc" --quiet > /dev/null || fail "emit of a coupled sweep"
+for m in 000 001; do
+  "$FICTIO" check "$tmp/emc/member_$m/scene.toml" > /dev/null 2> "$tmp/emc.err" \
+    || { cat "$tmp/emc.err"; fail "check of a coupled member's scene.toml"; }
+  awk '/^\[/ { run = ($0 == "[run]") } run && /^dt = / { found = 1 } END { exit !found }' \
+    "$tmp/emc/member_$m/scene.toml" && fail "run.dt written into a coupled member"
+  grep -q "^# not used by this member's coupled plan: .*run\.dt" "$tmp/emc/member_$m/scene.toml" \
+    || fail "the left-out keys not named"
+done
 # the requests are overridable
 "$FICTIO" sweep "$scene" "${args[@]}" --emit slurm "$tmp/em2" --time 1-02:00:00 --mem 3G --quiet > /dev/null
 grep -qx "#SBATCH --time=1-02:00:00" "$tmp/em2/job.sh" && grep -qx "#SBATCH --mem=3G" "$tmp/em2/job.sh" \
