@@ -8,7 +8,8 @@
 #    first, the others after it), then `fictio sweep --collect`;
 #  - the same sweep locally: sweep.csv equal but for wall times and threads, trajectories byte
 #    for byte;
-#  - one member's folder removed, another cancelled by Slurm while it runs: collect lists both and
+#  - one member's folder removed, another cancelled by Slurm while it runs (its run catches the
+#    SIGTERM and ends "interrupted"): collect lists both and
 #    prints the resubmit line, which is run; the collection is then complete and equal again;
 #  - stops the daemons it started (trap).
 # Usage: cluster_slurm.sh FICTIO SOURCE_DIR        exit 77 (skipped) when not root
@@ -154,7 +155,10 @@ set +e; "$FICTIO" sweep --collect "$tmp/array" --quiet > "$tmp/collect.out"; rc=
 cat "$tmp/collect.out"
 [ $rc -eq 3 ] || fail "collect exit $rc, expected 3"
 grep -q "member_001  missing" "$tmp/collect.out" || fail "member_001 not listed"
-grep -q "member_002  cancelled" "$tmp/collect.out" || fail "member_002 not listed as cancelled"
+# scancel sends SIGTERM first: the run stops between steps and writes summary.json "interrupted"
+# (a run killed before its handler acts has none and is listed "cancelled")
+grep -qE 'member_002  (cancelled|stopped: summary.json status "interrupted")' "$tmp/collect.out" \
+  || fail "member_002 not listed as cancelled or interrupted"
 resubmit=$(grep -E '^  sbatch --array=' "$tmp/collect.out" | sed 's/^  //')
 [ "$resubmit" = "sbatch --array=1-2 $tmp/array/job.sh" ] || fail "resubmit line: $resubmit"
 say "resubmitting: $resubmit"
