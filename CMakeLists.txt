@@ -58,6 +58,7 @@ add_custom_target(fictio_version_info
 # io: scenes, VTK, summaries
 add_library(fictio_io STATIC
   io/scene.cpp
+  io/scene_schema.cpp
   io/scene_spheres.cpp
   io/vtk_writer.cpp
   io/summary.cpp

@@ -13,7 +13,10 @@ namespace fictio::app {
 struct RunOptions {
   RunOptions(std::string out, int threads_, bool quiet_, Schedule schedule_ = Schedule::Graph,
              std::string trace = {})
-      : out_dir(std::move(out)), threads(threads_), quiet(quiet_), schedule(schedule_),
+      : out_dir(std::move(out)),
+        threads(threads_),
+        quiet(quiet_),
+        schedule(schedule_),
         trace_path(std::move(trace)) {}
   std::string out_dir;
   int threads = 1;
@@ -42,17 +45,17 @@ struct SlurmOptions {
 
 struct SweepOptions {
   std::string scene_path;
-  std::vector<std::string> sets;     // fixed overrides for every member
-  std::vector<std::string> varies;   // key=v1,v2,...
+  std::vector<std::string> sets;    // fixed overrides for every member
+  std::vector<std::string> varies;  // key=v1,v2,...
   int repeats = 1;
   int threads = 1;
-  int jobs = 0;                      // concurrent members (0: as many as threads)
+  int jobs = 0;  // concurrent members (0: as many as threads)
   std::string out_dir;
   bool quiet = false;
-  std::string emit_dir;              // --emit slurm DIR: write the folder and job.sh, run nothing
+  std::string emit_dir;  // --emit slurm DIR: write the folder and job.sh, run nothing
   SlurmOptions slurm;
-  std::string command_line;          // recorded in members.toml and job.sh
-  bool overwrite = false;            // --overwrite: replace a sweep in out_dir
+  std::string command_line;  // recorded in members.toml and job.sh
+  bool overwrite = false;    // --overwrite: replace a sweep in out_dir
 };
 int run_sweep(const SweepOptions& options);  // exit status
 

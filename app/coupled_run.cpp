@@ -16,6 +16,7 @@
 #include "app/settle_eta.hpp"
 #include "app/signals.hpp"
 #include "core/dem/packing.hpp"
+#include "core/step/dem_steps.hpp"
 #include "core/step/min_fluidization.hpp"
 #include "core/step/start_state.hpp"
 #include "io/appended_file.hpp"
@@ -23,7 +24,6 @@
 #include "io/coupled_scene.hpp"
 #include "io/dem/bed_file.hpp"
 #include "io/dem/particle_vtp.hpp"
-#include "core/step/dem_steps.hpp"
 #include "io/plan_scene.hpp"
 #include "io/program.hpp"
 #include "io/vtk_writer.hpp"
@@ -32,7 +32,9 @@ namespace fictio::app {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 // A bed file checked against the scene (io/dem/bed_file.hpp: box, diameter, density).
 dem::ParticleStore load_bed(const io::Scene& scene, const std::string& key, const std::string& path,

@@ -88,7 +88,8 @@ RunResult run_scene(const io::Scene& scene, const RunOptions& options) {
   io::PvdSeries series(options.out_dir, "fields"), iso_series(options.out_dir, "void_iso");
   std::string pvd;
   auto on_output = [&](const Simulation& sim, int step, double time_s, const std::string& label) {
-    const auto files = io::write_gas_output(sim, options.out_dir, label, sim.config().output.isosurface_level);
+    const auto files =
+        io::write_gas_output(sim, options.out_dir, label, sim.config().output.isosurface_level);
     const double t = sim.config().gas.transient ? time_s : double(step);
     series.add(t, files.fields);
     if (!files.isosurface.empty()) iso_series.add(t, files.isosurface);
@@ -103,8 +104,9 @@ RunResult run_scene(const io::Scene& scene, const RunOptions& options) {
     char line[256];
     if (p.end_time_s > 0.0 && scene.config.gas.transient) {
       const double eta = p.time_s > 0 ? elapsed * (p.end_time_s - p.time_s) / p.time_s : 0.0;
-      std::snprintf(line, sizeof line, "t = %.4g / %.4g s  step %d  %.1f steps/s  residual %.2e  ETA %.0f s",
-                    p.time_s, p.end_time_s, p.step, p.step / std::max(elapsed, 1e-9), p.residual, eta);
+      std::snprintf(line, sizeof line,
+                    "t = %.4g / %.4g s  step %d  %.1f steps/s  residual %.2e  ETA %.0f s", p.time_s,
+                    p.end_time_s, p.step, p.step / std::max(elapsed, 1e-9), p.residual, eta);
     } else {
       std::snprintf(line, sizeof line, "iteration %d / %d  %.1f it/s  residual %.2e  monitor %.6g",
                     p.step, p.max_steps, p.step / std::max(elapsed, 1e-9), p.residual, p.monitor);

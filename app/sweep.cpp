@@ -146,7 +146,8 @@ std::string resolved_scene_toml(const io::Scene& scene, const std::string& heade
     body[section] += k.key.substr(dot + 1) + " = " + toml_value(v) + "\n";
   }
   std::string out = header;
-  if (!left_out.empty()) out += "# not used by this member's " + plan.kind + " plan: " + left_out + "\n";
+  if (!left_out.empty())
+    out += "# not used by this member's " + plan.kind + " plan: " + left_out + "\n";
   for (const auto& s : sections) out += (s.empty() ? "" : "\n[" + s + "]\n") + body[s];
   return out;
 }

@@ -75,8 +75,8 @@ void write_poly(vtkPolyData* poly, const std::string& path) {
 std::string json_v3(const dem::V3& v) { return json_vec(v.array()); }
 }  // namespace
 
-std::string write_spheres_vtp(const CoupledSimulation& sim, const StepRecord& last, const std::string& dir,
-                              const std::string& label) {
+std::string write_spheres_vtp(const CoupledSimulation& sim, const StepRecord& last,
+                              const std::string& dir, const std::string& label) {
   const auto& spheres = sim.dem().spheres();
   const vtkIdType n = vtkIdType(spheres.size());
   vtkNew<vtkPoints> points;
@@ -246,7 +246,8 @@ std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& si
   o << "  \"simulated_time_s\": " << json_number(simulated) << ",\n";
   o << "  \"final_phase\": " << json_string(sim.phase()) << ",\n";
   o << "  \"wall_time_s\": " << json_number(info.wall_time_s) << ",\n";
-  o << "  \"wall_s_per_simulated_s\": " << json_number(simulated > 0 ? info.wall_time_s / simulated : 0.0) << ",\n";
+  o << "  \"wall_s_per_simulated_s\": "
+    << json_number(simulated > 0 ? info.wall_time_s / simulated : 0.0) << ",\n";
   o << "  \"trouble\": " << (sim.trouble().empty() ? "null" : json_string(sim.trouble())) << ",\n";
   o << "  \"error\": " << (info.error.empty() ? "null" : json_string(info.error)) << ",\n";
   o << "  \"particles\": " << sim.dem().particles().size() << ",\n";
@@ -266,8 +267,10 @@ std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& si
   o << "  \"particle_volume_clipped_in_sphere_cells\": {\"largest_share_per_step\": "
     << json_number(clip.max_share) << ", \"mean_share_per_step\": "
     << json_number(sim.steps() > 0 ? clip.share_sum / double(sim.steps()) : 0.0) << "},\n";
-  o << "  \"kinetic_energy_J\": " << json_number(rows.empty() ? 0.0 : rows.back().kinetic_energy_J) << ",\n";
-  if (info.u_mf_m_per_s >= 0.0) o << "  \"u_mf_m_per_s\": " << json_number(info.u_mf_m_per_s) << ",\n";
+  o << "  \"kinetic_energy_J\": " << json_number(rows.empty() ? 0.0 : rows.back().kinetic_energy_J)
+    << ",\n";
+  if (info.u_mf_m_per_s >= 0.0)
+    o << "  \"u_mf_m_per_s\": " << json_number(info.u_mf_m_per_s) << ",\n";
   if (info.min_fluidization.measured) o << min_fluidization_json(info.min_fluidization);
   o << "  \"spheres\": [";
   const auto& spheres = sim.dem().spheres();

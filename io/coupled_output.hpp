@@ -6,16 +6,16 @@
 #include <vector>
 
 #include "core/step/coupled.hpp"
-#include "core/step/plan.hpp"
 #include "core/step/min_fluidization.hpp"
+#include "core/step/plan.hpp"
 #include "io/scene.hpp"
 
 namespace fictio::io {
 
 // DIR/spheres_<label>.vtp: one vertex per sphere with id (j of the scene), radius, diameter,
 // velocity, angular_velocity, fluid_force, contact_force; returns the file name.
-std::string write_spheres_vtp(const CoupledSimulation& sim, const StepRecord& last, const std::string& dir,
-                              const std::string& label);
+std::string write_spheres_vtp(const CoupledSimulation& sim, const StepRecord& last,
+                              const std::string& dir, const std::string& label);
 
 // DIR/trajectory_sphere<j>.vtp (polyline through the centres, point arrays time, velocity,
 // fluid_force, contact_force) and, with csv_too, .csv (a run streams the CSV instead: its
@@ -51,7 +51,7 @@ struct CoupledRunInfo {
   std::vector<std::string> trajectory_files;
   std::vector<dem::V3> sphere_start_m;    // each sphere's centre as the run starts (placed)
   std::vector<std::string> sphere_place;  // each sphere's sphere.<j>.place
-  std::string bed_source;      // file loaded or "rained and packed"
+  std::string bed_source;                 // file loaded or "rained and packed"
   std::string stopped_by = "phases";  // "phases", "run.end_time", "trouble", "SIGINT", "SIGTERM"
   std::string status = "done";  // summary.json "status" unless trouble: "interrupted", "error"
   std::string error;            // what went wrong ("error"), summary.json "error"

@@ -10,7 +10,9 @@ namespace fictio::io {
 namespace {
 const SceneEntry& at(const Scene& s, const std::string& key) { return s.entries.at(key); }
 double num(const Scene& s, const std::string& k) { return std::get<double>(at(s, k).value); }
-long long integer(const Scene& s, const std::string& k) { return std::get<long long>(at(s, k).value); }
+long long integer(const Scene& s, const std::string& k) {
+  return std::get<long long>(at(s, k).value);
+}
 bool flag(const Scene& s, const std::string& k) { return std::get<bool>(at(s, k).value); }
 [[noreturn]] void fail(const Scene& s, const std::string& key, const std::string& what) {
   throw SceneError(at(s, key).origin + ": key '" + key + "': " + what);
@@ -22,7 +24,9 @@ bool is_coupled_scene(const Scene& scene) {
 }
 
 CoupledScene coupled_scene(const Scene& s) {
-  if (!is_coupled_scene(s)) fail(s, "coupling.enabled", "a coupled scene needs bed.kind = \"particles\" and coupling.enabled = true");
+  if (!is_coupled_scene(s))
+    fail(s, "coupling.enabled",
+         "a coupled scene needs bed.kind = \"particles\" and coupling.enabled = true");
   CoupledScene cs;
   cs.dem = dem_scene(s);
   const SimulationConfig& sc = s.config;
@@ -41,7 +45,8 @@ CoupledScene coupled_scene(const Scene& s) {
   c.fpm.particle_diameter_m = dp;
   c.fpm.fictitious_diameter_m = sc.fpm.d_fic_over_dp * dp;
   c.fpm.fictitious_fraction = sc.fpm.eps_fic;
-  c.fpm.beta_inside = beta_inside_from_factor(sc.fpm.beta_inside_factor, dp, sc.gas.superficial_velocity_m_s, sc.gas.gas);
+  c.fpm.beta_inside = beta_inside_from_factor(sc.fpm.beta_inside_factor, dp,
+                                              sc.gas.superficial_velocity_m_s, sc.gas.gas);
   c.phases.fluidize_s = num(s, "phases.fluidize");
   c.phases.ramp_to_m_s = num(s, "phases.ramp_to");
   c.phases.ramp_down_s = num(s, "phases.ramp_down");

@@ -14,10 +14,10 @@ namespace fictio::io {
 
 struct CoupledScene {
   CoupledConfig config;
-  DemScene dem;                 // particles (bed file or rain + pack), spheres, DEM laws
-  std::string pack_cache;       // bed.pack_cache
+  DemScene dem;                    // particles (bed file or rain + pack), spheres, DEM laws
+  std::string pack_cache;          // bed.pack_cache
   std::vector<bool> place_on_bed;  // per sphere: sphere.<j>.place = "bed-surface"
-  std::uint64_t seed = 0;       // run.seed: perturbation of the start (0: none)
+  std::uint64_t seed = 0;          // run.seed: perturbation of the start (0: none)
   double output_interval_s = 0.0;
   double iso_level = 0.8;
   bool write_fields = true, write_particles = true;

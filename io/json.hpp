@@ -13,11 +13,14 @@ inline std::string json_string(const std::string& s) {
   std::ostringstream o;
   o << '"';
   for (char c : s) {
-    if (c == '"' || c == '\\') o << '\\' << c;
-    else if (c == '\n') o << "\\n";
+    if (c == '"' || c == '\\')
+      o << '\\' << c;
+    else if (c == '\n')
+      o << "\\n";
     else if (static_cast<unsigned char>(c) < 0x20)
       o << "\\u" << std::hex << std::setw(4) << std::setfill('0') << int(c) << std::dec;
-    else o << c;
+    else
+      o << c;
   }
   o << '"';
   return o.str();

@@ -40,9 +40,9 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
 // Every known key, in schema order, as the validator knows it (what `fictio keys` lists).
 struct KeyInfo {
   std::string key, unit, description;
-  std::string type;           // "number", "integer", "bool", "string", "3 numbers"
-  std::string default_value;  // as TOML: 0.005, "steady", [0.15, 0.15, 0.6]
-  std::string range;          // numbers the validator accepts: "> 0", "in [0, 1)"; "" any
+  std::string type;                  // "number", "integer", "bool", "string", "3 numbers"
+  std::string default_value;         // as TOML: 0.005, "steady", [0.15, 0.15, 0.6]
+  std::string range;                 // numbers the validator accepts: "> 0", "in [0, 1)"; "" any
   std::vector<std::string> choices;  // strings the validator accepts; empty: any
   std::string checked_elsewhere;     // words for a check made by a parser or across keys
   std::string inherits;              // unset: takes this key's value

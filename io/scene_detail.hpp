@@ -1,6 +1,7 @@
 // Inside the scene reader (io/scene.cpp, io/scene_spheres.cpp): the accessors of resolved
 // entries, the error every check throws, and each sphere's own keys.
 #pragma once
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +26,30 @@ inline const std::string& str(const Scene& s, const std::string& key) {
 inline Vec3 vec(const Scene& s, const std::string& key) {
   return std::get<Vec3>(entry(s, key).value);
 }
+
+enum class Type { Number, Integer, Bool, String, Vector };
+
+// Allowed numbers of a key: the test and its words, made together so that the validator's
+// message ("expected a value " + words) and `fictio keys` say the same.
+struct Range {
+  std::function<bool(double)> ok;  // empty: any number
+  std::string words;               // "> 0", "in [0, 1)", ...
+};
+
+struct KeySpec {
+  std::string key;
+  Type type;
+  SceneValue fallback;
+  std::string unit, description;
+  Range range = {};  // numbers, integers, each component of a vector
+  std::vector<std::string> choices = {};
+  // optional key without its own default: unset, it takes this key's resolved value
+  std::string inherits = {};
+};
+
+// Every key of the scene schema (io/scene_schema.cpp): its type, default, unit, meaning, range.
+const std::vector<KeySpec>& schema();
+std::string number_text(double x);
 
 // throws SceneError "WHERE: key 'KEY': WHAT"
 [[noreturn]] void fail(const std::string& where, const std::string& key, const std::string& what);

@@ -26,11 +26,16 @@ std::string json_value(const SceneValue& v) {
   return std::visit(
       [](const auto& x) -> std::string {
         using T = std::decay_t<decltype(x)>;
-        if constexpr (std::is_same_v<T, bool>) return x ? "true" : "false";
-        else if constexpr (std::is_same_v<T, std::string>) return json_string(x);
-        else if constexpr (std::is_same_v<T, Vec3>) return json_vec_real(x);
-        else if constexpr (std::is_same_v<T, double>) return json_real(x);
-        else return std::to_string(x);
+        if constexpr (std::is_same_v<T, bool>)
+          return x ? "true" : "false";
+        else if constexpr (std::is_same_v<T, std::string>)
+          return json_string(x);
+        else if constexpr (std::is_same_v<T, Vec3>)
+          return json_vec_real(x);
+        else if constexpr (std::is_same_v<T, double>)
+          return json_real(x);
+        else
+          return std::to_string(x);
       },
       v);
 }
@@ -42,8 +47,8 @@ std::string parameters_json(const Scene& scene) {
   o << "{\n";
   const auto keys = scene_keys();
   for (std::size_t m = 0; m < keys.size(); ++m)
-    o << "    " << json_string(keys[m].key) << ": " << json_value(scene.entries.at(keys[m].key).value)
-      << (m + 1 < keys.size() ? ",\n" : "\n");
+    o << "    " << json_string(keys[m].key) << ": "
+      << json_value(scene.entries.at(keys[m].key).value) << (m + 1 < keys.size() ? ",\n" : "\n");
   o << "  }";
   return o.str();
 }
@@ -131,7 +136,8 @@ std::string summary_json(const Scene& scene, const RunResult& r, const RunInfo& 
   o << "  \"fields_pvd\": " << (info.fields_pvd.empty() ? "null" : json_string(info.fields_pvd))
     << ",\n";
   o << "  \"derived\": {\n";
-  o << "    \"cells\": [" << scene.config.grid.n[0] << ", " << scene.config.grid.n[1] << ", " << scene.config.grid.n[2] << "],\n";
+  o << "    \"cells\": [" << scene.config.grid.n[0] << ", " << scene.config.grid.n[1] << ", "
+    << scene.config.grid.n[2] << "],\n";
   o << "    \"cell_count\": " << d.cells << ",\n";
   o << "    \"sphere_reynolds\": " << json_number(d.sphere_reynolds) << ",\n";
   o << "    \"particle_reynolds\": " << json_number(d.particle_reynolds) << ",\n";
@@ -148,7 +154,8 @@ std::string summary_json(const Scene& scene, const RunResult& r, const RunInfo& 
       << ", \"fluid_torque_Nm\": " << json_vec(sr.fluid_torque_Nm)
       << ", \"last_fluid_force_N\": " << json_vec(sr.last_force_N)
       << ", \"max_uz_inside_over_u0\": " << json_number(sr.max_uz_inside_over_u0)
-      << ", \"volume_from_fractions_over_exact\": " << json_number(sr.volume_from_fractions_m3 / vol) << "}";
+      << ", \"volume_from_fractions_over_exact\": "
+      << json_number(sr.volume_from_fractions_m3 / vol) << "}";
   }
   o << (r.spheres.empty() ? "]\n" : "\n  ]\n");
   o << "}\n";

@@ -32,10 +32,11 @@ void write_file_atomically(const std::string& path, const std::string& text) {
 
 GasOutputFiles write_gas_output(const Simulation& sim, const std::string& dir,
                                 const std::string& label, double iso_level) {
-  return write_gas_output(GasFieldsView{sim.config().grid, sim.gas(), sim.void_fraction(), sim.sphere_fraction(),
-                                        sim.particle_fraction().empty() ? nullptr : &sim.particle_fraction(),
-                                        sim.beta()},
-                          dir, label, iso_level);
+  return write_gas_output(
+      GasFieldsView{sim.config().grid, sim.gas(), sim.void_fraction(), sim.sphere_fraction(),
+                    sim.particle_fraction().empty() ? nullptr : &sim.particle_fraction(),
+                    sim.beta()},
+      dir, label, iso_level);
 }
 
 GasOutputFiles write_gas_output(const GasFieldsView& sim, const std::string& dir,

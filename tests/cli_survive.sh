@@ -124,7 +124,11 @@ while [ ! -f "$tmp/gas/fields_step_20.vti" ] && [ $waited -lt 600 ]; do sleep 0.
 kill -TERM $pid; rc=0; wait $pid || rc=$?
 [ $rc -eq 143 ] || { cat "$tmp/gas.err"; bad "gas run, SIGTERM: exit $rc, expected 143"; }
 grep -q '"status": "interrupted"' "$tmp/gas/summary.json" 2>/dev/null || bad "gas run, SIGTERM: summary.json status"
-grep -q 'fields_final.vti' "$tmp/gas/fields.pvd" 2>/dev/null || bad "gas run, SIGTERM: no final snapshot in fields.pvd"
+# the last step's state in fields.pvd: fields_final.vti, or the snapshot of that very step when
+# the signal came in the step that wrote one
+last=$(/usr/bin/python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["steps"])' "$tmp/gas/summary.json" 2>/dev/null || echo none)
+grep -qE "fields_(final|step_$last)\.vti" "$tmp/gas/fields.pvd" 2>/dev/null \
+  || bad "gas run, SIGTERM: the last step ($last) not in fields.pvd"
 grep -q "interrupted by SIGTERM" "$tmp/gas/run.log" || bad "gas run, SIGTERM: run.log"
 
 # a DEM run (long): SIGTERM ends it between chunks of steps with its final snapshot

@@ -15,8 +15,8 @@
 #include "tests/relative.hpp"
 
 using namespace fictio;
-using fictio::test::relative;
 using fictio::test::base_config;
+using fictio::test::relative;
 using fictio::test::small_bed;
 
 namespace {
@@ -116,7 +116,6 @@ TEST_CASE(
   CHECK(std::abs(v.x) < 1e-6);
 }
 
-
 TEST_CASE(
     "physics: coupled bed, the momentum exchanged sums to zero and the solids mass is constant") {
   for (const bool overlap : {false, true}) {  // DEM after the gas, or beside it (forces lagged)
@@ -162,7 +161,8 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "physics: a free and a fixed sphere in the coupled plan, in an ideal bed at Re_s = 10, feel the "
+    "physics: a free and a fixed sphere in the coupled plan, in an ideal bed at Re_s = 10, feel "
+    "the "
     "fixed-sphere drag") {
   // §8.2 at Re_s = 10 on the coarse grid (d_s/Δx = 4): the steady fixed-sphere F_D against the
   // coupled solver's transient, free (but heavy, so at rest) sphere in the same prescribed bed

@@ -39,9 +39,10 @@ TEST_CASE("physics: deposit conserves solids volume and momentum exactly, walls 
   std::array<Field, 3> up;
   for (auto& f : up) f.assign(g.cell_count(), 0.0);
   DepositWork work;
-  deposit_particles(g, c.x.size(), [&](std::size_t i) { return c.x[i]; },
-                    [&](std::size_t i) { return c.volume[i]; }, [&](std::size_t i) { return c.u[i]; },
-                    work, eps_p, &up);
+  deposit_particles(
+      g, c.x.size(), [&](std::size_t i) { return c.x[i]; },
+      [&](std::size_t i) { return c.volume[i]; }, [&](std::size_t i) { return c.u[i]; }, work,
+      eps_p, &up);
   const double total = std::accumulate(c.volume.begin(), c.volume.end(), 0.0);
   double deposited = 0.0;
   Vec3 momentum_cells{0, 0, 0}, momentum_particles{0, 0, 0};
@@ -55,7 +56,9 @@ TEST_CASE("physics: deposit conserves solids volume and momentum exactly, walls 
   for (int d = 0; d < 3; ++d) CHECK(momentum_cells[d] == relative(momentum_particles[d], 1e-10));
 }
 
-TEST_CASE("unit: deposit is smooth as a particle crosses a cell face, and interpolation is exact for linear fields") {
+TEST_CASE(
+    "unit: deposit is smooth as a particle crosses a cell face, and interpolation is exact for "
+    "linear fields") {
   Grid g;
   g.n = {4, 4, 4};
   g.cell_size_m = 0.01;
@@ -64,13 +67,18 @@ TEST_CASE("unit: deposit is smooth as a particle crosses a cell face, and interp
   double previous = -1.0, largest_jump = 0.0;
   for (int s = 0; s <= 100; ++s) {  // x from 0.012 to 0.028: crosses the face at x = 0.02
     const Vec3 x{0.012 + 0.00016 * s, 0.015, 0.015};
-    deposit_particles(g, 1, [&](std::size_t) { return x; }, [](std::size_t) { return 1e-7; },
-                      [](std::size_t) { return Vec3{0, 0, 0}; }, work, eps_p, nullptr);
+    deposit_particles(
+        g, 1, [&](std::size_t) { return x; }, [](std::size_t) { return 1e-7; },
+        [](std::size_t) {
+          return Vec3{0, 0, 0};
+        },
+        work, eps_p, nullptr);
     const double here = eps_p[g.cell(1, 1, 1)];
     if (previous >= 0.0) largest_jump = std::max(largest_jump, std::abs(here - previous));
     previous = here;
   }
-  // centroid rule would jump by V_p/V_cell = 0.1 at the face; CIC changes by ≤ 0.1/100 × 1.6 per step
+  // centroid rule would jump by V_p/V_cell = 0.1 at the face; CIC changes by ≤ 0.1/100 × 1.6 per
+  // step
   CHECK(largest_jump < 0.1 * 0.02);
   // interpolation reproduces a linear field between centres
   Field lin(g.cell_count());
@@ -92,8 +100,9 @@ TEST_CASE("physics: drag spread with the interpolation weights sums to the parti
   const Cloud c = random_cloud(g, 2000, 11);
   Field gas_source(g.cell_count(), 0.0);
   DepositWork work;
-  scatter_particles(g, c.x.size(), [&](std::size_t i) { return c.x[i]; }, work,
-                    [&](std::uint32_t cell, double w, std::uint32_t i) { gas_source[cell] -= w * c.u[i][2]; });
+  scatter_particles(
+      g, c.x.size(), [&](std::size_t i) { return c.x[i]; }, work,
+      [&](std::uint32_t cell, double w, std::uint32_t i) { gas_source[cell] -= w * c.u[i][2]; });
   double on_gas = std::accumulate(gas_source.begin(), gas_source.end(), 0.0), on_particles = 0.0;
   for (const auto& u : c.u) on_particles += u[2];
   CHECK(on_gas + on_particles == doctest::Approx(0.0).scale(std::abs(on_particles)).epsilon(1e-12));
@@ -107,9 +116,10 @@ TEST_CASE("unit: the parallel scatter is deterministic") {
   auto run = [&]() {
     Field eps_p(g.cell_count());
     DepositWork work;
-    deposit_particles(g, c.x.size(), [&](std::size_t i) { return c.x[i]; },
-                      [&](std::size_t i) { return c.volume[i]; }, [&](std::size_t i) { return c.u[i]; },
-                      work, eps_p, nullptr);
+    deposit_particles(
+        g, c.x.size(), [&](std::size_t i) { return c.x[i]; },
+        [&](std::size_t i) { return c.volume[i]; }, [&](std::size_t i) { return c.u[i]; }, work,
+        eps_p, nullptr);
     return eps_p;
   };
   const Field a = run(), b = run();

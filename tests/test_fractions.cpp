@@ -31,15 +31,18 @@ TEST_CASE("physics: sum of eps_sj V_cell matches pi d^3/6 and the error falls wi
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> centre(0.07, 0.08);
   std::vector<SphereShape> spheres;
-  for (int t = 0; t < 32; ++t) spheres.push_back({{centre(rng), centre(rng), centre(rng)}, 0.5 * d});
+  for (int t = 0; t < 32; ++t)
+    spheres.push_back({{centre(rng), centre(rng), centre(rng)}, 0.5 * d});
   double previous = 1.0;
   for (int n : {1, 2, 4, 8, 16}) {
     double sum_sq = 0.0;
-    for (const auto& s : spheres) sum_sq += std::pow((volume(g, sphere_cells(g, s, n)) - exact) / exact, 2);
+    for (const auto& s : spheres)
+      sum_sq += std::pow((volume(g, sphere_cells(g, s, n)) - exact) / exact, 2);
     const double rms = std::sqrt(sum_sq / spheres.size());
     CAPTURE(n);
     CAPTURE(rms);
-    CHECK(rms < previous);  // falls monotonically (about n^-2: 1.5e-2, 3.9e-3, 1.0e-3, 2.1e-4, 5.4e-5)
+    CHECK(rms <
+          previous);  // falls monotonically (about n^-2: 1.5e-2, 3.9e-3, 1.0e-3, 2.1e-4, 5.4e-5)
     previous = rms;
   }
   CHECK(previous < 1e-4);  // n = 16: within 0.01% of π d³/6
@@ -56,7 +59,8 @@ TEST_CASE("unit: cells fully inside are exactly 1, cells clear of the surface ar
     const int i = int(c % 20), j = int((c / 20) % 20), k = int(c / 400);
     bool all_in = true;
     for (int corner = 0; corner < 8; ++corner) {
-      const double x = (i + (corner & 1)) * h - s.centre_m[0], y = (j + ((corner >> 1) & 1)) * h - s.centre_m[1],
+      const double x = (i + (corner & 1)) * h - s.centre_m[0],
+                   y = (j + ((corner >> 1) & 1)) * h - s.centre_m[1],
                    z = (k + ((corner >> 2) & 1)) * h - s.centre_m[2];
       all_in &= x * x + y * y + z * z < s.radius_m * s.radius_m;
     }
@@ -68,8 +72,9 @@ TEST_CASE("unit: cells fully inside are exactly 1, cells clear of the surface ar
     CHECK(sc.fraction[m] <= 1.0);
     // every listed cell's box meets the sphere
     const Vec3 ctr = g.cell_centre(i, j, k);
-    const double dist = std::sqrt(std::pow(ctr[0] - s.centre_m[0], 2) + std::pow(ctr[1] - s.centre_m[1], 2) +
-                                  std::pow(ctr[2] - s.centre_m[2], 2));
+    const double dist =
+        std::sqrt(std::pow(ctr[0] - s.centre_m[0], 2) + std::pow(ctr[1] - s.centre_m[1], 2) +
+                  std::pow(ctr[2] - s.centre_m[2], 2));
     CHECK(dist < s.radius_m + 0.5 * std::sqrt(3.0) * h);
   }
   CHECK(full > 0);
@@ -84,7 +89,8 @@ TEST_CASE("unit: several spheres may share a cell") {
   add_sphere_fraction(ca, alpha);
   add_sphere_fraction(cb, alpha);
   const std::size_t c = g.cell(1, 1, 1);
-  const double expected = (4.0 / 3.0 * M_PI * (std::pow(0.002, 3) + std::pow(0.0015, 3))) / g.cell_volume();
+  const double expected =
+      (4.0 / 3.0 * M_PI * (std::pow(0.002, 3) + std::pow(0.0015, 3))) / g.cell_volume();
   CHECK(ca.size() == 1);
   CHECK(cb.size() == 1);
   CHECK(alpha[c] == relative(expected, 0.03));  // 32³ sub-cells resolve r = 0.15 h to ~3%

@@ -14,7 +14,8 @@
 using namespace fictio;
 using fictio::test::relative;
 
-TEST_CASE("physics: frozen DEM bed, pressure drop equals Ergun at the bed's measured void fraction") {
+TEST_CASE(
+    "physics: frozen DEM bed, pressure drop equals Ergun at the bed's measured void fraction") {
   // pack 4000 glass particles (d = 2.3 mm) in a 35 mm square box, as `fictio pack` does
   const std::string src = FICTIO_SOURCE_DIR;
   const io::Scene dem_scene = io::load_scene(src + "/cases/dem_small_bed.toml", {});
@@ -26,10 +27,11 @@ TEST_CASE("physics: frozen DEM bed, pressure drop equals Ergun at the bed's meas
 
   // the same box for the gas, the bed frozen and deposited onto 5 mm cells
   const double u0 = 0.5;  // m/s, below minimum fluidization of 2.3 mm glass (~1 m/s)
-  io::Scene gas = io::load_scene(src + "/cases/fixed_sphere_ideal.toml",
-                                 {"sphere.enabled=false", "grid.box=[0.035, 0.035, 0.12]",
-                                  "grid.cell_size=0.005", "bed.particle_diameter=2.3e-3",
-                                  "gas.superficial_velocity=" + std::to_string(u0), "output.fields=false"});
+  io::Scene gas =
+      io::load_scene(src + "/cases/fixed_sphere_ideal.toml",
+                     {"sphere.enabled=false", "grid.box=[0.035, 0.035, 0.12]",
+                      "grid.cell_size=0.005", "bed.particle_diameter=2.3e-3",
+                      "gas.superficial_velocity=" + std::to_string(u0), "output.fields=false"});
   SimulationConfig config = gas.config;
   config.bed.kind = BedKind::Frozen;
   config.bed.file = "(in memory)";
@@ -59,7 +61,9 @@ TEST_CASE("physics: frozen DEM bed, pressure drop equals Ergun at the bed's meas
   };
   double expected = 0.0;
   for (int k = k1; k < k2; ++k)
-    expected += 0.5 * (ergun(plane_mean(sim.void_fraction(), k)) + ergun(plane_mean(sim.void_fraction(), k + 1))) *
+    expected += 0.5 *
+                (ergun(plane_mean(sim.void_fraction(), k)) +
+                 ergun(plane_mean(sim.void_fraction(), k + 1))) *
                 g.cell_size_m;
   const double measured =
       plane_mean(sim.gas().state().pressure_Pa, k1) - plane_mean(sim.gas().state().pressure_Pa, k2);
@@ -75,10 +79,10 @@ TEST_CASE("physics: frozen bed, ε_p in sphere cells capped at the packing limit
   // of the coupled bed too. The old frozen cap (1 − ε_fic)(1 − α_s) = 0.26 (1 − α_s) took away
   // particles from cells that had room for them.
   const std::string src = FICTIO_SOURCE_DIR;
-  io::Scene gas = io::load_scene(src + "/cases/fixed_sphere_ideal.toml",
-                                 {"grid.box=[0.06, 0.06, 0.06]", "grid.cell_size=0.005",
-                                  "bed.particle_diameter=2e-3", "sphere.diameter=0.03",
-                                  "sphere.position=[0.03, 0.03, 0.03]", "output.fields=false"});
+  io::Scene gas = io::load_scene(
+      src + "/cases/fixed_sphere_ideal.toml",
+      {"grid.box=[0.06, 0.06, 0.06]", "grid.cell_size=0.005", "bed.particle_diameter=2e-3",
+       "sphere.diameter=0.03", "sphere.position=[0.03, 0.03, 0.03]", "output.fields=false"});
   SimulationConfig config = gas.config;
   REQUIRE(config.bed.max_particle_fraction == 0.64);
   config.bed.kind = BedKind::Frozen;

@@ -55,7 +55,8 @@ TEST_CASE("unit: --set overrides any key, including ones the file leaves out") {
 }
 
 TEST_CASE("unit: unknown key names file, line and a suggestion") {
-  const std::string p = write_scene("unknown.toml", "[grid]\ncell_size = 0.01\n[fpm]\neps_fik = 0.7\n");
+  const std::string p =
+      write_scene("unknown.toml", "[grid]\ncell_size = 0.01\n[fpm]\neps_fik = 0.7\n");
   const std::string e = error_of(p);
   CHECK(e.find("unknown.toml:4") != std::string::npos);
   CHECK(e.find("'fpm.eps_fik'") != std::string::npos);
@@ -75,23 +76,29 @@ TEST_CASE("unit: wrong type") {
 }
 
 TEST_CASE("unit: out-of-range values") {
-  CHECK(error_of(write_scene("eps.toml", "[fpm]\neps_fic = 1.5\n")).find("expected a value in (0, 1)") != std::string::npos);
-  CHECK(error_of(write_scene("eps0.toml", "[fpm]\neps_fic = 0.0\n")).find("'fpm.eps_fic'") != std::string::npos);
+  CHECK(error_of(write_scene("eps.toml", "[fpm]\neps_fic = 1.5\n"))
+            .find("expected a value in (0, 1)") != std::string::npos);
+  CHECK(error_of(write_scene("eps0.toml", "[fpm]\neps_fic = 0.0\n")).find("'fpm.eps_fic'") !=
+        std::string::npos);
   const std::string neg = error_of(write_scene("neg.toml", "[sphere]\ndiameter = -0.04\n"));
   CHECK(neg.find("neg.toml:2") != std::string::npos);
   CHECK(neg.find("expected a value > 0") != std::string::npos);
-  CHECK(error_of(write_scene("h0.toml", "[grid]\ncell_size = 0\n")).find("'grid.cell_size'") != std::string::npos);
-  CHECK(error_of(write_scene("mode.toml", "[gas]\nmode = \"steadyish\"\n")).find("expected one of steady, transient") != std::string::npos);
+  CHECK(error_of(write_scene("h0.toml", "[grid]\ncell_size = 0\n")).find("'grid.cell_size'") !=
+        std::string::npos);
+  CHECK(error_of(write_scene("mode.toml", "[gas]\nmode = \"steadyish\"\n"))
+            .find("expected one of steady, transient") != std::string::npos);
 }
 
 TEST_CASE("unit: sphere outside the box") {
-  const std::string e = error_of(write_scene("outside.toml", "[sphere]\ndiameter = 0.04\nposition = [0.01, 0.075, 0.2]\n"));
+  const std::string e = error_of(
+      write_scene("outside.toml", "[sphere]\ndiameter = 0.04\nposition = [0.01, 0.075, 0.2]\n"));
   CHECK(e.find("outside.toml:3") != std::string::npos);
   CHECK(e.find("sphere outside the box") != std::string::npos);
 }
 
 TEST_CASE("unit: cell size that does not tile the box") {
-  const std::string e = error_of(write_scene("tile.toml", "[grid]\nbox = [0.15, 0.15, 0.6]\ncell_size = 0.007\n"));
+  const std::string e =
+      error_of(write_scene("tile.toml", "[grid]\nbox = [0.15, 0.15, 0.6]\ncell_size = 0.007\n"));
   CHECK(e.find("tile.toml:3") != std::string::npos);
   CHECK(e.find("does not tile the box") != std::string::npos);
 }

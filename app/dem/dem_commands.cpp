@@ -13,11 +13,11 @@
 #include "app/out_dir.hpp"
 #include "app/run_log.hpp"
 #include "app/signals.hpp"
+#include "core/step/dem_steps.hpp"
 #include "io/dem/bed_file.hpp"
 #include "io/dem/dem_scene.hpp"
 #include "io/dem/dem_summary.hpp"
 #include "io/dem/particle_vtp.hpp"
-#include "core/step/dem_steps.hpp"
 #include "io/plan_scene.hpp"
 #include "io/vtk_writer.hpp"
 
@@ -25,7 +25,9 @@ namespace fictio::app {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 // Particles of the scene: the bed file or a fresh rain, minus the particles overlapping a sphere;
 // the bed file's contact histories, renamed to the kept particles, into `histories`.
@@ -45,8 +47,11 @@ dem::ParticleStore initial_particles(const io::Scene& scene, const io::DemScene&
   for (std::size_t i = 0; i < b.particles.size(); ++i) {
     bool inside = false;
     for (const auto& s : d.spheres)
-      inside = inside || dem::norm(b.particles.position[i] - s.position) < s.radius + b.particles.radius[i];
-    if (!inside) new_id[i] = std::uint32_t(kept.add(b.particles.position[i], b.particles.radius[i], d.particle_density_kg_m3));
+      inside = inside ||
+               dem::norm(b.particles.position[i] - s.position) < s.radius + b.particles.radius[i];
+    if (!inside)
+      new_id[i] = std::uint32_t(
+          kept.add(b.particles.position[i], b.particles.radius[i], d.particle_density_kg_m3));
   }
   io::renumber_histories(histories, new_id);
   return kept;
@@ -88,9 +93,10 @@ struct Session {
     info.pack_steps_a = r.steps_a, info.pack_steps_b = r.steps_b;
     info.settled = r.settled;
     if (!opt.quiet)
-      std::fprintf(stderr, "packed: %ld + %ld steps in %.1f s, height %.4f m, packing fraction %.3f%s\n", r.steps_a,
-                   r.steps_b, info.pack_s, r.metrics.bed_height_m, r.metrics.packing_fraction,
-                   r.settled ? "" : " (NOT settled: raise pack.max_steps)");
+      std::fprintf(
+          stderr, "packed: %ld + %ld steps in %.1f s, height %.4f m, packing fraction %.3f%s\n",
+          r.steps_a, r.steps_b, info.pack_s, r.metrics.bed_height_m, r.metrics.packing_fraction,
+          r.settled ? "" : " (NOT settled: raise pack.max_steps)");
   }
 };
 }  // namespace
@@ -127,7 +133,8 @@ int run_pack(const io::Scene& scene, const DemOptions& opt) {
                        std::move(histories));
     s.info.steps = 0;
     io::write_dem_summary(opt.out_dir, scene, solver, s.info);
-    if (!opt.quiet) std::fprintf(stderr, "  output: %s/packed_bed.fbed, summary.json\n", opt.out_dir.c_str());
+    if (!opt.quiet)
+      std::fprintf(stderr, "  output: %s/packed_bed.fbed, summary.json\n", opt.out_dir.c_str());
     rc = s.info.settled ? 0 : 4;
   });
   return rc;
@@ -150,7 +157,8 @@ int run_dem(const io::Scene& scene, const DemOptions& opt) {
     RunLog log(opt.quiet);
     log.open(opt.out_dir);
     dem::DemSolver solver(s.d.params, std::move(particles), s.d.spheres);
-    if (!histories.empty()) s.info.contact_histories = long(solver.set_contact_histories(histories));
+    if (!histories.empty())
+      s.info.contact_histories = long(solver.set_contact_histories(histories));
     histories = {};
     s.info.load_s = since(t_load);
     if (rained) s.pack(solver);
@@ -174,7 +182,8 @@ int run_dem(const io::Scene& scene, const DemOptions& opt) {
         rc = stop_exit_status();
         break;
       }
-      const long chunk = every > 0 ? std::min(every, total - done) : std::min<long>(100, total - done);
+      const long chunk =
+          every > 0 ? std::min(every, total - done) : std::min<long>(100, total - done);
       const auto t0 = Clock::now();
       dem_steps.run(chunk, done + chunk);
       wall += since(t0);

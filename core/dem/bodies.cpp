@@ -41,17 +41,20 @@ void apply(std::vector<T>& a, const std::vector<std::uint32_t>& perm, std::vecto
 }  // namespace
 
 void ParticleStore::permute(const std::vector<std::uint32_t>& perm, PermuteScratch& scratch) {
-  apply(position, perm, scratch.v3), apply(velocity, perm, scratch.v3), apply(omega, perm, scratch.v3);
+  apply(position, perm, scratch.v3), apply(velocity, perm, scratch.v3),
+      apply(omega, perm, scratch.v3);
   apply(force, perm, scratch.v3), apply(torque, perm, scratch.v3);
   if (!external_force.empty()) apply(external_force, perm, scratch.v3);
-  apply(radius, perm, scratch.d), apply(inv_mass, perm, scratch.d), apply(inv_inertia, perm, scratch.d);
+  apply(radius, perm, scratch.d), apply(inv_mass, perm, scratch.d),
+      apply(inv_inertia, perm, scratch.d);
   apply(type, perm, scratch.u8);
   apply(id, perm, scratch.u32);
 }
 
 std::size_t ParticleStore::bytes() const {
   return (position.capacity() + velocity.capacity() + omega.capacity() + force.capacity() +
-          torque.capacity() + external_force.capacity()) * sizeof(V3) +
+          torque.capacity() + external_force.capacity()) *
+             sizeof(V3) +
          (radius.capacity() + inv_mass.capacity() + inv_inertia.capacity()) * sizeof(double) +
          type.capacity() + id.capacity() * sizeof(std::uint32_t);
 }
@@ -67,12 +70,20 @@ std::array<bool, kWalls> parse_walls(const std::string& text) {
     std::istringstream parts(w);
     std::string p;
     while (parts >> p) {
-      if (p == "all") { on.fill(true); continue; }
-      if (p == "none") { on.fill(false); continue; }
+      if (p == "all") {
+        on.fill(true);
+        continue;
+      }
+      if (p == "none") {
+        on.fill(false);
+        continue;
+      }
       bool found = false;
       for (int k = 0; k < kWalls; ++k)
         if (p == names[k]) on[k] = true, found = true;
-      if (!found) throw std::invalid_argument("unknown wall '" + p + "' (expected x0 x1 y0 y1 z0 z1, all or none)");
+      if (!found)
+        throw std::invalid_argument("unknown wall '" + p +
+                                    "' (expected x0 x1 y0 y1 z0 z1, all or none)");
     }
   }
   return on;
@@ -81,10 +92,15 @@ std::array<bool, kWalls> parse_walls(const std::string& text) {
 std::array<bool, 3> parse_periodic(const std::string& text) {
   std::array<bool, 3> p{};
   for (char c : text) {
-    if (c == 'x') p[0] = true;
-    else if (c == 'y') p[1] = true;
-    else if (c == 'z') p[2] = true;
-    else if (c != ' ' && c != ',') throw std::invalid_argument(std::string("unknown periodic direction '") + c + "' (expected x, y, z)");
+    if (c == 'x')
+      p[0] = true;
+    else if (c == 'y')
+      p[1] = true;
+    else if (c == 'z')
+      p[2] = true;
+    else if (c != ' ' && c != ',')
+      throw std::invalid_argument(std::string("unknown periodic direction '") + c +
+                                  "' (expected x, y, z)");
   }
   return p;
 }

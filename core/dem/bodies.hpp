@@ -16,9 +16,9 @@ namespace fictio::dem {
 
 struct ParticleStore {
   std::vector<V3> position, velocity, omega, force, torque;  // m, m/s, rad/s, N, N m
-  std::vector<double> radius, inv_mass, inv_inertia;        // m, 1/kg, 1/(kg m²)
+  std::vector<double> radius, inv_mass, inv_inertia;         // m, 1/kg, 1/(kg m²)
   std::vector<std::uint8_t> type;                            // material / size class
-  std::vector<std::uint32_t> id;                             // stable identity (storage is re-sorted)
+  std::vector<std::uint32_t> id;  // stable identity (storage is re-sorted)
   // Gas force [Eq. 25] held over the DEM sub-steps of one gas step; empty when uncoupled.
   std::vector<V3> external_force;
 

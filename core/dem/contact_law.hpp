@@ -26,19 +26,22 @@ namespace fictio::dem {
 
 // Parameters of one pair of body kinds (MercuryDPM "Species"): plain values plus derived ones.
 struct ContactLaw {
-  double kn = 800.0;        // normal spring k_n [N/m]
-  double kt = 200.0;        // tangential spring k_t [N/m]
-  double restitution = 0.9; // e ∈ (0, 1]
-  double friction = 0.5;    // Coulomb μ ≥ 0
+  double kn = 800.0;            // normal spring k_n [N/m]
+  double kt = 200.0;            // tangential spring k_t [N/m]
+  double restitution = 0.9;     // e ∈ (0, 1]
+  double friction = 0.5;        // Coulomb μ ≥ 0
   double damping_factor = 0.0;  // 2|ln e| / sqrt(ln²e + π²), so that γ = factor · sqrt(k_n m_eff)
 
   static ContactLaw from(double kn, double kt, double e, double mu) {
-    if (!(kn > 0.0) || !(kt >= 0.0)) throw std::invalid_argument("contact law: k_n > 0, k_t >= 0 expected");
-    if (!(e > 0.0 && e <= 1.0)) throw std::invalid_argument("contact law: restitution in (0, 1] expected");
+    if (!(kn > 0.0) || !(kt >= 0.0))
+      throw std::invalid_argument("contact law: k_n > 0, k_t >= 0 expected");
+    if (!(e > 0.0 && e <= 1.0))
+      throw std::invalid_argument("contact law: restitution in (0, 1] expected");
     if (!(mu >= 0.0)) throw std::invalid_argument("contact law: friction >= 0 expected");
     ContactLaw c{kn, kt, e, mu, 0.0};
     const double le = std::log(e);
-    c.damping_factor = 2.0 * std::abs(le) / std::sqrt(le * le + std::numbers::pi * std::numbers::pi);
+    c.damping_factor =
+        2.0 * std::abs(le) / std::sqrt(le * le + std::numbers::pi * std::numbers::pi);
     return c;
   }
   double damping(double m_eff) const { return damping_factor * std::sqrt(kn * m_eff); }
@@ -88,8 +91,9 @@ inline V3 rotate_history(const V3& xi, const V3& a, double a2) {
 // the same mass) and the history already rotated (xi); writes the new history. Valid for δ > 0,
 // |n| = 1. The sliding test k_t|ξ| > μ|F_n| is done on squares (the same test up to rounding;
 // no square root while the contact sticks).
-inline ContactForce linear_contact_rotated(const ContactLaw& p, double gamma, const V3& n, double overlap,
-                                           const V3& vr, double dt, V3 xi, F3& history) {
+inline ContactForce linear_contact_rotated(const ContactLaw& p, double gamma, const V3& n,
+                                           double overlap, const V3& vr, double dt, V3 xi,
+                                           F3& history) {
   const double vn = dot(vr, n);
   const V3 vt = vr - vn * n;
   const double fn = p.kn * overlap - gamma * vn;
@@ -111,7 +115,8 @@ inline ContactForce linear_contact_rotated(const ContactLaw& p, double gamma, co
 // The same with the history rotated here (by n).
 inline ContactForce linear_contact_g(const ContactLaw& p, double gamma, const V3& n, double overlap,
                                      const V3& vr, double dt, F3& history) {
-  return linear_contact_rotated(p, gamma, n, overlap, vr, dt, rotate_history(history.v(), n, 1.0), history);
+  return linear_contact_rotated(p, gamma, n, overlap, vr, dt, rotate_history(history.v(), n, 1.0),
+                                history);
 }
 
 // The law above; updates the history ξ in place. Valid for δ > 0, |n| = 1, m_eff > 0.

@@ -17,10 +17,18 @@ struct Offset {
 };
 // the 13 forward neighbour cells of the half stencil
 constexpr std::array<Offset, 13> kForward = {{{1, 0, 0},
-                                              {-1, 1, 0}, {0, 1, 0}, {1, 1, 0},
-                                              {-1, -1, 1}, {0, -1, 1}, {1, -1, 1},
-                                              {-1, 0, 1}, {0, 0, 1}, {1, 0, 1},
-                                              {-1, 1, 1}, {0, 1, 1}, {1, 1, 1}}};
+                                              {-1, 1, 0},
+                                              {0, 1, 0},
+                                              {1, 1, 0},
+                                              {-1, -1, 1},
+                                              {0, -1, 1},
+                                              {1, -1, 1},
+                                              {-1, 0, 1},
+                                              {0, 0, 1},
+                                              {1, 0, 1},
+                                              {-1, 1, 1},
+                                              {0, 1, 1},
+                                              {1, 1, 1}}};
 
 // Capacity for n elements plus 1/16: a list that grows by a few entries between rebuilds is
 // not reallocated each time, nor doubled (std::vector's growth) for a small excess.
@@ -36,7 +44,8 @@ double wall_distance(const V3& x, const V3& box, int w) {
 }  // namespace
 
 void ContactSearch::configure(const Domain& domain, double skin_m, double r_max_m) {
-  if (!(skin_m > 0.0) || !(r_max_m > 0.0)) throw std::invalid_argument("contact search: skin and radius must be > 0");
+  if (!(skin_m > 0.0) || !(r_max_m > 0.0))
+    throw std::invalid_argument("contact search: skin and radius must be > 0");
   domain_ = domain;
   for (int d = 0; d < 3; ++d)
     if (domain_.periodic[d]) domain_.walls[2 * d] = domain_.walls[2 * d + 1] = false;
@@ -48,7 +57,8 @@ void ContactSearch::configure(const Domain& domain, double skin_m, double r_max_
     h_[d] = domain_.box[d] / n_[d];
     if (domain_.periodic[d] && n_[d] < 3)
       throw std::invalid_argument(std::string("periodic direction ") + "xyz"[d] +
-                                  " needs a box of at least 3 cells of " + std::to_string(h_min) + " m");
+                                  " needs a box of at least 3 cells of " + std::to_string(h_min) +
+                                  " m");
   }
 }
 
@@ -57,8 +67,8 @@ int ContactSearch::cell_coord(double x, int d) const {
   return std::clamp(c, 0, n_[d] - 1);
 }
 
-void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& spheres, NeighbourList& list,
-                            std::vector<V3>* v3_scratch) {
+void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& spheres,
+                            NeighbourList& list, std::vector<V3>* v3_scratch) {
   const std::size_t N = p.size();
   const std::size_t nxy = std::size_t(n_[0]) * n_[1], ncell = nxy * n_[2];
   const V3 box = domain_.box;
@@ -70,7 +80,9 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
       V3& x = p.position[i];
       for (int d = 0; d < 3; ++d)
         if (domain_.periodic[d]) x[d] -= box[d] * std::floor(x[d] / box[d]);
-      cell_of_[i] = std::uint32_t(cell_coord(x.x, 0) + n_[0] * (cell_coord(x.y, 1) + std::size_t(n_[1]) * cell_coord(x.z, 2)));
+      cell_of_[i] =
+          std::uint32_t(cell_coord(x.x, 0) +
+                        n_[0] * (cell_coord(x.y, 1) + std::size_t(n_[1]) * cell_coord(x.z, 2)));
     }
   });
 
@@ -99,7 +111,8 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
         std::uint32_t at = count[i];
         for (std::uint32_t m = list.offset[i]; m < list.offset[i + 1]; ++m) {
           const F3 h = list.history[m];
-          if (h.x != 0.f || h.y != 0.f || h.z != 0.f) saved_[at++] = SavedSpring{std::uint32_t(i), list.other[m], h};
+          if (h.x != 0.f || h.y != 0.f || h.z != 0.f)
+            saved_[at++] = SavedSpring{std::uint32_t(i), list.other[m], h};
         }
       }
     });
@@ -143,7 +156,8 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
           for (int i = lo[0]; i <= hi[0]; ++i) {
             const int ii = (i % n_[0] + n_[0]) % n_[0], jj = (j % n_[1] + n_[1]) % n_[1],
                       kk = (k % n_[2] + n_[2]) % n_[2];
-            marks.emplace_back(std::uint32_t(ii + n_[0] * (jj + std::size_t(n_[1]) * kk)), std::uint32_t(s));
+            marks.emplace_back(std::uint32_t(ii + n_[0] * (jj + std::size_t(n_[1]) * kk)),
+                               std::uint32_t(s));
           }
     }
     for (const auto& m : marks) ++sphere_start_[m.first + 1];
@@ -162,7 +176,8 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
     const double ri = p.radius[i];
     const int ci = int(c % n_[0]), cj = int((c / n_[0]) % n_[1]), ck = int(c / nxy);
     auto test_cell = [&](std::size_t cc, std::size_t first) {
-      for (std::size_t j = std::max<std::size_t>(first, cell_start_[cc]); j < cell_start_[cc + 1]; ++j) {
+      for (std::size_t j = std::max<std::size_t>(first, cell_start_[cc]); j < cell_start_[cc + 1];
+           ++j) {
         const double cut = ri + p.radius[j] + skin_;
         if (norm2(domain_.separation(xi, p.position[j])) < cut * cut) f(std::uint32_t(j));
       }
@@ -176,7 +191,10 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
       for (int d = 0; d < 3; ++d) {
         w[d] = q[d];
         if (q[d] < 0 || q[d] >= n_[d]) {
-          if (!domain_.periodic[d]) { skip = true; break; }
+          if (!domain_.periodic[d]) {
+            skip = true;
+            break;
+          }
           w[d] = (q[d] + n_[d]) % n_[d];
         }
       }
@@ -189,7 +207,8 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
       if (norm2(domain_.separation(xi, s.position)) < cut * cut) f(kSphereTag + sphere_ids_[k]);
     }
     for (int wl = 0; wl < kWalls; ++wl)
-      if (domain_.walls[wl] && wall_distance(xi, box, wl) < ri + skin_) f(kWallTag + std::uint32_t(wl));
+      if (domain_.walls[wl] && wall_distance(xi, box, wl) < ri + skin_)
+        f(kWallTag + std::uint32_t(wl));
   };
 
   // 6. count, scan, fill (parallel over cells), in place: the list's storage is reused, as
@@ -221,7 +240,8 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
   for (int k = 0; k <= n_[2]; ++k) fresh.layer_start[k] = cell_start_[std::size_t(k) * nxy];
   fresh.rows_per_layer = n_[1];
   fresh.row_start.resize(std::size_t(n_[1]) * n_[2] + 1);
-  for (std::size_t r = 0; r < fresh.row_start.size(); ++r) fresh.row_start[r] = cell_start_[r * n_[0]];
+  for (std::size_t r = 0; r < fresh.row_start.size(); ++r)
+    fresh.row_start[r] = cell_start_[r * n_[0]];
 
   // 7. the saved springs back into the new list, each to its pair under either owner
   //    (ξ_ji = −ξ_ij); a pair sits in a list once, so no two records write the same entry
@@ -241,7 +261,8 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
         const SavedSpring& sp = saved_[q];
         const std::uint32_t ni = new_of[sp.owner];
         const std::uint32_t key = is_particle(sp.entry) ? new_of[sp.entry] : sp.entry;
-        if (F3* at = find(ni, key)) *at = sp.xi;
+        if (F3* at = find(ni, key))
+          *at = sp.xi;
         else if (is_particle(sp.entry))
           if (F3* rev = find(key, ni)) *rev = F3{-sp.xi.x, -sp.xi.y, -sp.xi.z};
       }
@@ -260,7 +281,8 @@ bool wall_close(const Domain& dm, const V3& x, double r, int w, double gap) {
 }
 }  // namespace
 
-Pairs brute_force_pairs(const ParticleStore& p, const std::vector<SphereBody>& spheres, const Domain& dm, double gap) {
+Pairs brute_force_pairs(const ParticleStore& p, const std::vector<SphereBody>& spheres,
+                        const Domain& dm, double gap) {
   Pairs out;
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (std::size_t j = i + 1; j < p.size(); ++j)
@@ -270,7 +292,8 @@ Pairs brute_force_pairs(const ParticleStore& p, const std::vector<SphereBody>& s
       if (close(dm, p.position[i], p.radius[i], spheres[s].position, spheres[s].radius, gap))
         out.emplace_back(p.id[i], kSphereTag + s);
     for (int w = 0; w < kWalls; ++w)
-      if (wall_close(dm, p.position[i], p.radius[i], w, gap)) out.emplace_back(p.id[i], kWallTag + w);
+      if (wall_close(dm, p.position[i], p.radius[i], w, gap))
+        out.emplace_back(p.id[i], kWallTag + w);
   }
   std::sort(out.begin(), out.end());
   return out;
@@ -286,10 +309,12 @@ Pairs list_pairs(const ParticleStore& p, const std::vector<SphereBody>& spheres,
         if (close(dm, p.position[i], p.radius[i], p.position[e], p.radius[e], gap))
           out.emplace_back(std::min(p.id[i], p.id[e]), std::max(p.id[i], p.id[e]));
       } else if (is_wall(e)) {
-        if (wall_close(dm, p.position[i], p.radius[i], int(e - kWallTag), gap)) out.emplace_back(p.id[i], e);
+        if (wall_close(dm, p.position[i], p.radius[i], int(e - kWallTag), gap))
+          out.emplace_back(p.id[i], e);
       } else {
         const SphereBody& s = spheres[e - kSphereTag];
-        if (close(dm, p.position[i], p.radius[i], s.position, s.radius, gap)) out.emplace_back(p.id[i], e);
+        if (close(dm, p.position[i], p.radius[i], s.position, s.radius, gap))
+          out.emplace_back(p.id[i], e);
       }
     }
   std::sort(out.begin(), out.end());

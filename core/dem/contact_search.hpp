@@ -29,12 +29,12 @@ inline bool is_particle(std::uint32_t e) { return e < kSphereTag; }
 inline bool is_wall(std::uint32_t e) { return e >= kWallTag; }
 
 struct NeighbourList {
-  std::vector<std::uint32_t> offset;  // N + 1
-  std::vector<std::uint32_t> other;   // particle index, kSphereTag + s or kWallTag + w
-  std::vector<F3> history;            // tangential spring ξ per entry [m]
+  std::vector<std::uint32_t> offset;       // N + 1
+  std::vector<std::uint32_t> other;        // particle index, kSphereTag + s or kWallTag + w
+  std::vector<F3> history;                 // tangential spring ξ per entry [m]
   std::vector<std::uint32_t> layer_start;  // particle range of each z-layer of cells, n_z + 1
-  std::vector<std::uint32_t> row_start;    // particle range of each row (y, z) of cells, n_y n_z + 1
-  int rows_per_layer = 1;                  // n_y
+  std::vector<std::uint32_t> row_start;  // particle range of each row (y, z) of cells, n_y n_z + 1
+  int rows_per_layer = 1;                // n_y
   std::size_t bytes() const {
     return offset.capacity() * 4 + other.capacity() * 4 + history.capacity() * sizeof(F3) +
            layer_start.capacity() * 4 + row_start.capacity() * 4;
@@ -63,14 +63,17 @@ class ContactSearch {
   // list with histories carried over from `list`, which it replaces.
   // v3_scratch: an array of N vectors the caller overwrites after the rebuild anyway (the
   // solver's rebuild reference positions), used for the permutation instead of a kept one.
-  void rebuild(ParticleStore& particles, const std::vector<SphereBody>& spheres, NeighbourList& list,
-               std::vector<V3>* v3_scratch = nullptr);
+  void rebuild(ParticleStore& particles, const std::vector<SphereBody>& spheres,
+               NeighbourList& list, std::vector<V3>* v3_scratch = nullptr);
   std::array<int, 3> cells() const { return n_; }
   double cell_size(int d) const { return h_[d]; }
   double skin() const { return skin_; }
   std::size_t bytes() const {
-    return (cell_start_.capacity() + sphere_start_.capacity() + sphere_ids_.capacity() + cell_of_.capacity()) * 4 +
-           saved_.capacity() * sizeof(SavedSpring) + (perm_.capacity() + new_of_.capacity() + permute_scratch_.u32.capacity()) * 4 +
+    return (cell_start_.capacity() + sphere_start_.capacity() + sphere_ids_.capacity() +
+            cell_of_.capacity()) *
+               4 +
+           saved_.capacity() * sizeof(SavedSpring) +
+           (perm_.capacity() + new_of_.capacity() + permute_scratch_.u32.capacity()) * 4 +
            permute_scratch_.v3.capacity() * sizeof(V3) + permute_scratch_.d.capacity() * 8 +
            permute_scratch_.u8.capacity();
   }
@@ -94,7 +97,8 @@ class ContactSearch {
 // Brute force (tests): every pair of bodies closer than r_a + r_b + gap, as (id_a, entry) with
 // particles named by ParticleStore::id, spheres and walls by their tags; sorted, a < b for pairs.
 std::vector<std::pair<std::uint64_t, std::uint64_t>> brute_force_pairs(
-    const ParticleStore& p, const std::vector<SphereBody>& spheres, const Domain& domain, double gap);
+    const ParticleStore& p, const std::vector<SphereBody>& spheres, const Domain& domain,
+    double gap);
 // The same set read from a neighbour list, keeping entries closer than r_a + r_b + gap.
 std::vector<std::pair<std::uint64_t, std::uint64_t>> list_pairs(
     const ParticleStore& p, const std::vector<SphereBody>& spheres, const Domain& domain,

@@ -13,7 +13,9 @@ namespace fictio::dem {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 double wall_gap(const V3& x, const V3& box, int w) {
   const int d = w / 2;
@@ -89,12 +91,15 @@ struct Kernel {
             gamma = law.damping_factor == 0.0 ? 0.0 : law.damping(1.0 / inv_m);
           }
           const V3 sep{sx[q], sy[q], sz[q]};
-          const double rj = Uniform ? ri : rad[j], dist = std::sqrt(dist2[q]), delta = ri + rj - dist;
+          const double rj = Uniform ? ri : rad[j], dist = std::sqrt(dist2[q]),
+                       delta = ri + rj - dist;
           const V3 n = (1.0 / dist) * sep;
           const V3 xi = rotate_history(history[ee].v(), n, 1.0);  // one divide fewer than by sep
           const double ai = ri - 0.5 * delta, aj = Uniform ? ai : rj - 0.5 * delta;
-          const V3 vr = Uniform ? vi - v[j] - cross(ai * (wi + w[j]), n) : vi - v[j] - cross(ai * wi + aj * w[j], n);
-          const ContactForce c = linear_contact_rotated(law, gamma, n, delta, vr, dt, xi, history[ee]);
+          const V3 vr = Uniform ? vi - v[j] - cross(ai * (wi + w[j]), n)
+                                : vi - v[j] - cross(ai * wi + aj * w[j], n);
+          const ContactForce c =
+              linear_contact_rotated(law, gamma, n, delta, vr, dt, xi, history[ee]);
           const V3 F = c.fn * n + c.ft;
           const V3 nxft = cross(n, c.ft);
           fi += F;
@@ -117,7 +122,8 @@ struct Kernel {
             const V3 n = wall_normal(wl);
             const double delta = ri - gap, ai = ri - 0.5 * delta;
             const V3 vr = vi - ai * cross(wi, n);
-            const ContactForce c = linear_contact((*walls)[wl].particle_law, n, delta, vr, 1.0 / imi, dt, hist);
+            const ContactForce c =
+                linear_contact((*walls)[wl].particle_law, n, delta, vr, 1.0 / imi, dt, hist);
             fi += c.fn * n + c.ft;
             ti -= ai * cross(n, c.ft);
           } else {  // a large sphere: exact geometry on its own radius
@@ -133,7 +139,8 @@ struct Kernel {
             if (inv_m == 0.0) continue;
             const double dist = std::sqrt(r2), delta = R - dist;
             const V3 n = (1.0 / dist) * d;  // from the sphere centre to the particle
-            const double ai = ri - 0.5 * delta, as = b.radius - 0.5 * delta;  // contact point on the line of centres
+            const double ai = ri - 0.5 * delta,
+                         as = b.radius - 0.5 * delta;  // contact point on the line of centres
             const V3 vr = vi - b.velocity - cross(ai * wi + as * b.omega, n);
             const ContactForce c = linear_contact(*lps, n, delta, vr, 1.0 / inv_m, dt, hist);
             const V3 F = c.fn * n + c.ft;
@@ -159,7 +166,8 @@ DemSolver::DemSolver(DemParameters params, ParticleStore particles, std::vector<
   for (double r : p_.radius) r_max = std::max(r_max, r);
   if (r_max <= 0.0) r_max = 1e-3;  // spheres only: any small cell will do
   for (int d = 0; d < 3; ++d)
-    if (params_.domain.periodic[d]) params_.domain.walls[2 * d] = params_.domain.walls[2 * d + 1] = false;
+    if (params_.domain.periodic[d])
+      params_.domain.walls[2 * d] = params_.domain.walls[2 * d + 1] = false;
   search_.configure(params_.domain, params_.skin_m, r_max);
   const std::size_t S = spheres_.size();
   ss_history_.assign(S * S, F3{});
@@ -211,8 +219,8 @@ void DemSolver::integrate(int kicks, bool drift) {
           }
           V3 v = p_.velocity[i], w = p_.omega[i];
           const V3 f = ext ? p_.force[i] + ext[i] : p_.force[i];  // contacts + gas [Eq. 25]
-          const V3 dv = h * (im * f + g);                        // [Eq. 23]
-          const V3 dw = (h * p_.inv_inertia[i]) * p_.torque[i];  // [Eq. 24]
+          const V3 dv = h * (im * f + g);                         // [Eq. 23]
+          const V3 dw = (h * p_.inv_inertia[i]) * p_.torque[i];   // [Eq. 24]
           for (int k = 0; k < kicks; ++k) v += dv, w += dw;
           p_.velocity[i] = v, p_.omega[i] = w;
           if (!drift) continue;
@@ -228,7 +236,7 @@ void DemSolver::integrate(int kicks, bool drift) {
     if (!b.fixed) {
       for (int k = 0; k < kicks; ++k) {
         b.velocity += h * (b.inv_mass() * (b.force + b.external_force) + g);  // [Eq. 26]
-        b.omega += (h * b.inv_inertia()) * (b.torque + b.external_torque);   // [Eq. 27]
+        b.omega += (h * b.inv_inertia()) * (b.torque + b.external_torque);    // [Eq. 27]
       }
       if (drift) {
         b.position += dt * b.velocity;
@@ -323,27 +331,48 @@ void DemSolver::contact_forces() {
   const int tasks = use_slabs ? 2 * kSlabs : std::max(layers, 0) * strips;
   sphere_acc_.assign(std::size_t(tasks) * S * 2, V3{});
 
-  Kernel kern{p_.position.data(), p_.velocity.data(), p_.omega.data(), p_.force.data(), p_.torque.data(),
-              p_.radius.data(), p_.inv_mass.data(), list_.offset.data(), list_.other.data(),
-              list_.history.data(), &dm, &lpp, &lps, &params_.walls, spheres_.data(), dt,
-              uniform_inv_mass_ > 0.0 ? lpp.damping(1.0 / (uniform_inv_mass_ + uniform_inv_mass_)) : 0.0};
+  Kernel kern{
+      p_.position.data(),
+      p_.velocity.data(),
+      p_.omega.data(),
+      p_.force.data(),
+      p_.torque.data(),
+      p_.radius.data(),
+      p_.inv_mass.data(),
+      list_.offset.data(),
+      list_.other.data(),
+      list_.history.data(),
+      &dm,
+      &lpp,
+      &lps,
+      &params_.walls,
+      spheres_.data(),
+      dt,
+      uniform_inv_mass_ > 0.0 ? lpp.damping(1.0 / (uniform_inv_mass_ + uniform_inv_mass_)) : 0.0};
   if (lpp.damping_factor == 0.0) kern.gamma_pp = 0.0;
   const bool uniform = uniform_inv_mass_ > 0.0;
   auto range_task = [&](int task, std::uint32_t i0, std::uint32_t i1) {
     if (i0 >= i1) return;
     V3* acc = S ? &sphere_acc_[std::size_t(task) * S * 2] : nullptr;
     if (periodic) {
-      if (uniform) kern.run<true, true>(i0, i1, acc);
-      else kern.run<true, false>(i0, i1, acc);
+      if (uniform)
+        kern.run<true, true>(i0, i1, acc);
+      else
+        kern.run<true, false>(i0, i1, acc);
     } else {
-      if (uniform) kern.run<false, true>(i0, i1, acc);
-      else kern.run<false, false>(i0, i1, acc);
+      if (uniform)
+        kern.run<false, true>(i0, i1, acc);
+      else
+        kern.run<false, false>(i0, i1, acc);
     }
   };
   auto run_tasks = [](std::size_t n, auto&& body) {  // one task each (simple_partitioner)
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const auto& r) {
-      for (std::size_t q = r.begin(); q < r.end(); ++q) body(q);
-    }, tbb::simple_partitioner());
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, n, 1),
+        [&](const auto& r) {
+          for (std::size_t q = r.begin(); q < r.end(); ++q) body(q);
+        },
+        tbb::simple_partitioner());
   };
 
   if (use_slabs) {
@@ -356,13 +385,16 @@ void DemSolver::contact_forces() {
       cut[s] = std::clamp(k + 1, cut[s - 1] + 2, k1 - 2 * (kSlabs - s));  // ≥ 2 layers each
     }
     run_tasks(kSlabs, [&](std::size_t s) { range_task(int(s), ls[cut[s]], ls[cut[s + 1] - 1]); });
-    run_tasks(kSlabs, [&](std::size_t s) { range_task(kSlabs + int(s), ls[cut[s + 1] - 1], ls[cut[s + 1]]); });
+    run_tasks(kSlabs, [&](std::size_t s) {
+      range_task(kSlabs + int(s), ls[cut[s + 1] - 1], ls[cut[s + 1]]);
+    });
   } else {
     const auto strip_row = [&](int m) { return int((long(ny) * m) / strips); };  // widths ≥ 2
     auto block_range = [&](int blk) {
       const int k = blk / strips, m = blk % strips;
-      return std::pair<std::uint32_t, std::uint32_t>{list_.row_start[std::size_t(k) * ny + strip_row(m)],
-                                                     list_.row_start[std::size_t(k) * ny + strip_row(m + 1)]};
+      return std::pair<std::uint32_t, std::uint32_t>{
+          list_.row_start[std::size_t(k) * ny + strip_row(m)],
+          list_.row_start[std::size_t(k) * ny + strip_row(m + 1)]};
     };
     const bool odd_periodic = dm.periodic[2] && layers > 1 && layers % 2 == 1;
     const int zphases = odd_periodic ? 3 : 2;
@@ -422,7 +454,8 @@ void DemSolver::contact_forces() {
       const V3 n = wall_normal(wl);
       const double delta = A.radius - gap, aa = A.radius - 0.5 * delta;
       const V3 vr = A.velocity - aa * cross(A.omega, n);
-      const ContactForce c = linear_contact(params_.walls[wl].sphere_law, n, delta, vr, A.mass, dt, hist);
+      const ContactForce c =
+          linear_contact(params_.walls[wl].sphere_law, n, delta, vr, A.mass, dt, hist);
       A.force += c.fn * n + c.ft;
       A.torque -= aa * cross(n, c.ft);
     }
@@ -438,7 +471,8 @@ double DemSolver::kinetic_energy() const {
       [&](const auto& r, double acc) {
         for (std::size_t i = r.begin(); i < r.end(); ++i)
           if (p_.inv_mass[i] > 0.0)
-            acc += 0.5 * (norm2(p_.velocity[i]) / p_.inv_mass[i] + norm2(p_.omega[i]) / p_.inv_inertia[i]);
+            acc += 0.5 * (norm2(p_.velocity[i]) / p_.inv_mass[i] +
+                          norm2(p_.omega[i]) / p_.inv_inertia[i]);
         return acc;
       },
       [](double a, double b) { return a + b; });
@@ -454,7 +488,8 @@ Energies DemSolver::energies() const {
   const ContactLaw& lpp = params_.laws(BodyKind::Particle, BodyKind::Particle);
   const ContactLaw& lps = params_.laws(BodyKind::Particle, BodyKind::Sphere);
   for (std::size_t i = 0; i < p_.size(); ++i) {
-    if (p_.inv_mass[i] > 0.0) e.potential_J -= dot(params_.gravity, p_.position[i]) / p_.inv_mass[i];
+    if (p_.inv_mass[i] > 0.0)
+      e.potential_J -= dot(params_.gravity, p_.position[i]) / p_.inv_mass[i];
     for (std::uint32_t k = list_.offset[i]; k < list_.offset[i + 1]; ++k) {
       const std::uint32_t j = list_.other[k];
       double delta = 0.0;
@@ -469,7 +504,8 @@ Energies DemSolver::energies() const {
         delta = p_.radius[i] + b.radius - norm(dm.separation(p_.position[i], b.position));
         law = &lps;
       }
-      if (delta > 0.0) e.elastic_J += 0.5 * law->kn * delta * delta + 0.5 * law->kt * norm2(list_.history[k].v());
+      if (delta > 0.0)
+        e.elastic_J += 0.5 * law->kn * delta * delta + 0.5 * law->kt * norm2(list_.history[k].v());
     }
   }
   const std::size_t S = spheres_.size();
@@ -478,14 +514,18 @@ Energies DemSolver::energies() const {
     if (!A.fixed) e.potential_J -= A.mass * dot(params_.gravity, A.position);
     const ContactLaw& lss = params_.laws(BodyKind::Sphere, BodyKind::Sphere);
     for (std::size_t b = a + 1; b < S; ++b) {
-      const double delta = A.radius + spheres_[b].radius - norm(dm.separation(A.position, spheres_[b].position));
-      if (delta > 0.0) e.elastic_J += 0.5 * lss.kn * delta * delta + 0.5 * lss.kt * norm2(ss_history_[a * S + b].v());
+      const double delta =
+          A.radius + spheres_[b].radius - norm(dm.separation(A.position, spheres_[b].position));
+      if (delta > 0.0)
+        e.elastic_J +=
+            0.5 * lss.kn * delta * delta + 0.5 * lss.kt * norm2(ss_history_[a * S + b].v());
     }
     for (int wl = 0; wl < kWalls; ++wl) {
       const double delta = A.radius - wall_gap(A.position, dm.box, wl);
       const ContactLaw& l = params_.walls[wl].sphere_law;
       if (dm.walls[wl] && !A.fixed && delta > 0.0)
-        e.elastic_J += 0.5 * l.kn * delta * delta + 0.5 * l.kt * norm2(sw_history_[a * kWalls + wl].v());
+        e.elastic_J +=
+            0.5 * l.kn * delta * delta + 0.5 * l.kt * norm2(sw_history_[a * kWalls + wl].v());
     }
   }
   return e;

@@ -30,8 +30,8 @@ namespace fictio::dem {
 
 struct DemParameters {
   Domain domain;
-  WallSet walls{};          // laws per wall (enabled flags are domain.walls)
-  ContactTable laws;        // particle–particle, particle–sphere, sphere–sphere
+  WallSet walls{};              // laws per wall (enabled flags are domain.walls)
+  ContactTable laws;            // particle–particle, particle–sphere, sphere–sphere
   V3 gravity{0.0, 0.0, -9.81};  // m/s²
   double dt_s = 7e-5;
   double skin_m = 1.15e-3;  // neighbour skin (0.5 d for the §8.3 bed)
@@ -65,10 +65,10 @@ class DemSolver {
   // kick is fused with the next first half kick and drift: one pass over the particles, not two.
   void run(long steps);
   // The step's parts, in order (what the flow-graph nodes call):
-  void kick_drift();     // first half kick, drift, zero F/T; tracks the displacement
-  void search();         // rebuild the lists when the skin is used up
-  void contact_forces(); // F, T of every contact
-  void kick();           // second half kick
+  void kick_drift();       // first half kick, drift, zero F/T; tracks the displacement
+  void search();           // rebuild the lists when the skin is used up
+  void contact_forces();   // F, T of every contact
+  void kick();             // second half kick
   void kick_kick_drift();  // kick() then kick_drift() in one pass (bit for bit the same)
 
   const ParticleStore& particles() const { return p_; }
@@ -98,7 +98,7 @@ class DemSolver {
   ContactSearch search_;
   NeighbourList list_;
   std::vector<V3> x_ref_, sphere_x_ref_;
-  std::vector<V3> sphere_acc_;  // per layer × sphere: force, torque
+  std::vector<V3> sphere_acc_;               // per layer × sphere: force, torque
   std::vector<F3> ss_history_, sw_history_;  // sphere–sphere (S×S), sphere–wall (S×6)
   bool need_rebuild_ = true;
   double max_disp2_ = 0.0;

@@ -14,9 +14,24 @@ struct V3 {
   Vec3 array() const { return {x, y, z}; }
   double& operator[](int d) { return d == 0 ? x : (d == 1 ? y : z); }
   double operator[](int d) const { return d == 0 ? x : (d == 1 ? y : z); }
-  V3& operator+=(const V3& o) { x += o.x; y += o.y; z += o.z; return *this; }
-  V3& operator-=(const V3& o) { x -= o.x; y -= o.y; z -= o.z; return *this; }
-  V3& operator*=(double s) { x *= s; y *= s; z *= s; return *this; }
+  V3& operator+=(const V3& o) {
+    x += o.x;
+    y += o.y;
+    z += o.z;
+    return *this;
+  }
+  V3& operator-=(const V3& o) {
+    x -= o.x;
+    y -= o.y;
+    z -= o.z;
+    return *this;
+  }
+  V3& operator*=(double s) {
+    x *= s;
+    y *= s;
+    z *= s;
+    return *this;
+  }
 };
 inline V3 operator+(V3 a, const V3& b) { return a += b; }
 inline V3 operator-(V3 a, const V3& b) { return a -= b; }

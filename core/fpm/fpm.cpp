@@ -11,8 +11,8 @@ namespace fictio {
 
 double beta_inside_from_factor(double factor, double particle_diameter_m,
                                double superficial_velocity_m_s, const GasProperties& gas) {
-  const double re = gas.density_kg_m3 * superficial_velocity_m_s * particle_diameter_m /
-                    gas.viscosity_Pa_s;
+  const double re =
+      gas.density_kg_m3 * superficial_velocity_m_s * particle_diameter_m / gas.viscosity_Pa_s;
   return factor * beta_ergun(0.4, particle_diameter_m, re, gas);
 }
 
@@ -26,10 +26,9 @@ double fpm_mean_diameter(double particle_fraction, double sphere_fraction,
 
 double fpm_beta(const DragLaw& law, const FpmParameters& fpm, const GasProperties& gas,
                 double particle_fraction, double sphere_fraction, double slip_m_s) {
-  if (sphere_fraction >= 1.0) return fpm.beta_inside;                    // α_s = 1
+  if (sphere_fraction >= 1.0) return fpm.beta_inside;                  // α_s = 1
   if (particle_fraction <= 0.0 && sphere_fraction <= 0.0) return 0.0;  // gas only
-  const double eps =
-      fpm_void_fraction(particle_fraction, sphere_fraction, fpm.fictitious_fraction);
+  const double eps = fpm_void_fraction(particle_fraction, sphere_fraction, fpm.fictitious_fraction);
   const double d = fpm_mean_diameter(particle_fraction, sphere_fraction, fpm);
   return drag_beta(law, eps, d, slip_m_s, gas);
 }
@@ -37,9 +36,8 @@ double fpm_beta(const DragLaw& law, const FpmParameters& fpm, const GasPropertie
 void update_void_fraction(const Field& particle_fraction, const Field& sphere_fraction,
                           double fictitious_fraction, Field& void_fraction) {
   tbb::parallel_for(std::size_t(0), void_fraction.size(), [&](std::size_t c) {
-    void_fraction[c] =
-        fpm_void_fraction(particle_fraction.empty() ? 0.0 : particle_fraction[c], sphere_fraction[c],
-                          fictitious_fraction);
+    void_fraction[c] = fpm_void_fraction(particle_fraction.empty() ? 0.0 : particle_fraction[c],
+                                         sphere_fraction[c], fictitious_fraction);
   });
 }
 

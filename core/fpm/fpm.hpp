@@ -17,7 +17,7 @@
 namespace fictio {
 
 struct FpmParameters {
-  double particle_diameter_m = 2e-3;  // d_p
+  double particle_diameter_m = 2e-3;    // d_p
   double fictitious_diameter_m = 1e-3;  // d_fic (cut cells)
   double fictitious_fraction = 0.74;    // ε_fic
   double beta_inside = 0.0;             // β where α_s = 1 [kg m⁻³ s⁻¹]
@@ -34,12 +34,14 @@ inline double fpm_void_fraction(double particle_fraction, double sphere_fraction
   return 1.0 - particle_fraction - sphere_fraction * fictitious_fraction;
 }
 
-// [Eq. 15] solid velocity of the cell's mixture (one component): U_FPM = (ε_p U_p + ε_s ε_fic U_s)/(1 − ε)
+// [Eq. 15] solid velocity of the cell's mixture (one component): U_FPM = (ε_p U_p + ε_s ε_fic
+// U_s)/(1 − ε)
 inline double fpm_solid_velocity(double particle_fraction, double particle_velocity,
                                  double sphere_fraction, double sphere_velocity,
                                  double fictitious_fraction) {
   const double fic = sphere_fraction * fictitious_fraction;
-  return (particle_fraction * particle_velocity + fic * sphere_velocity) / (particle_fraction + fic);
+  return (particle_fraction * particle_velocity + fic * sphere_velocity) /
+         (particle_fraction + fic);
 }
 
 // [Eq. 22] Sauter mean of real and fictitious particles; requires ε_p + ε_s > 0.

@@ -1,6 +1,6 @@
 // Particles → cells: the particle volume fraction ε_p and mean particle velocity U_p of each
-// cell (docs/model.md §9: "choose a smooth, mass-conserving method"), and cells → particles: the gas
-// quantities at a particle (for the force of [Eq. 25]), with the same weights.
+// cell (docs/model.md §9: "choose a smooth, mass-conserving method"), and cells → particles: the
+// gas quantities at a particle (for the force of [Eq. 25]), with the same weights.
 //
 // Kernel: cloud-in-cell (trilinear) on the cell centres. A particle's volume V_p goes to the 8
 // cells whose centres surround its centre with weights w = Π_d (1 − |x_d − c_d|/Δx), so that
@@ -42,8 +42,9 @@ CicStencil cic_stencil(const Grid& g, const Point& x) {
     const double s = (x[d] - g.origin_m[d]) / g.cell_size_m - 0.5;
     int i0 = int(std::floor(s));
     double f = s - i0;
-    if (i0 < 0) i0 = 0, f = 0.0;                            // below the first centre
-    if (i0 >= g.n[d] - 1) i0 = std::max(g.n[d] - 2, 0), f = (g.n[d] > 1 ? 1.0 : 0.0);  // above the last
+    if (i0 < 0) i0 = 0, f = 0.0;  // below the first centre
+    if (i0 >= g.n[d] - 1)
+      i0 = std::max(g.n[d] - 2, 0), f = (g.n[d] > 1 ? 1.0 : 0.0);  // above the last
     lo[d] = i0;
     t[d] = f;
   }
@@ -64,8 +65,8 @@ CicStencil cic_stencil(const Grid& g, const Point& x) {
 
 // Work arrays of the deterministic parallel scatter (kept between steps).
 struct DepositWork {
-  std::vector<std::uint32_t> order;         // particle indices bucketed by stencil plane
-  std::vector<std::uint32_t> plane_start;   // n_z + 1 offsets into order
+  std::vector<std::uint32_t> order;        // particle indices bucketed by stencil plane
+  std::vector<std::uint32_t> plane_start;  // n_z + 1 offsets into order
 };
 
 // Buckets particles by the lower z-plane of their stencil.
@@ -80,7 +81,8 @@ void bucket_by_plane(const Grid& g, std::size_t count, Position position, Deposi
     plane[i] = std::uint32_t(k);
     ++work.plane_start[std::size_t(k) + 1];
   }
-  for (int k = 0; k < nz; ++k) work.plane_start[std::size_t(k) + 1] += work.plane_start[std::size_t(k)];
+  for (int k = 0; k < nz; ++k)
+    work.plane_start[std::size_t(k) + 1] += work.plane_start[std::size_t(k)];
   work.order.resize(count);
   std::vector<std::uint32_t> fill(work.plane_start.begin(), work.plane_start.end() - 1);
   for (std::size_t i = 0; i < count; ++i) work.order[fill[plane[i]]++] = std::uint32_t(i);
@@ -97,7 +99,8 @@ void scatter_particles(const Grid& g, std::size_t count, Position position, Depo
     tbb::parallel_for(0, (nz + 1 - parity) / 2, [&](int b) {
       const int k = 2 * b + parity;
       if (k >= nz) return;
-      for (std::uint32_t m = work.plane_start[std::size_t(k)]; m < work.plane_start[std::size_t(k) + 1]; ++m) {
+      for (std::uint32_t m = work.plane_start[std::size_t(k)];
+           m < work.plane_start[std::size_t(k) + 1]; ++m) {
         const std::uint32_t i = work.order[m];
         const CicStencil st = cic_stencil(g, position(i));
         for (int c = 0; c < 8; ++c)
@@ -127,7 +130,8 @@ void deposit_particles(const Grid& g, std::size_t count, Position position, Volu
   tbb::parallel_for(std::size_t(0), particle_fraction.size(), [&](std::size_t c) {
     const double v = particle_fraction[c];
     if (particle_velocity)
-      for (int d = 0; d < 3; ++d) (*particle_velocity)[d][c] = v > 0.0 ? (*particle_velocity)[d][c] / v : 0.0;
+      for (int d = 0; d < 3; ++d)
+        (*particle_velocity)[d][c] = v > 0.0 ? (*particle_velocity)[d][c] / v : 0.0;
     particle_fraction[c] = v * inv_cell;
   });
 }

@@ -12,7 +12,8 @@ SphereCells sphere_cells(const Grid& grid, const SphereShape& sphere, int subdiv
   std::array<int, 3> lo{}, hi{};
   for (int d = 0; d < 3; ++d) {
     lo[d] = std::max(0, int(std::floor((sphere.centre_m[d] - r - grid.origin_m[d]) / h)));
-    hi[d] = std::min(grid.n[d] - 1, int(std::floor((sphere.centre_m[d] + r - grid.origin_m[d]) / h)));
+    hi[d] =
+        std::min(grid.n[d] - 1, int(std::floor((sphere.centre_m[d] + r - grid.origin_m[d]) / h)));
   }
   SphereCells out;
   const int n = subdivisions;

@@ -108,7 +108,7 @@ void apply_pressure_operator(const PressureSystem& s, const Field& x, Field& y) 
 // ---- multigrid -------------------------------------------------------------------------
 
 struct MultigridLevel {
-  Grid grid;                 // cell counts only
+  Grid grid;                  // cell counts only
   std::array<Field, 3> coef;  // face coefficients (owned below the fine level)
   Field inv_diag, x, b, r;
   Eigen::LLT<Eigen::MatrixXd> coarsest;  // coarsest level only
@@ -183,7 +183,8 @@ void PressureSolver::setup_multigrid(const PressureSystem& sys) {
             if (f[d] % 2 != 0 && f[d] != fine_grid->n[d]) continue;
             for (int e = 0; e < 3; ++e) c[e] = (e == d) ? (f[d] + 1) / 2 : f[e] / 2;
             if (f[d] == fine_grid->n[d]) c[d] = cg.n[d];
-            lv.coef[d][cg.face(d, c[0], c[1], c[2])] += (*fine_coef)[d][fine_grid->face(d, i, j, k)];
+            lv.coef[d][cg.face(d, c[0], c[1], c[2])] +=
+                (*fine_coef)[d][fine_grid->face(d, i, j, k)];
           }
     }
     inverse_diagonal(PressureSystem{lv.grid, lv.coef}, lv.inv_diag);
@@ -258,7 +259,8 @@ void v_cycle_on(std::vector<LevelView>& lv, std::size_t l) {
   // prolongation: piecewise constant
   tbb::parallel_for(0, g.n[2], [&](int k) {
     for (int j = 0; j < g.n[1]; ++j)
-      for (int i = 0; i < g.n[0]; ++i) (*v.x)[g.cell(i, j, k)] += (*c.x)[cg.cell(i / 2, j / 2, k / 2)];
+      for (int i = 0; i < g.n[0]; ++i)
+        (*v.x)[g.cell(i, j, k)] += (*c.x)[cg.cell(i / 2, j / 2, k / 2)];
   });
   for (int s = 0; s < kSmoothingSweeps; ++s) {
     gs_colour(g, *v.coef, *v.inv_diag, *v.b, *v.x, 1);
@@ -314,8 +316,8 @@ LinearSolveReport PressureSolver::solve(const PressureSystem& sys, const Field& 
         }
     SpMat a{Eigen::Index(n), Eigen::Index(n)};
     a.setFromTriplets(t.begin(), t.end());
-    Eigen::ConjugateGradient<SpMat, Eigen::Lower | Eigen::Upper,
-                             Eigen::IncompleteCholesky<double>> cg;
+    Eigen::ConjugateGradient<SpMat, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>>
+        cg;
     cg.setTolerance(rel_tol);
     cg.setMaxIterations(max_iterations);
     cg.compute(a);
@@ -337,7 +339,8 @@ LinearSolveReport PressureSolver::solve(const PressureSystem& sys, const Field& 
     if (!levels_.empty()) {
       views.push_back(LevelView{&g, &sys.coef, &inv_diag_, &r_, &z_, &q_, nullptr});
       for (auto& lv : levels_)
-        views.push_back(LevelView{&lv->grid, &lv->coef, &lv->inv_diag, &lv->b, &lv->x, &lv->r, nullptr});
+        views.push_back(
+            LevelView{&lv->grid, &lv->coef, &lv->inv_diag, &lv->b, &lv->x, &lv->r, nullptr});
       views.back().coarsest = &levels_.back()->coarsest;
     }
   }
@@ -348,7 +351,8 @@ LinearSolveReport PressureSolver::solve(const PressureSystem& sys, const Field& 
     }
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
                       [&](const tbb::blocked_range<std::size_t>& r) {
-                        for (std::size_t m = r.begin(); m < r.end(); ++m) z_[m] = r_[m] * inv_diag_[m];
+                        for (std::size_t m = r.begin(); m < r.end(); ++m)
+                          z_[m] = r_[m] * inv_diag_[m];
                       });
   };
   precondition();

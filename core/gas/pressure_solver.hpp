@@ -47,7 +47,7 @@ class PressureSolver {
   PressureSolverKind kind_;
   void setup_multigrid(const PressureSystem& sys);
 
-  Field r_, z_, s_, q_, inv_diag_;  // CG work vectors
+  Field r_, z_, s_, q_, inv_diag_;                       // CG work vectors
   std::vector<std::unique_ptr<MultigridLevel>> levels_;  // MgPcg: levels below the fine grid
 };
 

@@ -12,8 +12,8 @@ namespace fictio {
 using Vec3 = std::array<double, 3>;
 
 struct Grid {
-  std::array<int, 3> n{};     // cells per direction
-  double cell_size_m = 0.0;   // h
+  std::array<int, 3> n{};    // cells per direction
+  double cell_size_m = 0.0;  // h
   Vec3 origin_m{0.0, 0.0, 0.0};
 
   std::size_t cell_count() const { return std::size_t(n[0]) * n[1] * n[2]; }
@@ -39,9 +39,7 @@ struct Grid {
   }
   double cell_volume() const { return cell_size_m * cell_size_m * cell_size_m; }
   double face_area() const { return cell_size_m * cell_size_m; }
-  Vec3 box_m() const {
-    return {n[0] * cell_size_m, n[1] * cell_size_m, n[2] * cell_size_m};
-  }
+  Vec3 box_m() const { return {n[0] * cell_size_m, n[1] * cell_size_m, n[2] * cell_size_m}; }
 };
 
 // A scalar field on cells, or a velocity component on the faces of one direction.

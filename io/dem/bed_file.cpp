@@ -35,19 +35,23 @@ void write_bed_file(const std::string& path, const dem::ParticleStore& p, const 
     std::ofstream f(tmp, std::ios::binary);
     if (!f) throw std::runtime_error("cannot write " + path);
     f.precision(17);
-    f << "fictio-bed 1\nparticles " << p.size() << "\nbox " << box.x << " " << box.y << " " << box.z << "\n";
+    f << "fictio-bed 1\nparticles " << p.size() << "\nbox " << box.x << " " << box.y << " " << box.z
+      << "\n";
     if (!histories.empty()) f << "histories " << histories.size() << "\n";
     for (const auto& [k, v] : info) f << k << " " << v << "\n";
     f << "data\n";
     std::vector<double> rec(5 * p.size());
     for (std::size_t i = 0; i < p.size(); ++i) {
       const double m = p.mass(i), r = p.radius[i];
-      rec[5 * i + 0] = p.position[i].x, rec[5 * i + 1] = p.position[i].y, rec[5 * i + 2] = p.position[i].z;
+      rec[5 * i + 0] = p.position[i].x, rec[5 * i + 1] = p.position[i].y,
+                  rec[5 * i + 2] = p.position[i].z;
       rec[5 * i + 3] = r;
       rec[5 * i + 4] = m / (4.0 / 3.0 * M_PI * r * r * r);
     }
-    f.write(reinterpret_cast<const char*>(rec.data()), std::streamsize(rec.size() * sizeof(double)));
-    f.write(reinterpret_cast<const char*>(histories.data()), std::streamsize(histories.size() * sizeof(dem::ContactHistory)));
+    f.write(reinterpret_cast<const char*>(rec.data()),
+            std::streamsize(rec.size() * sizeof(double)));
+    f.write(reinterpret_cast<const char*>(histories.data()),
+            std::streamsize(histories.size() * sizeof(dem::ContactHistory)));
     if (!f) throw std::runtime_error("cannot write " + path);
   }
   std::filesystem::rename(tmp, path);
@@ -58,16 +62,20 @@ BedFile read_bed_file(const std::string& path) {
   if (!f) throw std::runtime_error("cannot open packed-bed file " + path);
   BedFile b;
   std::string line;
-  if (!std::getline(f, line) || line != "fictio-bed 1") throw std::runtime_error(path + ": not a fictio packed-bed file");
+  if (!std::getline(f, line) || line != "fictio-bed 1")
+    throw std::runtime_error(path + ": not a fictio packed-bed file");
   std::size_t n = 0, m = 0;
   bool has_n = false;
   while (std::getline(f, line) && line != "data") {
     std::istringstream in(line);
     std::string key;
     in >> key;
-    if (key == "particles") in >> n, has_n = true;
-    else if (key == "box") in >> b.box.x >> b.box.y >> b.box.z;
-    else if (key == "histories") in >> m;
+    if (key == "particles")
+      in >> n, has_n = true;
+    else if (key == "box")
+      in >> b.box.x >> b.box.y >> b.box.z;
+    else if (key == "histories")
+      in >> m;
     else {
       std::string rest;
       std::getline(in, rest);
@@ -77,7 +85,8 @@ BedFile read_bed_file(const std::string& path) {
   if (!has_n || line != "data") throw std::runtime_error(path + ": header without particles/data");
   std::vector<double> rec(5 * n);
   f.read(reinterpret_cast<char*>(rec.data()), std::streamsize(rec.size() * sizeof(double)));
-  if (!f) throw std::runtime_error(path + ": truncated (expected " + std::to_string(n) + " particles)");
+  if (!f)
+    throw std::runtime_error(path + ": truncated (expected " + std::to_string(n) + " particles)");
   b.particles.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double* r = &rec[5 * i];
@@ -90,10 +99,14 @@ BedFile read_bed_file(const std::string& path) {
   const auto left = std::size_t(f.tellg() - here);
   f.seekg(here);
   if (m > left / sizeof(dem::ContactHistory))
-    throw std::runtime_error(path + ": truncated (expected " + std::to_string(m) + " contact histories)");
+    throw std::runtime_error(path + ": truncated (expected " + std::to_string(m) +
+                             " contact histories)");
   b.histories.resize(m);
-  f.read(reinterpret_cast<char*>(b.histories.data()), std::streamsize(m * sizeof(dem::ContactHistory)));
-  if (!f) throw std::runtime_error(path + ": truncated (expected " + std::to_string(m) + " contact histories)");
+  f.read(reinterpret_cast<char*>(b.histories.data()),
+         std::streamsize(m * sizeof(dem::ContactHistory)));
+  if (!f)
+    throw std::runtime_error(path + ": truncated (expected " + std::to_string(m) +
+                             " contact histories)");
   for (std::size_t k = 0; k < m; ++k) {
     const dem::ContactHistory& h = b.histories[k];
     const bool wall_ok = !dem::is_wall(h.b) || h.b - dem::kWallTag < std::uint32_t(dem::kWalls);

@@ -31,7 +31,8 @@ struct BedFile {
 // Writes through a temporary file and a rename. `histories` name particles by
 // ParticleStore::id (DemSolver::contact_histories()); records naming an id not in `particles`
 // are dropped.
-void write_bed_file(const std::string& path, const dem::ParticleStore& particles, const dem::V3& box,
+void write_bed_file(const std::string& path, const dem::ParticleStore& particles,
+                    const dem::V3& box,
                     const std::vector<std::pair<std::string, std::string>>& info = {},
                     std::vector<dem::ContactHistory> histories = {});
 BedFile read_bed_file(const std::string& path);  // throws std::runtime_error naming the file

@@ -7,9 +7,15 @@ namespace fictio::io {
 namespace {
 const SceneEntry& at(const Scene& s, const std::string& key) { return s.entries.at(key); }
 double num(const Scene& s, const std::string& k) { return std::get<double>(at(s, k).value); }
-long long integer(const Scene& s, const std::string& k) { return std::get<long long>(at(s, k).value); }
-const std::string& str(const Scene& s, const std::string& k) { return std::get<std::string>(at(s, k).value); }
-dem::V3 vec(const Scene& s, const std::string& k) { return dem::V3(std::get<Vec3>(at(s, k).value)); }
+long long integer(const Scene& s, const std::string& k) {
+  return std::get<long long>(at(s, k).value);
+}
+const std::string& str(const Scene& s, const std::string& k) {
+  return std::get<std::string>(at(s, k).value);
+}
+dem::V3 vec(const Scene& s, const std::string& k) {
+  return dem::V3(std::get<Vec3>(at(s, k).value));
+}
 [[noreturn]] void fail(const Scene& s, const std::string& key, const std::string& what) {
   throw SceneError(at(s, key).origin + ": key '" + key + "': " + what);
 }
@@ -68,15 +74,18 @@ DemScene dem_scene(const Scene& s) {
   auto check_dt = [&](const ContactLaw& law, double m_eff, const std::string& which) {
     const double tc = law.contact_time(m_eff);
     if (tc / p.dt_s < 3.0)
-      fail(s, "dem.dt", "expected at most t_c/3 = " + format_value(tc / 3) + " s (contact time t_c = " +
-                            format_value(tc) + " s of the " + which + " contacts)");
+      fail(s, "dem.dt",
+           "expected at most t_c/3 = " + format_value(tc / 3) +
+               " s (contact time t_c = " + format_value(tc) + " s of the " + which + " contacts)");
   };
   check_dt(p.laws(BodyKind::Particle, BodyKind::Particle), m / 2, "particle–particle");
-  if (!s.config.spheres.empty()) check_dt(p.laws(BodyKind::Particle, BodyKind::Sphere), m, "particle–sphere");
+  if (!s.config.spheres.empty())
+    check_dt(p.laws(BodyKind::Particle, BodyKind::Sphere), m, "particle–sphere");
   for (int w = 0; w < kWalls; ++w)
     if (p.domain.walls[w])
-      check_dt(p.walls[w].particle_law, m, std::string("particle–wall ") + wall_names[w] + " (contact.wall_" +
-                                               wall_names[w] + ")");
+      check_dt(
+          p.walls[w].particle_law, m,
+          std::string("particle–wall ") + wall_names[w] + " (contact.wall_" + wall_names[w] + ")");
 
   for (const SphereConfig& sc : s.config.spheres) {  // in scene order: sphere j is spheres[j]
     SphereBody b =
@@ -98,14 +107,17 @@ DemScene dem_scene(const Scene& s) {
     if (h > 0.0) r.count = count_for_height(h, r.radius_m, box);
   }
   if (r.count == 0 && d.bed_file.empty())
-    fail(s, "bed.particle_count", "a DEM bed needs bed.particle_count > 0, bed.height > 0 or bed.file");
+    fail(s, "bed.particle_count",
+         "a DEM bed needs bed.particle_count > 0, bed.height > 0 or bed.file");
   if (d.bed_file.empty()) {
     const double vp = 4.0 / 3.0 * M_PI * std::pow(r.radius_m, 3);
-    const double column = r.count * vp / (r.loose_fraction * (box.x - 2 * r.radius_m) * (box.y - 2 * r.radius_m));
+    const double column =
+        r.count * vp / (r.loose_fraction * (box.x - 2 * r.radius_m) * (box.y - 2 * r.radius_m));
     if (column + 2 * r.radius_m > box.z)
-      fail(s, "bed.particle_count", "the raining column (" + format_value(column) + " m at solid fraction " +
-                                        format_value(r.loose_fraction) + ") does not fit in the box height " +
-                                        format_value(box.z) + " m");
+      fail(s, "bed.particle_count",
+           "the raining column (" + format_value(column) + " m at solid fraction " +
+               format_value(r.loose_fraction) + ") does not fit in the box height " +
+               format_value(box.z) + " m");
   }
 
   PackSpec& k = d.pack;
@@ -121,7 +133,8 @@ DemScene dem_scene(const Scene& s) {
     }
   for (int w = 0; w < kWalls; ++w) {
     const Wall& src = p.walls[w];
-    k.settle_walls[w].particle_law = ContactLaw::from(src.particle_law.kn, src.particle_law.kt, es, mus);
+    k.settle_walls[w].particle_law =
+        ContactLaw::from(src.particle_law.kn, src.particle_law.kt, es, mus);
     k.settle_walls[w].sphere_law = ContactLaw::from(src.sphere_law.kn, src.sphere_law.kt, es, mus);
   }
   d.steps = long(integer(s, "dem.steps"));

@@ -12,8 +12,8 @@ namespace fictio::io {
 struct DemScene {
   dem::DemParameters params;
   std::vector<dem::SphereBody> spheres;
-  dem::RainSpec rain;        // used when bed_file is empty
-  std::string bed_file;      // packed-bed file to load
+  dem::RainSpec rain;    // used when bed_file is empty
+  std::string bed_file;  // packed-bed file to load
   dem::PackSpec pack;
   double particle_diameter_m = 2.3e-3;
   double particle_density_kg_m3 = 2500.0;

@@ -26,7 +26,8 @@ double contacts_per_particle(const dem::DemSolver& solver) {
     for (std::uint32_t k = l.offset[i]; k < l.offset[i + 1]; ++k) {
       const std::uint32_t j = l.other[k];
       double gap;
-      if (is_particle(j)) gap = norm(dm.separation(p.position[i], p.position[j])) - p.radius[i] - p.radius[j];
+      if (is_particle(j))
+        gap = norm(dm.separation(p.position[i], p.position[j])) - p.radius[i] - p.radius[j];
       else if (is_wall(j)) {
         const int w = int(j - kWallTag), d = w / 2;
         gap = (w % 2 == 0 ? p.position[i][d] : dm.box[d] - p.position[i][d]) - p.radius[i];
@@ -39,7 +40,8 @@ double contacts_per_particle(const dem::DemSolver& solver) {
   return p.size() ? count / double(p.size()) : 0.0;
 }
 
-std::string dem_summary_json(const Scene& scene, const dem::DemSolver& solver, const DemRunInfo& info) {
+std::string dem_summary_json(const Scene& scene, const dem::DemSolver& solver,
+                             const DemRunInfo& info) {
   const dem::BedMetrics m = dem::measure_bed(solver);
   const dem::DemTimings& t = solver.timings();
   const double n = double(solver.particles().size());
@@ -77,13 +79,17 @@ std::string dem_summary_json(const Scene& scene, const dem::DemSolver& solver, c
   o << "  \"packing_fraction\": " << jnum(m.packing_fraction) << ",\n";
   o << "  \"particles_outside_box\": " << m.outside_box << ",\n";
   o << "  \"contacts_per_particle\": " << jnum(contacts_per_particle(solver)) << ",\n";
-  o << "  \"particle_steps_per_s\": " << jnum(info.wall_time_s > 0 ? n * double(info.steps) / info.wall_time_s : 0.0) << ",\n";
+  o << "  \"particle_steps_per_s\": "
+    << jnum(info.wall_time_s > 0 ? n * double(info.steps) / info.wall_time_s : 0.0) << ",\n";
   o << "  \"neighbour_rebuilds\": " << t.rebuilds << ",\n";
-  o << "  \"memory\": {\"solver_bytes_per_particle\": " << jnum(n > 0 ? double(solver.bytes()) / n : 0.0)
-    << ", \"peak_rss_bytes\": " << peak_memory_bytes() << ", \"peak_rss_bytes_per_particle\": "
-    << jnum(n > 0 ? double(peak_memory_bytes()) / n : 0.0) << "},\n";
+  o << "  \"memory\": {\"solver_bytes_per_particle\": "
+    << jnum(n > 0 ? double(solver.bytes()) / n : 0.0)
+    << ", \"peak_rss_bytes\": " << peak_memory_bytes()
+    << ", \"peak_rss_bytes_per_particle\": " << jnum(n > 0 ? double(peak_memory_bytes()) / n : 0.0)
+    << "},\n";
   if (info.command == "pack" || info.pack_steps_a > 0)
-    o << "  \"pack\": {\"steps_stage_a\": " << info.pack_steps_a << ", \"steps_stage_b\": " << info.pack_steps_b
+    o << "  \"pack\": {\"steps_stage_a\": " << info.pack_steps_a
+      << ", \"steps_stage_b\": " << info.pack_steps_b
       << ", \"settled\": " << (info.settled ? "true" : "false") << "},\n";
   o << "  \"bed_file\": " << jstr(info.bed_file) << ",\n";
   o << "  \"contact_histories\": " << info.contact_histories << ",\n";
@@ -91,8 +97,9 @@ std::string dem_summary_json(const Scene& scene, const dem::DemSolver& solver, c
   o << "  \"keys\": {";
   bool first = true;
   for (const auto& [k, e] : scene.entries) {
-    o << (first ? "\n" : ",\n") << "    " << jstr(k) << ": {\"value\": " << jstr(format_value(e.value))
-      << ", \"origin\": " << jstr(e.origin) << "}";
+    o << (first ? "\n" : ",\n") << "    " << jstr(k)
+      << ": {\"value\": " << jstr(format_value(e.value)) << ", \"origin\": " << jstr(e.origin)
+      << "}";
     first = false;
   }
   o << "\n  }\n}\n";

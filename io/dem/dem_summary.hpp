@@ -18,14 +18,16 @@ struct DemRunInfo {
   std::string particles_pvd, bed_file;
   long pack_steps_a = 0, pack_steps_b = 0;
   bool settled = true;
-  long contact_histories = 0;  // tangential springs written to (pack) or placed from (run) the bed file
-  std::string status;          // "" : done (or not_settled); "interrupted" (SIGINT, SIGTERM)
+  long contact_histories =
+      0;               // tangential springs written to (pack) or placed from (run) the bed file
+  std::string status;  // "" : done (or not_settled); "interrupted" (SIGINT, SIGTERM)
 };
 
 // Contacts (overlap > 0) per particle, counting each particle–particle contact for both.
 double contacts_per_particle(const dem::DemSolver& solver);
 
-std::string dem_summary_json(const Scene& scene, const dem::DemSolver& solver, const DemRunInfo& info);
+std::string dem_summary_json(const Scene& scene, const dem::DemSolver& solver,
+                             const DemRunInfo& info);
 void write_dem_summary(const std::string& dir, const Scene& scene, const dem::DemSolver& solver,
                        const DemRunInfo& info);
 

@@ -16,7 +16,8 @@
 
 namespace fictio::io {
 
-std::string write_particles_vtp(const dem::DemSolver& solver, const std::string& dir, const std::string& label) {
+std::string write_particles_vtp(const dem::DemSolver& solver, const std::string& dir,
+                                const std::string& label) {
   const dem::ParticleStore& p = solver.particles();
   const auto& spheres = solver.spheres();
   const vtkIdType n = vtkIdType(p.size()), ns = vtkIdType(spheres.size()), total = n + ns;
@@ -85,7 +86,8 @@ std::string write_particles_vtp(const dem::DemSolver& solver, const std::string&
   vtkNew<vtkXMLPolyDataWriter> writer;
   writer->SetFileName(tmp.c_str());
   writer->SetInputData(poly);
-  writer->SetDataModeToBinary();  // inline binary: appended mode is unreadable by ParaView 5.11 on Debian 12
+  writer->SetDataModeToBinary();  // inline binary: appended mode is unreadable by ParaView 5.11 on
+                                  // Debian 12
   writer->SetCompressorTypeToZLib();
   if (writer->Write() != 1 || writer->GetErrorCode() != vtkErrorCode::NoError)
     throw std::runtime_error("cannot write " + path);

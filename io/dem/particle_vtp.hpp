@@ -1,6 +1,7 @@
 // Particles and spheres as VTK PolyData (.vtp, inline binary + zlib: readable by ParaView
 // 5.11 / VTK 9.1 on Debian 12), one vertex per body, with point arrays
-//   radius [m], diameter [m], velocity [m/s], angular_velocity [rad/s], kind (0 particle, 1 sphere), id.
+//   radius [m], diameter [m], velocity [m/s], angular_velocity [rad/s], kind (0 particle, 1
+//   sphere), id.
 // Show them in ParaView with the Point Gaussian representation, scale array "radius".
 #pragma once
 #include <string>
@@ -10,6 +11,7 @@
 namespace fictio::io {
 
 // Writes DIR/particles_<label>.vtp; returns the file name (relative to DIR).
-std::string write_particles_vtp(const dem::DemSolver& solver, const std::string& dir, const std::string& label);
+std::string write_particles_vtp(const dem::DemSolver& solver, const std::string& dir,
+                                const std::string& label);
 
 }  // namespace fictio::io

@@ -6,7 +6,9 @@ namespace fictio::dem::test {
 
 inline constexpr double kD = 2.3e-3, kR = 1.15e-3, kRho = 2500.0;  // the §8.3 glass particle
 
-inline double particle_mass(double r = kR) { return kRho * 4.0 / 3.0 * 3.14159265358979323846 * r * r * r; }
+inline double particle_mass(double r = kR) {
+  return kRho * 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
+}
 
 inline DemParameters free_space(const ContactLaw& law, double dt, V3 box = {0.05, 0.05, 0.05}) {
   DemParameters p;

@@ -37,14 +37,16 @@ TEST_SUITE("dem_bed") {
     ps.ke_per_particle_J = 1e-10;
     ps.max_steps = 12000;
     ps.final_steps = 600;
-    const ContactLaw settle = ContactLaw::from(800, 200, 0.9, 0.2);  // the pack default: e = 0.9, μ = 0.2
+    const ContactLaw settle =
+        ContactLaw::from(800, 200, 0.9, 0.2);  // the pack default: e = 0.9, μ = 0.2
     for (int a = 0; a < kBodyKinds; ++a)
       for (int b = 0; b < kBodyKinds; ++b) ps.settle_laws.set(BodyKind(a), BodyKind(b), settle);
     for (auto& w : ps.settle_walls) w.particle_law = w.sphere_law = settle;
     const PackResult r = pack(s, ps);
     const BedMetrics m = measure_bed(s, kD);
-    MESSAGE("steps A " << r.steps_a << " B " << r.steps_b << ", KE " << m.kinetic_energy_J << " J, height "
-                       << m.bed_height_m << " m, packing " << m.packing_fraction << ", rebuilds " << s.timings().rebuilds);
+    MESSAGE("steps A " << r.steps_a << " B " << r.steps_b << ", KE " << m.kinetic_energy_J
+                       << " J, height " << m.bed_height_m << " m, packing " << m.packing_fraction
+                       << ", rebuilds " << s.timings().rebuilds);
     CHECK(r.settled);
     CHECK(m.kinetic_energy_J / 4000 < 1e-10);
     CHECK(m.packing_fraction > 0.58);
@@ -75,7 +77,8 @@ TEST_SUITE("dem_bed") {
         rs.seed = 7;
         ParticleStore p = rain(rs);
         if (two_sizes)
-          for (std::size_t i = 0; i < p.size(); i += 3) {  // every third particle 0.8 d, same density
+          for (std::size_t i = 0; i < p.size();
+               i += 3) {  // every third particle 0.8 d, same density
             p.radius[i] *= 0.8;
             p.inv_mass[i] /= 0.512;
             p.inv_inertia[i] /= 0.512 * 0.64;
@@ -88,7 +91,8 @@ TEST_SUITE("dem_bed") {
       REQUIRE(a.particles().size() == b.particles().size());
       CHECK(identical_particles(a, b) == a.particles().size());
       const Energies e = a.energies();
-      MESSAGE("elastic energy " << e.elastic_J << " J, KE " << e.kinetic_J << " J, rebuilds " << a.timings().rebuilds);
+      MESSAGE("elastic energy " << e.elastic_J << " J, KE " << e.kinetic_J << " J, rebuilds "
+                                << a.timings().rebuilds);
       CHECK(e.elastic_J > 0.0);  // the bed has formed: contacts were computed
     }
   }
@@ -134,8 +138,9 @@ TEST_SUITE("dem_bed") {
       const auto& ls = a.neighbours().layer_start;
       int filled = 0;
       for (std::size_t k = 0; k + 1 < ls.size(); ++k) filled += ls[k + 1] > ls[k];
-      MESSAGE("filled layers " << filled << " of " << ls.size() - 1 << ", rebuilds " << a.timings().rebuilds
-                               << ", elastic energy " << a.energies().elastic_J << " J");
+      MESSAGE("filled layers " << filled << " of " << ls.size() - 1 << ", rebuilds "
+                               << a.timings().rebuilds << ", elastic energy "
+                               << a.energies().elastic_J << " J");
       CHECK(filled >= 32);  // the slab path ran
       CHECK(a.energies().elastic_J > 0.0);
     }

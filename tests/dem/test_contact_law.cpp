@@ -53,12 +53,15 @@ struct Outcome {
 // Two bodies approaching head-on along x at ±v0 (or a particle onto the wall x0).
 enum class Pair { ParticleParticle, ParticleWall, ParticleSphere, ParticleFixedSphere };
 
-Outcome collide(Pair kind, double e, double dt_fraction, double dt_fixed = 0.0, double clear = 1e-4) {
+Outcome collide(Pair kind, double e, double dt_fraction, double dt_fixed = 0.0,
+                double clear = 1e-4) {
   const ContactLaw law = ContactLaw::from(800, 200, e, 0.5);
   const double m = particle_mass(), v0 = 0.1;
   const double Rs = 20 * kR;
   const double ms = kRho * 4.0 / 3.0 * 3.14159265358979323846 * Rs * Rs * Rs;
-  const double meff = kind == Pair::ParticleParticle ? m / 2 : kind == Pair::ParticleSphere ? m * ms / (m + ms) : m;
+  const double meff = kind == Pair::ParticleParticle ? m / 2
+                      : kind == Pair::ParticleSphere ? m * ms / (m + ms)
+                                                     : m;
   const double dt = dt_fixed > 0 ? dt_fixed : law.contact_time(meff) * dt_fraction;
   DemParameters prm = free_space(law, dt, {0.1, 0.1, 0.1});
   ParticleStore p;
@@ -86,17 +89,23 @@ Outcome collide(Pair kind, double e, double dt_fraction, double dt_fixed = 0.0, 
   auto gap = [&] {
     const auto& q = s.particles();
     switch (kind) {
-      case Pair::ParticleParticle: return norm(q.position[1] - q.position[0]) - 2 * kR;
-      case Pair::ParticleWall: return q.position[0].x - kR;
-      default: return norm(s.spheres()[0].position - q.position[0]) - kR - Rs;
+      case Pair::ParticleParticle:
+        return norm(q.position[1] - q.position[0]) - 2 * kR;
+      case Pair::ParticleWall:
+        return q.position[0].x - kR;
+      default:
+        return norm(s.spheres()[0].position - q.position[0]) - kR - Rs;
     }
   };
   auto rel_v = [&] {
     const auto& q = s.particles();
     switch (kind) {
-      case Pair::ParticleParticle: return q.velocity[1].x - q.velocity[0].x;
-      case Pair::ParticleWall: return q.velocity[0].x;
-      default: return s.spheres()[0].velocity.x - q.velocity[0].x;
+      case Pair::ParticleParticle:
+        return q.velocity[1].x - q.velocity[0].x;
+      case Pair::ParticleWall:
+        return q.velocity[0].x;
+      default:
+        return s.spheres()[0].velocity.x - q.velocity[0].x;
     }
   };
   const double before = std::abs(rel_v());
@@ -104,8 +113,10 @@ Outcome collide(Pair kind, double e, double dt_fraction, double dt_fixed = 0.0, 
   bool touched = false;
   for (long k = 0; k < 2000000; ++k) {
     s.step();
-    if (gap() < 0) ++in_contact, touched = true;
-    else if (touched) break;
+    if (gap() < 0)
+      ++in_contact, touched = true;
+    else if (touched)
+      break;
   }
   REQUIRE(touched);
   return {rel_v() / before, in_contact * dt, law.contact_time(meff)};
@@ -114,7 +125,8 @@ Outcome collide(Pair kind, double e, double dt_fraction, double dt_fixed = 0.0, 
 
 TEST_SUITE("dem_collisions") {
   TEST_CASE("head-on collisions: restitution within 1 % and the linear-spring contact time") {
-    for (Pair kind : {Pair::ParticleParticle, Pair::ParticleWall, Pair::ParticleSphere, Pair::ParticleFixedSphere})
+    for (Pair kind : {Pair::ParticleParticle, Pair::ParticleWall, Pair::ParticleSphere,
+                      Pair::ParticleFixedSphere})
       for (double e : {0.9, 0.5, 1.0}) {
         CAPTURE(int(kind));
         CAPTURE(e);
@@ -152,8 +164,10 @@ TEST_SUITE("dem_collisions") {
     for (long k = 0; k < 1000000; ++k) {
       s.step();
       const double gap = s.particles().position[0].z - kR;
-      if (gap < 0) touched = true;
-      else if (touched) break;
+      if (gap < 0)
+        touched = true;
+      else if (touched)
+        break;
     }
     const auto& q = s.particles();
     return {q.velocity[0].x, q.omega[0].y, q.velocity[0].z};
@@ -200,7 +214,8 @@ TEST_SUITE("dem_collisions") {
         const double R = 0.5 * ratio * kD, th = theta_deg * 3.14159265358979323846 / 180.0;
         const ContactLaw law = ContactLaw::from(800, 200, 0.3, 0.5);
         const double m = particle_mass();
-        DemParameters prm = free_space(law, law.contact_time(m) / 40, {2.5 * R + 0.01, 2.5 * R + 0.01, 2.5 * R + 0.01});
+        DemParameters prm = free_space(law, law.contact_time(m) / 40,
+                                       {2.5 * R + 0.01, 2.5 * R + 0.01, 2.5 * R + 0.01});
         const V3 c{1.25 * R, 1.25 * R, 1.25 * R};
         ParticleStore p;
         const V3 n0{std::sin(th) * 0.6, std::sin(th) * 0.8, std::cos(th)};
@@ -245,13 +260,16 @@ TEST_SUITE("dem_collisions") {
       s.run(long(2.0 * t_star / dt) - n2);  // rolling: mean over a further t*
       double v_roll = 0.0;
       const long n_avg = long(t_star / dt);
-      for (long k = 0; k < n_avg; ++k) s.step(), v_roll += s.particles().velocity[0].x / double(n_avg);
-      MESSAGE("mu_z0 = " << mu << ": deceleration " << decel << " m/s2 (mu g = " << mu * g << ", rel. error "
-                         << decel / (mu * g) - 1 << "), rolling v " << v_roll << " m/s (5/7 v0 = " << 5.0 / 7.0 * v0
-                         << ", rel. error " << v_roll / (5.0 / 7.0 * v0) - 1 << ")");
+      for (long k = 0; k < n_avg; ++k)
+        s.step(), v_roll += s.particles().velocity[0].x / double(n_avg);
+      MESSAGE("mu_z0 = " << mu << ": deceleration " << decel << " m/s2 (mu g = " << mu * g
+                         << ", rel. error " << decel / (mu * g) - 1 << "), rolling v " << v_roll
+                         << " m/s (5/7 v0 = " << 5.0 / 7.0 * v0 << ", rel. error "
+                         << v_roll / (5.0 / 7.0 * v0) - 1 << ")");
       CHECK(decel == relative(mu * g, 0.01));
       CHECK(v_roll == relative(5.0 / 7.0 * v0, 0.02));
-      CHECK(std::abs(s.particles().position[0].z - (kR - m * g / 800)) < 1e-7);  // stayed on the floor
+      CHECK(std::abs(s.particles().position[0].z - (kR - m * g / 800)) <
+            1e-7);  // stayed on the floor
     }
   }
 }

@@ -43,7 +43,8 @@ Config random_config(std::uint64_t seed, std::array<bool, 3> periodic, std::size
   for (int s = 0; s < spheres; ++s) {
     const double R = 20 * kR * (s == 0 ? 1.0 : 0.5);
     V3 x{u(rng) * c.domain.box.x, u(rng) * c.domain.box.y, u(rng) * c.domain.box.z};
-    if (s == 1) x = {0.5 * R, 0.5 * R, c.domain.box.z - 0.5 * R};  // across a corner (and a periodic seam)
+    if (s == 1)
+      x = {0.5 * R, 0.5 * R, c.domain.box.z - 0.5 * R};  // across a corner (and a periodic seam)
     c.spheres.push_back(SphereBody::make(x, R, kRho, s == 0));
   }
   return c;
@@ -70,10 +71,12 @@ void check_equal(Config c) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const double step = 0.49 * skin / std::sqrt(3.0);
-  for (std::size_t i = 0; i < c.p.size(); ++i) c.p.position[i] += V3{u(rng) * step, u(rng) * step, u(rng) * step};
+  for (std::size_t i = 0; i < c.p.size(); ++i)
+    c.p.position[i] += V3{u(rng) * step, u(rng) * step, u(rng) * step};
   for (auto& s : c.spheres) s.position += V3{step, -step, step};
   // the sphere moved too: a relative displacement up to skin, still covered
-  CHECK(brute_force_pairs(c.p, c.spheres, c.domain, 0.0) == list_pairs(c.p, c.spheres, c.domain, list, 0.0));
+  CHECK(brute_force_pairs(c.p, c.spheres, c.domain, 0.0) ==
+        list_pairs(c.p, c.spheres, c.domain, list, 0.0));
 }
 }  // namespace
 
@@ -98,7 +101,8 @@ TEST_SUITE("dem_contact_search") {
     };
     std::size_t before = 0;
     for (std::size_t i = 0; i < c.p.size(); ++i)
-      for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) list.history[k] = F3{value(i, list.other[k]), 1.f, 0.f}, ++before;
+      for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k)
+        list.history[k] = F3{value(i, list.other[k]), 1.f, 0.f}, ++before;
     // move particles (so that cells, order and pair owners change) and rebuild
     std::mt19937_64 rng(9);
     std::uniform_real_distribution<double> u(-1.0, 1.0);

@@ -1,6 +1,5 @@
 // DEM I/O: scene keys, packed-bed files, .vtp output.
 #include <doctest/doctest.h>
-
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
@@ -13,10 +12,10 @@
 #include <string>
 
 #include "core/dem/dem_solver.hpp"
+#include "helpers.hpp"
 #include "io/dem/bed_file.hpp"
 #include "io/dem/dem_scene.hpp"
 #include "io/dem/particle_vtp.hpp"
-#include "helpers.hpp"
 #include "tests/relative.hpp"
 
 using namespace fictio;
@@ -48,26 +47,32 @@ std::string scene_error(const std::string& path, const std::vector<std::string>&
 }
 
 // Histories keyed by pair (a < b for particle pairs; ξ turned to be seen from a).
-std::map<std::pair<std::uint32_t, std::uint32_t>, dem::F3> by_pair(const std::vector<dem::ContactHistory>& h) {
+std::map<std::pair<std::uint32_t, std::uint32_t>, dem::F3> by_pair(
+    const std::vector<dem::ContactHistory>& h) {
   std::map<std::pair<std::uint32_t, std::uint32_t>, dem::F3> out;
   for (const auto& r : h)
-    if (dem::is_particle(r.b) && r.b < r.a) out[{r.b, r.a}] = dem::F3{-r.xi.x, -r.xi.y, -r.xi.z};
-    else out[{r.a, r.b}] = r.xi;
+    if (dem::is_particle(r.b) && r.b < r.a)
+      out[{r.b, r.a}] = dem::F3{-r.xi.x, -r.xi.y, -r.xi.z};
+    else
+      out[{r.a, r.b}] = r.xi;
   return out;
 }
 }  // namespace
 
 TEST_SUITE("dem_io") {
   TEST_CASE("DEM scene keys resolve; a gas scene is not a DEM scene") {
-    const io::Scene s = io::load_scene(kSmallBed, {"contact.particle_wall.friction=0.3", "dem.periodic=xy"});
+    const io::Scene s =
+        io::load_scene(kSmallBed, {"contact.particle_wall.friction=0.3", "dem.periodic=xy"});
     REQUIRE(io::is_dem_scene(s));
     const io::DemScene d = io::dem_scene(s);
     CHECK(d.rain.count == 4000);
     CHECK(d.params.walls[0].particle_law.friction == doctest::Approx(0.3));
-    CHECK(d.params.laws(dem::BodyKind::Particle, dem::BodyKind::Particle).friction == doctest::Approx(0.5));
+    CHECK(d.params.laws(dem::BodyKind::Particle, dem::BodyKind::Particle).friction ==
+          doctest::Approx(0.5));
     CHECK(d.params.domain.periodic[0]);
     CHECK(d.params.skin_m == doctest::Approx(1.15e-3));
-    const io::Scene gas = io::load_scene(std::string(FICTIO_SOURCE_DIR) + "/cases/fixed_sphere_ideal.toml");
+    const io::Scene gas =
+        io::load_scene(std::string(FICTIO_SOURCE_DIR) + "/cases/fixed_sphere_ideal.toml");
     CHECK_FALSE(io::is_dem_scene(gas));  // no DEM storage is ever made for it
   }
   TEST_CASE("bad DEM keys name the key") {
@@ -85,9 +90,12 @@ TEST_SUITE("dem_io") {
     const std::string stiff = message({"contact.wall_z0.stiffness_normal=1e5"});
     CHECK(stiff.find("dem.dt") != std::string::npos);
     CHECK(stiff.find("contact.wall_z0") != std::string::npos);
-    CHECK(message({"contact.wall_z1.stiffness_normal=1e5", "dem.walls=x0 x1 y0 y1 z0"}).empty());  // z1 off
-    CHECK(message({"bed.particle_count=100000000"}).find("bed.particle_count") != std::string::npos);
-    CHECK_THROWS_AS(io::load_scene(kSmallBed, {"contact.particle_particle.restitution=0"}), io::SceneError);
+    CHECK(message({"contact.wall_z1.stiffness_normal=1e5", "dem.walls=x0 x1 y0 y1 z0"})
+              .empty());  // z1 off
+    CHECK(message({"bed.particle_count=100000000"}).find("bed.particle_count") !=
+          std::string::npos);
+    CHECK_THROWS_AS(io::load_scene(kSmallBed, {"contact.particle_particle.restitution=0"}),
+                    io::SceneError);
   }
   TEST_CASE("packed-bed file round trip") {
     dem::ParticleStore p;
@@ -106,9 +114,10 @@ TEST_SUITE("dem_io") {
     CHECK_THROWS(io::read_bed_file(path));
   }
   TEST_CASE("per-wall contact laws: [contact.wall_z0] overrides, key by key; the rest inherits") {
-    const std::string path = small_bed_with("wall_z0.toml", "[contact.wall_z0]\nfriction = 0.1\n\n"
-                                                            "[contact.wall_x1]\nsphere_restitution = 0.5\n"
-                                                            "sphere_stiffness_normal = 1500.0\n");
+    const std::string path = small_bed_with("wall_z0.toml",
+                                            "[contact.wall_z0]\nfriction = 0.1\n\n"
+                                            "[contact.wall_x1]\nsphere_restitution = 0.5\n"
+                                            "sphere_stiffness_normal = 1500.0\n");
     const io::Scene s = io::load_scene(path, {"contact.particle_wall.stiffness_tangential=250"});
     const io::DemScene d = io::dem_scene(s);
     const auto& w = d.params.walls;
@@ -117,16 +126,19 @@ TEST_SUITE("dem_io") {
     CHECK(w[4].particle_law.kn == 800.0);  // inherited from contact.particle_wall
     CHECK(w[4].particle_law.kt == 250.0);  // inherits the general key's resolved value
     CHECK(w[4].particle_law.restitution == doctest::Approx(0.9));
-    CHECK(w[4].sphere_law.friction == doctest::Approx(0.5));  // particle keys leave sphere_wall alone
+    CHECK(w[4].sphere_law.friction ==
+          doctest::Approx(0.5));  // particle keys leave sphere_wall alone
     CHECK(w[1].sphere_law.restitution == doctest::Approx(0.5));
     CHECK(w[1].sphere_law.kn == 1500.0);
     CHECK(w[1].sphere_law.kt == 200.0);
     CHECK(w[1].particle_law.restitution == doctest::Approx(0.9));
     CHECK(w[0].sphere_law.restitution == doctest::Approx(0.9));
-    CHECK(w[1].sphere_law.damping_factor < w[0].sphere_law.damping_factor * 10);  // derived values set
+    CHECK(w[1].sphere_law.damping_factor <
+          w[0].sphere_law.damping_factor * 10);  // derived values set
     CHECK(w[1].sphere_law.damping_factor > w[0].sphere_law.damping_factor);
     CHECK(d.pack.settle_walls[4].particle_law.kt == 250.0);  // packing keeps the wall's springs
-    CHECK(s.entries.at("contact.wall_z0.friction").origin.find("wall_z0.toml") != std::string::npos);
+    CHECK(s.entries.at("contact.wall_z0.friction").origin.find("wall_z0.toml") !=
+          std::string::npos);
     CHECK(s.entries.at("contact.wall_z0.stiffness_tangential").origin ==
           "inherited from contact.particle_wall.stiffness_tangential");
     // the coupled scene takes the DEM parameters, walls included
@@ -134,7 +146,8 @@ TEST_SUITE("dem_io") {
     CHECK(io::dem_scene(c).params.walls[4].particle_law.friction == doctest::Approx(0.1));
   }
   TEST_CASE("bad per-wall keys name the file, line and key") {
-    const std::string bad = small_bed_with("wall_bad.toml", "[contact.wall_y0]\nstiffness_normal = -5.0\n");
+    const std::string bad =
+        small_bed_with("wall_bad.toml", "[contact.wall_y0]\nstiffness_normal = -5.0\n");
     const std::string e = scene_error(bad);
     CHECK(e.find("wall_bad.toml:") != std::string::npos);
     CHECK(e.find("'contact.wall_y0.stiffness_normal'") != std::string::npos);
@@ -142,9 +155,11 @@ TEST_SUITE("dem_io") {
     const std::string e2 = scene_error(kSmallBed, {"contact.wall_z0.sphere_restitution=1.5"});
     CHECK(e2.find("'contact.wall_z0.sphere_restitution'") != std::string::npos);
     CHECK(e2.find("(0, 1]") != std::string::npos);
-    const std::string typo = scene_error(small_bed_with("wall_typo.toml", "[contact.wall_z0]\nfricton = 0.1\n"));
+    const std::string typo =
+        scene_error(small_bed_with("wall_typo.toml", "[contact.wall_z0]\nfricton = 0.1\n"));
     CHECK(typo.find("did you mean 'contact.wall_z0.friction'") != std::string::npos);
-    const std::string sec = scene_error(small_bed_with("wall_sec.toml", "[contact.wall_z9]\nfriction = 0.1\n"));
+    const std::string sec =
+        scene_error(small_bed_with("wall_sec.toml", "[contact.wall_z9]\nfriction = 0.1\n"));
     CHECK(sec.find("unknown section") != std::string::npos);
     CHECK(sec.find("did you mean 'contact.wall_z0'") != std::string::npos);
   }
@@ -159,7 +174,9 @@ TEST_SUITE("dem_io") {
     std::mt19937_64 rng(3);
     std::uniform_real_distribution<double> u(-0.3, 0.3);
     for (int k = 0; k < 60; ++k)
-      p.add({(1.5 + k % 4 + u(rng)) * kD, (1.5 + (k / 4) % 4 + u(rng)) * kD, (1.0 + k / 16) * 1.2 * kD}, kR, kRho);
+      p.add({(1.5 + k % 4 + u(rng)) * kD, (1.5 + (k / 4) % 4 + u(rng)) * kD,
+             (1.0 + k / 16) * 1.2 * kD},
+            kR, kRho);
     dem::DemSolver a(prm, std::move(p));
     a.run(3000);
     const std::vector<dem::ContactHistory> recs = a.contact_histories();
@@ -188,12 +205,14 @@ TEST_SUITE("dem_io") {
     std::size_t equal = 0, walls = 0, swapped = 0;
     for (const auto& [key, xi] : want) {
       const auto it = have.find(key);
-      if (it != have.end() && it->second.x == xi.x && it->second.y == xi.y && it->second.z == xi.z) ++equal;
+      if (it != have.end() && it->second.x == xi.x && it->second.y == xi.y && it->second.z == xi.z)
+        ++equal;
       walls += dem::is_wall(key.second);
     }
     for (const auto& r : expected)
       for (const auto& g : got) swapped += dem::is_particle(r.b) && g.a == r.b && g.b == r.a;
-    MESSAGE(recs.size() << " histories (" << walls << " on walls, " << swapped << " pairs with the other owner)");
+    MESSAGE(recs.size() << " histories (" << walls << " on walls, " << swapped
+                        << " pairs with the other owner)");
     CHECK(equal == want.size());
     CHECK(walls > 0);
     CHECK(swapped > 0);
@@ -206,8 +225,10 @@ TEST_SUITE("dem_io") {
       df = std::max(df, dem::norm(fresh.particles().force[i] - without.particles().force[i]));
     CHECK(df > 0.0);
     // records naming particles or bodies not in the list are dropped
-    const std::vector<dem::ContactHistory> odd = {expected.front(), {999, 0, {1e-6f, 0.f, 0.f}},
-                                                  {0, 998, {1e-6f, 0.f, 0.f}}, {0, dem::kSphereTag + 3, {1e-6f, 0.f, 0.f}}};
+    const std::vector<dem::ContactHistory> odd = {expected.front(),
+                                                  {999, 0, {1e-6f, 0.f, 0.f}},
+                                                  {0, 998, {1e-6f, 0.f, 0.f}},
+                                                  {0, dem::kSphereTag + 3, {1e-6f, 0.f, 0.f}}};
     dem::DemSolver other(prm, io::read_bed_file(path).particles);
     CHECK(other.set_contact_histories(odd) == 1);
   }
@@ -230,7 +251,8 @@ TEST_SUITE("dem_io") {
     const std::string again = tmp_dir("bed") + "/again.fbed";
     io::write_bed_file(again, b.particles, b.box, b.info);
     std::ifstream f1(path, std::ios::binary), f2(again, std::ios::binary);
-    const std::string t1((std::istreambuf_iterator<char>(f1)), {}), t2((std::istreambuf_iterator<char>(f2)), {});
+    const std::string t1((std::istreambuf_iterator<char>(f1)), {}),
+        t2((std::istreambuf_iterator<char>(f2)), {});
     CHECK(t2.find("histories") == std::string::npos);
     CHECK(t2.size() == t2.find("data\n") + 5 + 10 * sizeof(double));
     // a history section shorter than announced, or naming a particle past the end
@@ -240,10 +262,12 @@ TEST_SUITE("dem_io") {
     std::ofstream(path, std::ios::trunc | std::ios::binary) << t;
     CHECK_THROWS(io::read_bed_file(path));
     const dem::ContactHistory bad{0, 7, {0.f, 0.f, 0.f}};
-    std::ofstream(path, std::ios::app | std::ios::binary).write(reinterpret_cast<const char*>(&bad), sizeof bad);
+    std::ofstream(path, std::ios::app | std::ios::binary)
+        .write(reinterpret_cast<const char*>(&bad), sizeof bad);
     CHECK_THROWS(io::read_bed_file(path));
     // renaming: removed particles drop their records, walls keep their tags
-    std::vector<dem::ContactHistory> h = {{0, 1, {}}, {1, 2, {}}, {2, dem::kWallTag + 4, {}}, {2, 0, {}}};
+    std::vector<dem::ContactHistory> h = {
+        {0, 1, {}}, {1, 2, {}}, {2, dem::kWallTag + 4, {}}, {2, 0, {}}};
     io::renumber_histories(h, {0, io::kRemoved, 1});
     REQUIRE(h.size() == 2);
     CHECK(h[0].a == 1);
@@ -256,7 +280,8 @@ TEST_SUITE("dem_io") {
     dem::ParticleStore p;
     p.add({0.01, 0.01, 0.01}, 1e-3, 2500, {1, 2, 3});
     p.add({0.02, 0.01, 0.01}, 1e-3, 2500);
-    dem::DemSolver s(prm, std::move(p), {dem::SphereBody::make({0.03, 0.03, 0.03}, 0.01, 1000, true)});
+    dem::DemSolver s(prm, std::move(p),
+                     {dem::SphereBody::make({0.03, 0.03, 0.03}, 0.01, 1000, true)});
     const std::string dir = tmp_dir("vtp");
     const std::string name = io::write_particles_vtp(s, dir, "t");
     std::ifstream f(dir + "/" + name);

@@ -44,9 +44,9 @@ TEST_SUITE("dem_energy") {
       worst = std::max(worst, std::abs(s.energies().total() - e0));
     }
     contacts = s.timings().rebuilds;
-    MESSAGE("max |E − E0| / E0 = " << worst / std::abs(e0) << ", / KE0 = " << worst / ke0 << ", rebuilds " << contacts);
+    MESSAGE("max |E − E0| / E0 = " << worst / std::abs(e0) << ", / KE0 = " << worst / ke0
+                                   << ", rebuilds " << contacts);
     CHECK(s.timings().steps == 100000);
     CHECK(worst / ke0 < 5e-3);
   }
 }
-
