@@ -7,29 +7,19 @@
 
 #include "io/scene.hpp"
 #include "tests/relative.hpp"
+#include "tests/scene_files.hpp"
 
 using namespace fictio;
+using fictio::test::error_of;
 using fictio::test::relative;
 
 namespace {
 const std::string kCase = std::string(FICTIO_SOURCE_DIR) + "/cases/fixed_sphere_ideal.toml";
 
 std::string write_scene(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "fictio_scene_tests";
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / name).string();
-  std::ofstream(path) << text;
-  return path;
+  return fictio::test::write_scene("fictio_scene_tests", name, text);
 }
 
-std::string error_of(const std::string& path, const std::vector<std::string>& sets = {}) {
-  try {
-    io::load_scene(path, sets);
-  } catch (const io::SceneError& e) {
-    return e.what();
-  }
-  return "";
-}
 }  // namespace
 
 TEST_CASE("unit: the fixed-sphere case resolves to the §8.2 grid") {

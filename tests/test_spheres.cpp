@@ -21,9 +21,11 @@
 #include "io/scene.hpp"
 #include "tests/coupled_beds.hpp"
 #include "tests/relative.hpp"
+#include "tests/scene_files.hpp"
 
 using namespace fictio;
 using fictio::test::base_config;
+using fictio::test::error_of;
 using fictio::test::relative;
 
 namespace {
@@ -31,20 +33,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 std::string write_scene(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "fictio_sphere_tests";
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / name).string();
-  std::ofstream(path) << text;
-  return path;
-}
-
-std::string error_of(const std::string& path, const std::vector<std::string>& sets = {}) {
-  try {
-    io::load_scene(path, sets);
-  } catch (const io::SceneError& e) {
-    return e.what();
-  }
-  return "";
+  return fictio::test::write_scene("fictio_sphere_tests", name, text);
 }
 
 bool has(const std::string& text, const std::string& part) {
