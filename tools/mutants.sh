@@ -171,6 +171,17 @@ mutation frozen-cap-old core/step/simulation.cpp \
   'const double max_fraction = 1.0 - config_.fpm.eps_fic;' \
   'the frozen bed capped at (1 - eps_fic)(1 - alpha_s) = 0.26 (1 - alpha_s) again, not the packing limit 0.64'
 
+# several spheres and the guard (issues 11, 12)
+mutation alpha-uncapped core/step/coupled.cpp \
+  'const double alpha = std::min(sphere_fraction_[c], 1.0);' \
+  'const double alpha = sphere_fraction_[c];' \
+  'coupled fractions: alpha_s = sum of the spheres fractions not capped at 1 where spheres share cells'
+
+mutation guard-void-floor-ignored core/step/coupled.cpp \
+  'if (e >= eps_min && e > 0.0 && e <= 1.0 + 1e-12) continue;  // (NaN fails)' \
+  'if (e > 0.0 && e <= 1.0 + 1e-12) continue;  // (NaN fails)' \
+  'the guard: a void fraction below guard.min_void_fraction passes (only eps > 0 is checked)'
+
 
 # ---------------------------------------------------------------------------------------------
 
