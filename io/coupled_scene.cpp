@@ -76,9 +76,9 @@ CoupledScene coupled_scene(const Scene& s) {
 }
 
 PlanScene plan_scene(const CoupledScene& cs, const OutputConfig& output) {
-  int fixed = 0, moving = 0;
-  for (const auto& b : cs.dem.spheres) ++(b.fixed ? fixed : moving);
-  return plan_scene(cs.config, fixed, moving, output);
+  // snapshots are always written (at least the start and the end)
+  return fictio::plan_scene(cs.config, cs.dem.spheres, true,
+                            output.fields && output.isosurface_level > 0.0);
 }
 
 }  // namespace fictio::io

@@ -7,10 +7,6 @@
 namespace fictio::io {
 
 // The engine's own mappings (core/step): what `check` prints is what a run builds.
-PlanScene plan_scene(const CoupledConfig& c, int fixed, int moving, const OutputConfig& output) {
-  // snapshots are always written (at least the start and the end)
-  return fictio::plan_scene(c, fixed, moving, true, output.fields && output.isosurface_level > 0.0);
-}
 
 PlanScene plan_scene_dem(bool packing) {
   PlanScene p;

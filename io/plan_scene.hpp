@@ -13,10 +13,7 @@
 namespace fictio::io {
 
 // A gas run: fictio::plan_scene(const SimulationConfig&) (core/step/simulation.hpp).
-// The coupled bed with `fixed` and `moving` spheres; `output`: the scene's output keys
-// (snapshots are always written: at least the start and the end).
-PlanScene plan_scene(const CoupledConfig& config, int fixed, int moving,
-                     const OutputConfig& output);
+// The coupled bed: io::plan_scene(const CoupledScene&, const OutputConfig&) (io/coupled_scene.hpp).
 // DEM alone (`fictio run` of a gas-free DEM scene) or packing (`fictio pack`).
 PlanScene plan_scene_dem(bool packing);
 

@@ -198,8 +198,7 @@ TEST_CASE(
     std::vector<dem::SphereBody> spheres{
         dem::SphereBody::make({0.075, 0.075, 0.2}, 0.02, 1e9, held)};
     CoupledSimulation sim(c, dem::ParticleStore{}, spheres);
-    const auto step = sim.plan().step_ids();
-    CHECK((std::find(step.begin(), step.end(), stage::subdivision) != step.end()) == !held);
+    CHECK(sim.plan().in_step(stage::subdivision) == !held);
     StepRecord last;
     while (sim.time_s() < 0.02) last = sim.step();
     REQUIRE(sim.trouble().empty());

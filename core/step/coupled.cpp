@@ -54,31 +54,24 @@ CoupledSimulation::CoupledSimulation(CoupledConfig config, dem::ParticleStore pa
   gas_->set_superficial_velocity(inflow_now());
   fractions();  // β with the initial gas velocity
 
-  int fixed = 0;
-  for (const auto& b : dem_->spheres()) fixed += b.fixed ? 1 : 0;
-  plan_ = make_plan(plan_scene(config_, fixed, int(dem_->spheres().size()) - fixed));
+  plan_ = make_plan(plan_scene(config_, dem_->spheres()));
   build_graphs();
 }
 
 void CoupledSimulation::set_output(std::function<void(const StepRecord&)> write, bool isosurface) {
   output_ = std::move(write);
-  isosurface_ = isosurface;
-  int fixed = 0;
-  for (const auto& b : dem_->spheres()) fixed += b.fixed ? 1 : 0;
-  plan_ = make_plan(
-      plan_scene(config_, fixed, int(dem_->spheres().size()) - fixed, bool(output_), isosurface_));
+  plan_ = make_plan(plan_scene(config_, dem_->spheres(), bool(output_), isosurface));
   build_graphs();
 }
 
-PlanScene plan_scene(const CoupledConfig& c, int fixed_spheres, int moving_spheres, bool output,
-                     bool isosurface) {
+PlanScene plan_scene(const CoupledConfig& c, const std::vector<dem::SphereBody>& spheres,
+                     bool output, bool isosurface) {
   PlanScene s;
   s.solids = PlanScene::Solids::Dem;
   s.gas = PlanScene::Gas::Transient;
   s.coupling =
       c.overlap_dem_with_gas ? PlanScene::Coupling::Explicit : PlanScene::Coupling::Sequential;
-  s.fixed_spheres = fixed_spheres;
-  s.moving_spheres = moving_spheres;
+  for (const auto& b : spheres) ++(b.fixed ? s.fixed_spheres : s.moving_spheres);
   s.ideal_bed_too = c.ideal_bed_fraction > 0.0;
   s.output = output;
   s.isosurface = output && isosurface;
@@ -102,23 +95,14 @@ void CoupledSimulation::build_graphs() {
       b.push_back({stage::output, [this] {
                      if (trouble_.empty() && output_) output_(record_);
                    }});
-    if (plan_.has(stage::subdivision))
+    if (plan_.in_step(stage::subdivision))  // moving spheres (fixed: at set-up)
       b.push_back({stage::subdivision, [this] { subdivide(true); }});
     if (plan_.has(stage::sphere_forces))
       b.push_back({stage::sphere_forces, [this] { sphere_forces(); }});
     return b;
   };
-  const auto subdivision_in_step = [](const std::vector<Stage>& v) {
-    return std::any_of(v.begin(), v.end(),
-                       [](const Stage& s) { return s.id == stage::subdivision; });
-  };
   auto for_stages = [&](const std::vector<Stage>& v) {
-    auto b = bodies();
-    if (!subdivision_in_step(v))  // only fixed spheres: subdivided once, at set-up
-      b.erase(std::remove_if(b.begin(), b.end(),
-                             [](const auto& x) { return x.id == stage::subdivision; }),
-              b.end());
-    return std::make_unique<StepGraph>(v, std::move(b), config_.schedule, trace_);
+    return std::make_unique<StepGraph>(v, bodies(), config_.schedule, trace_);
   };
   graph_ = for_stages(plan_.step);
   if (!plan_.first_step.empty()) first_graph_ = for_stages(plan_.first_step);

@@ -112,7 +112,7 @@ struct ExchangeBalance {
 // What a coupled bed activates, for its plan.
 // What a coupled bed activates, for its plan; `output`: snapshots written by the output stage
 // (CoupledSimulation::set_output), `isosurface`: with the void-fraction isosurface.
-PlanScene plan_scene(const CoupledConfig& config, int fixed_spheres, int moving_spheres,
+PlanScene plan_scene(const CoupledConfig& config, const std::vector<dem::SphereBody>& spheres,
                      bool output = false, bool isosurface = false);
 
 class CoupledSimulation {
@@ -185,7 +185,6 @@ class CoupledSimulation {
   Plan plan_;
   Trace* trace_ = nullptr;
   std::function<void(const StepRecord&)> output_;
-  bool isosurface_ = false;
   std::unique_ptr<StepGraph> graph_, first_graph_;
   std::unique_ptr<DemSteps> dem_steps_;
   Field particle_fraction_, particle_fraction_raw_, deposit_share_, sphere_fraction_,

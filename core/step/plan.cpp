@@ -129,7 +129,7 @@ Plan make_plan(const PlanScene& s) {
     p.kind = "coupled";
     if (s.fixed_spheres > 0)
       add(p.setup,
-          {stage::subdivision_once,
+          {stage::subdivision,
            "ε_sj of the " + std::to_string(s.fixed_spheres) + " fixed sphere(s), once [Eq. 18]",
            {}});
     const bool explicit_dem = s.coupling == S::Coupling::Explicit;
@@ -141,16 +141,16 @@ Plan make_plan(const PlanScene& s) {
   // a gas run with a prescribed (ideal or frozen) bed and fixed spheres
   p.kind = "gas";
   if (s.fixed_spheres > 0)
-    add(p.setup, {stage::subdivision_once,
+    add(p.setup, {stage::subdivision,
                   "ε_sj of the " + std::to_string(s.fixed_spheres) +
                       " fixed sphere(s), one task each [Eq. 18]",
                   {}});
   std::vector<std::string> before_fractions;
-  if (s.fixed_spheres > 0) before_fractions.push_back(stage::subdivision_once);
+  if (s.fixed_spheres > 0) before_fractions.push_back(stage::subdivision);
   if (s.solids != S::Solids::None) {
     // ε_p (1 − α_s), and the carving, need the spheres' fractions
-    add(p.setup, {stage::solids_once, solids_label(s), before_fractions});
-    before_fractions = {stage::solids_once};
+    add(p.setup, {stage::solids, solids_label(s), before_fractions});
+    before_fractions = {stage::solids};
   }
   add(p.setup, {stage::fractions, "ε [Eq. 8]", before_fractions});
   const bool steady = s.gas == S::Gas::Steady;
@@ -184,6 +184,10 @@ bool Plan::has(std::string_view id) const {
     return std::any_of(v.begin(), v.end(), [&](const Stage& s) { return s.id == id; });
   };
   return in(step) || in(setup);
+}
+
+bool Plan::in_step(std::string_view id) const {
+  return std::any_of(step.begin(), step.end(), [&](const Stage& s) { return s.id == id; });
 }
 
 std::vector<std::string> Plan::step_ids() const {

@@ -44,9 +44,10 @@ struct Plan {
   // The DEM sub-step that the `dem` stage runs time.dem_substeps times (coupled plans)
   std::vector<Stage> substep;
 
-  bool has(std::string_view id) const;  // a stage of `step` or `setup`
-  std::string text() const;             // what `fictio check` prints
-  std::string dot() const;              // Graphviz
+  bool has(std::string_view id) const;      // a stage of `step` or `setup`
+  bool in_step(std::string_view id) const;  // a stage of `step`
+  std::string text() const;                 // what `fictio check` prints
+  std::string dot() const;                  // Graphviz
   std::vector<std::string> step_ids() const;
 };
 
@@ -58,10 +59,9 @@ std::vector<Stage> dem_substep_stages();
 
 // Stage ids (the only spelling of each).
 namespace stage {
-inline constexpr const char* subdivision_once = "subdivision";  // setup: fixed spheres
-inline constexpr const char* solids_once = "solids";            // setup: ideal or frozen bed
+inline constexpr const char* solids = "solids";  // set-up: the ideal or frozen bed
 inline constexpr const char* deposit = "deposit";
-inline constexpr const char* subdivision = "subdivision";
+inline constexpr const char* subdivision = "subdivision";  // set-up (fixed) or each step
 inline constexpr const char* fractions = "fractions";
 inline constexpr const char* beta = "beta";
 inline constexpr const char* gas = "gas";

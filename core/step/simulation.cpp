@@ -93,9 +93,9 @@ PlanScene plan_scene(const SimulationConfig& c) {
 void Simulation::setup_fractions() {
   const Grid& g = config_.grid;
   std::vector<StepGraph::Body> bodies;
-  if (plan_.has(stage::subdivision_once))
+  if (plan_.has(stage::subdivision))
     bodies.push_back(
-        {stage::subdivision_once, [&] {
+        {stage::subdivision, [&] {
            sphere_cells_.resize(config_.spheres.size());
            tbb::parallel_for(std::size_t(0), config_.spheres.size(), [&](std::size_t s) {
              const SphereConfig& sc = config_.spheres[s];
@@ -107,8 +107,8 @@ void Simulation::setup_fractions() {
            for (const auto& sc : sphere_cells_) add_sphere_fraction(sc, sphere_fraction_);
            for (double& a : sphere_fraction_) a = std::min(a, 1.0);
          }});
-  if (plan_.has(stage::solids_once))
-    bodies.push_back({stage::solids_once, [&] {
+  if (plan_.has(stage::solids))
+    bodies.push_back({stage::solids, [&] {
                         if (config_.bed.kind == BedKind::Ideal)
                           ideal_bed_fraction(g, config_.bed, sphere_fraction_, particle_fraction_);
                         if (config_.bed.kind == BedKind::Frozen) frozen_bed_fraction();
