@@ -24,6 +24,8 @@ struct RunOptions {
   Schedule schedule = Schedule::Graph;  // --schedule
   std::string trace_path;               // --trace: Chrome trace-event JSON ("" = none)
   bool overwrite = false;               // --overwrite: replace a run in out_dir (app/out_dir.hpp)
+  bool restart = false;                 // --restart: continue the run in out_dir (coupled runs)
+  std::string command_line;             // for the message that says how to continue
 };
 
 // Writes the trace of a run (Chrome trace-event JSON, opens in Perfetto) where asked for.

@@ -9,9 +9,11 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "app/out_dir.hpp"
+#include "app/restart.hpp"
 #include "app/run_log.hpp"
 #include "app/settle_eta.hpp"
 #include "app/signals.hpp"
@@ -130,22 +132,28 @@ void check_coupled(const io::Scene& scene) {
 namespace {
 // The last lines of a run: trouble, interruption or error, the result, where the files are.
 void final_lines(RunLog& log, const CoupledSimulation& sim, const CoupledOutcome& outcome,
-                 const io::CoupledRunInfo& info, const std::string& out) {
+                 const io::CoupledRunInfo& info, const std::string& out,
+                 const std::string& checkpoint, const std::string& continue_with) {
   if (!outcome.trouble.empty())
-    log.say(
-        "error: " + outcome.trouble + "\n  " +
-        (sim.holds_last_good_state()
-             ? "last good state: " + out + "/*_last_good.*"
-             : "state at the trouble: " + out +
-                   "/*_at_trouble.*; the last good one is the previous snapshot in fields.pvd"));
-  if (outcome.stop_signal != 0) {
+    log.say("error: " + outcome.trouble + "\n  " +
+            (sim.holds_last_good_state()
+                 ? "last good state: " + out + "/*_last_good.*"
+                 : "state at the trouble: " + out +
+                       "/*_at_trouble.*; the last good one is the previous snapshot in fields.pvd") +
+            (checkpoint.empty() ? "" : "\n  the last checkpoint before it: " + checkpoint));
+  if (outcome.stop_signal != 0 || info.stopped_by == "run.end_time") {
     std::ostringstream o;
-    o << "interrupted by " << info.stopped_by << " at t = " << sim.time_s() << " s (gas step "
-      << sim.steps() << "); kept in " << out
-      << ": history.csv and the trajectories up to this step, the snapshot *_final.* (in the "
-         ".pvd collections), run.log and summary.json (status \"interrupted\"). A new run "
-         "starts from the beginning (--overwrite); continuing from a checkpoint needs issue "
-         "11's checkpoints, not built yet";
+    if (outcome.stop_signal != 0)
+      o << "interrupted by " << info.stopped_by << " at t = " << sim.time_s() << " s (gas step "
+        << sim.steps() << "); kept in " << out
+        << ": history.csv and the trajectories up to this step, the snapshot *_final.* (in the "
+           ".pvd collections), run.log and summary.json (status \"interrupted\")";
+    else
+      o << "stopped by run.end_time at t = " << sim.time_s() << " s (gas step " << sim.steps()
+        << ")";
+    if (!checkpoint.empty())
+      o << "\n  checkpoint " << checkpoint << "; continue with:\n    " << continue_with
+        << (outcome.stop_signal != 0 ? "" : "  (with a later run.end_time)");
     log.say(o.str());
   }
   std::ostringstream o;
@@ -174,7 +182,14 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
   apply_guard(scene, cs.config);
   const Plan scene_plan = make_plan(io::plan_scene(cs, scene.config.output));
   vet_keys(scene, scene_plan);
-  check_out_dir(opt.out_dir, opt.overwrite);  // used or unwritable: before anything is written
+  // a restart: the newest checkpoint that reads back and fits the scene (else exit 2)
+  std::optional<io::Checkpoint> resume;
+  std::string resume_path;
+  std::vector<std::string> passed_over;
+  if (opt.restart)
+    resume = load_restart(scene, opt.out_dir, resume_path, passed_over);
+  else
+    check_out_dir(opt.out_dir, opt.overwrite);  // used or unwritable: before anything is written
   RunLog log(opt.quiet);
   for (const std::string& w : io::unused_key_warnings(scene, scene_plan)) log.record(w);
   const double end_time_s = scene.config.run.end_time_s;  // 0: no limit
@@ -188,21 +203,39 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
   tbb::task_arena arena(opt.threads);
   arena.execute([&] {
     std::vector<dem::ContactHistory> histories;
-    dem::ParticleStore bed = obtain_bed(scene, cs, log, info.bed_source, info.pack_s, histories);
-    prepare_out_dir(out, opt.overwrite);  // --overwrite: the previous run's files go now
-    log.open(out);
-    // the run's start: place the spheres, perturb (run.seed), carve particles out of them
-    StartState initial = start_state(bed, cs.dem.spheres, std::move(histories),
-                                     StartSpec{cs.place_on_bed, cs.seed, cs.dem.particle_diameter_m,
-                                               cs.dem.particle_density_kg_m3});
-    bed = {};
-    info.particles_carved = initial.carved;
-    for (std::size_t j = 0; j < initial.spheres.size(); ++j) {
-      info.sphere_start_m.push_back(initial.spheres[j].position);
-      info.sphere_place.push_back(
-          std::get<std::string>(scene.entries.at("sphere." + std::to_string(j) + ".place").value));
+    StartState initial;
+    if (resume) {  // the bodies as the checkpoint holds them (restore() sets the rest)
+      const io::RunProgress& r = resume->run;
+      initial.particles = resume->state.dem.particles;
+      initial.spheres = resume->state.dem.spheres;
+      info.bed_source = r.bed_source, info.pack_s = r.pack_s;
+      info.particles_carved = r.particles_carved;
+      info.sphere_start_m = r.sphere_start_m, info.sphere_place = r.sphere_place;
+      info.restarts = r.restarts;
+      info.restarts.push_back("gas step " + std::to_string(resume->state.steps) + ", t = " +
+                              std::to_string(resume->state.time_s) + " s, from " + resume_path);
+      log.open(out, true);
+      for (const std::string& p : passed_over) log.say("passed over: " + p);
+      log.say("restart from " + resume_path + " (gas step " +
+              std::to_string(resume->state.steps) + ", t = " +
+              std::to_string(resume->state.time_s) + " s)");
+    } else {
+      dem::ParticleStore bed = obtain_bed(scene, cs, log, info.bed_source, info.pack_s, histories);
+      prepare_out_dir(out, opt.overwrite);  // --overwrite: the previous run's files go now
+      log.open(out);
+      // the run's start: place the spheres, perturb (run.seed), carve particles out of them
+      initial = start_state(bed, cs.dem.spheres, std::move(histories),
+                            StartSpec{cs.place_on_bed, cs.seed, cs.dem.particle_diameter_m,
+                                      cs.dem.particle_density_kg_m3});
+      bed = {};
+      info.particles_carved = initial.carved;
+      for (std::size_t j = 0; j < initial.spheres.size(); ++j) {
+        info.sphere_start_m.push_back(initial.spheres[j].position);
+        info.sphere_place.push_back(std::get<std::string>(
+            scene.entries.at("sphere." + std::to_string(j) + ".place").value));
+      }
+      histories = std::move(initial.histories);
     }
-    histories = std::move(initial.histories);
 
     cs.config.schedule = opt.schedule;
     CoupledSimulation sim(cs.config, std::move(initial.particles), std::move(initial.spheres));
@@ -214,19 +247,48 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
               std::to_string(histories.size()) + " placed");
       histories = {};
     }
-    info.solids_volume_start_m3 = sim.particle_volume_m3();
     io::PvdSeries fields(out, "fields"), iso(out, "void_iso"), parts(out, "particles"),
         sph(out, "spheres");
+    const std::vector<std::pair<std::string, io::PvdSeries*>> collections{
+        {"fields", &fields}, {"void_iso", &iso}, {"particles", &parts}, {"spheres", &sph}};
     std::vector<StepRecord> rows;
+    int snapshot = 0;
+    double next_output = cs.output_interval_s > 0 ? cs.output_interval_s : 1e300;
+    double wall_before_s = 0.0;  // of the run's earlier parts (restarts)
+    if (resume) {  // the state, and the folder's files as they were at the checkpoint
+      try {
+        sim.restore(std::move(resume->state));
+      } catch (const std::invalid_argument& e) {
+        throw io::SceneError("--restart " + out + ": " + resume_path +
+                             " does not fit the scene: " + e.what());
+      }
+      io::RunProgress& r = resume->run;
+      rows = std::move(r.rows);
+      snapshot = r.next_snapshot;
+      next_output = r.next_output_s;
+      wall_before_s = r.wall_time_s;
+      info.output_s = r.output_s;
+      info.max_exchange_N = r.max_exchange_N;
+      info.max_exchange_imbalance_N = r.max_exchange_imbalance_N;
+      info.solids_volume_start_m3 = r.solids_volume_start_m3;
+      for (auto& [name, entries] : r.collections)
+        for (const auto& [n, series] : collections)
+          if (n == name) series->reset(std::move(entries));
+    } else {
+      info.solids_volume_start_m3 = sim.particle_volume_m3();
+    }
     // history.csv and the trajectories grow by whole lines: flushed at each snapshot, every
-    // second of wall time and at the end, so a run killed at any moment keeps its rows
+    // second of wall time and at the end, so a run killed at any moment keeps its rows (a
+    // restart writes them again up to its checkpoint's step, and goes on from there)
     io::AppendedFile history(out + "/history.csv");
     history.add(io::history_csv_header());
+    for (const StepRecord& r : rows) history.add(io::history_csv_row(r));
     std::vector<std::unique_ptr<io::AppendedFile>> trajectories;
     for (std::size_t s = 0; s < sim.dem().spheres().size(); ++s) {
       trajectories.push_back(std::make_unique<io::AppendedFile>(out + "/trajectory_sphere" +
                                                                 std::to_string(s) + ".csv"));
       trajectories.back()->add(io::trajectory_csv_header());
+      for (const StepRecord& r : rows) trajectories.back()->add(io::trajectory_csv_row(r, s));
       info.trajectory_files.push_back("trajectory_sphere" + std::to_string(s) + ".csv");
     }
     auto last_flush = Clock::now();
@@ -246,7 +308,6 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       for (std::size_t s = 0; s < trajectories.size(); ++s)
         trajectories[s]->add(io::trajectory_csv_row(rec, s));
     };
-    int snapshot = 0;
     auto write_snapshot = [&](const std::string& label, const StepRecord& last) {
       flush_streams();  // the rows up to the snapshot are on disk before it
       const auto t0 = Clock::now();
@@ -271,14 +332,43 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       io::write_file_atomically(out + "/summary.json",
                                 io::coupled_summary_json(scene, sim, rows, info));
     };
+    const auto start = Clock::now();
+    const double start_time_s = sim.time_s();
+    const long start_steps = sim.steps();
+    // what the folder's files and summary.json need beside the state (a checkpoint holds it)
+    auto progress = [&] {
+      io::RunProgress r;
+      r.rows = rows;
+      r.next_snapshot = snapshot;
+      r.next_output_s = next_output;
+      for (const auto& [name, series] : collections) r.collections.emplace_back(name, series->entries());
+      r.bed_source = info.bed_source, r.pack_s = info.pack_s;
+      r.solids_volume_start_m3 = info.solids_volume_start_m3;
+      r.wall_time_s = wall_before_s + since(start), r.output_s = info.output_s;
+      r.max_exchange_N = info.max_exchange_N;
+      r.max_exchange_imbalance_N = info.max_exchange_imbalance_N;
+      r.particles_carved = info.particles_carved;
+      r.sphere_start_m = info.sphere_start_m, r.sphere_place = info.sphere_place;
+      r.restarts = info.restarts;
+      r.scene_text = io::restart_scene_text(scene);
+      return r;
+    };
+    CheckpointSchedule checkpoints(scene, sim.time_s());
+    std::string last_checkpoint = resume ? resume_path : "";
+    auto write_checkpoint = [&] {
+      flush_streams();
+      last_checkpoint = checkpoints.write(out, sim.state(), progress(), sim.time_s());
+      info.checkpoint_s += checkpoints.last_write_s();
+      log.record("checkpoint " + last_checkpoint + " (" +
+                 std::to_string(checkpoints.last_write_s()).substr(0, 5) + " s)");
+    };
     try {
       auto label_of = [](int n) {
         char b[32];
         std::snprintf(b, sizeof b, "%04d", n);
         return std::string(b);
       };
-      write_snapshot(label_of(snapshot++), StepRecord{});
-      double next_output = cs.output_interval_s > 0 ? cs.output_interval_s : 1e300;
+      if (!resume) write_snapshot(label_of(snapshot++), StepRecord{});
       // the plan's output stage, after each step's monitor: a snapshot when one is due
       sim.set_output(
           [&](const StepRecord& rec) {
@@ -291,8 +381,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
 
       SettleEstimate likely_end(cs.config.phases);  // the ETA's end time
       const double n_particles = double(std::max<std::size_t>(sim.dem().particles().size(), 1));
-      const auto start = Clock::now();
-      std::vector<double> ramp_u, ramp_dp, fall_u, fall_dp;
+      for (const StepRecord& r : rows) likely_end.add(r.time_s, r.phase, r.kinetic_energy_J / n_particles);
       while (!sim.done()) {
         // run.end_time stops the run whatever its phase: at the first gas step at or past it
         if (end_time_s > 0.0 && sim.time_s() >= end_time_s - 1e-6 * gas_dt_s) {
@@ -317,18 +406,12 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
               std::max(info.max_exchange_imbalance_N,
                        std::abs(ex.gas_gain[d] + ex.boundary_gain[d] + ex.solids_gain[d]));
         }
-        if (sim.time_s() <= cs.config.phases.fluidize_s + 1e-12) {  // the pressure-drop curve
-          ramp_u.push_back(rec.superficial_velocity_m_s);
-          ramp_dp.push_back(rec.inlet_pressure_Pa);
-        } else if (sim.time_s() <= cs.config.phases.gas_off_s() + 1e-12) {  // its falling branch
-          fall_u.push_back(rec.superficial_velocity_m_s);
-          fall_dp.push_back(rec.inlet_pressure_Pa);
-        }
+        if (checkpoints.due(sim.time_s())) write_checkpoint();
         if (log.progress_due()) {
-          const double el = since(start), t = sim.time_s();
+          const double el = since(start), t = sim.time_s(), run_t = t - start_time_s;
           const double t_end =
               end_time_s > 0.0 ? std::min(end_time_s, likely_end.end_s()) : likely_end.end_s();
-          const double eta = t > 0 ? std::max(0.0, el * (t_end - t) / t) : 0.0;
+          const double eta = run_t > 0 ? std::max(0.0, el * (t_end - t) / run_t) : 0.0;
           const std::string sphere =
               rec.spheres.empty() ? ""
                                   : "  sphere z/H_i " + std::to_string(rec.spheres[0].position.z /
@@ -338,12 +421,15 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
           std::snprintf(line, sizeof line,
                         "t = %.3f / ~%.3f s (%s)  %.1f gas steps/s  %.3g s wall per s  ETA ~%.0f "
                         "s%s",
-                        t, t_end, rec.phase.c_str(), sim.steps() / std::max(el, 1e-9),
-                        el / std::max(t, 1e-12), eta, sphere.c_str());
+                        t, t_end, rec.phase.c_str(),
+                        (sim.steps() - start_steps) / std::max(el, 1e-9),
+                        el / std::max(run_t, 1e-12), eta, sphere.c_str());
           log.progress(line);
         }
       }
-      info.wall_time_s = since(start);
+      // a run stopped by a signal or run.end_time can be continued from here
+      if (sim.trouble().empty() && info.stopped_by != "phases") write_checkpoint();
+      info.wall_time_s = wall_before_s + since(start);
       const StepRecord last = rows.empty() ? StepRecord{} : rows.back();
       // after trouble: the restored state when the gas failed, else the bad state (the last
       // good one is the previous snapshot)
@@ -356,6 +442,16 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
         io::write_trajectory(rows, s, out, false);  // the .vtp; the CSV is streamed
       if (!sim.trouble().empty()) info.stopped_by = "trouble";
       if (cs.config.phases.ramp_to_m_s > 0.0) {
+        std::vector<double> ramp_u, ramp_dp, fall_u, fall_dp;  // the pressure-drop curve
+        for (const StepRecord& r : rows) {
+          if (r.time_s <= cs.config.phases.fluidize_s + 1e-12) {
+            ramp_u.push_back(r.superficial_velocity_m_s);
+            ramp_dp.push_back(r.inlet_pressure_Pa);
+          } else if (r.time_s <= cs.config.phases.gas_off_s() + 1e-12) {  // its falling branch
+            fall_u.push_back(r.superficial_velocity_m_s);
+            fall_dp.push_back(r.inlet_pressure_Pa);
+          }
+        }
         info.u_mf_m_per_s = minimum_fluidization_velocity(ramp_u, ramp_dp);
         // the bed's weight per unit of the box's cross-section (no buoyancy: the gas momentum
         // equation carries no gravity, docs/model.md §2, so ∇p has no hydrostatic part)
@@ -399,7 +495,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     outcome.bulk_density_kg_m3 = sim.initial_bulk_density_kg_m3();
     for (const auto& b : sim.dem().spheres())
       outcome.settled_height_over_Hi.push_back(b.position.z / sim.initial_bed_height_m());
-    final_lines(log, sim, outcome, info, out);
+    final_lines(log, sim, outcome, info, out, last_checkpoint, opt.command_line);
   });
   return outcome;
 }

@@ -43,6 +43,10 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "output folder (default runs/<scene name>)");
   run->add_flag("--quiet", quiet, "no progress output");
   run->add_flag("--overwrite", overwrite, overwrite_help);
+  std::string restart_dir;
+  run->add_option("--restart", restart_dir,
+                  "continue the coupled run in DIR (its output folder) from its newest "
+                  "checkpoint, with the same scene and --set options");
   std::string schedule = "graph", trace_path;
   run->add_option(
          "--schedule", schedule,
@@ -194,8 +198,29 @@ int main(int argc, char** argv) {
                           quiet, schedule == "serial" ? Schedule::Serial : Schedule::Graph,
                           trace_path};
       opt.overwrite = overwrite;
-      app::check_out_dir(opt.out_dir, overwrite);  // a used or unwritable folder: exit 2
-      if (app::is_coupled_scene(scene)) {          // DEM + gas + FPM
+      if (!restart_dir.empty()) {  // continue the run in DIR: its folder is the output folder
+        if (!out_dir.empty() && out_dir != restart_dir)
+          throw io::SceneError("--restart " + restart_dir + " and --out " + out_dir +
+                               ": a restart writes into the folder it continues (give one)");
+        if (overwrite)
+          throw io::SceneError("--restart and --overwrite: a restart continues the run in " +
+                               restart_dir + ", --overwrite would remove it (give one)");
+        if (!app::is_coupled_scene(scene))
+          throw io::SceneError("--restart: only coupled runs write checkpoints; " + scene_path +
+                               " is not a coupled scene");
+        opt.out_dir = restart_dir;
+        opt.restart = true;
+      } else {
+        app::check_out_dir(opt.out_dir, overwrite);  // a used or unwritable folder: exit 2
+      }
+      // how to continue this run (said when a signal or run.end_time stops it)
+      auto quoted = [](const std::string& s) {
+        return s.find_first_of(" '\"$\\*?;&|<>()") == std::string::npos ? s : "'" + s + "'";
+      };
+      opt.command_line = "fictio run " + quoted(scene_path);
+      for (const std::string& s : sets) opt.command_line += " --set " + quoted(s);
+      opt.command_line += " --restart " + quoted(opt.out_dir);
+      if (app::is_coupled_scene(scene)) {  // DEM + gas + FPM
         app::install_stop_handlers();              // SIGINT, SIGTERM: stop between steps
         const auto r = app::run_coupled(scene, opt);
         return r.stop_signal != 0 ? 128 + r.stop_signal : r.trouble.empty() ? 0 : 3;

@@ -21,7 +21,7 @@ RunLog::~RunLog() {
   if (progress_open_) std::fputc('\n', stderr);
 }
 
-void RunLog::open(const std::string& dir) { file_.open(dir + "/run.log"); }
+void RunLog::open(const std::string& dir, bool append) { file_.open(dir + "/run.log", append); }
 
 void RunLog::end_progress_line() {
   if (!progress_open_) return;

@@ -15,8 +15,8 @@ class RunLog {
  public:
   explicit RunLog(bool quiet);
   ~RunLog();
-  // Creates DIR/run.log with the lines said so far.
-  void open(const std::string& dir);
+  // Creates DIR/run.log with the lines said so far (`append`: adds them to it, a restart).
+  void open(const std::string& dir, bool append = false);
   // A line (no trailing newline) to stderr unless quiet, and to the log (flushed).
   void say(const std::string& line);
   // A line for the log only (what the terminal showed already, e.g. the idle-key warnings).

@@ -16,7 +16,8 @@ extern "C" void on_stop_signal(int sig) {
   if (!requested.compare_exchange_strong(none, sig)) _exit(128 + sig);  // the second: at once
   static const char text[] =
       "\nfictio: stop requested: finishing the step, then writing the final snapshot and "
-      "summary.json (a second signal exits at once)\n";
+      "summary.json, and for a coupled run a checkpoint to continue from (a second signal "
+      "exits at once)\n";
   (void)!write(STDERR_FILENO, text, sizeof text - 1);
 }
 }  // namespace

@@ -16,9 +16,9 @@ AppendedFile::~AppendedFile() {
   }
 }
 
-void AppendedFile::open(const std::string& path) {
+void AppendedFile::open(const std::string& path, bool append) {
   close();
-  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | (append ? O_APPEND : O_TRUNC) | O_CLOEXEC, 0644);
   if (fd_ < 0) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
   path_ = path;
   flush();  // what was held before

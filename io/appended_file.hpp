@@ -15,8 +15,9 @@ class AppendedFile {
   AppendedFile(const AppendedFile&) = delete;
   AppendedFile& operator=(const AppendedFile&) = delete;
 
-  // Creates or truncates path; throws std::runtime_error naming it.
-  void open(const std::string& path);
+  // Creates or truncates path (with `append`: opens it at its end, a restarted run's log);
+  // throws std::runtime_error naming it.
+  void open(const std::string& path, bool append = false);
   bool is_open() const { return fd_ >= 0; }
   const std::string& path() const { return path_; }
   // Buffers text (whole lines, each ending in '\n'); before open() the text is held and

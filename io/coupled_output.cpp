@@ -226,7 +226,8 @@ std::vector<Timing> coupled_timings(const CoupledSimulation& sim, const CoupledR
   return {{"total", info.wall_time_s + info.pack_s},
           {"setup", info.pack_s, {{"pack", info.pack_s}}},
           step,
-          {stage::output, info.output_s}};
+          {stage::output, info.output_s},
+          {"checkpoint", info.checkpoint_s}};
 }
 }  // namespace
 
@@ -240,6 +241,11 @@ std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& si
   o << summary_header_json({scene, plan, status, info.threads, coupled_timings(sim, info)});
   o << "  \"coupled\": true,\n";
   o << "  \"stopped_by\": " << json_string(info.stopped_by) << ",\n";
+  // each restart (the stage timings count this process's steps; wall_time_s all of the run's)
+  o << "  \"restarts\": [";
+  for (std::size_t k = 0; k < info.restarts.size(); ++k)
+    o << (k ? ", " : "") << json_string(info.restarts[k]);
+  o << "],\n";
   o << "  \"gas_steps\": " << sim.steps() << ",\n";
   o << "  \"dem_steps\": " << dt.steps << ",\n";
   o << "  \"dem_neighbour_rebuilds\": " << dt.rebuilds << ",\n";

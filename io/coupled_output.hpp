@@ -56,6 +56,8 @@ struct CoupledRunInfo {
   std::string status = "done";  // summary.json "status" unless trouble: "interrupted", "error"
   std::string error;            // what went wrong ("error"), summary.json "error"
   std::size_t particles_carved = 0;
+  std::vector<std::string> restarts;  // "gas step N, t = T s, from PATH" per restart
+  double checkpoint_s = 0.0;          // wall seconds spent writing checkpoints
 };
 
 // The plan of a coupled run: its spheres (fixed or moving) and coupling from the simulation,

@@ -83,6 +83,7 @@ std::string idle_reason(const Scene& s, const std::string& key, const std::strin
       if (starts(key, k)) return "DEM and coupled runs only (bed.kind = \"" + bed + "\")";
     if (starts(key, "guard."))
       return "coupled runs only (a gas run's own guard: |u| below 10^3 u0 / min ε)";
+    if (starts(key, "checkpoint.")) return "coupled runs only (a gas run is not checkpointed)";
     if (key == "sphere.density" || key == "sphere.velocity" || key == "sphere.angular_velocity")
       return "a gas run holds its spheres fixed";
     if (key == "bed.particle_fraction" && bed != "ideal") return "the ideal bed only";
@@ -107,7 +108,8 @@ std::string idle_reason(const Scene& s, const std::string& key, const std::strin
       return "packing only (the bed comes from bed.file)";
   }
   if (dem) {
-    if (starts(key, "guard.")) return "coupled runs only (a DEM scene without gas)";
+    if (starts(key, "guard.") || starts(key, "checkpoint."))
+      return "coupled runs only (a DEM scene without gas)";
     for (const char* k :
          {"gas.", "fpm.", "phases.", "time.", "coupling.", "run.", "output.", "forces.",
           "bed.particle_fraction", "bed.pack_cache", "bed.nominal_bulk_density", "sphere.place"})

@@ -303,6 +303,16 @@ const std::vector<KeySpec>& schema() {
        "coupled runs: numerical trouble (exit 3) when the solids' kinetic energy (particles and "
        "spheres) per particle rises above this (a bed without particles is not checked)",
        positive()},
+      // checkpoints of coupled runs (io/checkpoint.hpp; fictio run SCENE --restart DIR)
+      {"checkpoint.interval", Type::Number, 0.0, "s",
+       "coupled runs: a checkpoint every this much simulated time (0: none by time)",
+       non_negative()},
+      {"checkpoint.wall_minutes", Type::Number, 20.0, "min",
+       "coupled runs: a checkpoint every this many minutes of wall time (0: none by wall time); "
+       "one is also written when a signal stops the run",
+       non_negative()},
+      {"checkpoint.keep", Type::Integer, 2LL, "", "coupled runs: the newest checkpoints kept",
+       at_least(1)},
       {"pack.kinetic_energy_per_particle", Type::Number, 1.0e-10, "J",
        "pack: settled when KE / N falls below this", positive()},
       {"pack.max_steps", Type::Integer, 200000LL, "", "pack: step cap of each settling stage",

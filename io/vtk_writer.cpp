@@ -118,6 +118,17 @@ GasOutputFiles write_gas_output(const GasFieldsView& sim, const std::string& dir
   return files;
 }
 
+void PvdSeries::reset(std::vector<std::pair<double, std::string>> entries) {
+  entries_ = std::move(entries);
+  if (entries_.empty()) {
+    std::filesystem::remove(dir_ + "/" + name_ + ".pvd");
+    return;
+  }
+  const auto last = entries_.back();
+  entries_.pop_back();
+  add(last.first, last.second);
+}
+
 void PvdSeries::add(double time_s, const std::string& file) {
   entries_.emplace_back(time_s, file);
   std::ostringstream o;

@@ -36,6 +36,9 @@ class PvdSeries {
  public:
   PvdSeries(std::string dir, std::string name) : dir_(std::move(dir)), name_(std::move(name)) {}
   void add(double time_s, const std::string& file);
+  const std::vector<std::pair<double, std::string>>& entries() const { return entries_; }
+  // A restarted run's collection: these entries, the file rewritten (none: the file removed).
+  void reset(std::vector<std::pair<double, std::string>> entries);
 
  private:
   std::string dir_, name_;

@@ -6,6 +6,7 @@ add_library(fictio_dem STATIC
   bodies.cpp
   contact_search.cpp
   dem_solver.cpp
+  dem_state.cpp
   packing.cpp
 )
 target_link_libraries(fictio_dem PUBLIC fictio_core TBB::tbb)

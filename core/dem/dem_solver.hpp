@@ -56,6 +56,22 @@ struct ContactHistory {
   F3 xi;
 };
 
+// What a DEM run carries from one step to the next (a checkpoint holds it): the particles in
+// their current order with their forces (the next first half kick uses them), the spheres, the
+// neighbour list with its tangential springs, the rebuild references and flags, the
+// sphere–sphere and sphere–wall springs, the time and the step and rebuild counts. Restoring
+// it continues the run bit for bit.
+struct DemState {
+  ParticleStore particles;
+  std::vector<SphereBody> spheres;
+  NeighbourList list;
+  std::vector<V3> x_ref, sphere_x_ref;
+  std::vector<F3> ss_history, sw_history;
+  bool need_rebuild = true;
+  double max_disp2 = 0.0, uniform_inv_mass = 0.0, time_s = 0.0;
+  long steps = 0, rebuilds = 0;
+};
+
 class DemSolver {
  public:
   DemSolver(DemParameters params, ParticleStore particles, std::vector<SphereBody> spheres = {});
@@ -113,6 +129,11 @@ class DemSolver {
   // ids, either owner; a record naming no list entry is dropped. Recomputes the initial forces
   // with them. Returns how many were placed.
   std::size_t set_contact_histories(const std::vector<ContactHistory>& records);
+
+  DemState state() const;
+  // Continues from `s` (a state of a solver with the same parameters and bodies): throws
+  // std::invalid_argument when its sizes disagree with each other or with the spheres.
+  void restore(DemState s);
 };
 
 }  // namespace fictio::dem

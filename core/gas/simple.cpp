@@ -399,4 +399,23 @@ GasIteration GasSolver::iterate(const Field& eps, const Field& beta,
   return rep;
 }
 
+void GasSolver::restore(GasState s, double reference_mass_flux, double superficial_velocity_m_s) {
+  const std::size_t nc = grid_.cell_count();
+  auto fits = [](const Field& f, std::size_t n) { return f.empty() || f.size() == n; };
+  bool ok = fits(s.pressure_Pa, nc) && fits(s.void_fraction_old_step, nc) &&
+            fits(s.pressure_old_step, nc) && fits(s.pressure_prev, nc) &&
+            fits(s.pressure_correction, nc) && fits(s.mass_imbalance, nc) &&
+            s.pressure_Pa.size() == nc;
+  for (int d = 0; d < 3; ++d) {
+    const std::size_t nf = grid_.face_count(d);
+    ok = ok && s.velocity[d].size() == nf && fits(s.velocity_prev[d], nf) &&
+         fits(s.velocity_old_step[d], nf) && fits(s.coef[d], nf) &&
+         fits(s.void_fraction_face[d], nf) && fits(s.mass_flux[d], nf);
+  }
+  if (!ok) throw std::invalid_argument("gas state: a field's size is not the grid's");
+  state_ = std::move(s);
+  reference_flux_ = reference_mass_flux;
+  params_.superficial_velocity_m_s = superficial_velocity_m_s;
+}
+
 }  // namespace fictio

@@ -92,6 +92,10 @@ class GasSolver {
   void restore_previous_iterate();
   // Transient: back to the fields at begin_time_step(), before any of the step's iterations.
   void restore_time_step();
+  // Continues from a saved state (a checkpoint: every field, both time levels, the previous
+  // iterate), its residual reference and inflow; throws std::invalid_argument when a field's
+  // size is neither the grid's nor empty.
+  void restore(GasState state, double reference_mass_flux, double superficial_velocity_m_s);
 
  private:
   void momentum(int d, const Field& beta, const SolidVelocityField* solid);

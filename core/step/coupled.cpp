@@ -135,6 +135,47 @@ void CoupledSimulation::snapshot_solids() {
 
 CoupledSimulation::~CoupledSimulation() = default;
 
+CoupledState CoupledSimulation::state() const {
+  if (!trouble_.empty()) throw std::logic_error("no state to save after numerical trouble");
+  return CoupledState{dem_->state(),
+                      gas_->state(),
+                      gas_->reference_mass_flux(),
+                      gas_->params().superficial_velocity_m_s,
+                      void_fraction_,
+                      time_s_,
+                      settle_start_s_,
+                      steps_,
+                      settled_,
+                      clip_,
+                      exchange_,
+                      initial_bed_height_m_,
+                      initial_bulk_density_kg_m3_};
+}
+
+void CoupledSimulation::restore(CoupledState s) {
+  if (s.void_fraction.size() != grid().cell_count())
+    throw std::invalid_argument("coupled state: its void fraction is not on this grid");
+  for (std::size_t b = 0; b < s.dem.spheres.size() && b < dem_->spheres().size(); ++b)
+    if (s.dem.spheres[b].fixed != dem_->spheres()[b].fixed)
+      throw std::invalid_argument("coupled state: sphere " + std::to_string(b) +
+                                  " is fixed in one and free in the other");
+  dem_->restore(std::move(s.dem));
+  gas_->restore(std::move(s.gas), s.gas_reference_mass_flux, s.superficial_velocity_m_s);
+  void_fraction_ = std::move(s.void_fraction);
+  time_s_ = s.time_s;
+  settle_start_s_ = s.settle_start_s;
+  steps_ = s.steps;
+  settled_ = s.settled;
+  clip_ = s.clip;
+  exchange_ = s.exchange;
+  initial_bed_height_m_ = s.initial_bed_height_m;
+  initial_bulk_density_kg_m3_ = s.initial_bulk_density_kg_m3;
+  if (dem_->particles().external_force.size() != dem_->particles().size())
+    dem_->particles().external_force.assign(dem_->particles().size(), dem::V3{});
+  subdivide(false);  // the fixed spheres' cells (the moving ones' are made again each step)
+  trouble_.clear();
+}
+
 double CoupledSimulation::particle_volume_m3() const {
   const auto& r = dem_->particles().radius;
   double v = 0.0;

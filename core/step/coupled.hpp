@@ -109,7 +109,24 @@ struct ExchangeBalance {
   dem::V3 gas_gain, solids_gain, boundary_gain;  // drag parts (pressure-gradient terms excluded)
 };
 
-// What a coupled bed activates, for its plan.
+// What a coupled run carries from one gas step to the next; a checkpoint holds it and restoring
+// it continues the run bit for bit: the DEM, the gas with both time levels and its previous
+// iterate, the void fraction of the step before (a step takes the gas's old time level from
+// it), the clock, the settling rule's state, the clipped-volume tallies, the last exchange
+// balance and the measures of the bed as it was loaded.
+struct CoupledState {
+  dem::DemState dem;
+  GasState gas;
+  double gas_reference_mass_flux = 0.0, superficial_velocity_m_s = 0.0;
+  Field void_fraction;
+  double time_s = 0.0, settle_start_s = -1.0;
+  long steps = 0;
+  bool settled = false;
+  ClippedVolume clip;
+  ExchangeBalance exchange;
+  double initial_bed_height_m = 0.0, initial_bulk_density_kg_m3 = 0.0;
+};
+
 // What a coupled bed activates, for its plan; `output`: snapshots written by the output stage
 // (CoupledSimulation::set_output), `isosurface`: with the void-fraction isosurface.
 PlanScene plan_scene(const CoupledConfig& config, const std::vector<dem::SphereBody>& spheres,
@@ -163,6 +180,12 @@ class CoupledSimulation {
   // Before the first step: the output stage, after the monitor of each step that did not fail,
   // calls `write` with the step's record (the writer decides whether a snapshot is due).
   void set_output(std::function<void(const StepRecord&)> write, bool isosurface);
+
+  // The state after the last step (checkpoints); only without trouble.
+  CoupledState state() const;
+  // Continues from `s`, a state of a run of the same config whose bodies this simulation was
+  // made with (their count and kind); throws std::invalid_argument when it does not fit.
+  void restore(CoupledState s);
 
  private:
   void build_graphs();
