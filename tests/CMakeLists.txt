@@ -61,6 +61,10 @@ set_tests_properties(cli_coupled_trouble PROPERTIES LABELS regression FIXTURES_R
 add_test(NAME cli_survive COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_survive.sh $<TARGET_FILE:fictio>
   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
 set_tests_properties(cli_survive PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)
+# checkpoints and --restart: continued runs equal to the uninterrupted one (cli_restart.sh)
+add_test(NAME cli_restart COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_restart.sh $<TARGET_FILE:fictio>
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
+set_tests_properties(cli_restart PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)
 # cmake --install into a temporary prefix; the installed binary plots a tiny sweep (cli_install.sh)
 add_test(NAME cli_install COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_install.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR})
 set_tests_properties(cli_install PROPERTIES LABELS regression)

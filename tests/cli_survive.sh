@@ -47,7 +47,7 @@ stopped_run() {
 rc=$(stopped_run TERM "$tmp/term")
 [ "$rc" = 143 ] || { cat "$tmp/term.err"; bad "SIGTERM: exit $rc, expected 143"; }
 grep -q "interrupted by SIGTERM" "$tmp/term.err" || bad "SIGTERM: no 'interrupted by SIGTERM' line"
-grep -q "checkpoints, not built yet" "$tmp/term.err" || bad "SIGTERM: the message does not say how (not) to continue"
+grep -q -- "--restart $tmp/term" "$tmp/term.err" || bad "SIGTERM: the message does not say how to continue (--restart DIR)"
 rc=$(stopped_run INT "$tmp/int")
 [ "$rc" = 130 ] || { cat "$tmp/int.err"; bad "SIGINT: exit $rc, expected 130"; }
 rc=$(stopped_run TERM "$tmp/twice" twice)
