@@ -33,9 +33,11 @@ def check(ok, what):
 # complete: the header's counts and the file's size agree, N = the scene's particle count
 n = int(header["particles"]); m = int(header.get("histories", "0"))
 count = int(s["keys"]["bed.particle_count"]["value"])
-check(header.get("fictio-bed") == "1", "format line")
+check(header.get("fictio-bed") == "2", "format line")
 check(n == count == s["particles"] == 4000, "particles: file %d, scene %d, summary %s" % (n, count, s["particles"]))
-check(len(raw) == end + 40 * n + 20 * m, "file size %d, expected %d" % (len(raw), end + 40 * n + 20 * m))
+# version 2: 40-byte records, then one species byte per particle, then the histories
+check(len(raw) == end + 41 * n + 20 * m, "file size %d, expected %d" % (len(raw), end + 41 * n + 20 * m))
+check(raw[end + 40 * n:end + 41 * n] == bytes(n), "species: expected 0 for every particle")
 check(m == s["contact_histories"] and m > 0, "histories: file %d, summary %s" % (m, s["contact_histories"]))
 box = [float(v) for v in header["box"].split()]
 check(box == [0.035, 0.035, 0.12], "box %s" % box)
@@ -57,7 +59,7 @@ for i, (x, y, z, ri, rho) in enumerate(p):
         fails.append("particle %d at (%g, %g, %g) outside the box" % (i, x, y, z)); break
 check(s["particles_outside_box"] == 0, "particles_outside_box %s" % s["particles_outside_box"])
 for k in range(m):
-    a, b = struct.unpack_from("<2I", raw, end + 40 * n + 20 * k)
+    a, b = struct.unpack_from("<2I", raw, end + 41 * n + 20 * k)
     wall = b >= 0xFFFFFF00
     if a >= n or (not wall and (b >= n or b == a)) or (wall and b - 0xFFFFFF00 >= 6):
         fails.append("history %d names (%d, %d)" % (k, a, b)); break

@@ -17,6 +17,49 @@ namespace fictio::io {
 
 static_assert(sizeof(dem::ContactHistory) == 20, "history records are 20 bytes on file");
 
+namespace {
+std::string tmp_name(const std::string& path) {
+  // a temporary name of this process and thread: sweep members that pack the same missing
+  // pack cache at once each rename their own complete file (the same bed) into place
+  return path + ".tmp" + std::to_string(::getpid()) + "_" +
+         std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
+}
+}  // namespace
+
+void write_bed_records(const std::string& path, const BedRecords& bed) {
+  const std::string tmp = tmp_name(path);
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    if (!f) throw std::runtime_error("cannot write " + path);
+    const std::size_t n = bed.particles.size();
+    f.precision(17);
+    f << "fictio-bed 2\nparticles " << n << "\nbox " << bed.box.x << " " << bed.box.y << " "
+      << bed.box.z << "\n";
+    if (!bed.histories.empty()) f << "histories " << bed.histories.size() << "\n";
+    for (const auto& [k, v] : bed.info) f << k << " " << v << "\n";
+    f << "data\n";
+    std::vector<double> rec(5 * n);
+    std::vector<std::uint8_t> species(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const BedRecord& r = bed.particles[i];
+      rec[5 * i + 0] = r.position.x, rec[5 * i + 1] = r.position.y, rec[5 * i + 2] = r.position.z;
+      rec[5 * i + 3] = r.radius, rec[5 * i + 4] = r.density;
+      species[i] = r.species;
+    }
+    f.write(reinterpret_cast<const char*>(rec.data()),
+            std::streamsize(rec.size() * sizeof(double)));
+    f.write(reinterpret_cast<const char*>(species.data()), std::streamsize(n));
+    f.write(reinterpret_cast<const char*>(bed.histories.data()),
+            std::streamsize(bed.histories.size() * sizeof(dem::ContactHistory)));
+    f.close();
+    if (!f) {
+      std::filesystem::remove(tmp);
+      throw std::runtime_error("cannot write " + path);
+    }
+  }
+  std::filesystem::rename(tmp, path);
+}
+
 void write_bed_file(const std::string& path, const dem::ParticleStore& p, const dem::V3& box,
                     const std::vector<std::pair<std::string, std::string>>& info,
                     std::vector<dem::ContactHistory> histories) {
@@ -27,43 +70,30 @@ void write_bed_file(const std::string& path, const dem::ParticleStore& p, const 
     for (std::size_t i = 0; i < p.size(); ++i) record[p.id[i]] = std::uint32_t(i);
     renumber_histories(histories, record);
   }
-  // a temporary name of this process and thread: sweep members that pack the same missing
-  // pack cache at once each rename their own complete file (the same bed) into place
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid()) + "_" +
-                          std::to_string(std::hash<std::thread::id>{}(std::this_thread::get_id()));
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw std::runtime_error("cannot write " + path);
-    f.precision(17);
-    f << "fictio-bed 1\nparticles " << p.size() << "\nbox " << box.x << " " << box.y << " " << box.z
-      << "\n";
-    if (!histories.empty()) f << "histories " << histories.size() << "\n";
-    for (const auto& [k, v] : info) f << k << " " << v << "\n";
-    f << "data\n";
-    std::vector<double> rec(5 * p.size());
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const double m = p.mass(i), r = p.radius[i];
-      rec[5 * i + 0] = p.position[i].x, rec[5 * i + 1] = p.position[i].y,
-                  rec[5 * i + 2] = p.position[i].z;
-      rec[5 * i + 3] = r;
-      rec[5 * i + 4] = m / (4.0 / 3.0 * M_PI * r * r * r);
-    }
-    f.write(reinterpret_cast<const char*>(rec.data()),
-            std::streamsize(rec.size() * sizeof(double)));
-    f.write(reinterpret_cast<const char*>(histories.data()),
-            std::streamsize(histories.size() * sizeof(dem::ContactHistory)));
-    if (!f) throw std::runtime_error("cannot write " + path);
+  BedRecords bed;
+  bed.box = box, bed.info = info, bed.histories = std::move(histories);
+  bed.particles.resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double m = p.mass(i), r = p.radius[i];
+    bed.particles[i] = {p.position[i], r, m / (4.0 / 3.0 * M_PI * r * r * r), p.type[i]};
   }
-  std::filesystem::rename(tmp, path);
+  write_bed_records(path, bed);
 }
 
-BedFile read_bed_file(const std::string& path) {
+BedRecords read_bed_records(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw std::runtime_error("cannot open packed-bed file " + path);
-  BedFile b;
+  BedRecords b;
   std::string line;
-  if (!std::getline(f, line) || line != "fictio-bed 1")
+  if (!std::getline(f, line) || line.rfind("fictio-bed ", 0) != 0)
     throw std::runtime_error(path + ": not a fictio packed-bed file");
+  if (line == "fictio-bed 1")
+    b.version = 1;
+  else if (line == "fictio-bed 2")
+    b.version = 2;
+  else
+    throw std::runtime_error(path + ": packed-bed file version '" + line.substr(11) +
+                             "'; this build reads versions 1 and 2");
   std::size_t n = 0, m = 0;
   bool has_n = false;
   while (std::getline(f, line) && line != "data") {
@@ -83,30 +113,37 @@ BedFile read_bed_file(const std::string& path) {
     }
   }
   if (!has_n || line != "data") throw std::runtime_error(path + ": header without particles/data");
-  std::vector<double> rec(5 * n);
-  f.read(reinterpret_cast<char*>(rec.data()), std::streamsize(rec.size() * sizeof(double)));
-  if (!f)
+  // the body's size is known from the header: check it before allocating
+  const auto here = f.tellg();
+  f.seekg(0, std::ios::end);
+  const std::size_t left = std::size_t(f.tellg() - here);
+  f.seekg(here);
+  const std::size_t per = 5 * sizeof(double) + (b.version >= 2 ? 1 : 0);
+  const std::size_t hist = sizeof(dem::ContactHistory);
+  if (n > left / per)
     throw std::runtime_error(path + ": truncated (expected " + std::to_string(n) + " particles)");
-  b.particles.reserve(n);
+  if (m > (left - n * per) / hist)
+    throw std::runtime_error(path + ": truncated (expected " + std::to_string(m) +
+                             " contact histories)");
+  if (left != n * per + m * hist)
+    throw std::runtime_error(path + ": body of " + std::to_string(left) + " bytes; the header (" +
+                             std::to_string(n) + " particles, " + std::to_string(m) +
+                             " histories, version " + std::to_string(b.version) + ") says " +
+                             std::to_string(n * per + m * hist));
+  std::vector<double> rec(5 * n);
+  std::vector<std::uint8_t> species(n, 0);
+  f.read(reinterpret_cast<char*>(rec.data()), std::streamsize(rec.size() * sizeof(double)));
+  if (b.version >= 2) f.read(reinterpret_cast<char*>(species.data()), std::streamsize(n));
+  b.histories.resize(m);
+  f.read(reinterpret_cast<char*>(b.histories.data()), std::streamsize(m * hist));
+  if (!f) throw std::runtime_error(path + ": cannot read its body");
+  b.particles.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double* r = &rec[5 * i];
-    if (!(r[3] > 0.0) || !(r[4] > 0.0) || !std::isfinite(r[0] + r[1] + r[2]))
+    if (!(r[3] > 0.0) || !(r[4] > 0.0) || !std::isfinite(r[0] + r[1] + r[2] + r[3] + r[4]))
       throw std::runtime_error(path + ": bad record " + std::to_string(i));
-    b.particles.add({r[0], r[1], r[2]}, r[3], r[4]);
+    b.particles[i] = {{r[0], r[1], r[2]}, r[3], r[4], species[i]};
   }
-  const auto here = f.tellg();  // a section longer than the file is truncated, not allocated
-  f.seekg(0, std::ios::end);
-  const auto left = std::size_t(f.tellg() - here);
-  f.seekg(here);
-  if (m > left / sizeof(dem::ContactHistory))
-    throw std::runtime_error(path + ": truncated (expected " + std::to_string(m) +
-                             " contact histories)");
-  b.histories.resize(m);
-  f.read(reinterpret_cast<char*>(b.histories.data()),
-         std::streamsize(m * sizeof(dem::ContactHistory)));
-  if (!f)
-    throw std::runtime_error(path + ": truncated (expected " + std::to_string(m) +
-                             " contact histories)");
   for (std::size_t k = 0; k < m; ++k) {
     const dem::ContactHistory& h = b.histories[k];
     const bool wall_ok = !dem::is_wall(h.b) || h.b - dem::kWallTag < std::uint32_t(dem::kWalls);
@@ -115,6 +152,48 @@ BedFile read_bed_file(const std::string& path) {
       throw std::runtime_error(path + ": bad contact history " + std::to_string(k));
   }
   return b;
+}
+
+namespace {
+BedFile bed_file_of(BedRecords&& r) {
+  BedFile b;
+  b.box = r.box, b.info = std::move(r.info), b.histories = std::move(r.histories);
+  b.particles.reserve(r.particles.size());
+  for (const BedRecord& p : r.particles)
+    b.particles.add(p.position, p.radius, p.density, {}, false, p.species);
+  return b;
+}
+}  // namespace
+
+BedFile read_bed_file(const std::string& path) { return bed_file_of(read_bed_records(path)); }
+
+std::string describe_bed(const BedRecords& bed) {
+  const std::size_t n = bed.particles.size();
+  if (n == 0) return "no particles";
+  double d_lo = INFINITY, d_hi = 0.0, d_sum = 0.0, rho_lo = INFINITY, rho_hi = 0.0;
+  bool species[256] = {};
+  for (const BedRecord& p : bed.particles) {
+    d_lo = std::min(d_lo, 2 * p.radius), d_hi = std::max(d_hi, 2 * p.radius);
+    d_sum += 2 * p.radius;
+    rho_lo = std::min(rho_lo, p.density), rho_hi = std::max(rho_hi, p.density);
+    species[p.species] = true;
+  }
+  auto range = [](double lo, double hi) {
+    char t[64];
+    if (lo == hi)
+      std::snprintf(t, sizeof t, "%.6g", lo);
+    else
+      std::snprintf(t, sizeof t, "%.6g-%.6g", lo, hi);
+    return std::string(t);
+  };
+  char mean[32];
+  std::snprintf(mean, sizeof mean, "%.6g", d_sum / double(n));
+  std::string s = std::to_string(n) + " particles, diameter " + range(d_lo, d_hi) + " m (mean " +
+                  mean + "), density " + range(rho_lo, rho_hi) + " kg/m3, species";
+  const char* sep = " ";
+  for (int k = 0; k < 256; ++k)
+    if (species[k]) s += sep + std::to_string(k), sep = ", ";
+  return s;
 }
 
 namespace {
@@ -128,42 +207,43 @@ std::string box_text(const dem::V3& b) {
 BedFile load_scene_bed(const Scene& scene, const std::string& key, const std::string& path,
                        bool check_density) {
   const std::string where = scene.entries.at(key).origin + ": key '" + key + "' = " + path;
-  BedFile b;
+  BedRecords r;
   try {
-    b = read_bed_file(path);
+    r = read_bed_records(path);
   } catch (const std::exception& e) {
     throw SceneError(where + ": " + e.what());
   }
+  const std::string holds = " (the file holds " + describe_bed(r) + ")";
   const Vec3 box = scene.config.grid.box_m();
   const SceneEntry& box_entry = scene.entries.at("grid.box");
   for (int d = 0; d < 3; ++d)
-    if (std::abs(b.box[d] - box[d]) > 1e-9 * box[d])
-      throw SceneError(where + ": packed in a box of " + box_text(b.box) +
+    if (std::abs(r.box[d] - box[d]) > 1e-9 * box[d])
+      throw SceneError(where + ": packed in a box of " + box_text(r.box) +
                        "; grid.box must be the same (grid.box = " + format_value(box_entry.value) +
                        ", " + box_entry.origin + ")");
-  const dem::ParticleStore& p = b.particles;
-  if (p.size() == 0) throw SceneError(where + ": the bed has no particles");
+  const std::vector<BedRecord>& p = r.particles;
+  if (p.empty()) throw SceneError(where + ": the bed has no particles");
   const SceneEntry& d_entry = scene.entries.at("bed.particle_diameter");
   const double d_p = std::get<double>(d_entry.value);
   double mean_d = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) mean_d += 2.0 * p.radius[i] / double(p.size());
+  for (const BedRecord& q : p) mean_d += 2.0 * q.radius / double(p.size());
   if (std::abs(mean_d - d_p) > 0.01 * d_p)
     throw SceneError(where + ": its particles have a mean diameter of " +
-                     format_value(SceneValue(mean_d)) + " m; expected bed.particle_diameter = " +
-                     format_value(d_entry.value) + " m (" + d_entry.origin + ") within 1 %");
+                     format_value(SceneValue(mean_d)) +
+                     " m; expected bed.particle_diameter = " + format_value(d_entry.value) +
+                     " m (" + d_entry.origin + ") within 1 %" + holds);
   if (check_density) {
     const SceneEntry& rho_entry = scene.entries.at("bed.particle_density");
     const double rho = std::get<double>(rho_entry.value);
-    for (std::size_t i = 0; i < p.size(); ++i) {
-      const double r = p.radius[i], rho_i = p.mass(i) / (4.0 / 3.0 * M_PI * r * r * r);
-      if (std::abs(rho_i - rho) > 1e-6 * rho)
-        throw SceneError(where + ": particle " + std::to_string(i) + " has a density of " +
-                         format_value(SceneValue(rho_i)) +
-                         " kg/m3; expected bed.particle_density = " +
-                         format_value(rho_entry.value) + " kg/m3 (" + rho_entry.origin + ")");
-    }
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (std::abs(p[i].density - rho) > 1e-6 * rho)
+        throw SceneError(
+            where + ": particle " + std::to_string(i) + " has a density of " +
+            format_value(SceneValue(p[i].density)) +
+            " kg/m3; expected bed.particle_density = " + format_value(rho_entry.value) +
+            " kg/m3 (" + rho_entry.origin + ") within 1e-6" + holds);
   }
-  return b;
+  return bed_file_of(std::move(r));
 }
 
 std::string pack_cache_key_text(const Scene& scene) {

@@ -254,7 +254,7 @@ TEST_SUITE("dem_io") {
     const std::string t1((std::istreambuf_iterator<char>(f1)), {}),
         t2((std::istreambuf_iterator<char>(f2)), {});
     CHECK(t2.find("histories") == std::string::npos);
-    CHECK(t2.size() == t2.find("data\n") + 5 + 10 * sizeof(double));
+    CHECK(t2.size() == t2.find("data\n") + 5 + 10 * sizeof(double) + 2);  // + 2 species bytes
     // a history section shorter than announced, or naming a particle past the end
     std::ofstream(path, std::ios::app | std::ios::binary) << "x";
     std::string t = t1;
