@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "app/bed_commands.hpp"
 #include "app/commands.hpp"
 #include "app/coupled_run.hpp"
 #include "app/dem/dem_commands.hpp"
@@ -142,6 +143,9 @@ int main(int argc, char** argv) {
                    "only keys starting with this (e.g. gas, contact.wall_x0)");
   keys->add_flag("--markdown", markdown, "a Markdown table (the README's is made from it)");
 
+  app::BedCommands bed_commands;  // fictio import, fictio export
+  app::add_bed_commands(cli, bed_commands);
+
   try {
     cli.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -157,6 +161,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (app::bed_command_given(bed_commands)) return app::run_bed_command(bed_commands);
     if (*keys) return app::print_keys(key_prefix, markdown, std::cout);
     if (*check) {
       const io::Scene scene = io::load_scene(scene_path, sets);

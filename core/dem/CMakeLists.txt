@@ -14,6 +14,7 @@ add_library(fictio_dem_io STATIC
   ${FICTIO_ROOT}/io/dem/dem_scene.cpp
   ${FICTIO_ROOT}/io/dem/particle_vtp.cpp
   ${FICTIO_ROOT}/io/dem/bed_file.cpp
+  ${FICTIO_ROOT}/io/dem/bed_import.cpp
   ${FICTIO_ROOT}/io/dem/dem_summary.cpp
 )
 target_link_libraries(fictio_dem_io PUBLIC fictio_dem fictio_io
@@ -21,6 +22,8 @@ target_link_libraries(fictio_dem_io PUBLIC fictio_dem fictio_io
 
 # fictio pack SCENE, and fictio run of a gas-free DEM scene
 target_sources(fictio PRIVATE ${FICTIO_ROOT}/app/dem/dem_commands.cpp)
+# fictio import / export: beds from LIGGGHTS or CSV, and back as CSV
+target_sources(fictio PRIVATE ${FICTIO_ROOT}/app/bed_commands.cpp)
 target_link_libraries(fictio PRIVATE fictio_dem_io)
 
 add_executable(fictio_dem_tests
