@@ -18,6 +18,7 @@ add_executable(fictio_tests
   test_plan_scene.cpp
   test_json_read.cpp
   test_spheres.cpp
+  test_bed_import.cpp
 )
 target_link_libraries(fictio_tests PRIVATE fictio_io fictio_dem_io fictio_coupled_io doctest::doctest)
 target_compile_definitions(fictio_tests PRIVATE FICTIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -91,3 +92,10 @@ set_tests_properties(cluster_slurm PROPERTIES LABELS "cluster;validation" SKIP_R
 # a sweep varies one sphere's key, bad per-sphere input refused (cli_spheres.sh)
 add_test(NAME cli_spheres COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_spheres.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_spheres PROPERTIES LABELS regression)
+# fictio import / export (issue 12, item 3): the LIGGGHTS bed of tests/data through import,
+# export and a DEM run; bad inputs exit 2 naming file and line, nothing written
+add_test(NAME cli_import_export COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_import_export.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_import_export PROPERTIES LABELS regression)
+# a bed settled and written by LIGGGHTS 3.8 at test time (needs liggghts: skipped without it)
+add_test(NAME liggghts_import COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/liggghts_import.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
+set_tests_properties(liggghts_import PROPERTIES LABELS validation SKIP_RETURN_CODE 77 TIMEOUT 600)
