@@ -18,6 +18,7 @@
 
 #include "io/dem/bed_import.hpp"
 #include "io/scene.hpp"
+#include "tests/relative.hpp"
 
 using namespace fictio;
 
@@ -327,4 +328,34 @@ TEST_CASE("unit: a bed that does not fit the scene says what the file holds") {
   o.density = 2500.0;
   io::write_bed_records(path, io::import_bed(kDump, o).bed);
   CHECK(io::load_scene_bed(scene, "bed.file", path, true).particles.size() == 200);
+}
+
+TEST_CASE("unit: bed import --units cgs: cm, g/cm3 and g to SI; an unlikely density warned about") {
+  const std::string data = write("cgs.data",
+                                 "LAMMPS data file\n\n1 atoms\n0 15 xlo xhi\n0 15 ylo yhi\n"
+                                 "0 60 zlo zhi\n\nAtoms # granular\n\n1 1 0.23 2.5 1 2 3\n");
+  io::ImportOptions o;
+  const io::ImportResult si = io::import_bed(data, o);  // read as SI: 2.5 kg/m3 is unlikely
+  CHECK(si.bed.particles[0].density == 2.5);
+  CHECK(has(si.notes.back(), "warning: densities of 2.5 to 2.5 kg/m3"));
+  o.cgs = true;
+  const io::ImportResult cgs = io::import_bed(data, o);
+  const io::BedRecord& p = cgs.bed.particles[0];
+  CHECK(cgs.bed.box.x == doctest::Approx(0.15).epsilon(1e-15));
+  CHECK(cgs.bed.box.z == doctest::Approx(0.6).epsilon(1e-15));
+  CHECK(p.radius == doctest::Approx(1.15e-3).epsilon(1e-15));
+  CHECK(p.density == doctest::Approx(2500.0).epsilon(1e-15));
+  CHECK(p.position.z == doctest::Approx(0.03).epsilon(1e-15));
+  for (const std::string& n : cgs.notes) CHECK(!has(n, "warning"));
+  // a mass column in g
+  const std::string csv = write("cgs.csv", "x,y,z,radius,mass\n1,2,3,0.5,0.5236\n");
+  o.box = dem::V3{10, 10, 10};
+  const double rho = io::import_bed(csv, o).bed.particles[0].density;
+  CHECK(rho ==
+        fictio::test::relative(0.5236e-3 / (4.0 / 3.0 * M_PI * 0.005 * 0.005 * 0.005), 1e-12));
+  // a diameter wider than the box: another unit
+  o.cgs = false;
+  o.box = dem::V3{5, 5, 5};
+  CHECK(has(import_error(write("wide.csv", "x,y,z,radius,density\n1,2,3,3,2500\n"), o),
+            "wide.csv:2: particle: diameter 6 m larger than the box"));
 }
