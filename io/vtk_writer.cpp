@@ -61,12 +61,12 @@ GasOutputFiles write_gas_output(const GasFieldsView& sim, const std::string& dir
     image->GetCellData()->AddArray(a);
   };
   scalar("void_fraction", &sim.void_fraction);
-  scalar("alpha_s", &sim.sphere_fraction);
-  scalar("eps_p", sim.particle_fraction);
-  scalar("p", &sim.gas.state().pressure_Pa);
-  scalar("beta", &sim.beta);
+  scalar("sphere_fraction", &sim.sphere_fraction);
+  scalar("particle_fraction", sim.particle_fraction);
+  scalar("pressure", &sim.gas.state().pressure_Pa);
+  scalar("exchange_coefficient", &sim.beta);
   vtkNew<vtkFloatArray> u;  // single precision: a viewing copy, 12 bytes per cell
-  u->SetName("u");
+  u->SetName("gas_velocity");
   u->SetNumberOfComponents(3);
   u->SetNumberOfTuples(nc);
   for (int k = 0; k < g.n[2]; ++k)

@@ -8,9 +8,10 @@
 
 namespace fictio::io {
 
-// Writes DIR/fields_<label>.vti with cell arrays
-//   void_fraction ε [-], alpha_s α_s [-], eps_p ε_p [-], u interstitial gas velocity [m/s],
-//   p gauge pressure [Pa], beta β_FPM [kg m^-3 s^-1]
+// Writes DIR/fields_<label>.vti with cell arrays (README, "Arrays of fields_*.vti")
+//   void_fraction ε [-], sphere_fraction α_s [-], particle_fraction ε_p [-],
+//   gas_velocity interstitial u [m/s] (float32), pressure gauge p [Pa],
+//   exchange_coefficient β_FPM [kg m^-3 s^-1]
 // and, when iso_level > 0, DIR/void_iso_<label>.vtp: the ε = iso_level isosurface (VTK's
 // flying edges on ε averaged to the grid points; bubbles and the bed's free surface).
 // Returns the file names (relative; isosurface "" when not written).

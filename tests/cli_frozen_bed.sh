@@ -36,7 +36,7 @@ check(fb.get("particles_carved_out") == 0 and fb.get("solids_volume_clipped") ==
 f = vti_fields.read(os.path.join(run, "fields_final.vti"))
 check(f.n == (7, 7, 24) and abs(f.h - 0.005) < 1e-12, "grid %s, %s m" % (f.n, f.h))
 # cloud-in-cell is conservative: sum of eps_p V_cell = N pi d_p^3 / 6 (README, frozen bed)
-solids = sum(f.cell["eps_p"]) * f.h ** 3
+solids = sum(f.cell["particle_fraction"]) * f.h ** 3
 exact = n * math.pi / 6 * 2.3e-3 ** 3
 check(abs(solids / exact - 1) < 1e-9, "deposited solids volume / file's = %.12f" % (solids / exact))
 # Ergun [Eq. 30] as a pressure gradient at superficial velocity u0, per plane, trapezoids between
@@ -48,7 +48,7 @@ k1, k2 = math.ceil(0.2 * H / f.h), math.floor(0.7 * H / f.h)
 check(k2 > k1, "no cells between 0.2 H and 0.7 H (H = %s m)" % H)
 eps = [f.plane_mean("void_fraction", k) for k in range(f.n[2])]
 expected = sum(0.5 * (ergun(eps[k]) + ergun(eps[k + 1])) * f.h for k in range(k1, k2))
-measured = f.plane_mean("p", k1) - f.plane_mean("p", k2)
+measured = f.plane_mean("pressure", k1) - f.plane_mean("pressure", k2)
 check(abs(measured / expected - 1) <= 0.05, "dp = %.4g Pa over cells %d-%d, Ergun at the measured eps %.4g Pa"
       % (measured, k1, k2, expected))
 if fails: sys.exit("FAIL: " + "; ".join(fails))

@@ -12,6 +12,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "core/step/simulation.hpp"
 #include "io/scene.hpp"
@@ -42,12 +44,21 @@ TEST_CASE("regression: fields and isosurface files read back with VTK's XML read
   reader->Update();
   vtkImageData* image = reader->GetOutput();
   REQUIRE(image->GetNumberOfCells() == vtkIdType(scene.config.grid.cell_count()));
-  for (const char* name : {"void_fraction", "alpha_s", "eps_p", "u", "p", "beta"})
-    CHECK(image->GetCellData()->GetArray(name) != nullptr);
-  vtkDataArray* eps = image->GetCellData()->GetArray("void_fraction");
+  // a gas run's arrays, in this order, and no others (the coupled ones: test_force_output.cpp)
+  vtkCellData* cells = image->GetCellData();
+  const std::vector<std::string> names{"void_fraction", "sphere_fraction",      "particle_fraction",
+                                       "pressure",      "exchange_coefficient", "gas_velocity"};
+  REQUIRE(cells->GetNumberOfArrays() == int(names.size()));
+  for (int a = 0; a < int(names.size()); ++a) {
+    CHECK(cells->GetArrayName(a) == names[std::size_t(a)]);
+    CHECK(cells->GetArray(a)->GetNumberOfComponents() == (a == 5 ? 3 : 1));
+  }
+  vtkDataArray* eps = cells->GetArray("void_fraction");
   for (vtkIdType c = 0; c < eps->GetNumberOfTuples(); c += 97)
     CHECK(eps->GetTuple1(c) == doctest::Approx(sim.void_fraction()[std::size_t(c)]));
-  CHECK(image->GetCellData()->GetArray("u")->GetNumberOfComponents() == 3);
+  vtkDataArray* p = cells->GetArray("pressure");
+  for (vtkIdType c = 0; c < p->GetNumberOfTuples(); c += 97)
+    CHECK(p->GetTuple1(c) == sim.gas().state().pressure_Pa[std::size_t(c)]);
 
   std::ifstream pvd(dir / "fields.pvd");
   std::stringstream text;

@@ -6,7 +6,7 @@ standard library only, for the shell tests.
     f = vti_fields.read("fields_final.vti")
     f.n            # cells (nx, ny, nz)
     f.h            # cell size (spacing) [m]
-    f.cell["p"]    # flat list, cell (i, j, k) at i + nx (j + ny k)
+    f.cell["pressure"]    # flat list, cell (i, j, k) at i + nx (j + ny k)
     f.plane_mean("void_fraction", k)
     p = vti_fields.read_points("particles_final.vtp")
     p["Points"]    # flat list x0, y0, z0, x1, ...; p["kind"], p["radius"], ... likewise

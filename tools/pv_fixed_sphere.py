@@ -18,7 +18,7 @@ for a in reader.CellData:
     print("array", a.Name, "components", a.GetNumberOfComponents(), "range", a.GetRange(-1 if a.GetNumberOfComponents() > 1 else 0))
 
 points = CellDatatoPointData(Input=reader)
-sphere = Contour(Input=points, ContourBy=["POINTS", "alpha_s"], Isosurfaces=[0.5])
+sphere = Contour(Input=points, ContourBy=["POINTS", "sphere_fraction"], Isosurfaces=[0.5])
 bounds = info.GetBounds()
 centre_y = 0.5 * (bounds[2] + bounds[3])
 cut = Slice(Input=reader)
@@ -29,8 +29,8 @@ view = CreateRenderView()
 view.ViewSize = [800, 900]
 view.OrientationAxesVisibility = 0
 shown = Show(cut, view)
-ColorBy(shown, ("CELLS", "u", "Z"))
-lut = GetColorTransferFunction("u")
+ColorBy(shown, ("CELLS", "gas_velocity", "Z"))
+lut = GetColorTransferFunction("gas_velocity")
 lut.ApplyPreset("Cool to Warm", True)
 shown.SetScalarBarVisibility(view, True)
 bar = GetScalarBar(lut, view)
