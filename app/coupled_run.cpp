@@ -252,10 +252,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       const auto t0 = Clock::now();
       const double t = sim.time_s();
       if (cs.write_fields) {
-        const auto files = io::write_gas_output(
-            io::GasFieldsView{sim.grid(), sim.gas(), sim.void_fraction(), sim.sphere_fraction(),
-                              &sim.particle_fraction(), sim.beta()},
-            out, label, cs.iso_level);
+        const auto files = io::write_coupled_fields(sim, out, label, cs.iso_level);
         fields.add(t, files.fields);
         info.fields_pvd = "fields.pvd";
         if (!files.isosurface.empty()) iso.add(t, files.isosurface), info.iso_pvd = "void_iso.pvd";

@@ -123,6 +123,35 @@ std::string write_spheres_vtp(const CoupledSimulation& sim, const StepRecord& la
   return name;
 }
 
+std::array<Field, 3> drag_force_density(const CoupledSimulation& sim) {
+  CellExchange ex;  // ũ_c as the exchange stage has it (the gas has not moved since)
+  cell_exchange(sim.gas(), sim.void_fraction(), sim.beta(), ex);
+  const Field& beta = sim.beta();
+  const std::size_t nc = beta.size();
+  std::array<Field, 3> f;
+  for (int d = 0; d < 3; ++d) {
+    const Field& u_solid = sim.solid_velocity().u[d];
+    f[d].assign(nc, 0.0);
+    for (std::size_t c = 0; c < nc; ++c)
+      if (beta[c] != 0.0) f[d][c] = beta[c] * (u_solid[c] - ex.gas_velocity[d][c]);  // [Eq. 9]
+  }
+  return f;
+}
+
+GasOutputFiles write_coupled_fields(const CoupledSimulation& sim, const std::string& dir,
+                                    const std::string& label, double iso_level) {
+  const std::array<Field, 3> drag = drag_force_density(sim);
+  GasFieldsView view{sim.grid(),
+                     sim.gas(),
+                     sim.void_fraction(),
+                     sim.sphere_fraction(),
+                     &sim.particle_fraction(),
+                     sim.beta(),
+                     &sim.solid_velocity().u,
+                     &drag};
+  return write_gas_output(view, dir, label, iso_level);
+}
+
 std::string trajectory_csv_header() {
   return "t_s,phase,x_m,y_m,z_m,vx_m_per_s,vy_m_per_s,vz_m_per_s,wx_rad_per_s,wy_rad_per_s,"
          "wz_rad_per_s,fluid_fx_N,fluid_fy_N,fluid_fz_N,contact_fx_N,contact_fy_N,contact_fz_N,"

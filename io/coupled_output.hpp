@@ -2,6 +2,7 @@
 // and as a .vtp polyline, history.csv and summary.json. VTK XML in inline binary (ParaView 5.11
 // on Debian 12 cannot read appended data).
 #pragma once
+#include <array>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include "core/step/min_fluidization.hpp"
 #include "core/step/plan.hpp"
 #include "io/scene.hpp"
+#include "io/vtk_writer.hpp"
 
 namespace fictio::io {
 
@@ -16,6 +18,15 @@ namespace fictio::io {
 // velocity, angular_velocity, fluid_force, contact_force; returns the file name.
 std::string write_spheres_vtp(const CoupledSimulation& sim, const StepRecord& last,
                               const std::string& dir, const std::string& label);
+
+// DIR/fields_<label>.vti (and the isosurface) of a coupled run: the gas fields of
+// write_gas_output with solids_velocity U_FPM [Eq. 15] and drag_force_density.
+GasOutputFiles write_coupled_fields(const CoupledSimulation& sim, const std::string& dir,
+                                    const std::string& label, double iso_level);
+// The force per volume the solids hand the gas in each cell, β_c (U_FPM,c − ũ_c) [Eq. 9]
+// [N/m^3] (ũ_c: the mean of the cell's two faces, core/fpm/exchange.hpp), as the exchange stage
+// sums it: Σ_c of it × V = ExchangeBalance gas_gain + boundary_gain.
+std::array<Field, 3> drag_force_density(const CoupledSimulation& sim);
 
 // DIR/trajectory_sphere<j>.vtp (polyline through the centres, point arrays time, velocity,
 // fluid_force, contact_force) and, with csv_too, .csv (a run streams the CSV instead: its

@@ -76,6 +76,23 @@ GasOutputFiles write_gas_output(const GasFieldsView& sim, const std::string& dir
         u->SetTuple3(vtkIdType(g.cell(i, j, k)), v[0], v[1], v[2]);
       }
   image->GetCellData()->AddArray(u);
+  // the coupled run's per-direction fields as one 3-vector array each
+  auto vectors = [&](const char* name, const std::array<Field, 3>& f, auto array) {
+    array->SetName(name);
+    array->SetNumberOfComponents(3);
+    array->SetNumberOfTuples(nc);
+    for (vtkIdType c = 0; c < nc; ++c)
+      array->SetTuple3(c, f[0][std::size_t(c)], f[1][std::size_t(c)], f[2][std::size_t(c)]);
+    image->GetCellData()->AddArray(array);
+  };
+  if (sim.solids_velocity) {
+    vtkNew<vtkFloatArray> a;  // single precision, as gas_velocity
+    vectors("solids_velocity", *sim.solids_velocity, a.Get());
+  }
+  if (sim.drag_force_density) {
+    vtkNew<vtkDoubleArray> a;  // double: Σ × V is the exchange's balance to round-off
+    vectors("drag_force_density", *sim.drag_force_density, a.Get());
+  }
 
   GasOutputFiles files;
   files.fields = "fields_" + label + ".vti";

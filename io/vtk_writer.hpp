@@ -1,6 +1,7 @@
 // VTK output: gas fields as ImageData (.vti, inline binary so that VTK 9.1 / ParaView 5.11
 // read them with Debian 12's libexpat) indexed by a ParaView collection (.pvd).
 #pragma once
+#include <array>
 #include <string>
 #include <vector>
 
@@ -11,7 +12,9 @@ namespace fictio::io {
 // Writes DIR/fields_<label>.vti with cell arrays (README, "Arrays of fields_*.vti")
 //   void_fraction ε [-], sphere_fraction α_s [-], particle_fraction ε_p [-],
 //   gas_velocity interstitial u [m/s] (float32), pressure gauge p [Pa],
-//   exchange_coefficient β_FPM [kg m^-3 s^-1]
+//   exchange_coefficient β_FPM [kg m^-3 s^-1],
+// a coupled run's also: solids_velocity U_FPM [Eq. 15] [m/s] (float32), drag_force_density
+// β (U_FPM − ũ), the force per volume the solids hand the gas [Eq. 9] [N/m^3];
 // and, when iso_level > 0, DIR/void_iso_<label>.vtp: the ε = iso_level isosurface (VTK's
 // flying edges on ε averaged to the grid points; bubbles and the bed's free surface).
 // Returns the file names (relative; isosurface "" when not written).
@@ -20,7 +23,8 @@ struct GasOutputFiles {
 };
 GasOutputFiles write_gas_output(const Simulation& sim, const std::string& dir,
                                 const std::string& label, double iso_level);
-// The same from the fields themselves (the coupled solver's); particle_fraction may be null.
+// The same from the fields themselves (the coupled solver's); particle_fraction may be null,
+// solids_velocity and drag_force_density are written when given.
 struct GasFieldsView {
   const Grid& grid;
   const GasSolver& gas;
@@ -28,6 +32,8 @@ struct GasFieldsView {
   const Field& sphere_fraction;
   const Field* particle_fraction;
   const Field& beta;
+  const std::array<Field, 3>* solids_velocity = nullptr;     // U_FPM [m/s]
+  const std::array<Field, 3>* drag_force_density = nullptr;  // on the gas [N/m^3]
 };
 GasOutputFiles write_gas_output(const GasFieldsView& view, const std::string& dir,
                                 const std::string& label, double iso_level);
