@@ -258,7 +258,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
         if (!files.isosurface.empty()) iso.add(t, files.isosurface), info.iso_pvd = "void_iso.pvd";
       }
       if (cs.write_particles)
-        parts.add(t, io::write_particles_vtp(sim.dem(), out, label)),
+        parts.add(t, io::write_particles_vtp(sim.dem(), out, label, cs.write_particle_forces)),
             info.particles_pvd = "particles.pvd";
       if (!sim.dem().spheres().empty())
         sph.add(t, io::write_spheres_vtp(sim, last, out, label)), info.spheres_pvd = "spheres.pvd";

@@ -72,6 +72,7 @@ CoupledScene coupled_scene(const Scene& s) {
   cs.iso_level = sc.output.isosurface_level;
   cs.write_fields = sc.output.fields;
   cs.write_particles = flag(s, "output.particles");
+  cs.write_particle_forces = flag(s, "output.particle_forces");
   return cs;
 }
 

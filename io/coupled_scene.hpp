@@ -21,6 +21,7 @@ struct CoupledScene {
   double output_interval_s = 0.0;
   double iso_level = 0.8;
   bool write_fields = true, write_particles = true;
+  bool write_particle_forces = false;  // output.particle_forces
 };
 
 bool is_coupled_scene(const Scene& scene);

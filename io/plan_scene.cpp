@@ -77,7 +77,8 @@ std::string idle_reason(const Scene& s, const std::string& key, const std::strin
                                          "sphere.place",
                                          "run.seed",
                                          "bed.nominal_bulk_density",
-                                         "output.particles"};
+                                         "output.particles",
+                                         "output.particle_forces"};
   if (gas) {
     for (const char* k : dem_only)
       if (starts(key, k)) return "DEM and coupled runs only (bed.kind = \"" + bed + "\")";

@@ -92,3 +92,8 @@ set_tests_properties(cluster_slurm PROPERTIES LABELS "cluster;validation" SKIP_R
 # a sweep varies one sphere's key, bad per-sphere input refused (cli_spheres.sh)
 add_test(NAME cli_spheres COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_spheres.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_spheres PROPERTIES LABELS regression)
+# output.particle_forces: particles.vtp's fluid_force and contact_force only when asked, the
+# run the same to the byte either way (cli_particle_forces.sh)
+add_test(NAME cli_particle_forces COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_particle_forces.sh $<TARGET_FILE:fictio>
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
+set_tests_properties(cli_particle_forces PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)

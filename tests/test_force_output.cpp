@@ -1,5 +1,6 @@
-// The forces in a coupled run's snapshots, read back with VTK's XML readers: the gas fields'
-// solids_velocity and drag_force_density as the exchange sums it.
+// The forces in a coupled run's snapshots, read back with VTK's XML readers: particles.vtp's
+// opt-in fluid_force and contact_force (float32) as the DEM holds them, the gas fields'
+// solids_velocity and drag_force_density as the exchange sums it, and the run unchanged by them.
 #include <doctest/doctest.h>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
@@ -11,11 +12,13 @@
 #include <vtkXMLPolyDataReader.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "io/coupled_output.hpp"
+#include "io/dem/particle_vtp.hpp"
 #include "tests/coupled_beds.hpp"
 
 using namespace fictio;
@@ -53,6 +56,65 @@ void check_float_vectors(vtkDataArray* a, vtkIdType n, Want want) {
 }
 
 }  // namespace
+
+TEST_CASE(
+    "regression: particles.vtp's fluid_force and contact_force are the DEM's external_force and "
+    "contact forces in float32; without output.particle_forces the arrays are as before") {
+  for (const bool overlap : {false, true}) {
+    CAPTURE(overlap);
+    std::size_t count = 0;
+    CoupledSimulation sim = small_bed(1000.0, count, overlap);
+    for (int s = 0; s < 3; ++s) sim.step();
+    REQUIRE(sim.trouble().empty());
+    const auto dir = fresh_dir("fictio_force_output");
+    io::write_particles_vtp(sim.dem(), dir.string(), "on", true);
+    io::write_particles_vtp(sim.dem(), dir.string(), "off", false);
+
+    const dem::ParticleStore& p = sim.dem().particles();
+    const auto& spheres = sim.dem().spheres();
+    const vtkIdType n = vtkIdType(p.size()), total = n + vtkIdType(spheres.size());
+    REQUIRE(n == vtkIdType(count));
+    vtkNew<vtkXMLPolyDataReader> on;
+    on->SetFileName((dir / "particles_on.vtp").c_str());
+    on->Update();
+    vtkPointData* pd = on->GetOutput()->GetPointData();
+    REQUIRE(on->GetOutput()->GetNumberOfPoints() == total);
+    auto body = [&](vtkIdType i, auto of_particle, auto of_sphere) {
+      return i < n ? of_particle(std::size_t(i)) : of_sphere(spheres[std::size_t(i - n)]);
+    };
+    check_float_vectors(pd->GetArray("fluid_force"), total, [&](vtkIdType i) {
+      return body(
+          i, [&](std::size_t k) { return p.external_force[k]; },
+          [](const dem::SphereBody& b) { return b.external_force; });
+    });
+    check_float_vectors(pd->GetArray("contact_force"), total, [&](vtkIdType i) {
+      return body(
+          i, [&](std::size_t k) { return p.force[k]; },
+          [](const dem::SphereBody& b) { return b.force; });
+    });
+    // not vacuous: the gas pushes every particle, most particles touch another
+    std::size_t pushed = 0, touching = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      pushed += dem::norm(p.external_force[i]) > 0.0;
+      touching += dem::norm(p.force[i]) > 0.0;
+    }
+    CHECK(pushed == p.size());
+    CHECK(touching > p.size() / 2);
+    CHECK(dem::norm(spheres[0].external_force) > 0.0);  // the free sphere's load [Eq. 28]
+
+    const std::vector<std::string> before{"radius",           "diameter", "velocity",
+                                          "angular_velocity", "kind",     "id"};
+    auto with = before;
+    with.insert(with.end(), {"fluid_force", "contact_force"});
+    CHECK(array_names(pd) == with);
+    vtkNew<vtkXMLPolyDataReader> off;
+    off->SetFileName((dir / "particles_off.vtp").c_str());
+    off->Update();
+    CHECK(array_names(off->GetOutput()->GetPointData()) == before);
+    CHECK(std::filesystem::file_size(dir / "particles_off.vtp") <
+          std::filesystem::file_size(dir / "particles_on.vtp"));
+  }
+}
 
 TEST_CASE(
     "physics: the gas fields' drag_force_density summed over the cells times V is the momentum the "
@@ -101,4 +163,40 @@ TEST_CASE(
     }
     CHECK(std::abs(ex.gas_gain[2]) > 1e-4);  // not vacuous: the gas holds the bed up
   }
+}
+
+TEST_CASE("regression: a run writing every array at every step keeps the same bits") {
+  auto run = [](bool write) {
+    std::size_t count = 0;
+    CoupledSimulation sim = small_bed(1000.0, count, false);
+    const auto dir = fresh_dir("fictio_force_bits");
+    int written = 0;
+    if (write)
+      sim.set_output(
+          [&](const StepRecord&) {
+            const std::string label = std::to_string(written++);
+            io::write_coupled_fields(sim, dir.string(), label, 0.8);
+            io::write_particles_vtp(sim.dem(), dir.string(), label, true);
+          },
+          true);
+    std::vector<double> out;
+    for (int s = 0; s < 4; ++s) {
+      const StepRecord r = sim.step();
+      REQUIRE(sim.trouble().empty());
+      out.push_back(r.kinetic_energy_J);
+      for (int d = 0; d < 3; ++d)
+        out.push_back(r.spheres[0].position[d]), out.push_back(r.spheres[0].fluid_force[d]),
+            out.push_back(r.spheres[0].contact_force[d]);
+    }
+    const auto& p = sim.dem().particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (int d = 0; d < 3; ++d) out.push_back(p.position[i][d]), out.push_back(p.velocity[i][d]);
+    for (double x : sim.gas().state().pressure_Pa) out.push_back(x);
+    CHECK(written == (write ? 4 : 0));
+    return out;
+  };
+  const auto quiet = run(false), writing = run(true);
+  REQUIRE(quiet.size() > 1000);
+  CHECK(quiet.size() == writing.size());
+  CHECK(std::memcmp(quiet.data(), writing.data(), quiet.size() * sizeof(double)) == 0);
 }

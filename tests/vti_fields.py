@@ -10,6 +10,7 @@ standard library only, for the shell tests.
     f.plane_mean("void_fraction", k)
     p = vti_fields.read_points("particles_final.vtp")
     p["Points"]    # flat list x0, y0, z0, x1, ...; p["kind"], p["radius"], ... likewise
+    vti_fields.array_info("particles_final.vtp")  # [(name, type, components)] in file order
 """
 import base64
 import struct
@@ -86,3 +87,13 @@ def read(path):
     h = float(image.get("Spacing").split()[0])
     origin = [float(v) for v in image.get("Origin").split()]
     return Fields(n, h, origin, _arrays(path, image.find("Piece").find("CellData"), header_type, compressed))
+
+
+def array_info(path):
+    """(name, VTK type, components) of each point array of a .vtp or cell array of a .vti."""
+    root, _, _ = _root(path)
+    poly = root.find("PolyData")
+    piece = (poly if poly is not None else root.find("ImageData")).find("Piece")
+    arrays = piece.find("PointData" if poly is not None else "CellData")
+    return [(a.get("Name"), a.get("type"), int(a.get("NumberOfComponents", "1")))
+            for a in arrays.findall("DataArray")]

@@ -3,6 +3,7 @@
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkErrorCode.h>
+#include <vtkFloatArray.h>
 #include <vtkIdTypeArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -16,8 +17,29 @@
 
 namespace fictio::io {
 
+namespace {
+// A float32 3-vector point array (a viewing copy): particles' values, then the spheres'.
+vtkNew<vtkFloatArray> float_vectors(const char* name, const std::vector<dem::V3>& particles,
+                                    const std::vector<dem::SphereBody>& spheres,
+                                    dem::V3 dem::SphereBody::*of_sphere, vtkIdType n) {
+  vtkNew<vtkFloatArray> a;
+  a->SetName(name);
+  a->SetNumberOfComponents(3);
+  a->SetNumberOfTuples(n + vtkIdType(spheres.size()));
+  for (vtkIdType i = 0; i < n; ++i) {
+    const dem::V3 f = particles.empty() ? dem::V3{} : particles[std::size_t(i)];
+    a->SetTuple3(i, f.x, f.y, f.z);
+  }
+  for (std::size_t s = 0; s < spheres.size(); ++s) {
+    const dem::V3& f = spheres[s].*of_sphere;
+    a->SetTuple3(n + vtkIdType(s), f.x, f.y, f.z);
+  }
+  return a;
+}
+}  // namespace
+
 std::string write_particles_vtp(const dem::DemSolver& solver, const std::string& dir,
-                                const std::string& label) {
+                                const std::string& label, bool forces) {
   const dem::ParticleStore& p = solver.particles();
   const auto& spheres = solver.spheres();
   const vtkIdType n = vtkIdType(p.size()), ns = vtkIdType(spheres.size()), total = n + ns;
@@ -80,6 +102,12 @@ std::string write_particles_vtp(const dem::DemSolver& solver, const std::string&
   poly->GetPointData()->AddArray(omega);
   poly->GetPointData()->AddArray(kind);
   poly->GetPointData()->AddArray(id);
+  if (forces) {  // fluid force [Eq. 25] (empty without gas: 0), contact force of the last sub-step
+    poly->GetPointData()->AddArray(float_vectors("fluid_force", p.external_force, spheres,
+                                                 &dem::SphereBody::external_force, n));
+    poly->GetPointData()->AddArray(
+        float_vectors("contact_force", p.force, spheres, &dem::SphereBody::force, n));
+  }
 
   const std::string name = "particles_" + label + ".vtp";
   const std::string path = dir + "/" + name, tmp = path + ".tmp.vtp";
