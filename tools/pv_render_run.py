@@ -4,11 +4,13 @@ usage (from the repository root; paraview-run mounts RUN_DIR at /data):
   ../shared/tools/paraview-run RUN_DIR tools/pv_render_run.py /data [--label NNNN|final] [--out /data/PNG]
 or, with a pvpython of one's own:
   pvpython tools/pv_render_run.py RUN_DIR [--label NNNN|final] [--out PNG] [--size W H]
+      [--particle-color velocity|fluid_force|contact_force]
 
 Shows, in one view: the void_iso (eps = 0.8) isosurface, semi-transparent; each sphere at its
 true diameter (opacity --sphere-opacity, default 0.35: the trajectory lies inside it); the sphere
 trajectories (whole run) coloured by time; the bed particles of the back half (y > box/2) as small
-spheres of their radius, coloured by speed; the box outline; and a note with t, d_s and
+spheres of their radius, coloured by speed (or by the magnitude of --particle-color: fluid_force or
+contact_force, written with output.particle_forces = true); the box outline; and a note with t, d_s and
 rho_s / rho_b (rho_b = --rho-b, default the bed's measured bulk density from summary.json, with
 the nominal ratio of bed.nominal_bulk_density beside it).
 Default label: the middle snapshot of fields.pvd (final if there is only one); default out:
@@ -30,6 +32,9 @@ ap.add_argument("--out", help="PNG path (default RUN_DIR/render.png)")
 ap.add_argument("--size", type=int, nargs=2, default=[1200, 900], metavar=("W", "H"))
 ap.add_argument("--sphere-opacity", type=float, default=0.35,
                 help="below 1 so that the trajectory inside the sphere shows")
+ap.add_argument("--particle-color", default="velocity",
+                help="particles.vtp point array whose magnitude colours the bed (velocity, "
+                     "fluid_force or contact_force; the forces need output.particle_forces = true)")
 ap.add_argument("--rho-b", type=float, help="bed bulk density (kg/m^3) for the note (default: summary.json's)")
 args = ap.parse_args()
 run = os.path.abspath(args.run_dir)
@@ -134,7 +139,24 @@ if parts is not None:
         pd.GaussianRadius = 1.0
     else:
         pd.GaussianRadius = 0.5 * par.get("bed.particle_diameter", 0.002)
-    if has(parts, "velocity"):
+    colour = args.particle_color
+    if colour != "velocity" and not has(parts, colour):
+        print(f"colouring by velocity instead of {colour} (run with --set output.particle_forces=true)")
+        colour = "velocity"
+    if colour != "velocity":
+        ColorBy(pd, ("POINTS", colour, "Magnitude"))
+        flut = GetColorTransferFunction(colour)
+        flut.ApplyPreset("Inferno (matplotlib)", True)
+        pd.SetScalarBarVisibility(view, True)
+        fbar = GetScalarBar(flut, view)
+        fbar.Title = f"|{colour}| (N)"
+        fbar.ComponentTitle = ""
+        fbar.WindowLocation = "Any Location"
+        fbar.Position = [0.89, 0.08]
+        fbar.ScalarBarLength = 0.33
+        fbar.TitleColor = fbar.LabelColor = [0, 0, 0]
+        fbar.RangeLabelFormat = fbar.LabelFormat = "%-#.1e"
+    elif has(parts, "velocity"):
         ColorBy(pd, ("POINTS", "velocity", "Magnitude"))
         vlut = GetColorTransferFunction("velocity")
         vlut.ApplyPreset("Grayscale", True)  # grey bed, darker = slower
