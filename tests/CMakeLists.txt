@@ -20,6 +20,7 @@ add_executable(fictio_tests
   test_spheres.cpp
   test_checkpoint.cpp
   test_bed_import.cpp
+  test_force_output.cpp
 )
 target_link_libraries(fictio_tests PRIVATE fictio_io fictio_dem_io fictio_coupled_io doctest::doctest)
 target_compile_definitions(fictio_tests PRIVATE FICTIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -104,3 +105,8 @@ set_tests_properties(cli_import_export PROPERTIES LABELS regression)
 # a bed settled and written by LIGGGHTS 3.8 at test time (needs liggghts: skipped without it)
 add_test(NAME liggghts_import COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/liggghts_import.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
 set_tests_properties(liggghts_import PROPERTIES LABELS validation SKIP_RETURN_CODE 77 TIMEOUT 600)
+# output.particle_forces: particles.vtp's fluid_force and contact_force only when asked, the
+# run the same to the byte either way (cli_particle_forces.sh)
+add_test(NAME cli_particle_forces COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_particle_forces.sh $<TARGET_FILE:fictio>
+  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
+set_tests_properties(cli_particle_forces PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)
