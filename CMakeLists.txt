@@ -86,7 +86,8 @@ add_subdirectory(core/dem)
 add_library(fictio_coupled STATIC core/step/coupled.cpp core/step/dem_steps.cpp
   core/step/start_state.cpp)
 target_link_libraries(fictio_coupled PUBLIC fictio_dem fictio_core)
-add_library(fictio_coupled_io STATIC io/coupled_scene.cpp io/coupled_output.cpp io/checkpoint.cpp)
+add_library(fictio_coupled_io STATIC io/coupled_scene.cpp io/coupled_output.cpp io/checkpoint.cpp
+  io/scene_bed.cpp)
 target_link_libraries(fictio_coupled_io PUBLIC fictio_coupled fictio_dem_io fictio_io
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_sources(fictio PRIVATE app/coupled_run.cpp app/restart.cpp)

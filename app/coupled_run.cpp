@@ -28,6 +28,7 @@
 #include "io/dem/particle_vtp.hpp"
 #include "io/plan_scene.hpp"
 #include "io/program.hpp"
+#include "io/scene_bed.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace fictio::app {
@@ -38,85 +39,12 @@ double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-// A bed file checked against the scene (io/dem/bed_file.hpp: box, diameter, density).
-dem::ParticleStore load_bed(const io::Scene& scene, const std::string& key, const std::string& path,
-                            std::vector<dem::ContactHistory>& histories) {
-  io::BedFile b = io::load_scene_bed(scene, key, path, true);
-  histories = std::move(b.histories);
-  return std::move(b.particles);
-}
-
-// The bed: bed.file, else bed.pack_cache when present, else rain and pack (and fill the cache);
-// its contact histories (particles named by index in the bed) into `histories`.
-dem::ParticleStore obtain_bed(const io::Scene& scene, const io::CoupledScene& cs, RunLog& log,
-                              std::string& source, double& pack_s,
-                              std::vector<dem::ContactHistory>& histories) {
-  if (!cs.dem.bed_file.empty()) {
-    source = cs.dem.bed_file;
-    return load_bed(scene, "bed.file", cs.dem.bed_file, histories);
-  }
-  if (!cs.pack_cache.empty() && std::filesystem::exists(cs.pack_cache)) {
-    source = cs.pack_cache;
-    log.say("bed from the pack cache " + cs.pack_cache);
-    return load_bed(scene, "bed.pack_cache", cs.pack_cache, histories);
-  }
-  const auto t0 = Clock::now();
-  dem::DemSolver packer(cs.dem.params, dem::rain(cs.dem.rain), {});
-  log.say("packing " + std::to_string(packer.particles().size()) + " particles (seed " +
-          std::to_string(cs.dem.rain.seed) + ")...");
-  auto last = Clock::now();
-  const double n = double(std::max<std::size_t>(1, packer.particles().size()));
-  DemSteps steps(packer, dem_substep_stages());  // the pack plan's DEM sub-step
-  long packed = 0;
-  const dem::PackResult r = dem::pack(
-      packer, cs.dem.pack,
-      [&](long step, double ke, char stage) {
-        if (since(last) < 5.0) return;
-        last = Clock::now();
-        char line[96];
-        std::snprintf(line, sizeof line, "  pack stage %c: step %ld  KE/N %.3e J", stage, step,
-                      ke / n);
-        log.say(line);
-      },
-      [&](long k) { steps.run(k, packed += k); });
-  pack_s = since(t0);
-  char line[160];
-  std::snprintf(line, sizeof line, "packed in %.1f s: height %.4f m, packing fraction %.3f%s",
-                pack_s, r.metrics.bed_height_m, r.metrics.packing_fraction,
-                r.settled ? "" : " (not settled: raise pack.max_steps)");
-  log.say(line);
-  source = "rained and packed (seed " + std::to_string(cs.dem.rain.seed) + ")";
-  histories = packer.contact_histories();
-  if (!cs.pack_cache.empty()) {
-    const auto parent = std::filesystem::path(cs.pack_cache).parent_path();
-    if (!parent.empty()) std::filesystem::create_directories(parent);
-    io::write_bed_file(cs.pack_cache, packer.particles(), cs.dem.params.domain.box,
-                       {{"seed", std::to_string(cs.dem.rain.seed)},
-                        {"bed_height_m", std::to_string(r.metrics.bed_height_m)},
-                        {"packing_fraction", std::to_string(r.metrics.packing_fraction)},
-                        {"scene", scene.path},
-                        {"packed_by", io::version_line()}},
-                       histories);
-    source += ", cached in " + cs.pack_cache;
-  }
-  // a fresh store at rest (the packer's sort order and velocities are not kept)
-  dem::ParticleStore out;
-  const auto& p = packer.particles();
-  out.reserve(p.size());
-  std::vector<std::uint32_t> index(p.size(), io::kRemoved);  // packer id → index in `out`
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    out.add(p.position[i], p.radius[i], cs.dem.particle_density_kg_m3);
-    if (p.id[i] < index.size()) index[p.id[i]] = std::uint32_t(i);
-  }
-  io::renumber_histories(histories, index);
-  return out;
-}
-
 // The guard.* keys into the step's config (core/step/coupled.hpp).
 void apply_guard(const io::Scene& scene, CoupledConfig& c) {
   auto num = [&](const char* key) { return std::get<double>(scene.entries.at(key).value); };
   c.velocity_limit_m_s = num("guard.max_speed");
   c.min_void_fraction = num("guard.min_void_fraction");
+  c.max_overlap = num("guard.max_overlap");
   c.max_kinetic_energy_per_particle_J = num("guard.max_kinetic_energy_per_particle");
 }
 
@@ -135,12 +63,13 @@ void final_lines(RunLog& log, const CoupledSimulation& sim, const CoupledOutcome
                  const io::CoupledRunInfo& info, const std::string& out,
                  const std::string& checkpoint, const std::string& continue_with) {
   if (!outcome.trouble.empty())
-    log.say("error: " + outcome.trouble + "\n  " +
-            (sim.holds_last_good_state()
-                 ? "last good state: " + out + "/*_last_good.*"
-                 : "state at the trouble: " + out +
-                       "/*_at_trouble.*; the last good one is the previous snapshot in fields.pvd") +
-            (checkpoint.empty() ? "" : "\n  the last checkpoint before it: " + checkpoint));
+    log.say(
+        "error: " + outcome.trouble + "\n  " +
+        (sim.holds_last_good_state()
+             ? "last good state: " + out + "/*_last_good.*"
+             : "state at the trouble: " + out +
+                   "/*_at_trouble.*; the last good one is the previous snapshot in fields.pvd") +
+        (checkpoint.empty() ? "" : "\n  the last checkpoint before it: " + checkpoint));
   if (outcome.stop_signal != 0 || info.stopped_by == "run.end_time") {
     std::ostringstream o;
     if (outcome.stop_signal != 0)
@@ -216,11 +145,14 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
                               std::to_string(resume->state.time_s) + " s, from " + resume_path);
       log.open(out, true);
       for (const std::string& p : passed_over) log.say("passed over: " + p);
-      log.say("restart from " + resume_path + " (gas step " +
-              std::to_string(resume->state.steps) + ", t = " +
-              std::to_string(resume->state.time_s) + " s)");
+      log.say("restart from " + resume_path + " (gas step " + std::to_string(resume->state.steps) +
+              ", t = " + std::to_string(resume->state.time_s) + " s)");
     } else {
-      dem::ParticleStore bed = obtain_bed(scene, cs, log, info.bed_source, info.pack_s, histories);
+      io::SceneBed scene_bed =
+          io::obtain_scene_bed(scene, cs, [&](const std::string& line) { log.say(line); });
+      dem::ParticleStore bed = std::move(scene_bed.particles);
+      histories = std::move(scene_bed.histories);
+      info.bed_source = scene_bed.source, info.pack_s = scene_bed.pack_s;
       prepare_out_dir(out, opt.overwrite);  // --overwrite: the previous run's files go now
       log.open(out);
       // the run's start: place the spheres, perturb (run.seed), carve particles out of them
@@ -255,7 +187,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     int snapshot = 0;
     double next_output = cs.output_interval_s > 0 ? cs.output_interval_s : 1e300;
     double wall_before_s = 0.0;  // of the run's earlier parts (restarts)
-    if (resume) {  // the state, and the folder's files as they were at the checkpoint
+    if (resume) {                // the state, and the folder's files as they were at the checkpoint
       try {
         sim.restore(std::move(resume->state));
       } catch (const std::invalid_argument& e) {
@@ -338,7 +270,8 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       r.rows = rows;
       r.next_snapshot = snapshot;
       r.next_output_s = next_output;
-      for (const auto& [name, series] : collections) r.collections.emplace_back(name, series->entries());
+      for (const auto& [name, series] : collections)
+        r.collections.emplace_back(name, series->entries());
       r.bed_source = info.bed_source, r.pack_s = info.pack_s;
       r.solids_volume_start_m3 = info.solids_volume_start_m3;
       r.wall_time_s = wall_before_s + since(start), r.output_s = info.output_s;
@@ -378,7 +311,8 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
 
       SettleEstimate likely_end(cs.config.phases);  // the ETA's end time
       const double n_particles = double(std::max<std::size_t>(sim.dem().particles().size(), 1));
-      for (const StepRecord& r : rows) likely_end.add(r.time_s, r.phase, r.kinetic_energy_J / n_particles);
+      for (const StepRecord& r : rows)
+        likely_end.add(r.time_s, r.phase, r.kinetic_energy_J / n_particles);
       while (!sim.done()) {
         // run.end_time stops the run whatever its phase: at the first gas step at or past it
         if (end_time_s > 0.0 && sim.time_s() >= end_time_s - 1e-6 * gas_dt_s) {

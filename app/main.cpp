@@ -226,7 +226,7 @@ int main(int argc, char** argv) {
       for (const std::string& s : sets) opt.command_line += " --set " + quoted(s);
       opt.command_line += " --restart " + quoted(opt.out_dir);
       if (app::is_coupled_scene(scene)) {  // DEM + gas + FPM
-        app::install_stop_handlers();              // SIGINT, SIGTERM: stop between steps
+        app::install_stop_handlers();      // SIGINT, SIGTERM: stop between steps
         const auto r = app::run_coupled(scene, opt);
         return r.stop_signal != 0 ? 128 + r.stop_signal : r.trouble.empty() ? 0 : 3;
       }

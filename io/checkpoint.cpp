@@ -73,14 +73,16 @@ class Out {
 
 class In {
  public:
-  In(std::string_view b, std::size_t at, std::string name) : b_(b), at_(at), name_(std::move(name)) {}
+  In(std::string_view b, std::size_t at, std::string name)
+      : b_(b), at_(at), name_(std::move(name)) {}
   [[noreturn]] void fail(const std::string& what) const {
     throw CheckpointError(name_ + ": " + what + " (section " + section_ + ", byte " +
                           std::to_string(at_) + "); not a checkpoint this build can read");
   }
   void need(std::uint64_t n) const {
-    if (n > end_ - at_) fail("truncated: " + std::to_string(n) + " bytes expected, " +
-                             std::to_string(end_ - at_) + " left");
+    if (n > end_ - at_)
+      fail("truncated: " + std::to_string(n) + " bytes expected, " + std::to_string(end_ - at_) +
+           " left");
   }
   template <class T>
   T pod() {
@@ -128,8 +130,8 @@ class In {
     end_ = b_.size();
     need(12);
     if (b_.substr(at_, 4) != std::string_view(tag, 4))
-      fail("expected section " + std::string(tag) + ", found \"" +
-           printable(b_.substr(at_, 4)) + "\"");
+      fail("expected section " + std::string(tag) + ", found \"" + printable(b_.substr(at_, 4)) +
+           "\"");
     at_ += 4;
     const auto n = pod<std::uint64_t>();
     need(n);
@@ -206,11 +208,12 @@ std::string header(const CoupledState& st) {
 void check_consistent(const In& in, const CoupledState& s) {
   const dem::ParticleStore& p = s.dem.particles;
   const std::size_t n = p.size();
-  for (std::size_t len : {p.velocity.size(), p.omega.size(), p.force.size(), p.torque.size(),
-                          p.radius.size(), p.inv_mass.size(), p.inv_inertia.size(),
-                          p.type.size(), p.id.size(), s.dem.x_ref.size()})
-    if (len != n) in.fail("a particle array holds " + std::to_string(len) + " of " +
-                          std::to_string(n) + " particles");
+  for (std::size_t len :
+       {p.velocity.size(), p.omega.size(), p.force.size(), p.torque.size(), p.radius.size(),
+        p.inv_mass.size(), p.inv_inertia.size(), p.type.size(), p.id.size(), s.dem.x_ref.size()})
+    if (len != n)
+      in.fail("a particle array holds " + std::to_string(len) + " of " + std::to_string(n) +
+              " particles");
   std::vector<char> seen(n, 0);
   for (std::uint32_t id : p.id) {
     if (id >= n || seen[id]) in.fail("particle ids are not 0 … N − 1, each once");
@@ -221,8 +224,8 @@ void check_consistent(const In& in, const CoupledState& s) {
       l.history.size() != l.other.size() || !std::is_sorted(l.offset.begin(), l.offset.end()))
     in.fail("the neighbour list's offsets do not fit its entries");
   for (const auto* ranges : {&l.layer_start, &l.row_start})
-    if (ranges->empty() || !std::is_sorted(ranges->begin(), ranges->end()) ||
-        ranges->back() > n || ranges->front() != 0)
+    if (ranges->empty() || !std::is_sorted(ranges->begin(), ranges->end()) || ranges->back() > n ||
+        ranges->front() != 0)
       in.fail("the neighbour list's layer or row ranges are not particle ranges");
 }
 }  // namespace
@@ -291,7 +294,8 @@ void write_checkpoint(const std::string& path, const CoupledState& st, const Run
   // temporary file, fsync, rename, fsync of the folder
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error("cannot write checkpoint " + path + ": " + std::strerror(errno));
+  if (fd < 0)
+    throw std::runtime_error("cannot write checkpoint " + path + ": " + std::strerror(errno));
   std::size_t done = 0;
   while (done < o.bytes.size()) {
     const ssize_t w = ::write(fd, o.bytes.data() + done, o.bytes.size() - done);

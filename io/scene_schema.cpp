@@ -302,6 +302,10 @@ const std::vector<KeySpec>& schema() {
        "coupled runs: numerical trouble (exit 3) when the void fraction ε of a cell falls below "
        "this (or rises above 1)",
        open_unit()},
+      {"guard.max_overlap", Type::Number, 0.5, "",
+       "coupled runs: numerical trouble (exit 3) when a contact overlaps by more than this share "
+       "of the particle's radius (of the smaller one of a pair)",
+       positive()},
       {"guard.max_kinetic_energy_per_particle", Type::Number, 0.01, "J",
        "coupled runs: numerical trouble (exit 3) when the solids' kinetic energy (particles and "
        "spheres) per particle rises above this (a bed without particles is not checked)",

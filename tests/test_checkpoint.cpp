@@ -50,9 +50,8 @@ void require_same(const CoupledSimulation& a, const CoupledSimulation& b) {
   bool same = true;
   for (std::size_t i = 0; i < p.size(); ++i)
     for (int d = 0; d < 3; ++d)
-      same = same && p.position[i][d] == q.position[i][d] &&
-             p.velocity[i][d] == q.velocity[i][d] && p.omega[i][d] == q.omega[i][d] &&
-             p.force[i][d] == q.force[i][d];
+      same = same && p.position[i][d] == q.position[i][d] && p.velocity[i][d] == q.velocity[i][d] &&
+             p.omega[i][d] == q.omega[i][d] && p.force[i][d] == q.force[i][d];
   CHECK(same);
   for (int d = 0; d < 3; ++d) {
     CHECK(a.dem().spheres()[0].position[d] == b.dem().spheres()[0].position[d]);
@@ -164,8 +163,7 @@ TEST_CASE("unit: a run folder's checkpoints: named by step, newest first, the ol
   const auto dir = std::filesystem::temp_directory_path() / "fictio_test_ckpt_dir";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir / "checkpoints");
-  for (long step : {9, 120, 1000})
-    std::ofstream(io::checkpoint_path(dir.string(), step)) << "x";
+  for (long step : {9, 120, 1000}) std::ofstream(io::checkpoint_path(dir.string(), step)) << "x";
   auto all = io::list_checkpoints(dir.string());
   REQUIRE(all.size() == 3);
   CHECK(all[0].ends_with("checkpoint_000001000.fchk"));

@@ -82,3 +82,31 @@ TEST_CASE("unit: guard.max_kinetic_energy_per_particle trips above it") {
   c.max_kinetic_energy_per_particle_J = 1e-5;
   CHECK(one_particle(c, 1.0).empty());
 }
+
+TEST_CASE("unit: guard.max_overlap trips on a pair and on a wall contact deeper than it") {
+  CoupledConfig c = slow_gas();
+  c.max_kinetic_energy_per_particle_J = 1.0;  // the pushed pair's own energy is not the check
+  auto pair = [&](double overlap, const CoupledConfig& config) {
+    dem::ParticleStore p;
+    const double r = dp / 2, gap = 2 * r - overlap * r;  // centre distance
+    p.add({3 * h, 3 * h, 10 * h}, r, 2500.0);
+    p.add({3 * h + gap, 3 * h, 10 * h}, r, 2500.0);
+    CoupledSimulation sim(config, std::move(p), {});
+    sim.step();
+    return sim.trouble();
+  };
+  const std::string t = pair(0.6, c);  // above the default 0.5
+  CHECK(t.find("overlaps particle ") != std::string::npos);
+  CHECK(t.find("guard.max_overlap = 0.5") != std::string::npos);
+  CHECK(t.find("stiffness_normal") != std::string::npos);  // the likely cause
+  CHECK(pair(0.4, c).empty());
+  CoupledConfig loose = c;
+  loose.max_overlap = 0.7;
+  CHECK(pair(0.6, loose).empty());
+
+  dem::ParticleStore on_floor;  // pressed 0.6 r into the floor (wall z0 = 4)
+  on_floor.add({3 * h, 3 * h, 0.4 * dp / 2}, dp / 2, 2500.0);
+  CoupledSimulation sim(c, std::move(on_floor), {});
+  sim.step();
+  CHECK(sim.trouble().find("overlaps wall 4 by ") != std::string::npos);
+}

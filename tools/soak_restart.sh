@@ -21,7 +21,8 @@ t0=$(date +%s.%N)
 t_ref=$(echo "$(date +%s.%N) - $t0" | bc)
 echo "uninterrupted: $t_ref s"
 
-# each part runs a random 0.2 … 1.8 × (T_ref / (N + 1)) s of wall time before its signal
+# each part runs a random 0.1 … 1.1 × (T_ref / (N + 1)) s of wall time before its signal (a
+# restart costs its start-up too, so that N signals fall before the end)
 rm -rf "$work/soak"
 stops=0 rc=0 k=0
 while :; do
@@ -32,7 +33,7 @@ while :; do
   fi
   pid=$!
   if [ $stops -lt "$N" ]; then
-    sleep "$(echo "scale=3; $t_ref / ($N + 1) * (0.2 + 1.6 * $RANDOM / 32767)" | bc)"
+    sleep "$(echo "scale=3; $t_ref / ($N + 1) * (0.1 + 1.0 * $RANDOM / 32767)" | bc)"
     kill -s TERM $pid 2> /dev/null
   fi
   rc=0; wait $pid || rc=$?

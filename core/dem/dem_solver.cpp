@@ -481,6 +481,37 @@ double DemSolver::kinetic_energy() const {
   return ke;
 }
 
+Overlap DemSolver::max_overlap() const {
+  const Domain& dm = params_.domain;
+  auto deeper = [](const Overlap& a, const Overlap& b) {  // ties: the lower index (any threads)
+    return b.ratio > a.ratio || (b.ratio == a.ratio && b.ratio > 0.0 && b.particle < a.particle)
+               ? b
+               : a;
+  };
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, p_.size(), 4096), Overlap{},
+      [&](const tbb::blocked_range<std::size_t>& r, Overlap o) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i)
+          for (std::uint32_t k = list_.offset[i]; k < list_.offset[i + 1]; ++k) {
+            const std::uint32_t j = list_.other[k];
+            const double ri = p_.radius[i];
+            double delta, r = ri;
+            if (is_particle(j)) {
+              delta = ri + p_.radius[j] - norm(dm.separation(p_.position[i], p_.position[j]));
+              r = std::min(ri, p_.radius[j]);
+            } else if (is_wall(j)) {
+              delta = ri - wall_gap(p_.position[i], dm.box, int(j - kWallTag));
+            } else {
+              const SphereBody& b = spheres_[j - kSphereTag];
+              delta = ri + b.radius - norm(dm.separation(p_.position[i], b.position));
+            }
+            if (delta > 0.0) o = deeper(o, Overlap{delta / r, i, j});
+          }
+        return o;
+      },
+      deeper);
+}
+
 Energies DemSolver::energies() const {
   Energies e;
   e.kinetic_J = kinetic_energy();

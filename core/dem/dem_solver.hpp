@@ -42,6 +42,14 @@ struct DemTimings {  // wall seconds per module
   long rebuilds = 0, steps = 0;
 };
 
+// The deepest overlap of any particle contact, as a share of the particle's radius (of the
+// smaller one of a pair): δ / min(r_i, r_j) for a pair, δ / r_i against a sphere or a wall.
+struct Overlap {
+  double ratio = 0.0;        // 0 when nothing touches
+  std::size_t particle = 0;  // its index in the store
+  std::uint32_t other = 0;   // a particle index, kSphereTag + s or kWallTag + w
+};
+
 struct Energies {
   double kinetic_J = 0.0;    // ½ m v² + ½ I ω², particles and spheres
   double potential_J = 0.0;  // −m g·x
@@ -103,7 +111,8 @@ class DemSolver {
   void reset_timings() { timings_ = {}; }
   double kinetic_energy() const;
   Energies energies() const;
-  std::size_t bytes() const;  // heap bytes of particles, lists and cells
+  Overlap max_overlap() const;  // over the neighbour list (the numerical guard)
+  std::size_t bytes() const;    // heap bytes of particles, lists and cells
 
  private:
   void rebuild();

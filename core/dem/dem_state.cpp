@@ -67,9 +67,18 @@ std::size_t DemSolver::set_contact_histories(const std::vector<ContactHistory>& 
 }
 
 DemState DemSolver::state() const {
-  return DemState{p_,           spheres_,       list_,         x_ref_,
-                  sphere_x_ref_, ss_history_,   sw_history_,   need_rebuild_,
-                  max_disp2_,    uniform_inv_mass_, time_s_,   timings_.steps,
+  return DemState{p_,
+                  spheres_,
+                  list_,
+                  x_ref_,
+                  sphere_x_ref_,
+                  ss_history_,
+                  sw_history_,
+                  need_rebuild_,
+                  max_disp2_,
+                  uniform_inv_mass_,
+                  time_s_,
+                  timings_.steps,
                   timings_.rebuilds};
 }
 
@@ -80,10 +89,9 @@ void DemSolver::restore(DemState s) {
       p.velocity.size() == n && p.omega.size() == n && p.force.size() == n &&
       p.torque.size() == n && p.radius.size() == n && p.inv_mass.size() == n &&
       p.inv_inertia.size() == n && p.type.size() == n && p.id.size() == n &&
-      (p.external_force.empty() || p.external_force.size() == n) &&
-      s.list.offset.size() == n + 1 && s.list.other.size() == s.list.history.size() &&
-      s.list.offset.back() == s.list.other.size() && s.x_ref.size() == n &&
-      s.sphere_x_ref.size() == S && s.ss_history.size() == S * S &&
+      (p.external_force.empty() || p.external_force.size() == n) && s.list.offset.size() == n + 1 &&
+      s.list.other.size() == s.list.history.size() && s.list.offset.back() == s.list.other.size() &&
+      s.x_ref.size() == n && s.sphere_x_ref.size() == S && s.ss_history.size() == S * S &&
       s.sw_history.size() == S * kWalls && S == spheres_.size();
   if (!sizes_agree) throw std::invalid_argument("DEM state: its arrays' sizes disagree");
   // the force phases' particle ranges, per z-layer and per row of the search grid

@@ -475,6 +475,23 @@ void CoupledSimulation::monitor() {
            "fpm.beta_inside_factor) or a contact too stiff for dem.dt";
       fail(o);
     }
+  if (trouble_.empty() && ps.size() > 0) {
+    const dem::Overlap ov = dem_->max_overlap();
+    if (ov.ratio > config_.max_overlap) {
+      std::ostringstream o;
+      const dem::V3& x = ps.position[ov.particle];
+      o << "particle " << ps.id[ov.particle] << " at (" << x.x << ", " << x.y << ", " << x.z
+        << ") m overlaps "
+        << (dem::is_particle(ov.other) ? "particle " + std::to_string(ps.id[ov.other])
+            : dem::is_wall(ov.other)   ? "wall " + std::to_string(ov.other - dem::kWallTag)
+                                       : "sphere " + std::to_string(ov.other - dem::kSphereTag))
+        << " by " << ov.ratio
+        << " of its radius, more than guard.max_overlap = " << config_.max_overlap
+        << ": probably contacts too soft for the speeds of impact (contact.*.stiffness_normal) "
+           "or too large a DEM time step (dem.dt)";
+      fail(o);
+    }
+  }
   const double eps_min = config_.min_void_fraction;
   for (std::size_t c = 0; c < void_fraction_.size() && trouble_.empty(); ++c) {
     const double e = void_fraction_[c];

@@ -58,9 +58,11 @@ struct CoupledConfig {
   double max_particle_fraction = 0.64;  // ε_p ≤ this × (1 − α_s) in sphere cells (bed.max_…)
   // The numerical guard, every gas step (scene keys guard.*): trouble when the gas, a particle
   // or a sphere is faster than velocity_limit_m_s, ε leaves [min_void_fraction, 1], or the
-  // solids' kinetic energy per particle exceeds max_kinetic_energy_per_particle_J.
-  double velocity_limit_m_s = 50.0;                 // guard.max_speed
-  double min_void_fraction = 0.05;                  // guard.min_void_fraction
+  // solids' kinetic energy per particle exceeds max_kinetic_energy_per_particle_J, or a contact
+  // overlaps by more than max_overlap of the particle's radius.
+  double velocity_limit_m_s = 50.0;  // guard.max_speed
+  double min_void_fraction = 0.05;   // guard.min_void_fraction
+  double max_overlap = 0.5;          // guard.max_overlap: of a particle's radius, any contact
   double max_kinetic_energy_per_particle_J = 0.01;  // guard.max_kinetic_energy_per_particle
   // Prescribed particles at rest, as the ideal bed of §8.2: ε_p += this × (1 − α_s) below
   // ideal_bed_height_m (0: none). For tests of a free sphere without DEM particles.
