@@ -97,7 +97,7 @@ TEST_CASE("unit: guard.max_overlap trips on a pair and on a wall contact deeper 
   };
   const std::string t = pair(0.6, c);  // above the default 0.5
   CHECK(t.find("overlaps particle ") != std::string::npos);
-  CHECK(t.find("guard.max_overlap = 0.5") != std::string::npos);
+  CHECK(t.find("guard.max_overlap = 0.5 ") != std::string::npos);
   CHECK(t.find("stiffness_normal") != std::string::npos);  // the likely cause
   CHECK(pair(0.4, c).empty());
   CoupledConfig loose = c;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <stdexcept>
 
@@ -44,6 +45,9 @@ struct Kernel {
   const WallSet* walls;
   const SphereBody* spheres;
   double dt, gamma_pp;
+  // the guard: set when a contact overlaps by more than this share of the particle's radius
+  double overlap_bound;
+  bool* too_deep;  // written through std::atomic_ref (tasks race to set it)
 
   static constexpr int kChunk = 64;
 
@@ -93,6 +97,8 @@ struct Kernel {
           const V3 sep{sx[q], sy[q], sz[q]};
           const double rj = Uniform ? ri : rad[j], dist = std::sqrt(dist2[q]),
                        delta = ri + rj - dist;
+          if (delta > overlap_bound * (Uniform ? ri : std::min(ri, rj)))
+            std::atomic_ref<bool>(*too_deep).store(true, std::memory_order_relaxed);
           const V3 n = (1.0 / dist) * sep;
           const V3 xi = rotate_history(history[ee].v(), n, 1.0);  // one divide fewer than by sep
           const double ai = ri - 0.5 * delta, aj = Uniform ? ai : rj - 0.5 * delta;
@@ -121,6 +127,8 @@ struct Kernel {
             }
             const V3 n = wall_normal(wl);
             const double delta = ri - gap, ai = ri - 0.5 * delta;
+            if (delta > overlap_bound * ri)
+              std::atomic_ref<bool>(*too_deep).store(true, std::memory_order_relaxed);
             const V3 vr = vi - ai * cross(wi, n);
             const ContactForce c =
                 linear_contact((*walls)[wl].particle_law, n, delta, vr, 1.0 / imi, dt, hist);
@@ -138,6 +146,8 @@ struct Kernel {
             const double inv_m = imi + b.inv_mass();
             if (inv_m == 0.0) continue;
             const double dist = std::sqrt(r2), delta = R - dist;
+            if (delta > overlap_bound * ri)
+              std::atomic_ref<bool>(*too_deep).store(true, std::memory_order_relaxed);
             const V3 n = (1.0 / dist) * d;  // from the sphere centre to the particle
             const double ai = ri - 0.5 * delta,
                          as = b.radius - 0.5 * delta;  // contact point on the line of centres
@@ -348,7 +358,9 @@ void DemSolver::contact_forces() {
       &params_.walls,
       spheres_.data(),
       dt,
-      uniform_inv_mass_ > 0.0 ? lpp.damping(1.0 / (uniform_inv_mass_ + uniform_inv_mass_)) : 0.0};
+      uniform_inv_mass_ > 0.0 ? lpp.damping(1.0 / (uniform_inv_mass_ + uniform_inv_mass_)) : 0.0,
+      overlap_bound_,
+      &too_deep_};
   if (lpp.damping_factor == 0.0) kern.gamma_pp = 0.0;
   const bool uniform = uniform_inv_mass_ > 0.0;
   auto range_task = [&](int task, std::uint32_t i0, std::uint32_t i1) {

@@ -112,7 +112,12 @@ class DemSolver {
   double kinetic_energy() const;
   Energies energies() const;
   Overlap max_overlap() const;  // over the neighbour list (the numerical guard)
-  std::size_t bytes() const;    // heap bytes of particles, lists and cells
+  // The guard's cheap check, made in the contact-force pass: whether any contact overlapped by
+  // more than `bound` of the particle's radius since the flag was last cleared.
+  void set_overlap_bound(double bound) { overlap_bound_ = bound; }
+  bool overlapped_beyond_bound() const { return too_deep_; }
+  void clear_overlap_flag() { too_deep_ = false; }
+  std::size_t bytes() const;  // heap bytes of particles, lists and cells
 
  private:
   void rebuild();
@@ -126,6 +131,8 @@ class DemSolver {
   std::vector<V3> sphere_acc_;               // per layer × sphere: force, torque
   std::vector<F3> ss_history_, sw_history_;  // sphere–sphere (S×S), sphere–wall (S×6)
   bool need_rebuild_ = true;
+  double overlap_bound_ = 1e300;
+  bool too_deep_ = false;
   double max_disp2_ = 0.0;
   double uniform_inv_mass_ = 0.0;  // > 0 when every particle has this 1/m (set at rebuild)
   double time_s_ = 0.0;

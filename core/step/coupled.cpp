@@ -31,6 +31,7 @@ CoupledSimulation::CoupledSimulation(CoupledConfig config, dem::ParticleStore pa
   const std::size_t nc = g.cell_count();
   gas_ = std::make_unique<GasSolver>(g, config_.gas);
   dem_ = std::make_unique<dem::DemSolver>(config_.dem, std::move(particles), std::move(spheres));
+  dem_->set_overlap_bound(config_.max_overlap);
   dem_->particles().external_force.assign(dem_->particles().size(), dem::V3{});
   initial_bed_height_m_ = dem::measure_bed(*dem_).bed_height_m;
   initial_bulk_density_kg_m3_ =
@@ -417,6 +418,7 @@ double CoupledSimulation::boundary_share(int d) const {
 void CoupledSimulation::dem_substeps() {
   if (!lagged_step_ && !trouble_.empty()) return;  // (explicit, it runs beside the gas)
   std::fill(contact_sum_.begin(), contact_sum_.end(), dem::V3{});
+  dem_->clear_overlap_flag();  // the guard's: any sub-step of this gas step
   dem_steps_->run(config_.dem_substeps, steps_ + 1);
 }
 
@@ -475,22 +477,21 @@ void CoupledSimulation::monitor() {
            "fpm.beta_inside_factor) or a contact too stiff for dem.dt";
       fail(o);
     }
-  if (trouble_.empty() && ps.size() > 0) {
+  // (the contact-force pass flags a contact beyond the bound; the list is searched only then)
+  if (trouble_.empty() && ps.size() > 0 && dem_->overlapped_beyond_bound()) {
     const dem::Overlap ov = dem_->max_overlap();
-    if (ov.ratio > config_.max_overlap) {
-      std::ostringstream o;
-      const dem::V3& x = ps.position[ov.particle];
-      o << "particle " << ps.id[ov.particle] << " at (" << x.x << ", " << x.y << ", " << x.z
-        << ") m overlaps "
-        << (dem::is_particle(ov.other) ? "particle " + std::to_string(ps.id[ov.other])
-            : dem::is_wall(ov.other)   ? "wall " + std::to_string(ov.other - dem::kWallTag)
-                                       : "sphere " + std::to_string(ov.other - dem::kSphereTag))
-        << " by " << ov.ratio
-        << " of its radius, more than guard.max_overlap = " << config_.max_overlap
-        << ": probably contacts too soft for the speeds of impact (contact.*.stiffness_normal) "
-           "or too large a DEM time step (dem.dt)";
-      fail(o);
-    }
+    const dem::V3& x = ps.position[ov.particle];
+    std::ostringstream o;
+    o << "a contact overlapped by more than guard.max_overlap = " << config_.max_overlap
+      << " of its particle's radius in this gas step (the deepest now: particle "
+      << ps.id[ov.particle] << " at (" << x.x << ", " << x.y << ", " << x.z << ") m overlaps "
+      << (dem::is_particle(ov.other) ? "particle " + std::to_string(ps.id[ov.other])
+          : dem::is_wall(ov.other)   ? "wall " + std::to_string(ov.other - dem::kWallTag)
+                                     : "sphere " + std::to_string(ov.other - dem::kSphereTag))
+      << " by " << ov.ratio
+      << " of its radius): probably contacts too soft for the speeds of impact "
+         "(contact.*.stiffness_normal) or too large a DEM time step (dem.dt)";
+    fail(o);
   }
   const double eps_min = config_.min_void_fraction;
   for (std::size_t c = 0; c < void_fraction_.size() && trouble_.empty(); ++c) {
