@@ -33,14 +33,28 @@ std::uint64_t fnv1a(std::string_view bytes) {
   return h;
 }
 
-// The body: sections of tagged, sized payloads.
+// The body: sections of tagged, sized payloads, streamed to the file through a 1 MiB buffer
+// with the checksum kept as it goes (no copy of the whole file in memory). A section's size is
+// counted first by running its body without writing.
 class Out {
  public:
-  std::string bytes;
+  Out(int fd, std::string path) : fd_(fd), path_(std::move(path)) { buf_.reserve(kBuffer); }
+  void bytes(const char* p, std::size_t n) {
+    if (counting_) {
+      count_ += n;
+      return;
+    }
+    for (std::size_t k = 0; k < n; ++k) hash_ = (hash_ ^ (unsigned char)p[k]) * 1099511628211ull;
+    if (buf_.size() + n > kBuffer) flush();
+    if (n >= kBuffer)
+      put(p, n);
+    else
+      buf_.append(p, n);
+  }
   template <class T>
   void pod(const T& v) {
     static_assert(std::is_trivially_copyable_v<T>);
-    bytes.append(reinterpret_cast<const char*>(&v), sizeof v);
+    bytes(reinterpret_cast<const char*>(&v), sizeof v);
   }
   void f64(double v) { pod(v); }
   void i64(long long v) { pod(std::int64_t(v)); }
@@ -48,27 +62,51 @@ class Out {
   void v3(const dem::V3& v) { f64(v.x), f64(v.y), f64(v.z); }
   template <class T>
   void vec(const std::vector<T>& v) {
-    pod(std::uint64_t(v.size()));
-    if constexpr (std::is_same_v<T, dem::V3>)
-      for (const auto& x : v) v3(x);
-    else if constexpr (std::is_same_v<T, dem::F3>)
-      for (const auto& x : v) pod(x.x), pod(x.y), pod(x.z);
-    else
-      bytes.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+    pod(std::uint64_t(v.size()));  // (V3, F3: no padding, asserted above)
+    bytes(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
   }
-  void str(const std::string& s) {
+  void raw(std::string_view s) { bytes(s.data(), s.size()); }
+  void str(std::string_view s) {
     pod(std::uint64_t(s.size()));
-    bytes += s;
+    bytes(s.data(), s.size());
   }
   template <class F>
   void section(const char (&tag)[5], F&& body) {
-    bytes.append(tag, 4);
-    const std::size_t at = bytes.size();
-    pod(std::uint64_t(0));
+    counting_ = true, count_ = 0;
     body();
-    const std::uint64_t n = bytes.size() - at - 8;
-    std::memcpy(&bytes[at], &n, 8);
+    counting_ = false;
+    bytes(tag, 4);
+    pod(std::uint64_t(count_));
+    body();
   }
+  // The trailer (its hash not hashed), then everything to the file.
+  void finish() {
+    bytes(kSumTag.data(), kSumTag.size());
+    const std::uint64_t h = hash_;
+    buf_.append(reinterpret_cast<const char*>(&h), 8);
+    flush();
+  }
+
+ private:
+  static constexpr std::size_t kBuffer = 1 << 20;
+  void flush() {
+    put(buf_.data(), buf_.size());
+    buf_.clear();
+  }
+  void put(const char* p, std::size_t n) {
+    while (n > 0) {
+      const ssize_t w = ::write(fd_, p, n);
+      if (w < 0 && errno == EINTR) continue;
+      if (w <= 0)
+        throw std::runtime_error("cannot write checkpoint " + path_ + ": " +
+                                 std::strerror(w < 0 ? errno : ENOSPC));
+      p += w, n -= std::size_t(w);
+    }
+  }
+  int fd_;
+  std::string path_, buf_;
+  std::uint64_t hash_ = 14695981039346656037ull, count_ = 0;
+  bool counting_ = false;
 };
 
 class In {
@@ -230,9 +268,9 @@ void check_consistent(const In& in, const CoupledState& s) {
 }
 }  // namespace
 
-void write_checkpoint(const std::string& path, const CoupledState& st, const RunProgress& run) {
-  Out o;
-  o.bytes = header(st);
+namespace {
+void write_body(Out&& o, const CoupledState& st, const RunProgress& run) {
+  o.raw(header(st));
   const dem::DemState& d = st.dem;
   const dem::ParticleStore& p = d.particles;
   o.section("DEMP", [&] {
@@ -288,24 +326,21 @@ void write_checkpoint(const std::string& path, const CoupledState& st, const Run
     }
     o.str(run.scene_text);
   });
-  o.bytes += kSumTag;
-  o.pod(fnv1a(o.bytes));
+  o.finish();
+}
+}  // namespace
 
+void write_checkpoint(const std::string& path, const CoupledState& st, const RunProgress& run) {
   // temporary file, fsync, rename, fsync of the folder
   const std::string tmp = path + ".tmp";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0)
     throw std::runtime_error("cannot write checkpoint " + path + ": " + std::strerror(errno));
-  std::size_t done = 0;
-  while (done < o.bytes.size()) {
-    const ssize_t w = ::write(fd, o.bytes.data() + done, o.bytes.size() - done);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) {
-      const std::string why = std::strerror(errno);
-      ::close(fd), std::remove(tmp.c_str());
-      throw std::runtime_error("cannot write checkpoint " + path + ": " + why);
-    }
-    done += std::size_t(w);
+  try {
+    write_body(Out(fd, path), st, run);
+  } catch (...) {
+    ::close(fd), std::remove(tmp.c_str());
+    throw;
   }
   if (::fsync(fd) != 0 || ::close(fd) != 0) {
     const std::string why = std::strerror(errno);
