@@ -261,6 +261,12 @@ void check_consistent(const In& in, const CoupledState& s) {
   if (l.offset.size() != n + 1 || l.offset.front() != 0 || l.offset.back() != l.other.size() ||
       l.history.size() != l.other.size() || !std::is_sorted(l.offset.begin(), l.offset.end()))
     in.fail("the neighbour list's offsets do not fit its entries");
+  const std::size_t S = s.dem.spheres.size();
+  for (std::uint32_t e : l.other)
+    if (dem::is_particle(e) ? e >= n
+        : dem::is_wall(e)   ? e - dem::kWallTag >= std::uint32_t(dem::kWalls)
+                            : e - dem::kSphereTag >= S)
+      in.fail("a neighbour-list entry names no particle, sphere or wall");
   for (const auto* ranges : {&l.layer_start, &l.row_start})
     if (ranges->empty() || !std::is_sorted(ranges->begin(), ranges->end()) || ranges->back() > n ||
         ranges->front() != 0)
@@ -353,7 +359,7 @@ void write_checkpoint(const std::string& path, const CoupledState& st, const Run
   if (dfd >= 0) ::fsync(dfd), ::close(dfd);
 }
 
-Checkpoint parse_checkpoint(std::string_view b, const std::string& name) {
+Checkpoint parse_checkpoint(std::string_view b, const std::string& name, bool verify_checksum) {
   // the header: magic and version first, so that a wrong file says what it is not
   const std::string magic_line = std::string(kMagic) + " ";
   if (b.substr(0, magic_line.size()) != magic_line)
@@ -373,7 +379,8 @@ Checkpoint parse_checkpoint(std::string_view b, const std::string& name) {
   const std::size_t sum_at = b.size() - 8 - kSumTag.size();
   std::uint64_t sum;
   std::memcpy(&sum, b.data() + b.size() - 8, 8);
-  if (b.substr(sum_at, kSumTag.size()) != kSumTag || fnv1a(b.substr(0, b.size() - 8)) != sum)
+  if (b.substr(sum_at, kSumTag.size()) != kSumTag ||
+      (verify_checksum && fnv1a(b.substr(0, b.size() - 8)) != sum))
     throw CheckpointError(name + ": checksum mismatch (" + std::to_string(b.size()) +
                           " bytes): the file is truncated or damaged");
 

@@ -59,8 +59,10 @@ struct Checkpoint {
 // std::runtime_error naming the file on a failed write (a full disk) and leaves no partial file.
 void write_checkpoint(const std::string& path, const CoupledState& state, const RunProgress& run);
 Checkpoint read_checkpoint(const std::string& path);  // throws CheckpointError
-// The same from the file's bytes (`name` for the messages; the fuzzer's entry).
-Checkpoint parse_checkpoint(std::string_view bytes, const std::string& name);
+// The same from the file's bytes (`name` for the messages). The fuzzer passes
+// verify_checksum = false, so that its changed bytes reach the sections' checks.
+Checkpoint parse_checkpoint(std::string_view bytes, const std::string& name,
+                            bool verify_checksum = true);
 
 // The resolved keys a restart must find unchanged, "key = value" a line, sorted: every key but
 // those a continued run may change (how long it runs: run.end_time, phases.fluidize,
