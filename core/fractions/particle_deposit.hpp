@@ -9,8 +9,10 @@
 // crosses a cell face (the centroid rule jumps by V_p/V_cell, which for d_p = 2.3 mm in 5.56 mm
 // cells is 0.05 per particle and shows up as pressure noise), and the kernel is one cell wide
 // so a bed surface stays sharp. Near a wall the weight that would fall outside goes to the wall
-// cell (still conservative). Using the same weights to interpolate the gas to the particle and
-// to spread the particle's drag back makes the exchanged momentum sum to zero to round-off.
+// cell (still conservative); a particle above the outlet, outside the gas grid, has no cells and
+// takes no gas force (the DEM keeps it: it falls back ballistically). Using the same weights to
+// interpolate the gas to the particle and to spread the particle's drag back makes the
+// exchanged momentum sum to zero to round-off.
 //
 // Parallel and deterministic: particles are bucketed by the lower z-plane of their stencil
 // (stable counting sort); even planes, then odd planes, run in parallel (a bucket writes only
@@ -33,9 +35,12 @@ struct CicStencil {
   std::array<double, 8> weight{};
 };
 
-// Cloud-in-cell stencil of a point (clamped at the walls); weights sum to 1.
+// Cloud-in-cell stencil of a point (clamped at the walls); weights sum to 1, or are all 0 for a
+// point above the outlet (z beyond the last cell's top face): outside the gas grid, a particle
+// thrown out of an open-topped bed has no cells to share its volume with or take a force from.
 template <class Point>
 CicStencil cic_stencil(const Grid& g, const Point& x) {
+  if (x[2] > g.origin_m[2] + g.n[2] * g.cell_size_m) return CicStencil{};
   int lo[3];
   double t[3];
   for (int d = 0; d < 3; ++d) {
