@@ -92,3 +92,17 @@ set_tests_properties(cluster_slurm PROPERTIES LABELS "cluster;validation" SKIP_R
 # a sweep varies one sphere's key, bad per-sphere input refused (cli_spheres.sh)
 add_test(NAME cli_spheres COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_spheres.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_spheres PROPERTIES LABELS regression)
+# hard cases (issue 11, docs/stability.md): each scene of cases/stability/ in its short form
+# (its "# ci:" line) on one bed packed once per build folder (stability_pack, fixture
+# stability_bed), checked from its outputs by tests/stability_check.py (cli_stability.sh);
+# high_inflow_open is high_inflow with the top open
+set(FICTIO_STABILITY_WORK ${CMAKE_CURRENT_BINARY_DIR}/stability)
+add_test(NAME stability_pack COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_stability.sh $<TARGET_FILE:fictio>
+  ${PROJECT_SOURCE_DIR} ${FICTIO_STABILITY_WORK} pack)
+set_tests_properties(stability_pack PROPERTIES LABELS stability FIXTURES_SETUP stability_bed)
+foreach(case base beta_1e5 sphere_wall sphere_corner heavy_sphere_floor two_spheres_contact
+        sphere_through_bubble dense_cell high_inflow high_inflow_open dt_contact_limit)
+  add_test(NAME stability_${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_stability.sh
+    $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR} ${FICTIO_STABILITY_WORK} ${case})
+  set_tests_properties(stability_${case} PROPERTIES LABELS stability FIXTURES_REQUIRED stability_bed)
+endforeach()
