@@ -95,7 +95,9 @@ void StepGraph::run(long step) {
 
 void add_seconds(std::vector<std::pair<std::string, double>>& into,
                  const std::vector<std::pair<std::string, double>>& more) {
-  for (const auto& [id, s] : more) {
+  for (const auto& entry : more) {  // (no structured binding: clang 14 cannot capture one)
+    const std::string& id = entry.first;
+    const double s = entry.second;
     auto it = std::find_if(into.begin(), into.end(), [&](const auto& p) { return p.first == id; });
     if (it == into.end())
       into.emplace_back(id, s);
