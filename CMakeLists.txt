@@ -29,6 +29,24 @@ if(FICTIO_NATIVE)
   endif()
 endif()
 
+# Checking builds, off by default (each in its own build folder): FICTIO_SANITIZE builds every
+# target with AddressSanitizer + UndefinedBehaviorSanitizer (tools/sanitize.sh runs the test
+# suite so); FICTIO_FUZZ (clang) does too, instruments for libFuzzer and adds the fuzz targets
+# of tests/fuzz (tools/fuzz.sh).
+option(FICTIO_SANITIZE "build with -fsanitize=address,undefined" OFF)
+option(FICTIO_FUZZ "build the libFuzzer targets of tests/fuzz (clang; sanitized)" OFF)
+if(FICTIO_SANITIZE OR FICTIO_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(FICTIO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FICTIO_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++): libFuzzer")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # core: the physics, no I/O
 add_library(fictio_core STATIC
   core/fractions/sphere_fraction.cpp
@@ -91,6 +109,9 @@ target_link_libraries(fictio_coupled_io PUBLIC fictio_coupled fictio_dem_io fict
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_sources(fictio PRIVATE app/coupled_run.cpp)
 target_link_libraries(fictio PRIVATE fictio_coupled_io)
+if(FICTIO_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 
 # Install: bin/fictio, share/fictio/{tools,cases}, share/doc/fictio. The binary finds its data
 # at <its folder>/FICTIO_DATA_FROM_BIN (app/resources.cpp); a binary still in this build tree
