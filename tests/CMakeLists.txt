@@ -19,6 +19,7 @@ add_executable(fictio_tests
   test_json_read.cpp
   test_spheres.cpp
   test_stability.cpp
+  test_fuzz_regressions.cpp
 )
 target_link_libraries(fictio_tests PRIVATE fictio_io fictio_dem_io fictio_coupled_io doctest::doctest)
 target_compile_definitions(fictio_tests PRIVATE FICTIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -83,6 +83,12 @@ BedFile read_bed_file(const std::string& path) {
     }
   }
   if (!has_n || line != "data") throw std::runtime_error(path + ": header without particles/data");
+  const auto body = f.tellg();  // a count beyond the file is truncated, not allocated
+  f.seekg(0, std::ios::end);
+  const auto bytes = std::size_t(f.tellg() - body);
+  f.seekg(body);
+  if (n > bytes / (5 * sizeof(double)))
+    throw std::runtime_error(path + ": truncated (expected " + std::to_string(n) + " particles)");
   std::vector<double> rec(5 * n);
   f.read(reinterpret_cast<char*>(rec.data()), std::streamsize(rec.size() * sizeof(double)));
   if (!f)
@@ -90,7 +96,11 @@ BedFile read_bed_file(const std::string& path) {
   b.particles.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double* r = &rec[5 * i];
-    if (!(r[3] > 0.0) || !(r[4] > 0.0) || !std::isfinite(r[0] + r[1] + r[2]))
+    // a body the DEM can move: finite position, a mass and a moment of inertia that are
+    // positive normal numbers (a radius of 1e-120 m has none)
+    const double mass = r[4] * 4.0 / 3.0 * M_PI * r[3] * r[3] * r[3];
+    if (!(r[3] > 0.0) || !(r[4] > 0.0) || !std::isfinite(r[0] + r[1] + r[2]) ||
+        !std::isnormal(mass) || !std::isnormal(0.4 * mass * r[3] * r[3]))
       throw std::runtime_error(path + ": bad record " + std::to_string(i));
     b.particles.add({r[0], r[1], r[2]}, r[3], r[4]);
   }
