@@ -21,6 +21,8 @@ add_executable(fictio_tests
   test_checkpoint.cpp
   test_bed_import.cpp
   test_force_output.cpp
+  test_stability.cpp
+  test_fuzz_regressions.cpp
 )
 target_link_libraries(fictio_tests PRIVATE fictio_io fictio_dem_io fictio_coupled_io doctest::doctest)
 target_compile_definitions(fictio_tests PRIVATE FICTIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -110,3 +112,17 @@ set_tests_properties(liggghts_import PROPERTIES LABELS validation SKIP_RETURN_CO
 add_test(NAME cli_particle_forces COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_particle_forces.sh $<TARGET_FILE:fictio>
   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/dem_bed)
 set_tests_properties(cli_particle_forces PROPERTIES LABELS regression FIXTURES_REQUIRED dem_bed)
+# hard cases (issue 11, docs/stability.md): each scene of cases/stability/ in its short form
+# (its "# ci:" line) on one bed packed once per build folder (stability_pack, fixture
+# stability_bed), checked from its outputs by tests/stability_check.py (cli_stability.sh);
+# high_inflow_open is high_inflow with the top open
+set(FICTIO_STABILITY_WORK ${CMAKE_CURRENT_BINARY_DIR}/stability)
+add_test(NAME stability_pack COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_stability.sh $<TARGET_FILE:fictio>
+  ${PROJECT_SOURCE_DIR} ${FICTIO_STABILITY_WORK} pack)
+set_tests_properties(stability_pack PROPERTIES LABELS stability FIXTURES_SETUP stability_bed)
+foreach(case base beta_1e5 sphere_wall sphere_corner heavy_sphere_floor two_spheres_contact
+        sphere_through_bubble dense_cell high_inflow high_inflow_open dt_contact_limit)
+  add_test(NAME stability_${case} COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_stability.sh
+    $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR} ${FICTIO_STABILITY_WORK} ${case})
+  set_tests_properties(stability_${case} PROPERTIES LABELS stability FIXTURES_REQUIRED stability_bed)
+endforeach()

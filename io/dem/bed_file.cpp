@@ -140,7 +140,11 @@ BedRecords read_bed_records(const std::string& path) {
   b.particles.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double* r = &rec[5 * i];
-    if (!(r[3] > 0.0) || !(r[4] > 0.0) || !std::isfinite(r[0] + r[1] + r[2] + r[3] + r[4]))
+    // a body the DEM can move: finite position, a mass and a moment of inertia that are
+    // positive normal numbers (a radius of 1e-120 m has none)
+    const double mass = r[4] * 4.0 / 3.0 * M_PI * r[3] * r[3] * r[3];
+    if (!(r[3] > 0.0) || !(r[4] > 0.0) || !std::isfinite(r[0] + r[1] + r[2] + r[3] + r[4]) ||
+        !std::isnormal(mass) || !std::isnormal(0.4 * mass * r[3] * r[3]))
       throw std::runtime_error(path + ": bad record " + std::to_string(i));
     b.particles[i] = {{r[0], r[1], r[2]}, r[3], r[4], species[i]};
   }
