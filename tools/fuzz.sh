@@ -11,10 +11,9 @@
 # Targets (tests/fuzz/):
 #   scene       TOML text [+ "%%set" and key=value lines] → load_scene, dem_scene, coupled_scene
 #   bed_file    a packed-bed file (.fbed) → read_bed_file
-#   checkpoint  (hook) a checkpoint reader's target: add tests/fuzz/fuzz_checkpoint.cpp and its
-#               add_executable(fuzz_checkpoint …) in tests/fuzz/CMakeLists.txt, and fill in
-#               seeds_checkpoint below (a few small checkpoints the test suite writes); the
-#               target is run by default once it exists, skipped until then.
+#   checkpoint  a checkpoint (.fchk) → parse_checkpoint, its checksum not verified (so that the
+#               changed bytes reach the sections' checks); seeds from a tiny run of the fuzz
+#               build's own fictio
 # Runs niced (nice -n 10), one fuzzing process per target, one target after another.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -65,7 +64,30 @@ bed("histories.fbed", rec, [(0, 1, 1e-5, 0.0, 0.0), (1, 0xF0000000 + 4, 0.0, 2e-
     b"packed_by fictio 0.1.0\nseed 42\n")
 EOF
 }
-seeds_checkpoint() { return 1; }  # the checkpoint work fills this in (see the header)
+# seeds: a checkpoint of a tiny coupled run (3 particles, 2 × 2 × 6 cells, 15 KB) written by the
+# fuzz build's own fictio (run.end_time stops it with a checkpoint), and one two steps on
+seeds_checkpoint() {
+  local d=$1 tmp
+  tmp=$(mktemp -d)
+  nice -n 10 cmake --build "$build" -j2 --target fictio >/dev/null
+  /usr/bin/python3 - "$tmp/three.fbed" <<'PY'
+import struct, sys
+rec = [(0.01, 0.01, 0.00115, 0.00115, 2500.0), (0.0123, 0.01, 0.00115, 0.00115, 2500.0),
+       (0.011, 0.012, 0.0033, 0.00115, 2500.0)]
+head = b"fictio-bed 1\nparticles %d\nbox 0.04 0.04 0.12\ndata\n" % len(rec)
+open(sys.argv[1], "wb").write(head + b"".join(struct.pack("<5d", *r) for r in rec))
+PY
+  local tiny=(--set "bed.file=$tmp/three.fbed" --set "grid.box=[0.04, 0.04, 0.12]"
+              --set grid.cell_size=0.02 --set sphere.diameter=0.01 --set sphere.place=position
+              --set "sphere.position=[0.02, 0.02, 0.08]" --quiet)
+  ASAN_OPTIONS=detect_leaks=0 "$build/bin/fictio" run cases/bubbling_bed_sphere_quick.toml \
+    "${tiny[@]}" --set run.end_time=0.001 --out "$tmp/run" 2>/dev/null || return 1
+  cp "$tmp/run/checkpoints/"*.fchk "$d/tiny.fchk"
+  ASAN_OPTIONS=detect_leaks=0 "$build/bin/fictio" run cases/bubbling_bed_sphere_quick.toml \
+    "${tiny[@]}" --set run.end_time=0.0016 --restart "$tmp/run" 2>/dev/null || return 1
+  cp "$(ls "$tmp/run/checkpoints/"*.fchk | sort | tail -1)" "$d/tiny_restarted.fchk"
+  rm -rf "$tmp"
+}
 
 # a dictionary for the scene target: every key and its last part, and TOML's punctuation
 scene_dict() {
