@@ -174,3 +174,27 @@ TEST_CASE("unit: a run folder's checkpoints: named by step, newest first, the ol
   CHECK(all[1].ends_with("checkpoint_000000120.fchk"));
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("stability: a NaN put into the solids is caught on its step; the last checkpoint reads") {
+  std::size_t n = 0;
+  CoupledSimulation run = test::small_bed(1.0, n);
+  for (int s = 0; s < 3; ++s) run.step();
+  REQUIRE(run.trouble().empty());
+  const std::string path = temp_file("last_good.fchk");
+  io::write_checkpoint(path, run.state(), some_progress(run));
+  run.step();
+  REQUIRE(run.trouble().empty());
+  const long good_steps = run.steps();
+  run.dem().particles().velocity[7].z = std::nan("");  // as a bad force would leave it
+  run.step();
+  // caught by the gas's check or the solids' guard, on the step the NaN entered
+  CHECK(run.trouble().find("gas step " + std::to_string(good_steps + 1)) != std::string::npos);
+  CHECK_THROWS_AS((void)run.state(), std::logic_error);  // no checkpoint of a bad state
+  io::Checkpoint c = io::read_checkpoint(path);          // the last good one
+  CHECK(c.state.steps == 3);
+  CoupledSimulation resumed(run.config(), c.state.dem.particles, c.state.dem.spheres);
+  resumed.restore(std::move(c.state));
+  resumed.step();
+  CHECK(resumed.trouble().empty());
+  CHECK(resumed.steps() == 4);
+}
