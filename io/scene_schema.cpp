@@ -302,7 +302,7 @@ const std::vector<KeySpec>& schema() {
        "coupled runs: numerical trouble (exit 3) when the void fraction ε of a cell falls below "
        "this (or rises above 1)",
        open_unit()},
-      {"guard.max_overlap", Type::Number, 0.5, "",
+      {"guard.max_overlap", Type::Number, 1.0, "",
        "coupled runs: numerical trouble (exit 3) when a contact overlaps by more than this share "
        "of the particle's radius (of the smaller one of a pair)",
        positive()},

@@ -78,7 +78,7 @@ for name, a in f.cell.items():
     check(finite(a), "fields_final.vti: %s not finite" % name)
 eps = f.cell["void_fraction"]
 check(min(eps) >= eps_floor and max(eps) <= 1.0 + 1e-12, "final ε in [%g, %g]" % (min(eps), max(eps)))
-check(max(f.cell["alpha_s"]) <= 1.0 + 1e-12, "α_s %g above 1" % max(f.cell["alpha_s"]))
+check(max(f.cell["sphere_fraction"]) <= 1.0 + 1e-12, "α_s %g above 1" % max(f.cell["sphere_fraction"]))
 
 # the solids: the DEM keeps every particle; the gas sees them all (the deposit is conservative,
 # less what the ε_p cap hides in sphere cells)
@@ -109,7 +109,7 @@ v_in = [4.0 / 3.0 * math.pi * rad[i] ** 3 for i, k in enumerate(kind) if k == 0 
 crossed = sum(4.0 / 3.0 * math.pi * rad[i] ** 3 for i, k in enumerate(kind)
               if k == 0 and (xyz[3 * i + 2] <= box[2]) != (xyz[3 * i + 2] - vz[i] * dt_gas <= box[2]))
 vp_in = sum(v_in)
-gas_solids = sum(f.cell["eps_p"]) * h ** 3
+gas_solids = sum(f.cell["particle_fraction"]) * h ** 3
 hidden = s["particle_volume_clipped_in_sphere_cells"]["largest_share_per_step"]
 check((vp_in - crossed) * (1 - hidden) * (1 - 1e-9) <= gas_solids <= (vp_in + crossed) * (1 + 1e-9),
       "the gas sees %.9g m3 of particles, the DEM has %.9g in the box (cap hid at most %.3g, %.3g crossed)" % (

@@ -84,8 +84,10 @@ TEST_CASE("unit: guard.max_kinetic_energy_per_particle trips above it") {
 }
 
 TEST_CASE("unit: guard.max_overlap trips on a pair and on a wall contact deeper than it") {
+  CHECK(CoupledConfig{}.max_overlap == 1.0);  // the default: a particle's whole radius
   CoupledConfig c = slow_gas();
   c.max_kinetic_energy_per_particle_J = 1.0;  // the pushed pair's own energy is not the check
+  c.max_overlap = 0.5;
   auto pair = [&](double overlap, const CoupledConfig& config) {
     dem::ParticleStore p;
     const double r = dp / 2, gap = 2 * r - overlap * r;  // centre distance
@@ -95,7 +97,7 @@ TEST_CASE("unit: guard.max_overlap trips on a pair and on a wall contact deeper 
     sim.step();
     return sim.trouble();
   };
-  const std::string t = pair(0.6, c);  // above the default 0.5
+  const std::string t = pair(0.6, c);  // above 0.5
   CHECK(t.find("overlaps particle ") != std::string::npos);
   CHECK(t.find("guard.max_overlap = 0.5 ") != std::string::npos);
   CHECK(t.find("stiffness_normal") != std::string::npos);  // the likely cause

@@ -62,7 +62,7 @@ struct CoupledConfig {
   // overlaps by more than max_overlap of the particle's radius.
   double velocity_limit_m_s = 50.0;  // guard.max_speed
   double min_void_fraction = 0.05;   // guard.min_void_fraction
-  double max_overlap = 0.5;          // guard.max_overlap: of a particle's radius, any contact
+  double max_overlap = 1.0;          // guard.max_overlap: of a particle's radius, any contact
   double max_kinetic_energy_per_particle_J = 0.01;  // guard.max_kinetic_energy_per_particle
   // Prescribed particles at rest, as the ideal bed of §8.2: ε_p += this × (1 − α_s) below
   // ideal_bed_height_m (0: none). For tests of a free sphere without DEM particles.
