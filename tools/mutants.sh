@@ -182,6 +182,26 @@ mutation guard-void-floor-ignored core/step/coupled.cpp \
   'if (e > 0.0 && e <= 1.0 + 1e-12) continue;  // (NaN fails)' \
   'the guard: a void fraction below guard.min_void_fraction passes (only eps > 0 is checked)'
 
+mutation restore-void-fraction core/step/coupled.cpp \
+  'void_fraction_ = std::move(s.void_fraction);' \
+  '(void)s.void_fraction;' \
+  'restart: the void fraction of the step before (the gas old time level) not restored'
+
+mutation restore-rebuild-reference core/dem/dem_state.cpp \
+  'x_ref_ = std::move(s.x_ref);' \
+  'x_ref_ = p_.position;' \
+  'restart: the neighbour lists rebuild reference positions taken from the restored positions'
+
+mutation checkpoint-checksum-ignored io/checkpoint.cpp \
+  '(verify_checksum && fnv1a(b.substr(0, b.size() - 8)) != sum))' \
+  '(false && fnv1a(b.substr(0, b.size() - 8)) != sum))' \
+  'checkpoint reader: the checksum never compared'
+
+mutation guard-pair-overlap-unchecked core/dem/dem_solver.cpp \
+  'if (delta > overlap_bound * (Uniform ? ri : std::min(ri, rj)))' \
+  'if (false)' \
+  'the guard: a particle pair overlapping beyond guard.max_overlap not flagged'
+
 
 # ---------------------------------------------------------------------------------------------
 
