@@ -40,6 +40,7 @@ class Out {
  public:
   Out(int fd, std::string path) : fd_(fd), path_(std::move(path)) { buf_.reserve(kBuffer); }
   void bytes(const char* p, std::size_t n) {
+    if (n == 0) return;  // (an empty vector's data() may be null)
     if (counting_) {
       count_ += n;
       return;
@@ -149,7 +150,7 @@ class In {
     std::vector<T> v(n);
     if constexpr (std::is_same_v<T, dem::V3>)
       for (auto& x : v) x = v3();
-    else {
+    else if (n > 0) {  // (an empty vector's data() may be null: no memcpy from or to it)
       std::memcpy(static_cast<void*>(v.data()), b_.data() + at_, n * sizeof(T));
       at_ += n * sizeof(T);
     }
