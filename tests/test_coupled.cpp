@@ -87,8 +87,8 @@ FaceSums gas_received(const CoupledSimulation& sim) {
 TEST_CASE(
     "physics: one particle held in an upward gas stream reaches the Schiller-Naumann terminal "
     "velocity") {
-  // d = 1 mm glass in air; cells of 16 d so that ε ≈ 1 − 1.3e-4 (Wen–Yu's ε^-2.7 → 1) and the
-  // particle's own wake changes the gas in its cell by only ~0.5 %
+  // d = 1 mm glass in air; cells of 16 d so that ε ≈ 1 − 1.3e-4 (Wen–Yu's ε^-2.7 → 1) and
+  // the particle's own wake changes the gas in its cell by only ~0.5 %
   const double d = 1e-3, rho_p = 2500.0;
   const GasProperties gas;
   const double ut =
@@ -211,7 +211,8 @@ TEST_CASE(
 
 namespace {
 // Largest gas speed relative to the solids velocity U_FPM the gas step saw (in a cell the sphere
-// fills completely, the sphere's V + ω × r at its start), over the cells with α_s = 1; their count.
+// fills completely, the sphere's V + ω × r at its start), over the cells with α_s = 1; their
+// count.
 std::pair<double, int> slip_inside(const CoupledSimulation& sim) {
   const Grid& g = sim.grid();
   const auto& us = sim.solid_velocity().u;
@@ -233,13 +234,13 @@ std::pair<double, int> slip_inside(const CoupledSimulation& sim) {
 TEST_CASE(
     "stability: coupled bed with beta at alpha_s = 1 up to 1e5 x Ergun stays finite and "
     "conservative") {
-  // docs/model.md §6: the paper's explicit scheme went unstable at large factors; the implicit drag
-  // and the exact exchange keep a moving sphere's load bounded (|F| within 10 weights). The sphere
-  // (d_s = 25 mm, 4.5 cells across) has cells with α_s = 1, where β = β_inside. Held still in
-  // the same moving bed, the gas speed through those cells falls with the factor as Darcy's law
-  // says (∝ 1/β; at least 20× per 100× here), as the fixed-sphere series does (test_gas.cpp).
-  // (Moving, the sphere's subdivision fractions change in steps of one sub-cell, and the gas
-  // inside takes up that ∂ε/∂t at any β: ~1.6e-3 m/s, 0.1 % of u0, here.)
+  // docs/model.md §6: the paper's explicit scheme went unstable at large factors; the implicit
+  // drag and the exact exchange keep a moving sphere's load bounded (|F| within 10 weights). The
+  // sphere (d_s = 25 mm, 4.5 cells across) has cells with α_s = 1, where β = β_inside. Held
+  // still in the same moving bed, the gas speed through those cells falls with the factor as
+  // Darcy's law says (∝ 1/β; at least 20× per 100× here), as the fixed-sphere series does
+  // (test_gas.cpp). (Moving, the sphere's subdivision fractions change in steps of one sub-cell,
+  // and the gas inside takes up that ∂ε/∂t at any β: ~1.6e-3 m/s, 0.1 % of u0, here.)
   double previous_slip = 1e30;
   for (double factor : {10.0, 1e3, 1e5}) {
     CAPTURE(factor);
@@ -447,11 +448,11 @@ TEST_CASE(
     "area") {
   // Steady gas through a resting bed: the gas momentum balance gives the total fluid force on the
   // solids (drag + pressure gradient [Eq. 25]) = (p_inlet − p_outlet) A + the momentum flux the
-  // gas loses from the inlet (interstitial u0/ε_inlet) to the outlet (u0), ρ u0² (1/ε_in − 1) A
-  // (1.6 % of Δp A here). The force is less than the bed weight (u0 below u_mf), and the bed
-  // stays at rest. Tolerance 0.5 % (measured 0.03 %): the cell-face averages of ε and the inlet
-  // pressure, extrapolated from the two bottom cell layers. (With half the drag in the bottom
-  // cell layer, as before the inlet faces' halves were counted, the force was 7.5 % low.)
+  // gas loses from the inlet (interstitial u0/ε_inlet) to the outlet (u0), ρ u0² (1/ε_in −
+  // 1) A (1.6 % of Δp A here). The force is less than the bed weight (u0 below u_mf), and the
+  // bed stays at rest. Tolerance 0.5 % (measured 0.03 %): the cell-face averages of ε and the
+  // inlet pressure, extrapolated from the two bottom cell layers. (With half the drag in the
+  // bottom cell layer, as before the inlet faces' halves were counted, the force was 7.5 % low.)
   const double h = 5.56e-3, dp = 2.3e-3, u0 = 1.0;
   CoupledConfig c = base_config({6, 6, 14}, h, u0);
   c.fpm.particle_diameter_m = dp;

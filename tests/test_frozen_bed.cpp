@@ -72,12 +72,12 @@ TEST_CASE(
   CHECK(measured == relative(expected, 0.05));
 }
 
-TEST_CASE("physics: frozen bed, ε_p in sphere cells capped at the packing limit 0.64 (1 − α_s)") {
+TEST_CASE("physics: frozen bed, ε_p in sphere cells capped at the packing limit 0.64 (1 - α_s)") {
   // particles on a cubic lattice (ε_p = π/6 = 0.52) through a 30 mm sphere; those overlapping it
   // are carved out, the kernel spreads the rest into the cut cells, where the cap is the packing
   // limit of the part of the cell outside the sphere (bed.max_particle_fraction = 0.64), the cap
-  // of the coupled bed too. The old frozen cap (1 − ε_fic)(1 − α_s) = 0.26 (1 − α_s) took away
-  // particles from cells that had room for them.
+  // of the coupled bed too. The old frozen cap (1 − ε_fic)(1 − α_s) = 0.26 (1 − α_s) took
+  // away particles from cells that had room for them.
   const std::string src = FICTIO_SOURCE_DIR;
   io::Scene gas = io::load_scene(
       src + "/cases/fixed_sphere_ideal.toml",

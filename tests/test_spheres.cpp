@@ -126,8 +126,8 @@ TEST_CASE(
       CHECK(sim.beta()[cell] == c.fpm.beta_inside);  // α_s = 1: β set directly [§6]
       continue;
     }
-    // [Eq. 17] U_s = Σ_j ε_sj (V_j + ω_j × (x_c − X_j)) / Σ_j ε_sj; particles at rest: U_p = 0,
-    // so U_FPM = α_s ε_fic U_s / (ε_p + α_s ε_fic) [Eq. 15]
+    // [Eq. 17] U_s = Σ_j ε_sj (V_j + ω_j × (x_c − X_j)) / Σ_j ε_sj; particles at rest:
+    // U_p = 0, so U_FPM = α_s ε_fic U_s / (ε_p + α_s ε_fic) [Eq. 15]
     const std::size_t i = cell % g.n[0], jy = (cell / g.n[0]) % g.n[1],
                       k = cell / (std::size_t(g.n[0]) * g.n[1]);
     const dem::V3 xc(g.cell_centre(int(i), int(jy), int(k)));

@@ -4,8 +4,8 @@
 // thrown above the outlet.
 // Velocity Verlet on a linear spring is stable for ω Δt < 2 (ω = sqrt(k_n / m_eff); Hairer,
 // Lubich & Wanner, Geometric Numerical Integration, 2nd ed., §I.1.4, Störmer–Verlet on the
-// harmonic oscillator); t_c / 3 is ω Δt ≈ π/3 ≈ 1.05, inside it. What must hold there: a bed of
-// dissipative particles (e = 0.9, μ = 0.5, the §8.3 law) never gains total energy, and no
+// harmonic oscillator); t_c / 3 is ω Δt ≈ π/3 ≈ 1.05, inside it. What must hold there: a bed
+// of dissipative particles (e = 0.9, μ = 0.5, the §8.3 law) never gains total energy, and no
 // single contact gives back more energy than it took (measured restitution below 1).
 #include <doctest/doctest.h>
 

@@ -1,4 +1,4 @@
-// Linear spring–dash-pot–Coulomb contact law [docs/model.md §7] (Cundall–Strack type), one function
+// Linear spring–dash-pot–Coulomb contact law [docs/model.md §7] (Cundall-Strack), one function
 // for every pair of bodies (particle, sphere, wall). n points from body j to body i; δ > 0 is
 // the overlap; v_r = v_c,i − v_c,j is the relative velocity of the contact points.
 //
@@ -30,7 +30,7 @@ struct ContactLaw {
   double kt = 200.0;            // tangential spring k_t [N/m]
   double restitution = 0.9;     // e ∈ (0, 1]
   double friction = 0.5;        // Coulomb μ ≥ 0
-  double damping_factor = 0.0;  // 2|ln e| / sqrt(ln²e + π²), so that γ = factor · sqrt(k_n m_eff)
+  double damping_factor = 0.0;  // 2|ln e| / sqrt(ln²e + π²): γ = factor · sqrt(k_n m_eff)
 
   static ContactLaw from(double kn, double kt, double e, double mu) {
     if (!(kn > 0.0) || !(kt >= 0.0))
@@ -78,7 +78,7 @@ struct ContactForce {
 };
 
 // The history rotated into the plane normal to a (any length, |a|² = a2 > 0), magnitude kept:
-// ξ ← |ξ| unit(ξ − (ξ·a) a / |a|²). Given the separation d itself (not n = d/|d|), it needs no
+// ξ ← |ξ| unit(ξ − (ξ·a) a / |a|²). Given the separation d (not n = d/|d|), it needs no
 // square root of |d|², so it runs beside the normal's sqrt and divide instead of after them.
 inline V3 rotate_history(const V3& xi, const V3& a, double a2) {
   const double xi2 = norm2(xi);

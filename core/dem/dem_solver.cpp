@@ -208,7 +208,7 @@ void DemSolver::rebuild() {
   ++timings_.rebuilds;
 }
 
-// `kicks` half kicks with the current forces [Eqs. 23–24, 26–27], then (drift) the drift and the
+// `kicks` half kicks with the current forces [Eqs. 23-24, 26-27], then (drift) the drift and the
 // zeroing of F, T. kick() = (1, no drift), kick_drift() = (1, drift), kick_kick_drift() =
 // (2, drift): the second half kick of a step fused with the first of the next, the same
 // operations in the same order per body as the two passes, so bit for bit the same result.
@@ -313,7 +313,7 @@ void DemSolver::contact_forces() {
 
   // Race-free tasks over contiguous particle ranges; both decompositions depend on the bed's
   // shape only, never on the thread count, so any thread count gives the same sums in the same
-  // order. A pair owned in cell (x, y, k) touches cells (·, y−1…y+1, k…k+1) only (half stencil).
+  // order. A pair owned in cell (x, y, k) touches cells (·, y-1..y+1, k..k+1) only (half stencil).
   //   Slabs (a bed of ≥ 2 kSlabs z-layers): kSlabs runs of whole layers, balanced by list
   //     entries. Phase 1 sweeps each slab but its last layer in order as one task: the writes
   //     stay inside the slab, and each particle's data come from memory about once per step

@@ -81,7 +81,7 @@ void GasSolver::initialise(const Field& eps, const Field& beta) {
   for (int d = 0; d < 2; ++d) std::fill(state_.velocity[d].begin(), state_.velocity[d].end(), 0.0);
   // 1-D estimate: ε dp/dz = −β u per plane, integrated down from p = 0 at the outlet. The cells
   // of a plane are parallel channels under one gradient G: each passes ε² G / β of superficial
-  // flow, so G = u0 / mean(ε²/β) (a plane with a cell free of drag has G = 0). A plane mean of β
+  // flow, so G = u0 / mean(ε²/β) (a plane with a drag-free cell has G = 0). A plane mean of β
   // instead would drive the gas around a sphere with its β_inside (runaway at 1e5 × Ergun).
   auto& p = state_.pressure_Pa;
   double p_above = 0.0;

@@ -1,7 +1,8 @@
 // Locally averaged incompressible gas flow on a staggered (MAC) grid, SIMPLEC coupling.
 //
-//   ∂(ρε)/∂t + ∇·(ρ ε u) = 0                                              [Eqs. 1, 6]
-//   ∂(ρεu)/∂t + ∇·(ρ ε u u) = −ε ∇p + μ ∇²(ε u) + β (U_FPM − u)            [Eqs. 2, 7, 9]
+//   [Eqs. 1, 6]     ∂(ρε)/∂t + ∇·(ρ ε u) = 0
+//   [Eqs. 2, 7, 9]  ∂(ρεu)/∂t + ∇·(ρ ε u u) = −ε ∇p + μ ∇²(ε u)
+//                                                 + β (U_FPM − u)
 //
 // One iteration (steady: a pseudo-time SIMPLEC iteration; transient: an outer iteration of
 // a time step, implicit Euler):

@@ -303,9 +303,9 @@ void CoupledSimulation::gas_step() {
   }
 }
 
-// The exchange [core/fpm/exchange.hpp]: κ_c, ũ_c, ∇p_c per cell; what the gas received over
-// whole cells, Σ_c β_c V (U_c − ũ_c), of which the boundary faces' halves ½V β_c (U_c − u_f)
-// went to the inlet and the walls and the rest to the gas equations.
+// The exchange [core/fpm/exchange.hpp]: κ_c, ũ_c, ∇p_c per cell; what the gas received
+// over whole cells, Σ_c β_c V (U_c − ũ_c), of which the boundary faces' halves
+// ½V β_c (U_c − u_f) went to the inlet and the walls and the rest to the gas equations.
 void CoupledSimulation::cell_exchange_stage() {
   if (!trouble_.empty()) return;
   cell_exchange(*gas_, void_fraction_, beta_, cell_exchange_);

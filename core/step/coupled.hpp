@@ -55,7 +55,7 @@ struct CoupledConfig {
   int dem_substeps = 1;                 // DEM steps per gas step (time.dem_substeps)
   int outer_iterations = 8;             // SIMPLE iterations per gas step (cap)
   double tolerance = 1e-4;              // continuity residual that ends the outer iterations
-  double max_particle_fraction = 0.64;  // ε_p ≤ this × (1 − α_s) in sphere cells (bed.max_…)
+  double max_particle_fraction = 0.64;  // ε_p ≤ this (1 − α_s) in sphere cells (bed.max_…)
   // The numerical guard, every gas step (scene keys guard.*): trouble when the gas, a particle
   // or a sphere is faster than velocity_limit_m_s, ε leaves [min_void_fraction, 1], or the
   // solids' kinetic energy per particle exceeds max_kinetic_energy_per_particle_J, or a contact

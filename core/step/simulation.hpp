@@ -27,7 +27,7 @@ struct BedConfig {
   double particle_diameter_m = 2e-3;
   double particle_fraction = 0.6;  // ε_p outside spheres
   double height_m = 0.0;           // bed top; 0 = fills the box
-  // packing limit in the part of a sphere cell outside the sphere: deposited ε_p ≤ this (1 − α_s)
+  // packing limit in the part of a sphere cell outside it: deposited ε_p ≤ this (1 − α_s)
   double max_particle_fraction = 0.64;
   // Frozen: a packed bed (from `fictio pack`) held still and deposited onto the cells
   std::string file;
@@ -68,7 +68,7 @@ struct OutputConfig {
   bool fields = true;
   int every = 0;                  // steady: snapshot every N iterations (0: final only)
   double interval_s = 0.0;        // transient: snapshot interval (0: final only)
-  double isosurface_level = 0.8;  // ε of the void-fraction isosurface written with fields (0: none)
+  double isosurface_level = 0.8;  // ε of the void isosurface written with fields (0: none)
 };
 
 struct SimulationConfig {
@@ -175,7 +175,7 @@ class Simulation {
 std::string numerical_trouble(const Grid& grid, const GasState& state, double velocity_limit,
                               int step);
 
-// Prescribed ideal bed [§8.2]: ε_p = fraction × (1 − α_s) × (part of the cell below the bed top).
+// Prescribed ideal bed [§8.2]: ε_p = fraction × (1 − α_s) × (cell share below the bed top).
 void ideal_bed_fraction(const Grid& grid, const BedConfig& bed, const Field& sphere_fraction,
                         Field& particle_fraction);
 

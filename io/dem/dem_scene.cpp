@@ -81,11 +81,12 @@ DemScene dem_scene(const Scene& s) {
   check_dt(p.laws(BodyKind::Particle, BodyKind::Particle), m / 2, "particle–particle");
   if (!s.config.spheres.empty())
     check_dt(p.laws(BodyKind::Particle, BodyKind::Sphere), m, "particle–sphere");
-  for (int w = 0; w < kWalls; ++w)
+  for (int w = 0; w < kWalls; ++w) {
+    const std::string wall = wall_names[w];
     if (p.domain.walls[w])
-      check_dt(
-          p.walls[w].particle_law, m,
-          std::string("particle–wall ") + wall_names[w] + " (contact.wall_" + wall_names[w] + ")");
+      check_dt(p.walls[w].particle_law, m,
+               "particle–wall " + wall + " (contact.wall_" + wall + ")");
+  }
 
   for (const SphereConfig& sc : s.config.spheres) {  // in scene order: sphere j is spheres[j]
     SphereBody b =

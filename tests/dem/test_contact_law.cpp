@@ -188,7 +188,8 @@ TEST_SUITE("dem_collisions") {
     }
   }
   TEST_CASE("oblique impact, sticking regime: the tangential spring oscillates (linear model)") {
-    // μ large: the contact point sticks; its velocity u = v_x − r ω_y (v_c = v + ω × (−r n))
+    // μ large: the contact point sticks; its velocity u = v_x − r ω_y
+    // (v_c = v + ω × (−r n))
     // obeys m_t du/dt = −k_t ξ with 1/m_t = 1/m + r²/I = 3.5/m, for the normal contact time,
     // so u_after = u_0 cos(ω_t t_c), ω_t = sqrt(3.5 k_t / m).
     const double vt = 0.02, vn = 0.1, m = particle_mass();
@@ -237,8 +238,8 @@ TEST_SUITE("dem_collisions") {
 TEST_SUITE("dem_collisions") {
   TEST_CASE("per-wall friction: a sphere sliding on the floor z0 decelerates at mu_z0 g") {
     // Resting on z0 (overlap m g / k_n, no bounce) with v = (v0, 0, 0), ω = 0: while the contact
-    // point slides, dv/dt = −μ g and dω/dt = 5 μ g / (2 r); rolling starts at t* = 2 v0 / (7 μ g),
-    // v* = 5/7 v0. The other walls keep μ = 0.5 (enabled, far away).
+    // point slides, dv/dt = −μ g and dω/dt = 5 μ g / (2 r); rolling starts at
+    // t* = 2 v0 / (7 μ g), v* = 5/7 v0. The other walls keep μ = 0.5 (enabled, far away).
     const double m = particle_mass(), g = 9.81, v0 = 0.1;
     for (double mu : {0.1, 0.5}) {
       CAPTURE(mu);

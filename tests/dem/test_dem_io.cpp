@@ -86,7 +86,8 @@ TEST_SUITE("dem_io") {
     };
     CHECK(message({"dem.walls=x0 q1"}).find("dem.walls") != std::string::npos);
     CHECK(message({"dem.dt=1e-3"}).find("dem.dt") != std::string::npos);
-    // a per-wall law too stiff for the step: t_c ≈ π sqrt(m / k_n) = 4.0e-5 s < 3 dt at k_n = 1e5
+    // a per-wall law too stiff for the step: t_c ≈ π sqrt(m / k_n) = 4.0e-5 s < 3 dt
+    // at k_n = 1e5
     const std::string stiff = message({"contact.wall_z0.stiffness_normal=1e5"});
     CHECK(stiff.find("dem.dt") != std::string::npos);
     CHECK(stiff.find("contact.wall_z0") != std::string::npos);
