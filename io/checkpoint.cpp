@@ -15,6 +15,7 @@
 #include <sstream>
 #include <type_traits>
 
+#include "io/fnv1a.hpp"
 #include "io/program.hpp"
 
 namespace fictio::io {
@@ -26,12 +27,6 @@ namespace {
 constexpr const char* kMagic = "fictio-checkpoint";
 constexpr int kVersion = 1;
 constexpr std::string_view kSumTag = "FCHKSUM ";
-
-std::uint64_t fnv1a(std::string_view bytes) {
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
-  return h;
-}
 
 // The body: sections of tagged, sized payloads, streamed to the file through a 1 MiB buffer
 // with the checksum kept as it goes (no copy of the whole file in memory). A section's size is
@@ -45,7 +40,7 @@ class Out {
       count_ += n;
       return;
     }
-    for (std::size_t k = 0; k < n; ++k) hash_ = (hash_ ^ (unsigned char)p[k]) * 1099511628211ull;
+    hash_.add(std::string_view(p, n));
     if (buf_.size() + n > kBuffer) flush();
     if (n >= kBuffer)
       put(p, n);
@@ -83,7 +78,7 @@ class Out {
   // The trailer (its hash not hashed), then everything to the file.
   void finish() {
     bytes(kSumTag.data(), kSumTag.size());
-    const std::uint64_t h = hash_;
+    const std::uint64_t h = hash_.value;
     buf_.append(reinterpret_cast<const char*>(&h), 8);
     flush();
   }
@@ -106,7 +101,8 @@ class Out {
   }
   int fd_;
   std::string path_, buf_;
-  std::uint64_t hash_ = 14695981039346656037ull, count_ = 0;
+  Fnv1a hash_;
+  std::uint64_t count_ = 0;
   bool counting_ = false;
 };
 

@@ -13,6 +13,8 @@
 #include <string>
 #include <thread>
 
+#include "io/fnv1a.hpp"
+
 namespace fictio::io {
 
 static_assert(sizeof(dem::ContactHistory) == 20, "history records are 20 bytes on file");
@@ -270,8 +272,7 @@ std::string pack_cache_key_text(const Scene& scene) {
 std::string pack_cache_path(const Scene& scene, std::size_t particles) {
   const std::string cache = std::get<std::string>(scene.entries.at("bed.pack_cache").value);
   if (cache.empty()) return "";
-  std::uint64_t h = 14695981039346656037ull;  // FNV-1a, 64 bit
-  for (unsigned char c : pack_cache_key_text(scene)) h = (h ^ c) * 1099511628211ull;
+  const std::uint64_t h = fnv1a(pack_cache_key_text(scene));
   const std::string stem =
       cache.size() > 5 && cache.ends_with(".fbed") ? cache.substr(0, cache.size() - 5) : cache;
   char tag[64];
