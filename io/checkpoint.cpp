@@ -289,7 +289,7 @@ void write_body(Out&& o, const CoupledState& st, const RunProgress& run) {
     o.vec(d.list.offset), o.vec(d.list.other), o.vec(d.list.history), o.vec(d.list.layer_start);
     o.vec(d.list.row_start), o.i64(d.list.rows_per_layer);
     o.vec(d.x_ref), o.vec(d.sphere_x_ref), o.vec(d.ss_history), o.vec(d.sw_history);
-    o.u8(d.need_rebuild), o.f64(d.max_disp2), o.f64(d.uniform_inv_mass), o.f64(d.time_s);
+    o.u8(d.need_rebuild), o.f64(d.time_s);
     o.i64(d.steps), o.i64(d.rebuilds);
   });
   const GasState& g = st.gas;
@@ -404,7 +404,7 @@ Checkpoint parse_checkpoint(std::string_view b, const std::string& name, bool ve
     d.list.row_start = in.vec<std::uint32_t>(), d.list.rows_per_layer = int(in.i64());
     d.x_ref = in.vec<dem::V3>(), d.sphere_x_ref = in.vec<dem::V3>();
     d.ss_history = in.vec<dem::F3>(), d.sw_history = in.vec<dem::F3>();
-    d.need_rebuild = in.u8(), d.max_disp2 = in.f64(), d.uniform_inv_mass = in.f64();
+    d.need_rebuild = in.u8();
     d.time_s = in.f64(), d.steps = in.i64(), d.rebuilds = in.i64();
   });
   GasState& g = st.gas;

@@ -198,14 +198,18 @@ void DemSolver::rebuild() {
   for (std::size_t s = 0; s < spheres_.size(); ++s) sphere_x_ref_[s] = spheres_[s].position;
   need_rebuild_ = false;
   max_disp2_ = 0.0;
-  // > 0: every particle has this 1/m and the same radius (a monodisperse bed)
+  find_uniform_mass();
+  ++timings_.rebuilds;
+}
+
+// > 0: every particle has this 1/m and the same radius (a monodisperse bed)
+void DemSolver::find_uniform_mass() {
   uniform_inv_mass_ = p_.size() ? p_.inv_mass[0] : 0.0;
   for (std::size_t i = 0; i < p_.size(); ++i)
     if (p_.inv_mass[i] != uniform_inv_mass_ || p_.radius[i] != p_.radius[0]) {
       uniform_inv_mass_ = 0.0;
       break;
     }
-  ++timings_.rebuilds;
 }
 
 // `kicks` half kicks with the current forces [Eqs. 23-24, 26-27], then (drift) the drift and the

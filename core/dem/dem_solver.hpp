@@ -76,7 +76,7 @@ struct DemState {
   std::vector<V3> x_ref, sphere_x_ref;
   std::vector<F3> ss_history, sw_history;
   bool need_rebuild = true;
-  double max_disp2 = 0.0, uniform_inv_mass = 0.0, time_s = 0.0;
+  double time_s = 0.0;  // (the largest displacement and a uniform 1/m are found again)
   long steps = 0, rebuilds = 0;
 };
 
@@ -121,6 +121,7 @@ class DemSolver {
 
  private:
   void rebuild();
+  void find_uniform_mass();
   void integrate(int kicks, bool drift);  // the three above
   DemParameters params_;
   ParticleStore p_;

@@ -67,19 +67,9 @@ std::size_t DemSolver::set_contact_histories(const std::vector<ContactHistory>& 
 }
 
 DemState DemSolver::state() const {
-  return DemState{p_,
-                  spheres_,
-                  list_,
-                  x_ref_,
-                  sphere_x_ref_,
-                  ss_history_,
-                  sw_history_,
-                  need_rebuild_,
-                  max_disp2_,
-                  uniform_inv_mass_,
-                  time_s_,
-                  timings_.steps,
-                  timings_.rebuilds};
+  return DemState{
+      p_,          spheres_,      list_,   x_ref_,         sphere_x_ref_,    ss_history_,
+      sw_history_, need_rebuild_, time_s_, timings_.steps, timings_.rebuilds};
 }
 
 void DemSolver::restore(DemState s) {
@@ -112,8 +102,8 @@ void DemSolver::restore(DemState s) {
   ss_history_ = std::move(s.ss_history);
   sw_history_ = std::move(s.sw_history);
   need_rebuild_ = s.need_rebuild;
-  max_disp2_ = s.max_disp2;
-  uniform_inv_mass_ = s.uniform_inv_mass;
+  max_disp2_ = 0.0;     // the next drift measures it from x_ref
+  find_uniform_mass();  // as the last rebuild found it: the masses have not changed since
   time_s_ = s.time_s;
   timings_.steps = s.steps;
   timings_.rebuilds = s.rebuilds;
