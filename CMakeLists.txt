@@ -56,6 +56,7 @@ add_library(fictio_core STATIC
   core/gas/simple.cpp
   core/step/simulation.cpp
   core/step/plan.cpp
+  core/step/runner.cpp
   core/step/step_graph.cpp
   core/step/gas_stage.cpp
   core/fpm/exchange.cpp
@@ -79,6 +80,8 @@ add_library(fictio_io STATIC
   io/scene_schema.cpp
   io/scene_spheres.cpp
   io/vtk_writer.cpp
+  io/vtk_file.cpp
+  io/output_thread.cpp
   io/summary.cpp
   io/program.cpp
   io/plan_scene.cpp

@@ -20,12 +20,14 @@
 #include "core/dem/packing.hpp"
 #include "core/step/dem_steps.hpp"
 #include "core/step/min_fluidization.hpp"
+#include "core/step/runner.hpp"
 #include "core/step/start_state.hpp"
 #include "io/appended_file.hpp"
 #include "io/coupled_output.hpp"
 #include "io/coupled_scene.hpp"
 #include "io/dem/bed_file.hpp"
 #include "io/dem/particle_vtp.hpp"
+#include "io/output_thread.hpp"
 #include "io/plan_scene.hpp"
 #include "io/program.hpp"
 #include "io/scene_bed.hpp"
@@ -122,7 +124,6 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
   RunLog log(opt.quiet);
   for (const std::string& w : io::unused_key_warnings(scene, scene_plan)) log.record(w);
   const double end_time_s = scene.config.run.end_time_s;  // 0: no limit
-  const double gas_dt_s = cs.config.dem_substeps * cs.config.dem.dt_s;
   CoupledOutcome outcome;
   io::CoupledRunInfo info;
   info.scene_path = scene.path;
@@ -240,21 +241,38 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       for (std::size_t s = 0; s < trajectories.size(); ++s)
         trajectories[s]->add(io::trajectory_csv_row(rec, s));
     };
-    auto write_snapshot = [&](const std::string& label, const StepRecord& last) {
-      flush_streams();  // the rows up to the snapshot are on disk before it
+    // a snapshot: its data copied out of the state now (the step waits for that), its files
+    // written on the output thread while the next steps compute, then added to the .pvd
+    // collections; `now`: wait for the files (the final and trouble snapshots)
+    io::OutputThread writer;
+    auto write_snapshot = [&](const std::string& label, const StepRecord& last, bool now) {
       const auto t0 = Clock::now();
+      writer.wait();    // the previous snapshot on disk (a failed write is thrown here)
+      flush_streams();  // the rows up to the snapshot are on disk before it
       const double t = sim.time_s();
+      std::vector<std::pair<io::PvdSeries*, io::PreparedVtk>> files;
       if (cs.write_fields) {
-        const auto files = io::write_coupled_fields(sim, out, label, cs.iso_level);
-        fields.add(t, files.fields);
+        files.emplace_back(&fields, io::prepare_coupled_fields(sim, out, label, cs.iso_level));
         info.fields_pvd = "fields.pvd";
-        if (!files.isosurface.empty()) iso.add(t, files.isosurface), info.iso_pvd = "void_iso.pvd";
+        if (cs.iso_level > 0.0) info.iso_pvd = "void_iso.pvd";
       }
       if (cs.write_particles)
-        parts.add(t, io::write_particles_vtp(sim.dem(), out, label, cs.write_particle_forces)),
+        files.emplace_back(
+            &parts, io::prepare_particles_vtp(sim.dem(), out, label, cs.write_particle_forces)),
             info.particles_pvd = "particles.pvd";
       if (!sim.dem().spheres().empty())
-        sph.add(t, io::write_spheres_vtp(sim, last, out, label)), info.spheres_pvd = "spheres.pvd";
+        files.emplace_back(&sph, io::prepare_spheres_vtp(sim, last, out, label)),
+            info.spheres_pvd = "spheres.pvd";
+      writer.submit([&, files = std::move(files), t] {
+        const auto t1 = Clock::now();
+        for (const auto& [series, file] : files) {
+          io::write_prepared(file);
+          series->add(t, file.name);
+          if (!file.iso_name.empty()) iso.add(t, file.iso_name);
+        }
+        info.output_thread_s += since(t1);
+      });
+      if (now) writer.wait();
       info.output_s += since(t0);
     };
     auto write_summary = [&] {
@@ -286,6 +304,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     CheckpointSchedule checkpoints(scene, sim.time_s());
     std::string last_checkpoint = resume ? resume_path : "";
     auto write_checkpoint = [&] {
+      writer.wait();  // the snapshots it lists are on disk
       flush_streams();
       last_checkpoint = checkpoints.write(out, sim.state(), progress(), sim.time_s());
       info.checkpoint_s += checkpoints.last_write_s();
@@ -298,13 +317,13 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
         std::snprintf(b, sizeof b, "%04d", n);
         return std::string(b);
       };
-      if (!resume) write_snapshot(label_of(snapshot++), StepRecord{});
+      if (!resume) write_snapshot(label_of(snapshot++), StepRecord{}, false);
       // the plan's output stage, after each step's monitor: a snapshot when one is due
       sim.set_output(
           [&](const StepRecord& rec) {
             if (sim.time_s() < next_output - 1e-12) return;
             record(rec);
-            write_snapshot(label_of(snapshot++), rec);
+            write_snapshot(label_of(snapshot++), rec, false);
             next_output += cs.output_interval_s;
           },
           cs.write_fields && cs.iso_level > 0.0);
@@ -313,20 +332,9 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       const double n_particles = double(std::max<std::size_t>(sim.dem().particles().size(), 1));
       for (const StepRecord& r : rows)
         likely_end.add(r.time_s, r.phase, r.kinetic_energy_J / n_particles);
-      while (!sim.done()) {
-        // run.end_time stops the run whatever its phase: at the first gas step at or past it
-        if (end_time_s > 0.0 && sim.time_s() >= end_time_s - 1e-6 * gas_dt_s) {
-          info.stopped_by = "run.end_time";
-          break;
-        }
-        if (stop_signal() != 0) {  // SIGINT, SIGTERM: between steps
-          info.stopped_by = stop_signal_name();
-          info.status = "interrupted";
-          outcome.stop_signal = stop_signal();
-          break;
-        }
-        const StepRecord rec = sim.step();
-        if (!sim.trouble().empty()) break;
+      // the one runner (core/step/runner.hpp): the phases, run.end_time, a signal, trouble
+      auto after_step = [&] {
+        const StepRecord& rec = sim.last_record();
         record(rec);
         if (since(last_flush) >= 1.0) flush_streams();
         likely_end.add(sim.time_s(), rec.phase, rec.kinetic_energy_J / n_particles);
@@ -357,6 +365,14 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
                         el / std::max(run_t, 1e-12), eta, sphere.c_str());
           log.progress(line);
         }
+      };
+      const StopReason why =
+          run_until_stop(sim, StopRules{end_time_s, [] { return stop_signal() != 0; }}, after_step);
+      if (why == StopReason::EndTime) info.stopped_by = "run.end_time";
+      if (why == StopReason::Signal) {  // SIGINT, SIGTERM: between steps
+        info.stopped_by = stop_signal_name();
+        info.status = "interrupted";
+        outcome.stop_signal = stop_signal();
       }
       // a run stopped by a signal or run.end_time can be continued from here
       if (sim.trouble().empty() && info.stopped_by != "phases") write_checkpoint();
@@ -367,7 +383,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       const std::string final_label =
           sim.trouble().empty() ? "final"
                                 : (sim.holds_last_good_state() ? "last_good" : "at_trouble");
-      write_snapshot(final_label, last);
+      write_snapshot(final_label, last, true);
       info.solids_volume_end_m3 = sim.particle_volume_m3();
       for (std::size_t s = 0; s < sim.dem().spheres().size(); ++s)
         io::write_trajectory(rows, s, out, false);  // the .vtp; the CSV is streamed
@@ -405,6 +421,10 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       info.status = "error";
       info.stopped_by = "error";
       info.error = e.what();
+      try {
+        writer.wait();
+      } catch (const std::exception&) {
+      }
       try {
         flush_streams();
       } catch (const std::exception&) {

@@ -2,7 +2,6 @@
 
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
-#include <vtkErrorCode.h>
 #include <vtkIdTypeArray.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
@@ -10,7 +9,6 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyLine.h>
-#include <vtkXMLPolyDataWriter.h>
 
 #include <filesystem>
 #include <sstream>
@@ -61,22 +59,17 @@ vtkNew<vtkDoubleArray> vector_array(const char* name, vtkIdType n) {
   a->SetNumberOfTuples(n);
   return a;
 }
-void write_poly(vtkPolyData* poly, const std::string& path) {
-  const std::string tmp = path + ".tmp.vtp";
-  vtkNew<vtkXMLPolyDataWriter> writer;
-  writer->SetFileName(tmp.c_str());
-  writer->SetInputData(poly);
-  writer->SetDataModeToBinary();
-  writer->SetCompressorTypeToZLib();
-  if (writer->Write() != 1 || writer->GetErrorCode() != vtkErrorCode::NoError)
-    throw std::runtime_error("cannot write " + path);
-  std::filesystem::rename(tmp, path);
+void write_poly(vtkPolyData* poly, const std::string& dir, const std::string& name) {
+  PreparedVtk file;
+  file.data = poly;
+  file.dir = dir, file.name = name;
+  write_prepared(file);
 }
 std::string json_v3(const dem::V3& v) { return json_vec(v.array()); }
 }  // namespace
 
-std::string write_spheres_vtp(const CoupledSimulation& sim, const StepRecord& last,
-                              const std::string& dir, const std::string& label) {
+PreparedVtk prepare_spheres_vtp(const CoupledSimulation& sim, const StepRecord& last,
+                                const std::string& dir, const std::string& label) {
   const auto& spheres = sim.dem().spheres();
   const vtkIdType n = vtkIdType(spheres.size());
   vtkNew<vtkPoints> points;
@@ -118,9 +111,18 @@ std::string write_spheres_vtp(const CoupledSimulation& sim, const StepRecord& la
                           static_cast<vtkDataArray*>(velocity), static_cast<vtkDataArray*>(omega),
                           static_cast<vtkDataArray*>(fluid), static_cast<vtkDataArray*>(contact)})
     poly->GetPointData()->AddArray(a);
-  const std::string name = "spheres_" + label + ".vtp";
-  write_poly(poly, dir + "/" + name);
-  return name;
+  PreparedVtk file;
+  file.data = poly.Get();
+  file.dir = dir;
+  file.name = "spheres_" + label + ".vtp";
+  return file;
+}
+
+std::string write_spheres_vtp(const CoupledSimulation& sim, const StepRecord& last,
+                              const std::string& dir, const std::string& label) {
+  const PreparedVtk file = prepare_spheres_vtp(sim, last, dir, label);
+  write_prepared(file);
+  return file.name;
 }
 
 std::array<Field, 3> drag_force_density(const CoupledSimulation& sim) {
@@ -138,8 +140,8 @@ std::array<Field, 3> drag_force_density(const CoupledSimulation& sim) {
   return f;
 }
 
-GasOutputFiles write_coupled_fields(const CoupledSimulation& sim, const std::string& dir,
-                                    const std::string& label, double iso_level) {
+PreparedVtk prepare_coupled_fields(const CoupledSimulation& sim, const std::string& dir,
+                                   const std::string& label, double iso_level) {
   const std::array<Field, 3> drag = drag_force_density(sim);
   GasFieldsView view{sim.grid(),
                      sim.gas(),
@@ -149,7 +151,14 @@ GasOutputFiles write_coupled_fields(const CoupledSimulation& sim, const std::str
                      sim.beta(),
                      &sim.solid_velocity().u,
                      &drag};
-  return write_gas_output(view, dir, label, iso_level);
+  return prepare_gas_output(view, dir, label, iso_level);
+}
+
+GasOutputFiles write_coupled_fields(const CoupledSimulation& sim, const std::string& dir,
+                                    const std::string& label, double iso_level) {
+  const PreparedVtk file = prepare_coupled_fields(sim, dir, label, iso_level);
+  write_prepared(file);
+  return {file.name, file.iso_name};
 }
 
 std::string trajectory_csv_header() {
@@ -212,7 +221,7 @@ std::string write_trajectory(const std::vector<StepRecord>& rows, std::size_t sp
   poly->GetPointData()->AddArray(velocity);
   poly->GetPointData()->AddArray(fluid);
   poly->GetPointData()->AddArray(contact);
-  write_poly(poly, dir + "/" + stem + ".vtp");
+  write_poly(poly, dir, stem + ".vtp");
   return stem + ".csv";
 }
 
@@ -256,6 +265,7 @@ std::vector<Timing> coupled_timings(const CoupledSimulation& sim, const CoupledR
           {"setup", info.pack_s, {{"pack", info.pack_s}}},
           step,
           {stage::output, info.output_s},
+          {"output_thread", info.output_thread_s},
           {"checkpoint", info.checkpoint_s}};
 }
 }  // namespace

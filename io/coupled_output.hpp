@@ -18,11 +18,15 @@ namespace fictio::io {
 // velocity, angular_velocity, fluid_force, contact_force; returns the file name.
 std::string write_spheres_vtp(const CoupledSimulation& sim, const StepRecord& last,
                               const std::string& dir, const std::string& label);
+PreparedVtk prepare_spheres_vtp(const CoupledSimulation& sim, const StepRecord& last,
+                                const std::string& dir, const std::string& label);
 
 // DIR/fields_<label>.vti (and the isosurface) of a coupled run: the gas fields of
 // write_gas_output with solids_velocity U_FPM [Eq. 15] and drag_force_density.
 GasOutputFiles write_coupled_fields(const CoupledSimulation& sim, const std::string& dir,
                                     const std::string& label, double iso_level);
+PreparedVtk prepare_coupled_fields(const CoupledSimulation& sim, const std::string& dir,
+                                   const std::string& label, double iso_level);
 // The force per volume the solids hand the gas in each cell, β_c (U_FPM,c − ũ_c) [Eq. 9]
 // [N/m^3] (ũ_c: the mean of the cell's two faces, core/fpm/exchange.hpp), as the exchange stage
 // sums it: Σ_c of it × V = ExchangeBalance gas_gain + boundary_gain.
@@ -54,7 +58,9 @@ struct MinFluidizationInfo {
 struct CoupledRunInfo {
   std::string scene_path, fields_pvd, particles_pvd, spheres_pvd, iso_pvd;
   int threads = 1;
-  double wall_time_s = 0.0, output_s = 0.0, pack_s = 0.0;
+  // output_s: the steps' time in the output stage (copying a snapshot's data, waiting for the
+  // previous one's files); output_thread_s: writing the files, beside the steps
+  double wall_time_s = 0.0, output_s = 0.0, output_thread_s = 0.0, pack_s = 0.0;
   double solids_volume_start_m3 = 0.0, solids_volume_end_m3 = 0.0;
   double max_exchange_imbalance_N = 0.0, max_exchange_N = 0.0;
   double u_mf_m_per_s = -1.0;  // < 0: not measured (rising ramp, minimum_fluidization_velocity)

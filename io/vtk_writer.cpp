@@ -1,21 +1,18 @@
 #include "io/vtk_writer.hpp"
 
 #include <vtkCellData.h>
-#include <vtkCellDataToPointData.h>
 #include <vtkDoubleArray.h>
-#include <vtkErrorCode.h>
 #include <vtkFloatArray.h>
-#include <vtkFlyingEdges3D.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
-#include <vtkXMLImageDataWriter.h>
-#include <vtkXMLPolyDataWriter.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "io/vtk_file.hpp"
 
 namespace fictio::io {
 
@@ -39,8 +36,8 @@ GasOutputFiles write_gas_output(const Simulation& sim, const std::string& dir,
       dir, label, iso_level);
 }
 
-GasOutputFiles write_gas_output(const GasFieldsView& sim, const std::string& dir,
-                                const std::string& label, double iso_level) {
+PreparedVtk prepare_gas_output(const GasFieldsView& sim, const std::string& dir,
+                               const std::string& label, double iso_level) {
   const Grid& g = sim.grid;
   vtkNew<vtkImageData> image;
   image->SetDimensions(g.n[0] + 1, g.n[1] + 1, g.n[2] + 1);
@@ -48,16 +45,12 @@ GasOutputFiles write_gas_output(const GasFieldsView& sim, const std::string& dir
   image->SetOrigin(g.origin_m[0], g.origin_m[1], g.origin_m[2]);
   const vtkIdType nc = vtkIdType(g.cell_count());
 
-  // scalar cell fields are handed to VTK without a copy (save = 1: VTK never frees them)
-  Field zeros;
+  // scalar cell fields copied (the file may be written while the next step computes)
   auto scalar = [&](const char* name, const Field* f) {
-    if (!f) {
-      zeros.assign(std::size_t(nc), 0.0);
-      f = &zeros;
-    }
     vtkNew<vtkDoubleArray> a;
     a->SetName(name);
-    a->SetArray(const_cast<double*>(f->data()), nc, 1);
+    a->SetNumberOfTuples(nc);
+    for (vtkIdType c = 0; c < nc; ++c) a->SetValue(c, f ? (*f)[std::size_t(c)] : 0.0);
     image->GetCellData()->AddArray(a);
   };
   scalar("void_fraction", &sim.void_fraction);
@@ -94,45 +87,19 @@ GasOutputFiles write_gas_output(const GasFieldsView& sim, const std::string& dir
     vectors("drag_force_density", *sim.drag_force_density, a.Get());
   }
 
-  GasOutputFiles files;
-  files.fields = "fields_" + label + ".vti";
-  const std::string path = dir + "/" + files.fields, tmp = path + ".tmp.vti";
-  vtkNew<vtkXMLImageDataWriter> writer;
-  writer->SetFileName(tmp.c_str());
-  writer->SetInputData(image);
-  writer->SetDataModeToBinary();  // inline binary: readable by VTK 9.1 with current libexpat
-  writer->SetCompressorTypeToZLib();
-  if (writer->Write() != 1 || writer->GetErrorCode() != vtkErrorCode::NoError)
-    throw std::runtime_error("cannot write " + path);
-  std::filesystem::rename(tmp, path);
+  PreparedVtk file;
+  file.data = image.Get();
+  file.dir = dir;
+  file.name = "fields_" + label + ".vti";
+  if (iso_level > 0.0) file.iso_level = iso_level, file.iso_name = "void_iso_" + label + ".vtp";
+  return file;
+}
 
-  if (iso_level > 0.0) {
-    // only ε goes to the points (the other arrays would cost ~50 bytes per cell)
-    vtkNew<vtkImageData> eps_image;
-    eps_image->CopyStructure(image);
-    eps_image->GetCellData()->AddArray(image->GetCellData()->GetArray("void_fraction"));
-    vtkNew<vtkCellDataToPointData> to_points;
-    to_points->SetInputData(eps_image);
-    to_points->PassCellDataOff();
-    vtkNew<vtkFlyingEdges3D> iso;
-    iso->SetInputConnection(to_points->GetOutputPort());
-    iso->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "void_fraction");
-    iso->SetValue(0, iso_level);
-    iso->ComputeNormalsOn();
-    iso->ComputeScalarsOff();
-    iso->InterpolateAttributesOn();
-    files.isosurface = "void_iso_" + label + ".vtp";
-    const std::string ipath = dir + "/" + files.isosurface, itmp = ipath + ".tmp.vtp";
-    vtkNew<vtkXMLPolyDataWriter> iwriter;
-    iwriter->SetFileName(itmp.c_str());
-    iwriter->SetInputConnection(iso->GetOutputPort());
-    iwriter->SetDataModeToBinary();
-    iwriter->SetCompressorTypeToZLib();
-    if (iwriter->Write() != 1 || iwriter->GetErrorCode() != vtkErrorCode::NoError)
-      throw std::runtime_error("cannot write " + ipath);
-    std::filesystem::rename(itmp, ipath);
-  }
-  return files;
+GasOutputFiles write_gas_output(const GasFieldsView& view, const std::string& dir,
+                                const std::string& label, double iso_level) {
+  const PreparedVtk file = prepare_gas_output(view, dir, label, iso_level);
+  write_prepared(file);
+  return {file.name, file.iso_name};
 }
 
 void PvdSeries::reset(std::vector<std::pair<double, std::string>> entries) {

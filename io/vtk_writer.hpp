@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/step/simulation.hpp"
+#include "io/vtk_file.hpp"
 
 namespace fictio::io {
 
@@ -24,7 +25,8 @@ struct GasOutputFiles {
 GasOutputFiles write_gas_output(const Simulation& sim, const std::string& dir,
                                 const std::string& label, double iso_level);
 // The same from the fields themselves (the coupled solver's); particle_fraction may be null,
-// solids_velocity and drag_force_density are written when given.
+// solids_velocity and drag_force_density are written when given. prepare_gas_output copies
+// them into the file's data for write_prepared (io/vtk_file.hpp), now or on the output thread.
 struct GasFieldsView {
   const Grid& grid;
   const GasSolver& gas;
@@ -35,6 +37,8 @@ struct GasFieldsView {
   const std::array<Field, 3>* solids_velocity = nullptr;     // U_FPM [m/s]
   const std::array<Field, 3>* drag_force_density = nullptr;  // on the gas [N/m^3]
 };
+PreparedVtk prepare_gas_output(const GasFieldsView& view, const std::string& dir,
+                               const std::string& label, double iso_level);
 GasOutputFiles write_gas_output(const GasFieldsView& view, const std::string& dir,
                                 const std::string& label, double iso_level);
 

@@ -167,36 +167,30 @@ int run_dem(const io::Scene& scene, const DemOptions& opt) {
     DemSteps dem_steps(solver, dem_substep_stages());
     s.snapshot(solver, "initial");
     const long every = s.d.output_every;
-    long total = s.d.steps;
-    long done = 0;
-    double wall = 0.0;
+    // dem.steps, or fewer where run.end_time comes first; the one runner (core/step/runner.hpp)
+    DemRun run(dem_steps, solver,
+               dem_steps_until(solver.time_s(), end_time_s, s.d.params.dt_s, s.d.steps),
+               every > 0 ? every : 100);
     auto last = Clock::now();
-    // dem.steps, or fewer where run.end_time comes first (the first step at or past it)
-    if (end_time_s > 0.0) {
-      const double left = (end_time_s - solver.time_s()) / s.d.params.dt_s;
-      total = std::min(total, std::max(0L, long(std::ceil(left - 1e-6))));
+    const StopReason why =
+        run_until_stop(run, StopRules{end_time_s, [] { return stop_signal() != 0; }}, [&] {
+          const long done = run.done();
+          if (every > 0 && done < run.total()) s.snapshot(solver, "step_" + std::to_string(done));
+          if (since(last) > 2.0) {
+            last = Clock::now();
+            char line[128];
+            std::snprintf(
+                line, sizeof line, "step %ld / %ld  %.3g particle-steps/s", done, run.total(),
+                double(solver.particles().size()) * done / std::max(run.stepping_s(), 1e-9));
+            log.progress(line);
+          }
+        });
+    if (why == StopReason::Signal) {  // SIGINT, SIGTERM: between chunks of steps
+      s.info.status = "interrupted";
+      rc = stop_exit_status();
     }
-    while (done < total) {
-      if (stop_signal() != 0) {  // SIGINT, SIGTERM: between chunks of steps
-        s.info.status = "interrupted";
-        rc = stop_exit_status();
-        break;
-      }
-      const long chunk =
-          every > 0 ? std::min(every, total - done) : std::min<long>(100, total - done);
-      const auto t0 = Clock::now();
-      dem_steps.run(chunk, done + chunk);
-      wall += since(t0);
-      done += chunk;
-      if (every > 0 && done < total) s.snapshot(solver, "step_" + std::to_string(done));
-      if (since(last) > 2.0) {
-        last = Clock::now();
-        char line[128];
-        std::snprintf(line, sizeof line, "step %ld / %ld  %.3g particle-steps/s", done, total,
-                      double(solver.particles().size()) * done / std::max(wall, 1e-9));
-        log.progress(line);
-      }
-    }
+    const long done = run.done();
+    const double wall = run.stepping_s();
     s.snapshot(solver, "final");
     s.info.steps = done;
     s.info.wall_time_s = wall;

@@ -28,6 +28,7 @@
 #include "core/grid/grid.hpp"
 #include "core/step/dem_steps.hpp"
 #include "core/step/plan.hpp"
+#include "core/step/runner.hpp"
 #include "core/step/step_graph.hpp"
 
 namespace fictio {
@@ -134,7 +135,7 @@ struct CoupledState {
 PlanScene plan_scene(const CoupledConfig& config, const std::vector<dem::SphereBody>& spheres,
                      bool output = false, bool isosurface = false);
 
-class CoupledSimulation {
+class CoupledSimulation final : public Stepper {
  public:
   CoupledSimulation(CoupledConfig config, dem::ParticleStore particles,
                     std::vector<dem::SphereBody> spheres);
@@ -145,6 +146,14 @@ class CoupledSimulation {
   // One gas step (the graph once); returns its record. Sets trouble() instead of advancing the
   // solids when the gas or the particles went bad.
   StepRecord step();
+  // The runner's view (core/step/runner.hpp): a step; the phases' end; Δt_gas.
+  bool advance() override {
+    step();
+    return trouble_.empty();
+  }
+  bool finished() const override { return done(); }
+  const StepRecord& last_record() const { return record_; }  // of the last step
+  double step_s() const override { return config_.dem_substeps * config_.dem.dt_s; }
   // The phase at the current time and its inflow; "done" once the settling phase ended.
   std::string phase() const;
   bool done() const { return phase() == "done"; }
@@ -153,7 +162,7 @@ class CoupledSimulation {
   // After trouble: true when the fields and solids are still those of the last good step (the
   // gas failed and was restored before the solids moved), false when the solids went bad.
   bool holds_last_good_state() const { return trouble_in_gas_; }
-  double time_s() const { return time_s_; }
+  double time_s() const override { return time_s_; }
   long steps() const { return steps_; }
   double initial_bed_height_m() const { return initial_bed_height_m_; }
   // ρ_b of the loaded bed: particle mass / (box floor area × initial_bed_height_m()); the

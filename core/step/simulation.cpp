@@ -11,6 +11,7 @@
 #include "core/fpm/exchange.hpp"
 #include "core/fractions/particle_deposit.hpp"
 #include "core/step/gas_stage.hpp"
+#include "core/step/runner.hpp"
 #include "core/step/stop_rules.hpp"
 
 namespace fictio {
@@ -191,12 +192,154 @@ std::string numerical_trouble(const Grid& g, const GasState& st, double velocity
   return {};
 }
 
+// One run's state between steps: the plan's step stages as one graph, stepped by the one
+// runner (core/step/runner.hpp); transient runs end at run.end_time, steady ones on
+// convergence (SteadyConvergence) or the iteration cap.
+class Simulation::Run final : public Stepper {
+ public:
+  Run(Simulation& sim, OutputHook on_output, ProgressHook on_progress)
+      : sim_(sim),
+        rc_(sim.config_.run),
+        transient_(sim.config_.gas.transient),
+        on_output_(std::move(on_output)),
+        on_progress_(std::move(on_progress)),
+        steady_(rc_.min_iterations, rc_.tolerance, rc_.force_tolerance,
+                sim.config_.spheres.empty()
+                    ? sim.config_.gas.gas.density_kg_m3 *
+                          std::pow(sim.config_.gas.superficial_velocity_m_s, 2)
+                    : 1e-30) {
+    const SimulationConfig& c = sim.config_;
+    force_history.resize(c.spheres.size());
+    writes = on_output_ && c.output.fields;
+    // runaway: 10³ × the largest plug-flow interstitial velocity
+    velocity_limit_ = 1e3 * c.gas.superficial_velocity_m_s /
+                      *std::min_element(sim.void_fraction_.begin(), sim.void_fraction_.end());
+    // transient: the steps up to the first at or past run.end_time (end_time_reached)
+    max_steps_ =
+        transient_ ? int(std::ceil(rc_.end_time_s / c.gas.dt_s - 1e-6)) : rc_.max_iterations;
+    next_output_time_ = c.output.interval_s;
+    graph_ = build_graph();
+  }
+
+  bool advance() override {
+    const SimulationConfig& c = sim_.config_;
+    ++step_;
+    if (transient_) {
+      time_s_ = step_ * c.gas.dt_s;
+      output_due_ = c.output.interval_s > 0.0 && time_s_ + 1e-12 >= next_output_time_;
+      if (output_due_) next_output_time_ += c.output.interval_s;
+    } else {
+      output_due_ = c.output.every > 0 && step_ % c.output.every == 0;
+    }
+    output_label_ = "step_" + std::to_string(step_);
+    graph_->run(step_);
+    result.steps = step_;
+    result.simulated_time_s = time_s_;
+    result.continuity_residual = last_iteration_.mass_residual;
+    result.trouble = numerical_trouble(c.grid, sim_.gas_->state(), velocity_limit_, step_);
+    if (!result.trouble.empty()) {
+      sim_.gas_->restore_time_step();  // transient: the step's start; steady: the previous iterate
+      update_beta(*sim_.gas_, sim_.drag_law_, sim_.fpm_, sim_.particle_fraction_,
+                  sim_.sphere_fraction_, nullptr, sim_.beta_);
+      if (writes) on_output_(sim_, step_ - 1, time_s_, "last_good");
+      return false;
+    }
+    result.monitor_history.push_back(monitor_);
+    if (on_progress_)
+      on_progress_(Progress{step_, time_s_, last_iteration_.mass_residual, monitor_, max_steps_,
+                            rc_.end_time_s});
+    if (!transient_ && steady_.add(monitor_, last_iteration_.mass_residual))
+      result.converged = true;
+    return true;
+  }
+  double time_s() const override { return time_s_; }
+  double step_s() const override { return transient_ ? sim_.config_.gas.dt_s : 0.0; }
+  bool finished() const override { return result.converged || step_ >= max_steps_; }
+
+  std::vector<std::pair<std::string, double>> seconds() const { return graph_->seconds(); }
+  void write_final() { on_output_(sim_, result.steps, time_s_, "final"); }
+  int last_written_step = -1;
+  bool writes = false;
+  RunResult result;
+  std::vector<std::vector<FluidLoad>> force_history;
+
+ private:
+  std::unique_ptr<StepGraph> build_graph();
+
+  Simulation& sim_;
+  const RunConfig& rc_;
+  const bool transient_;
+  OutputHook on_output_;
+  ProgressHook on_progress_;
+  SteadyConvergence steady_;
+  std::unique_ptr<StepGraph> graph_;
+  GasIteration last_iteration_;
+  CellExchange exchange_;
+  int step_ = 0, max_steps_ = 0;
+  double time_s_ = 0.0, monitor_ = 0.0, velocity_limit_ = 0.0, next_output_time_ = 0.0;
+  bool output_due_ = false;
+  std::string output_label_;
+};
+
+// The plan's step stages: β → gas → exchange → sphere forces → monitor → output.
+std::unique_ptr<StepGraph> Simulation::Run::build_graph() {
+  Simulation& s = sim_;
+  const Grid& g = s.config_.grid;
+  std::vector<StepGraph::Body> bodies;
+  bodies.push_back({stage::beta, [&] {
+                      update_beta(*s.gas_, s.drag_law_, s.fpm_, s.particle_fraction_,
+                                  s.sphere_fraction_, nullptr, s.beta_);
+                    }});
+  bodies.push_back({stage::gas, [&] {
+                      if (!transient_) {
+                        last_iteration_ = s.gas_->iterate(s.void_fraction_, s.beta_, nullptr);
+                        return;
+                      }
+                      s.gas_->begin_time_step(s.void_fraction_);
+                      last_iteration_ =
+                          advance_gas(*s.gas_, s.drag_law_, s.fpm_, s.particle_fraction_,
+                                      s.sphere_fraction_, nullptr, s.void_fraction_, s.beta_,
+                                      rc_.outer_iterations, rc_.tolerance)
+                              .last;
+                    }});
+  if (s.plan_.has(stage::exchange))
+    bodies.push_back(
+        {stage::exchange, [&] { cell_exchange(*s.gas_, s.void_fraction_, s.beta_, exchange_); }});
+  if (s.plan_.has(stage::sphere_forces))
+    bodies.push_back(
+        {stage::sphere_forces, [&] {
+           tbb::parallel_for(std::size_t(0), s.config_.spheres.size(), [&](std::size_t j) {
+             SphereMotion motion;  // fixed
+             motion.centre_m = s.config_.spheres[j].position_m;
+             force_history[j].push_back(
+                 sphere_load(g, exchange_, s.sphere_cells_[j], motion, s.fpm_.fictitious_fraction));
+           });
+         }});
+  bodies.push_back({stage::monitor, [&] {
+                      if (!s.config_.spheres.empty()) {
+                        monitor_ = force_history[0].back().force_N[2];
+                        return;
+                      }
+                      double sum = 0.0;  // the inlet layer's mean pressure
+                      for (int j = 0; j < g.n[1]; ++j)
+                        for (int i = 0; i < g.n[0]; ++i)
+                          sum += s.gas_->state().pressure_Pa[g.cell(i, j, 0)];
+                      monitor_ = sum / (double(g.n[0]) * g.n[1]);
+                    }});
+  if (s.plan_.has(stage::output))
+    bodies.push_back({stage::output, [&] {
+                        if (!output_due_ || !writes) return;
+                        on_output_(s, step_, time_s_, output_label_);
+                        last_written_step = step_;
+                      }});
+  return std::make_unique<StepGraph>(s.plan_.step, std::move(bodies), rc_.schedule, s.trace_);
+}
+
 RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress, StopHook stop) {
   const auto t0 = std::chrono::steady_clock::now();
   const Grid& g = config_.grid;
   const RunConfig& rc = config_.run;
   const bool transient = config_.gas.transient;
-  const Field& eps_p = particle_fraction_;  // empty: no particles
 
   // ε must lie in (0, 1] before any flow is computed
   for (std::size_t c = 0; c < void_fraction_.size(); ++c)
@@ -208,7 +351,15 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress, StopHo
       return bad;
     }
 
-  RunResult result;
+  // initial state: uniform interstitial inflow, β from it, 1-D pressure estimate (or the gas at
+  // rest with p = 0: the solver's own constructor state)
+  update_beta(*gas_, drag_law_, fpm_, particle_fraction_, sphere_fraction_, nullptr, beta_);
+  if (!rc.start_at_rest) gas_->initialise(void_fraction_, beta_);
+  const double setup_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  Run run(*this, std::move(on_output), std::move(on_progress));
+  RunResult& result = run.result;
   result.frozen_particles_removed = frozen_removed_;
   result.frozen_volume_clipped = frozen_clipped_;
   result.spheres.resize(config_.spheres.size());
@@ -217,130 +368,19 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress, StopHo
     for (double f : sphere_cells_[s].fraction) v += f * g.cell_volume();
     result.spheres[s].volume_from_fractions_m3 = v;
   }
-
-  // initial state: uniform interstitial inflow, β from it, 1-D pressure estimate (or the gas at
-  // rest with p = 0: the solver's own constructor state)
-  update_beta(*gas_, drag_law_, fpm_, eps_p, sphere_fraction_, nullptr, beta_);
-  if (!rc.start_at_rest) gas_->initialise(void_fraction_, beta_);
-
-  const double setup_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-  // ---- the plan's step stages ----
-  GasIteration last_iteration;
-  std::vector<std::vector<FluidLoad>> force_history(config_.spheres.size());
-  int step = 0;
-  double time_s = 0.0;
-  bool output_due = false;
-  int last_written_step = -1;
-  std::string output_label;
-  double monitor = 0.0;
-  CellExchange exchange;
-
-  std::vector<StepGraph::Body> bodies;
-  bodies.push_back({stage::beta, [&] {
-                      update_beta(*gas_, drag_law_, fpm_, eps_p, sphere_fraction_, nullptr, beta_);
-                    }});
-  bodies.push_back({stage::gas, [&] {
-                      if (!transient) {
-                        last_iteration = gas_->iterate(void_fraction_, beta_, nullptr);
-                        return;
-                      }
-                      gas_->begin_time_step(void_fraction_);
-                      last_iteration =
-                          advance_gas(*gas_, drag_law_, fpm_, eps_p, sphere_fraction_, nullptr,
-                                      void_fraction_, beta_, rc.outer_iterations, rc.tolerance)
-                              .last;
-                    }});
-  if (plan_.has(stage::exchange))
-    bodies.push_back(
-        {stage::exchange, [&] { cell_exchange(*gas_, void_fraction_, beta_, exchange); }});
-  if (plan_.has(stage::sphere_forces))
-    bodies.push_back({stage::sphere_forces, [&] {
-                        tbb::parallel_for(
-                            std::size_t(0), config_.spheres.size(), [&](std::size_t s) {
-                              SphereMotion motion;  // fixed
-                              motion.centre_m = config_.spheres[s].position_m;
-                              force_history[s].push_back(sphere_load(
-                                  g, exchange, sphere_cells_[s], motion, fpm_.fictitious_fraction));
-                            });
-                      }});
-  bodies.push_back({stage::monitor, [&] {
-                      if (!config_.spheres.empty()) {
-                        monitor = force_history[0].back().force_N[2];
-                        return;
-                      }
-                      double s = 0.0;  // the inlet layer's mean pressure
-                      for (int j = 0; j < g.n[1]; ++j)
-                        for (int i = 0; i < g.n[0]; ++i)
-                          s += gas_->state().pressure_Pa[g.cell(i, j, 0)];
-                      monitor = s / (double(g.n[0]) * g.n[1]);
-                    }});
-  const bool writes = on_output && config_.output.fields;
-  if (plan_.has(stage::output))
-    bodies.push_back({stage::output, [&] {
-                        if (!output_due || !writes) return;
-                        on_output(*this, step, time_s, output_label);
-                        last_written_step = step;
-                      }});
-  StepGraph graph(plan_.step, std::move(bodies), rc.schedule, trace_);
-
-  // runaway: 10³ × the largest plug-flow interstitial velocity
-  const double velocity_limit = 1e3 * config_.gas.superficial_velocity_m_s /
-                                *std::min_element(void_fraction_.begin(), void_fraction_.end());
-  // transient: the steps up to the first at or past run.end_time (end_time_reached)
-  const int max_steps =
-      transient ? int(std::ceil(rc.end_time_s / config_.gas.dt_s - 1e-6)) : rc.max_iterations;
-  double next_output_time = config_.output.interval_s;
-  // steady: F_D (or, without a sphere, the inlet pressure, scaled by at least ρ u0²) settled
-  const double u0_in = config_.gas.superficial_velocity_m_s;
-  SteadyConvergence steady(
-      rc.min_iterations, rc.tolerance, rc.force_tolerance,
-      config_.spheres.empty() ? config_.gas.gas.density_kg_m3 * u0_in * u0_in : 1e-30);
-  for (step = 1; step <= max_steps; ++step) {
-    if (stop && stop()) {
-      result.interrupted = true;
-      break;
-    }
-    if (transient) {
-      time_s = step * config_.gas.dt_s;
-      output_due = config_.output.interval_s > 0.0 && time_s + 1e-12 >= next_output_time;
-      if (output_due) next_output_time += config_.output.interval_s;
-    } else {
-      output_due = config_.output.every > 0 && step % config_.output.every == 0;
-    }
-    output_label = "step_" + std::to_string(step);
-    graph.run(step);
-    result.steps = step;
-    result.simulated_time_s = time_s;
-    result.continuity_residual = last_iteration.mass_residual;
-
-    result.trouble = numerical_trouble(g, gas_->state(), velocity_limit, step);
-    if (!result.trouble.empty()) {
-      gas_->restore_time_step();  // transient: the step's start; steady: the previous iterate
-      update_beta(*gas_, drag_law_, fpm_, eps_p, sphere_fraction_, nullptr, beta_);
-      if (writes) on_output(*this, step - 1, time_s, "last_good");
-      break;
-    }
-    result.monitor_history.push_back(monitor);
-    if (on_progress)
-      on_progress(Progress{step, time_s, last_iteration.mass_residual,
-                           result.monitor_history.back(), max_steps, rc.end_time_s});
-
-    if (!transient && steady.add(monitor, last_iteration.mass_residual)) {
-      result.converged = true;
-      break;
-    }
-  }
-  if (transient && result.trouble.empty() && !result.interrupted) result.converged = true;
-  if (result.trouble.empty()) {
+  StopRules rules;
+  if (transient) rules.end_time_s = rc.end_time_s;
+  rules.stop_requested = std::move(stop);
+  const StopReason why = run_until_stop(run, rules);
+  result.interrupted = why == StopReason::Signal;
+  if (transient && why != StopReason::Trouble && !result.interrupted) result.converged = true;
+  if (result.trouble.empty())
     result.continuity_residual = gas_->continuity_residual(void_fraction_);
-  }
 
   // time average of the force: steady, the last tenth of the iterations; transient, the window
   const double u0 = config_.gas.superficial_velocity_m_s;
-  for (std::size_t s = 0; s < force_history.size(); ++s) {
-    const auto& h = force_history[s];
+  for (std::size_t s = 0; s < run.force_history.size(); ++s) {
+    const auto& h = run.force_history[s];
     if (h.empty()) continue;
     std::size_t count = std::max<std::size_t>(h.size() / 10, 1);
     if (transient && rc.average_window_s > 0.0)
@@ -373,10 +413,10 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress, StopHo
       result.bed_dpdz_Pa_m = (plane_mean(k1) - plane_mean(k2)) / ((k2 - k1) * g.cell_size_m);
   }
 
-  std::vector<std::pair<std::string, double>> seconds = graph.seconds();
-  if (result.trouble.empty() && writes && last_written_step != result.steps) {
+  std::vector<std::pair<std::string, double>> seconds = run.seconds();
+  if (result.trouble.empty() && run.writes && run.last_written_step != result.steps) {
     const auto t = std::chrono::steady_clock::now();
-    on_output(*this, result.steps, time_s, "final");
+    run.write_final();
     add_seconds(seconds,
                 {{stage::output,
                   std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count()}});
@@ -387,7 +427,7 @@ RunResult Simulation::run(OutputHook on_output, ProgressHook on_progress, StopHo
   for (const auto& [id, sec] : setup_seconds_) result.timings_s.emplace_back("setup." + id, sec);
   for (const auto& t : seconds) result.timings_s.push_back(t);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return result;
+  return std::move(result);
 }
 
 }  // namespace fictio

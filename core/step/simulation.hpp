@@ -154,6 +154,7 @@ class Simulation {
   void set_trace(Trace* trace) { trace_ = trace; }  // each stage's start and end, per step
 
  private:
+  class Run;  // one run's state between steps (the runner's Stepper)
   void setup_fractions();
   void frozen_bed_fraction();
 

@@ -2,7 +2,6 @@
 
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
-#include <vtkErrorCode.h>
 #include <vtkFloatArray.h>
 #include <vtkIdTypeArray.h>
 #include <vtkNew.h>
@@ -10,10 +9,6 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkUnsignedCharArray.h>
-#include <vtkXMLPolyDataWriter.h>
-
-#include <filesystem>
-#include <stdexcept>
 
 namespace fictio::io {
 
@@ -38,8 +33,8 @@ vtkNew<vtkFloatArray> float_vectors(const char* name, const std::vector<dem::V3>
 }
 }  // namespace
 
-std::string write_particles_vtp(const dem::DemSolver& solver, const std::string& dir,
-                                const std::string& label, bool forces) {
+PreparedVtk prepare_particles_vtp(const dem::DemSolver& solver, const std::string& dir,
+                                  const std::string& label, bool forces) {
   const dem::ParticleStore& p = solver.particles();
   const auto& spheres = solver.spheres();
   const vtkIdType n = vtkIdType(p.size()), ns = vtkIdType(spheres.size()), total = n + ns;
@@ -109,18 +104,18 @@ std::string write_particles_vtp(const dem::DemSolver& solver, const std::string&
         float_vectors("contact_force", p.force, spheres, &dem::SphereBody::force, n));
   }
 
-  const std::string name = "particles_" + label + ".vtp";
-  const std::string path = dir + "/" + name, tmp = path + ".tmp.vtp";
-  vtkNew<vtkXMLPolyDataWriter> writer;
-  writer->SetFileName(tmp.c_str());
-  writer->SetInputData(poly);
-  writer->SetDataModeToBinary();  // inline binary: appended mode is unreadable by ParaView 5.11 on
-                                  // Debian 12
-  writer->SetCompressorTypeToZLib();
-  if (writer->Write() != 1 || writer->GetErrorCode() != vtkErrorCode::NoError)
-    throw std::runtime_error("cannot write " + path);
-  std::filesystem::rename(tmp, path);
-  return name;
+  PreparedVtk file;
+  file.data = poly.Get();
+  file.dir = dir;
+  file.name = "particles_" + label + ".vtp";
+  return file;
+}
+
+std::string write_particles_vtp(const dem::DemSolver& solver, const std::string& dir,
+                                const std::string& label, bool forces) {
+  const PreparedVtk file = prepare_particles_vtp(solver, dir, label, forces);
+  write_prepared(file);
+  return file.name;
 }
 
 }  // namespace fictio::io

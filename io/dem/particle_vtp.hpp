@@ -11,10 +11,14 @@
 #include <string>
 
 #include "core/dem/dem_solver.hpp"
+#include "io/vtk_file.hpp"
 
 namespace fictio::io {
 
-// Writes DIR/particles_<label>.vtp; returns the file name (relative to DIR).
+// Writes DIR/particles_<label>.vtp; returns the file name (relative to DIR). prepare_…
+// copies the bodies into the file's data, for write_prepared now or on the output thread.
+PreparedVtk prepare_particles_vtp(const dem::DemSolver& solver, const std::string& dir,
+                                  const std::string& label, bool forces = false);
 std::string write_particles_vtp(const dem::DemSolver& solver, const std::string& dir,
                                 const std::string& label, bool forces = false);
 
