@@ -15,6 +15,7 @@
 
 #include "core/step/coupled.hpp"
 #include "core/step/plan.hpp"
+#include "core/step/runner.hpp"
 #include "core/step/simulation.hpp"
 #include "core/step/step_graph.hpp"
 #include "core/step/stop_rules.hpp"
@@ -270,4 +271,59 @@ TEST_CASE("unit: stop rules: the end time and steady convergence") {
   bool ok = false;
   for (int it = 1; it <= 5; ++it) ok = floored.add(1e-4 * it, 1e-6);
   CHECK(ok);  // changes of 4e-4 against max(|5e-4|, 1) × 1e-3
+}
+
+namespace {
+// A stepper of fixed-length steps that fails at step `fails_at` and finishes after `own_end`.
+struct CountingStepper final : Stepper {
+  double dt = 0.1;
+  long steps = 0, fails_at = -1, own_end = 1000000;
+  bool advance() override { return ++steps != fails_at; }
+  double time_s() const override { return double(steps) * dt; }
+  double step_s() const override { return dt; }
+  bool finished() const override { return steps >= own_end; }
+};
+}  // namespace
+
+TEST_CASE("unit: the runner's stop rules, each in its place") {
+  long after = 0;
+  const auto count = [&] { ++after; };
+  // run.end_time: the first step at or past it (10 steps of 0.1 s to 1.0, summed to 0.9999…)
+  CountingStepper a;
+  CHECK(run_until_stop(a, StopRules{1.0, {}}, count) == StopReason::EndTime);
+  CHECK(a.steps == 10);
+  CHECK(after == 10);
+  // the stepper's own end comes before a later end time, and is checked first
+  CountingStepper b;
+  b.own_end = 4;
+  CHECK(run_until_stop(b, StopRules{1.0, {}}) == StopReason::Finished);
+  CHECK(b.steps == 4);
+  CountingStepper same;
+  same.own_end = 10;
+  CHECK(run_until_stop(same, StopRules{1.0, {}}) == StopReason::Finished);
+  // a stop asked for: between steps, the step in hand completed
+  CountingStepper c;
+  long polled = 0;
+  CHECK(run_until_stop(c, StopRules{0.0, [&] { return ++polled == 6; }}) == StopReason::Signal);
+  CHECK(c.steps == 5);
+  // trouble: at once, and the failed step gets no after-step hook (no record of a bad state)
+  CountingStepper d;
+  d.fails_at = 3;
+  after = 0;
+  CHECK(run_until_stop(d, StopRules{1.0, {}}, count) == StopReason::Trouble);
+  CHECK(d.steps == 3);
+  CHECK(after == 2);
+  CHECK(to_string(StopReason::EndTime) == "run.end_time");
+}
+
+TEST_CASE("regression: a coupled run through the runner stops where its own loop did") {
+  // run.end_time = 10 gas steps of a small bed; the phases would go on (fluidize 1 s)
+  std::size_t n = 0;
+  CoupledSimulation sim = small_bed(1.0, n);
+  const double end = 10 * sim.step_s();
+  long records = 0;
+  CHECK(run_until_stop(sim, StopRules{end, {}}, [&] { ++records; }) == StopReason::EndTime);
+  CHECK(sim.steps() == 10);
+  CHECK(records == 10);
+  CHECK(sim.last_record().step == 10);
 }

@@ -76,8 +76,9 @@ std::vector<Stage> coupled_step(const PlanScene& s, bool explicit_dem) {
   add(v, {stage::monitor, "trajectory, numerical trouble, phase, settle rule", before_monitor});
   if (s.output)
     add(v, {stage::output,
-            std::string("output when due: particles, spheres, gas fields") +
-                (s.isosurface ? ", void-fraction isosurface" : ""),
+            std::string("output when due: a copy of particles, spheres, gas fields") +
+                (s.isosurface ? ", void-fraction isosurface" : "") +
+                ", written on the output thread beside the next steps",
             {stage::monitor}});
   return v;
 }
