@@ -25,7 +25,7 @@ static_assert(sizeof(dem::V3) == 24 && sizeof(dem::F3) == 12, "V3, F3 without pa
 
 namespace {
 constexpr const char* kMagic = "fictio-checkpoint";
-constexpr int kVersion = 1;
+constexpr int kVersion = 2;  // 2: step records with the bed surface and bubble fraction
 constexpr std::string_view kSumTag = "FCHKSUM ";
 
 // The body: sections of tagged, sized payloads, streamed to the file through a 1 MiB buffer
@@ -191,7 +191,8 @@ class In {
 void put_row(Out& o, const StepRecord& r) {
   o.i64(r.step), o.f64(r.time_s), o.str(r.phase), o.f64(r.superficial_velocity_m_s),
       o.f64(r.inlet_pressure_Pa), o.f64(r.continuity_residual), o.i64(r.outer_iterations),
-      o.f64(r.kinetic_energy_J), o.f64(r.min_void_fraction);
+      o.f64(r.kinetic_energy_J), o.f64(r.min_void_fraction), o.f64(r.bed_surface_m),
+      o.f64(r.bubble_fraction);
   o.pod(std::uint64_t(r.spheres.size()));
   for (const SphereState& s : r.spheres)
     o.v3(s.position), o.v3(s.velocity), o.v3(s.omega), o.v3(s.fluid_force), o.v3(s.fluid_torque),
@@ -204,6 +205,7 @@ StepRecord get_row(In& in) {
   r.superficial_velocity_m_s = in.f64(), r.inlet_pressure_Pa = in.f64();
   r.continuity_residual = in.f64(), r.outer_iterations = int(in.i64());
   r.kinetic_energy_J = in.f64(), r.min_void_fraction = in.f64();
+  r.bed_surface_m = in.f64(), r.bubble_fraction = in.f64();
   const auto n = in.pod<std::uint64_t>();
   if (n > (1u << 16)) in.fail("a step record of " + std::to_string(n) + " spheres");
   for (std::uint64_t s = 0; s < n; ++s) {

@@ -227,7 +227,7 @@ std::string write_trajectory(const std::vector<StepRecord>& rows, std::size_t sp
 
 std::string history_csv_header() {
   return "step,t_s,phase,superficial_velocity_m_per_s,inlet_pressure_Pa,kinetic_energy_J,"
-         "min_void_fraction,continuity_residual,outer_iterations\n";
+         "min_void_fraction,continuity_residual,outer_iterations,bed_surface_m,bubble_fraction\n";
 }
 
 std::string history_csv_row(const StepRecord& r) {
@@ -235,7 +235,8 @@ std::string history_csv_row(const StepRecord& r) {
   csv.precision(9);
   csv << r.step << "," << r.time_s << "," << r.phase << "," << r.superficial_velocity_m_s << ","
       << r.inlet_pressure_Pa << "," << r.kinetic_energy_J << "," << r.min_void_fraction << ","
-      << r.continuity_residual << "," << r.outer_iterations << "\n";
+      << r.continuity_residual << "," << r.outer_iterations << "," << r.bed_surface_m << ","
+      << r.bubble_fraction << "\n";
   return csv.str();
 }
 

@@ -143,7 +143,7 @@ TEST_CASE("unit: a checkpoint damaged at any byte or truncated anywhere is refus
   std::string other_version = good;
   other_version[std::string("fictio-checkpoint ").size()] = '7';
   CHECK_THROWS_WITH_AS(io::parse_checkpoint(other_version, "v7"),
-                       doctest::Contains("version \"7\"; this build reads version 1"),
+                       doctest::Contains("version \"7\"; this build reads version 2"),
                        io::CheckpointError);
   CHECK_THROWS_WITH_AS(io::parse_checkpoint("<?xml version", "xml"),
                        doctest::Contains("not a fictio checkpoint"), io::CheckpointError);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "core/fractions/bed_measures.hpp"
 #include "core/fractions/sphere_fraction.hpp"
 #include "tests/relative.hpp"
 
@@ -94,4 +95,25 @@ TEST_CASE("unit: several spheres may share a cell") {
   CHECK(ca.size() == 1);
   CHECK(cb.size() == 1);
   CHECK(alpha[c] == relative(expected, 0.03));  // 32³ sub-cells resolve r = 0.15 h to ~3%
+}
+
+TEST_CASE("unit: the bed's surface and bubble fraction from the void fraction") {
+  Grid g;
+  g.n = {4, 4, 20};
+  g.cell_size_m = 0.005;
+  const std::size_t layer = 16;
+  Field eps(g.cell_count(), 1.0);                                     // freeboard
+  for (std::size_t c = 0; c < 10 * layer; ++c) eps[c] = 0.45;         // a bed of 10 layers
+  for (std::size_t c = 5 * layer; c < 6 * layer; ++c) eps[c] = 0.95;  // a slug across layer 5
+  for (int i = 0; i < 3; ++i) eps[g.cell(i, 1, 2)] = 0.9;  // a bubble of 3 cells in layer 2
+  eps[g.cell(0, 0, 12)] = 0.3;  // a splash above the bed: its layer's mean stays above 0.8
+  const BedMeasures m = bed_measures(g, eps);
+  CHECK(m.surface_height_m == doctest::Approx(10 * 0.005).epsilon(1e-12));
+  CHECK(m.bubble_fraction == doctest::Approx((16.0 + 3.0) / 160.0).epsilon(1e-12));
+  // a cell exactly at the level is not a bubble; no bed at all gives zeros
+  eps[g.cell(3, 3, 0)] = 0.8;
+  CHECK(bed_measures(g, eps).bubble_fraction == doctest::Approx(19.0 / 160.0).epsilon(1e-12));
+  const BedMeasures none = bed_measures(g, Field(g.cell_count(), 1.0));
+  CHECK(none.surface_height_m == 0.0);
+  CHECK(none.bubble_fraction == 0.0);
 }

@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "core/dem/packing.hpp"
+#include "core/fractions/bed_measures.hpp"
 #include "core/step/gas_stage.hpp"
 #include "core/step/simulation.hpp"
 
@@ -440,6 +441,8 @@ void CoupledSimulation::monitor() {
   rec.inlet_pressure_Pa = pin / (double(g.n[0]) * g.n[1]);
   rec.kinetic_energy_J = dem_->kinetic_energy();
   rec.min_void_fraction = *std::min_element(void_fraction_.begin(), void_fraction_.end());
+  const BedMeasures bed = bed_measures(g, void_fraction_);
+  rec.bed_surface_m = bed.surface_height_m, rec.bubble_fraction = bed.bubble_fraction;
   const auto& spheres = dem_->spheres();
   const double gnorm = norm(config_.dem.gravity);
   for (std::size_t s = 0; s < spheres.size(); ++s) {

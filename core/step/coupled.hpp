@@ -94,6 +94,7 @@ struct StepRecord {
   int outer_iterations = 0;
   double kinetic_energy_J = 0.0;
   double min_void_fraction = 1.0;
+  double bed_surface_m = 0.0, bubble_fraction = 0.0;  // core/fractions/bed_measures.hpp
   std::vector<SphereState> spheres;
 };
 
