@@ -108,6 +108,7 @@ add_library(fictio_coupled STATIC core/step/coupled.cpp core/step/dem_steps.cpp
   core/step/start_state.cpp)
 target_link_libraries(fictio_coupled PUBLIC fictio_dem fictio_core)
 add_library(fictio_coupled_io STATIC io/coupled_scene.cpp io/coupled_output.cpp io/checkpoint.cpp
+  io/coupled_run_folder.cpp
   io/scene_bed.cpp)
 target_link_libraries(fictio_coupled_io PUBLIC fictio_coupled fictio_dem_io fictio_io
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML)

@@ -22,12 +22,11 @@
 #include "core/step/min_fluidization.hpp"
 #include "core/step/runner.hpp"
 #include "core/step/start_state.hpp"
-#include "io/appended_file.hpp"
 #include "io/coupled_output.hpp"
+#include "io/coupled_run_folder.hpp"
 #include "io/coupled_scene.hpp"
 #include "io/dem/bed_file.hpp"
 #include "io/dem/particle_vtp.hpp"
-#include "io/output_thread.hpp"
 #include "io/plan_scene.hpp"
 #include "io/program.hpp"
 #include "io/scene_bed.hpp"
@@ -180,15 +179,9 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
               std::to_string(histories.size()) + " placed");
       histories = {};
     }
-    io::PvdSeries fields(out, "fields"), iso(out, "void_iso"), parts(out, "particles"),
-        sph(out, "spheres");
-    const std::vector<std::pair<std::string, io::PvdSeries*>> collections{
-        {"fields", &fields}, {"void_iso", &iso}, {"particles", &parts}, {"spheres", &sph}};
-    std::vector<StepRecord> rows;
-    int snapshot = 0;
-    double next_output = cs.output_interval_s > 0 ? cs.output_interval_s : 1e300;
     double wall_before_s = 0.0;  // of the run's earlier parts (restarts)
-    if (resume) {                // the state, and the folder's files as they were at the checkpoint
+    io::RunProgress* resumed = nullptr;
+    if (resume) {  // the state, and the folder's files as they were at the checkpoint
       try {
         sim.restore(std::move(resume->state));
       } catch (const std::invalid_argument& e) {
@@ -196,85 +189,21 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
                              " does not fit the scene: " + e.what());
       }
       io::RunProgress& r = resume->run;
-      rows = std::move(r.rows);
-      snapshot = r.next_snapshot;
-      next_output = r.next_output_s;
       wall_before_s = r.wall_time_s;
       info.output_s = r.output_s;
       info.max_exchange_N = r.max_exchange_N;
       info.max_exchange_imbalance_N = r.max_exchange_imbalance_N;
       info.solids_volume_start_m3 = r.solids_volume_start_m3;
-      for (auto& [name, entries] : r.collections)
-        for (const auto& [n, series] : collections)
-          if (n == name) series->reset(std::move(entries));
+      resumed = &r;
     } else {
       info.solids_volume_start_m3 = sim.particle_volume_m3();
     }
-    // history.csv and the trajectories grow by whole lines: flushed at each snapshot, every
-    // second of wall time and at the end, so a run killed at any moment keeps its rows (a
-    // restart writes them again up to its checkpoint's step, and goes on from there)
-    io::AppendedFile history(out + "/history.csv");
-    history.add(io::history_csv_header());
-    for (const StepRecord& r : rows) history.add(io::history_csv_row(r));
-    std::vector<std::unique_ptr<io::AppendedFile>> trajectories;
-    for (std::size_t s = 0; s < sim.dem().spheres().size(); ++s) {
-      trajectories.push_back(std::make_unique<io::AppendedFile>(out + "/trajectory_sphere" +
-                                                                std::to_string(s) + ".csv"));
-      trajectories.back()->add(io::trajectory_csv_header());
-      for (const StepRecord& r : rows) trajectories.back()->add(io::trajectory_csv_row(r, s));
-      info.trajectory_files.push_back("trajectory_sphere" + std::to_string(s) + ".csv");
-    }
-    auto last_flush = Clock::now();
-    auto flush_streams = [&] {
-      history.flush();
-      for (auto& t : trajectories) t->flush();
-      log.flush();
-      last_flush = Clock::now();
-    };
-    flush_streams();
-    // a step's row, once: in the output stage when a snapshot is due (its row is on disk before
-    // the snapshot, and kept if the snapshot fails), else after the step
-    auto record = [&](const StepRecord& rec) {
-      if (!rows.empty() && rows.back().step == rec.step) return;
-      rows.push_back(rec);
-      history.add(io::history_csv_row(rec));
-      for (std::size_t s = 0; s < trajectories.size(); ++s)
-        trajectories[s]->add(io::trajectory_csv_row(rec, s));
-    };
-    // a snapshot: its data copied out of the state now (the step waits for that), its files
-    // written on the output thread while the next steps compute, then added to the .pvd
-    // collections; `now`: wait for the files (the final and trouble snapshots)
-    io::OutputThread writer;
-    auto write_snapshot = [&](const std::string& label, const StepRecord& last, bool now) {
-      const auto t0 = Clock::now();
-      writer.wait();    // the previous snapshot on disk (a failed write is thrown here)
-      flush_streams();  // the rows up to the snapshot are on disk before it
-      const double t = sim.time_s();
-      std::vector<std::pair<io::PvdSeries*, io::PreparedVtk>> files;
-      if (cs.write_fields) {
-        files.emplace_back(&fields, io::prepare_coupled_fields(sim, out, label, cs.iso_level));
-        info.fields_pvd = "fields.pvd";
-        if (cs.iso_level > 0.0) info.iso_pvd = "void_iso.pvd";
-      }
-      if (cs.write_particles)
-        files.emplace_back(
-            &parts, io::prepare_particles_vtp(sim.dem(), out, label, cs.write_particle_forces)),
-            info.particles_pvd = "particles.pvd";
-      if (!sim.dem().spheres().empty())
-        files.emplace_back(&sph, io::prepare_spheres_vtp(sim, last, out, label)),
-            info.spheres_pvd = "spheres.pvd";
-      writer.submit([&, files = std::move(files), t] {
-        const auto t1 = Clock::now();
-        for (const auto& [series, file] : files) {
-          io::write_prepared(file);
-          series->add(t, file.name);
-          if (!file.iso_name.empty()) iso.add(t, file.iso_name);
-        }
-        info.output_thread_s += since(t1);
-      });
-      if (now) writer.wait();
-      info.output_s += since(t0);
-    };
+    io::CoupledRunFolder folder(
+        out,
+        io::SnapshotKeys{cs.output_interval_s, cs.iso_level, cs.write_fields, cs.write_particles,
+                         cs.write_particle_forces},
+        sim.dem().spheres().size(), info, resumed, [&] { log.flush(); });
+    const std::vector<StepRecord>& rows = folder.rows();
     auto write_summary = [&] {
       io::write_file_atomically(out + "/summary.json",
                                 io::coupled_summary_json(scene, sim, rows, info));
@@ -285,11 +214,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     // what the folder's files and summary.json need beside the state (a checkpoint holds it)
     auto progress = [&] {
       io::RunProgress r;
-      r.rows = rows;
-      r.next_snapshot = snapshot;
-      r.next_output_s = next_output;
-      for (const auto& [name, series] : collections)
-        r.collections.emplace_back(name, series->entries());
+      folder.fill(r);
       r.bed_source = info.bed_source, r.pack_s = info.pack_s;
       r.solids_volume_start_m3 = info.solids_volume_start_m3;
       r.wall_time_s = wall_before_s + since(start), r.output_s = info.output_s;
@@ -304,29 +229,18 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
     CheckpointSchedule checkpoints(scene, sim.time_s());
     std::string last_checkpoint = resume ? resume_path : "";
     auto write_checkpoint = [&] {
-      writer.wait();  // the snapshots it lists are on disk
-      flush_streams();
+      folder.wait();  // the snapshots it lists are on disk
+      folder.flush();
       last_checkpoint = checkpoints.write(out, sim.state(), progress(), sim.time_s());
       info.checkpoint_s += checkpoints.last_write_s();
       log.record("checkpoint " + last_checkpoint + " (" +
                  std::to_string(checkpoints.last_write_s()).substr(0, 5) + " s)");
     };
     try {
-      auto label_of = [](int n) {
-        char b[32];
-        std::snprintf(b, sizeof b, "%04d", n);
-        return std::string(b);
-      };
-      if (!resume) write_snapshot(label_of(snapshot++), StepRecord{}, false);
+      if (!resume) folder.snapshot(sim, StepRecord{});
       // the plan's output stage, after each step's monitor: a snapshot when one is due
-      sim.set_output(
-          [&](const StepRecord& rec) {
-            if (sim.time_s() < next_output - 1e-12) return;
-            record(rec);
-            write_snapshot(label_of(snapshot++), rec, false);
-            next_output += cs.output_interval_s;
-          },
-          cs.write_fields && cs.iso_level > 0.0);
+      sim.set_output([&](const StepRecord& rec) { folder.snapshot_if_due(sim, rec); },
+                     cs.write_fields && cs.iso_level > 0.0);
 
       SettleEstimate likely_end(cs.config.phases);  // the ETA's end time
       const double n_particles = double(std::max<std::size_t>(sim.dem().particles().size(), 1));
@@ -335,8 +249,8 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       // the one runner (core/step/runner.hpp): the phases, run.end_time, a signal, trouble
       auto after_step = [&] {
         const StepRecord& rec = sim.last_record();
-        record(rec);
-        if (since(last_flush) >= 1.0) flush_streams();
+        folder.record(rec);
+        folder.flush_if_due();
         likely_end.add(sim.time_s(), rec.phase, rec.kinetic_energy_J / n_particles);
         const ExchangeBalance& ex = sim.exchange();
         for (int d = 0; d < 3; ++d) {
@@ -383,7 +297,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       const std::string final_label =
           sim.trouble().empty() ? "final"
                                 : (sim.holds_last_good_state() ? "last_good" : "at_trouble");
-      write_snapshot(final_label, last, true);
+      folder.snapshot(sim, last, final_label, true);
       info.solids_volume_end_m3 = sim.particle_volume_m3();
       for (std::size_t s = 0; s < sim.dem().spheres().size(); ++s)
         io::write_trajectory(rows, s, out, false);  // the .vtp; the CSV is streamed
@@ -412,7 +326,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
         if (mf.has_falling)
           mf.falling = fluidization_intersection(fall_u, fall_dp, mf.weight_per_area_Pa);
       }
-      flush_streams();
+      folder.flush();
       write_summary();
       write_trace(trace, opt.trace_path);
     } catch (const std::exception& e) {
@@ -422,11 +336,11 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       info.stopped_by = "error";
       info.error = e.what();
       try {
-        writer.wait();
+        folder.wait();
       } catch (const std::exception&) {
       }
       try {
-        flush_streams();
+        folder.flush();
       } catch (const std::exception&) {
       }
       try {
