@@ -118,13 +118,6 @@ PreparedVtk prepare_spheres_vtp(const CoupledSimulation& sim, const StepRecord& 
   return file;
 }
 
-std::string write_spheres_vtp(const CoupledSimulation& sim, const StepRecord& last,
-                              const std::string& dir, const std::string& label) {
-  const PreparedVtk file = prepare_spheres_vtp(sim, last, dir, label);
-  write_prepared(file);
-  return file.name;
-}
-
 std::array<Field, 3> drag_force_density(const CoupledSimulation& sim) {
   CellExchange ex;  // ũ_c as the exchange stage has it (the gas has not moved since)
   cell_exchange(sim.gas(), sim.void_fraction(), sim.beta(), ex);

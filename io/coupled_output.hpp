@@ -15,9 +15,7 @@
 namespace fictio::io {
 
 // DIR/spheres_<label>.vtp: one vertex per sphere with id (j of the scene), radius, diameter,
-// velocity, angular_velocity, fluid_force, contact_force; returns the file name.
-std::string write_spheres_vtp(const CoupledSimulation& sim, const StepRecord& last,
-                              const std::string& dir, const std::string& label);
+// velocity, angular_velocity, fluid_force, contact_force: its data, for write_prepared.
 PreparedVtk prepare_spheres_vtp(const CoupledSimulation& sim, const StepRecord& last,
                                 const std::string& dir, const std::string& label);
 
