@@ -141,12 +141,11 @@ class In {
   template <class T>
   std::vector<T> vec() {
     const auto n = pod<std::uint64_t>();
-    constexpr std::size_t size = std::is_same_v<T, dem::V3> ? 24 : sizeof(T);
-    if (n > (end_ - at_) / size) fail("truncated: an array of " + std::to_string(n) + " items");
+    if (n > (end_ - at_) / sizeof(T))
+      fail("truncated: an array of " + std::to_string(n) + " items");
     std::vector<T> v(n);
-    if constexpr (std::is_same_v<T, dem::V3>)
-      for (auto& x : v) x = v3();
-    else if (n > 0) {  // (an empty vector's data() may be null: no memcpy from or to it)
+    if (n > 0) {  // (an empty vector's data() may be null: no memcpy from or to it; V3 and F3
+                  // have no padding, asserted above)
       std::memcpy(static_cast<void*>(v.data()), b_.data() + at_, n * sizeof(T));
       at_ += n * sizeof(T);
     }
