@@ -242,33 +242,7 @@ std::string header(const CoupledState& st) {
 
 // Sizes and indices the solver trusts (the DEM and the gas check theirs again on restore).
 void check_consistent(const In& in, const CoupledState& s) {
-  const dem::ParticleStore& p = s.dem.particles;
-  const std::size_t n = p.size();
-  for (std::size_t len :
-       {p.velocity.size(), p.omega.size(), p.force.size(), p.torque.size(), p.radius.size(),
-        p.inv_mass.size(), p.inv_inertia.size(), p.type.size(), p.id.size(), s.dem.x_ref.size()})
-    if (len != n)
-      in.fail("a particle array holds " + std::to_string(len) + " of " + std::to_string(n) +
-              " particles");
-  std::vector<char> seen(n, 0);
-  for (std::uint32_t id : p.id) {
-    if (id >= n || seen[id]) in.fail("particle ids are not 0 … N − 1, each once");
-    seen[id] = 1;
-  }
-  const dem::NeighbourList& l = s.dem.list;
-  if (l.offset.size() != n + 1 || l.offset.front() != 0 || l.offset.back() != l.other.size() ||
-      l.history.size() != l.other.size() || !std::is_sorted(l.offset.begin(), l.offset.end()))
-    in.fail("the neighbour list's offsets do not fit its entries");
-  const std::size_t S = s.dem.spheres.size();
-  for (std::uint32_t e : l.other)
-    if (dem::is_particle(e) ? e >= n
-        : dem::is_wall(e)   ? e - dem::kWallTag >= std::uint32_t(dem::kWalls)
-                            : e - dem::kSphereTag >= S)
-      in.fail("a neighbour-list entry names no particle, sphere or wall");
-  for (const auto* ranges : {&l.layer_start, &l.row_start})
-    if (ranges->empty() || !std::is_sorted(ranges->begin(), ranges->end()) || ranges->back() > n ||
-        ranges->front() != 0)
-      in.fail("the neighbour list's layer or row ranges are not particle ranges");
+  if (const std::string bad = s.dem.inconsistency(); !bad.empty()) in.fail(bad);
 }
 }  // namespace
 

@@ -78,6 +78,11 @@ struct DemState {
   bool need_rebuild = true;
   double time_s = 0.0;  // (the largest displacement and a uniform 1/m are found again)
   long steps = 0, rebuilds = 0;
+  // "" when the state holds together (every array one entry per particle or sphere, ids
+  // 0 … N − 1 each once, the neighbour list's offsets and ranges fitting, every entry naming
+  // a particle, sphere or wall); else what does not. Whether it fits a solver's search grid
+  // is DemSolver::restore's to check.
+  std::string inconsistency() const;
 };
 
 class DemSolver {

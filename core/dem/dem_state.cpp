@@ -1,6 +1,8 @@
 // What carries a DEM run across files: the tangential springs of a packed bed (.fbed) and the
 // whole state of a checkpoint (DemState).
+#include <algorithm>
 #include <stdexcept>
+#include <string>
 
 #include "core/dem/dem_solver.hpp"
 
@@ -72,18 +74,47 @@ DemState DemSolver::state() const {
       sw_history_, need_rebuild_, time_s_, timings_.steps, timings_.rebuilds};
 }
 
+std::string DemState::inconsistency() const {
+  const ParticleStore& p = particles;
+  const std::size_t n = p.size(), S = spheres.size();
+  for (std::size_t len :
+       {p.velocity.size(), p.omega.size(), p.force.size(), p.torque.size(), p.radius.size(),
+        p.inv_mass.size(), p.inv_inertia.size(), p.type.size(), p.id.size(), x_ref.size()})
+    if (len != n)
+      return "a particle array holds " + std::to_string(len) + " of " + std::to_string(n) +
+             " particles";
+  if (!(p.external_force.empty() || p.external_force.size() == n))
+    return "the particles' gas forces do not match the particles";
+  if (sphere_x_ref.size() != S || ss_history.size() != S * S || sw_history.size() != S * kWalls)
+    return "a sphere array does not match the " + std::to_string(S) + " spheres";
+  std::vector<char> seen(n, 0);
+  for (std::uint32_t id : p.id) {
+    if (id >= n || seen[id]) return "particle ids are not 0 … N − 1, each once";
+    seen[id] = 1;
+  }
+  const NeighbourList& l = list;
+  if (l.offset.size() != n + 1 || l.offset.front() != 0 || l.offset.back() != l.other.size() ||
+      l.history.size() != l.other.size() || !std::is_sorted(l.offset.begin(), l.offset.end()))
+    return "the neighbour list's offsets do not fit its entries";
+  for (std::uint32_t e : l.other)
+    if (is_particle(e) ? e >= n
+        : is_wall(e)   ? e - kWallTag >= std::uint32_t(kWalls)
+                       : e - kSphereTag >= S)
+      return "a neighbour-list entry names no particle, sphere or wall";
+  for (const auto* ranges : {&l.layer_start, &l.row_start})
+    if (ranges->empty() || !std::is_sorted(ranges->begin(), ranges->end()) || ranges->back() > n ||
+        ranges->front() != 0)
+      return "the neighbour list's layer or row ranges are not particle ranges";
+  return {};
+}
+
 void DemSolver::restore(DemState s) {
-  const std::size_t n = s.particles.size(), S = s.spheres.size();
-  const ParticleStore& p = s.particles;
-  const bool sizes_agree =
-      p.velocity.size() == n && p.omega.size() == n && p.force.size() == n &&
-      p.torque.size() == n && p.radius.size() == n && p.inv_mass.size() == n &&
-      p.inv_inertia.size() == n && p.type.size() == n && p.id.size() == n &&
-      (p.external_force.empty() || p.external_force.size() == n) && s.list.offset.size() == n + 1 &&
-      s.list.other.size() == s.list.history.size() && s.list.offset.back() == s.list.other.size() &&
-      s.x_ref.size() == n && s.sphere_x_ref.size() == S && s.ss_history.size() == S * S &&
-      s.sw_history.size() == S * kWalls && S == spheres_.size();
-  if (!sizes_agree) throw std::invalid_argument("DEM state: its arrays' sizes disagree");
+  const std::size_t n = s.particles.size();
+  if (const std::string bad = s.inconsistency(); !bad.empty())
+    throw std::invalid_argument("DEM state: " + bad);
+  if (s.spheres.size() != spheres_.size())
+    throw std::invalid_argument("DEM state: " + std::to_string(s.spheres.size()) +
+                                " spheres, the solver " + std::to_string(spheres_.size()));
   // the force phases' particle ranges, per z-layer and per row of the search grid
   const auto cells = search_.cells();
   if (s.list.layer_start.size() != std::size_t(cells[2]) + 1 ||
@@ -91,9 +122,6 @@ void DemSolver::restore(DemState s) {
       s.list.rows_per_layer != cells[1] || s.list.layer_start.back() != n ||
       s.list.row_start.back() != n)
     throw std::invalid_argument("DEM state: its neighbour list is not on this search grid");
-  for (std::uint32_t e : s.list.other)
-    if (is_particle(e) ? e >= n : (!is_wall(e) && e - kSphereTag >= S))
-      throw std::invalid_argument("DEM state: a neighbour-list entry names no body");
   p_ = std::move(s.particles);
   spheres_ = std::move(s.spheres);
   list_ = std::move(s.list);
