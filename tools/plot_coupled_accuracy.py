@@ -81,7 +81,10 @@ def main(study):
             v = [r[key] for r in rows if r["setting"] == s]
             ax.plot([i] * len(v), v, "o", color="tab:blue", ms=4)
             means.append(statistics.fmean(v))
-        ax.bar(x, means, color="tab:blue", alpha=0.25)
+        if key == "wall_time_s":
+            ax.bar(x, means, color="tab:blue", alpha=0.25)
+        else:  # the beds' mean as a bar across, not a column from an axis that is not 0
+            ax.plot(x, means, "_", color="tab:blue", ms=22, mew=2)
         base = [r[key] for r in rows if r["setting"] == "default"]
         if len(base) > 1:  # the defaults' bed-to-bed spread
             ax.axhspan(min(base), max(base), color="tab:orange", alpha=0.2, lw=0)
