@@ -5,6 +5,9 @@
 # so that a drifting host hits them alike. One row per run: wall s per simulated s and the split.
 #   docs/bench/bubbling_bed_ab.sh BED.fbed SIM ROUNDS label=BINARY [label=BINARY ...]
 #   e.g. docs/bench/bubbling_bed_ab.sh runs/bed/packed_bed.fbed 0.042 3 old=/tmp/fictio_old new=build/bin/fictio
+# THREADS (default 2) sets the threads, SETS more scene keys for every run (e.g. SETS="--set
+# output.interval=0.01 --set output.particles=true": output on). coupling = the step's stages
+# but the DEM and the gas (deposit, subdivision, fractions, exchange, forces, monitor).
 set -eu
 BED=$1; SIM=$2; ROUNDS=$3; shift 3
 WORK=${WORKDIR:-/tmp/fictio_ab_bench}
@@ -15,14 +18,16 @@ for r in $(seq "$ROUNDS"); do
     out="$WORK/$label"
     "$bin" run cases/bubbling_bed_sphere.toml --set "bed.file=$BED" --set phases.fluidize="$SIM" \
       --set phases.settle=0 --set output.interval=0 --set output.fields=false --set output.particles=false \
-      --threads 2 --quiet --out "$out"
+      --threads "${THREADS:-2}" ${SETS:-} --quiet --overwrite --out "$out"
     /usr/bin/python3 - "$out/summary.json" "$label" "$r" <<'PY'
 import json, sys
-d = json.load(open(sys.argv[1])); t = d["timings_s"]
+d = json.load(open(sys.argv[1])); step = d["timings_s"]["step"]; dem = step["dem"]
+coupling = step["total"] - dem["total"] - step["gas"]  # deposit, subdivision, fractions, forces, …
 print(f'{sys.argv[2]} round={sys.argv[3]} wall_s_per_simulated_s={d["wall_s_per_simulated_s"]:.1f} '
-      f'min_per_simulated_s={d["wall_s_per_simulated_s"] / 60:.2f} dem={t["dem"]:.2f} '
-      f'(search {t["dem_contact_search"]:.2f} forces {t["dem_contact_forces"]:.2f} integration {t["dem_integration"]:.2f}) '
-      f'gas={t["gas"]:.2f} coupling={t["coupling"]:.2f} peak_memory_MB={d["peak_memory_bytes"] / 1e6:.0f}')
+      f'min_per_simulated_s={d["wall_s_per_simulated_s"] / 60:.2f} dem={dem["total"]:.2f} '
+      f'(search {dem["contact_search"]:.2f} forces {dem["contact_forces"]:.2f} integration {dem["integration"]:.2f}) '
+      f'gas={step["gas"]:.2f} coupling={coupling:.2f} output={d["timings_s"]["output"]:.2f} '
+      f'peak_memory_MB={d["peak_memory_bytes"] / 1e6:.0f}')
 PY
   done
 done
