@@ -16,24 +16,37 @@ namespace {
 
 using Index = std::array<int, 3>;
 
-Index unit(int d) {
-  Index e{0, 0, 0};
-  e[d] = 1;
-  return e;
-}
-Index add(Index a, const Index& b, int s = 1) {
-  for (int m = 0; m < 3; ++m) a[m] += s * b[m];
-  return a;
-}
-std::size_t cell_of(const Grid& g, const Index& c) { return g.cell(c[0], c[1], c[2]); }
-std::size_t face_of(const Grid& g, int d, const Index& f) { return g.face(d, f[0], f[1], f[2]); }
-
 // Mean of a cell field over the (one or two) cells that share face f of direction d.
 double face_mean(const Grid& g, int d, const Index& f, const Field& cells) {
-  const Index lo = add(f, unit(d), -1);
+  Index lo = f;
+  --lo[d];
   const bool has_lo = f[d] > 0, has_hi = f[d] < g.n[d];
-  if (has_lo && has_hi) return 0.5 * (cells[cell_of(g, lo)] + cells[cell_of(g, f)]);
-  return has_lo ? cells[cell_of(g, lo)] : cells[cell_of(g, f)];
+  const auto at = [&](const Index& c) { return cells[g.cell(c[0], c[1], c[2])]; };
+  if (has_lo && has_hi) return 0.5 * (at(lo) + at(f));
+  return has_lo ? at(lo) : at(f);
+}
+
+// One row of d-faces (fixed j, k; i = 0 … count − 1): its first face's index, the index of the
+// cell at the row's face i = 0 (cell f, beside which lies cell f − e_d, cell_stride lower), and
+// which of the two cells exist.
+struct FaceRow {
+  int d, j, k, count;
+  std::size_t face, cell, cell_stride;
+  int n_d;  // cells along d
+  bool has_lo(int i) const { return (d == 0 ? i : d == 1 ? j : k) > 0; }
+  bool has_hi(int i) const { return (d == 0 ? i : d == 1 ? j : k) < n_d; }
+};
+
+// Calls body(row) for every row of d-faces, z-planes of faces in parallel.
+template <class Body>
+void for_face_rows(const Grid& g, int d, Body&& body) {
+  const auto fd = g.face_dims(d);
+  const std::size_t cs[3] = {1, std::size_t(g.n[0]), std::size_t(g.n[0]) * g.n[1]};
+  tbb::parallel_for(tbb::blocked_range<int>(0, fd[2]), [&](const tbb::blocked_range<int>& r) {
+    for (int k = r.begin(); k < r.end(); ++k)
+      for (int j = 0; j < fd[1]; ++j)
+        body(FaceRow{d, j, k, fd[0], g.face(d, 0, j, k), cs[1] * j + cs[2] * k, cs[d], g.n[d]});
+  });
 }
 
 // Momentum coefficients of one face control volume.
@@ -267,9 +280,10 @@ void GasSolver::momentum(int d, const Field& beta, const SolidVelocityField* sol
                   const std::size_t fi = i + fs[1] * j + fs[2] * k;
                   u[fi] = eq.rhs / eq.ap;
                   if (final_sweep) {
-                    // SIMPLEC: d_f = ε_f A / (a_P/α − Σ a_nb)
+                    // SIMPLEC: d_f = ε_f A / (a_P/α − Σ a_nb); stored as the pressure
+                    // equation's c_f = ρ ε_f A d_f (faces not solved keep c_f = 0)
                     const double denom = std::max(eq.ap - eq.sum_anb, 0.05 * eq.ap);
-                    state_.coef[d][fi] = eps_d[fi] * area / denom;
+                    state_.coef[d][fi] = rho * eps_d[fi] * area * (eps_d[fi] * area / denom);
                   }
                 }
           });
@@ -313,15 +327,19 @@ void GasSolver::update_face_fields(const Field& eps) {
   const Grid& g = grid_;
   const double rho_area = params_.gas.density_kg_m3 * g.face_area();
   for (int d = 0; d < 3; ++d) {
-    const auto fd = g.face_dims(d);
-    tbb::parallel_for(0, fd[2], [&](int k) {
-      for (int j = 0; j < fd[1]; ++j)
-        for (int i = 0; i < fd[0]; ++i) {
-          const std::size_t fi = g.face(d, i, j, k);
-          const double ef = face_mean(g, d, {i, j, k}, eps);
-          state_.void_fraction_face[d][fi] = ef;
-          state_.mass_flux[d][fi] = rho_area * ef * state_.velocity_prev[d][fi];
-        }
+    Field& ef = state_.void_fraction_face[d];
+    Field& flux = state_.mass_flux[d];
+    const Field& u = state_.velocity_prev[d];
+    for_face_rows(g, d, [&](const FaceRow& row) {
+      for (int i = 0; i < row.count; ++i) {
+        const std::size_t fi = row.face + i, hi = row.cell + i;
+        const bool has_lo = row.has_lo(i), has_hi = row.has_hi(i);
+        // face_mean(): the mean of the cells sharing the face
+        const double e = has_lo && has_hi ? 0.5 * (eps[hi - row.cell_stride] + eps[hi])
+                                          : (has_lo ? eps[hi - row.cell_stride] : eps[hi]);
+        ef[fi] = e;
+        flux[fi] = rho_area * e * u[fi];
+      }
     });
   }
 }
@@ -350,21 +368,8 @@ GasIteration GasSolver::iterate(const Field& eps, const Field& beta,
   for (double x : state_.mass_imbalance) sum += std::abs(x);
   rep.mass_residual = sum / reference_flux_;
 
-  // pressure-equation coefficients c_f = ρ ε_f A d_f (0 on walls and the inlet)
+  // the pressure equation's c_f = ρ ε_f A d_f: written by momentum(), 0 on walls and the inlet
   const double rho = params_.gas.density_kg_m3, area = g.face_area();
-  for (int d = 0; d < 3; ++d) {
-    auto fd = g.face_dims(d);
-    auto& c = state_.coef[d];
-    tbb::parallel_for(0, fd[2], [&](int k) {
-      for (int j = 0; j < fd[1]; ++j)
-        for (int i = 0; i < fd[0]; ++i) {
-          const Index f{i, j, k};
-          const std::size_t fi = face_of(g, d, f);
-          const bool solved = f[d] >= 1 && (f[d] <= g.n[d] - 1 || d == 2);
-          c[fi] = solved ? rho * state_.void_fraction_face[d][fi] * area * c[fi] : 0.0;
-        }
-    });
-  }
   // A p' = −ṁ, solved in place of ṁ (negated) to save a cell field
   Field& rhs = state_.mass_imbalance;
   for (double& m : rhs) m = -m;
@@ -378,19 +383,17 @@ GasIteration GasSolver::iterate(const Field& eps, const Field& beta,
   // velocity and pressure correction: u_f += d_f (p'_lo − p'_hi), d_f = c_f / (ρ ε_f A)
   const Field& pc = state_.pressure_correction;
   for (int d = 0; d < 3; ++d) {
-    auto fd = g.face_dims(d);
-    tbb::parallel_for(0, fd[2], [&](int k) {
-      for (int j = 0; j < fd[1]; ++j)
-        for (int i = 0; i < fd[0]; ++i) {
-          const Index f{i, j, k};
-          const std::size_t fi = face_of(g, d, f);
-          const double c = state_.coef[d][fi];
-          if (c == 0.0) continue;
-          const double p_lo = pc[cell_of(g, add(f, unit(d), -1))];
-          const double p_hi = f[d] < g.n[d] ? pc[cell_of(g, f)] : 0.0;
-          state_.velocity[d][fi] +=
-              c / (rho * state_.void_fraction_face[d][fi] * area) * (p_lo - p_hi);
-        }
+    const Field& c = state_.coef[d];
+    const Field& ef = state_.void_fraction_face[d];
+    Field& u = state_.velocity[d];
+    for_face_rows(g, d, [&](const FaceRow& row) {
+      for (int i = 0; i < row.count; ++i) {
+        const std::size_t fi = row.face + i;
+        if (c[fi] == 0.0) continue;  // a solved face: it has a cell below it along d
+        const std::size_t hi = row.cell + i;
+        const double p_hi = row.has_hi(i) ? pc[hi] : 0.0;
+        u[fi] += c[fi] / (rho * ef[fi] * area) * (pc[hi - row.cell_stride] - p_hi);
+      }
     });
   }
   const double ap = params_.pressure_relaxation;
