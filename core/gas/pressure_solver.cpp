@@ -173,19 +173,32 @@ void PressureSolver::setup_multigrid(const PressureSystem& sys) {
       for (Field* f : {&lv.inv_diag, &lv.x, &lv.b, &lv.r}) f->assign(cg.cell_count(), 0.0);
     }
     for (int d = 0; d < 3; ++d) {
-      std::fill(lv.coef[d].begin(), lv.coef[d].end(), 0.0);
-      const auto ffd = fine_grid->face_dims(d);
-      for (int k = 0; k < ffd[2]; ++k)
-        for (int j = 0; j < ffd[1]; ++j)
-          for (int i = 0; i < ffd[0]; ++i) {
-            int f[3] = {i, j, k}, c[3];
-            // only fine faces on coarse-cell boundaries survive
-            if (f[d] % 2 != 0 && f[d] != fine_grid->n[d]) continue;
-            for (int e = 0; e < 3; ++e) c[e] = (e == d) ? (f[d] + 1) / 2 : f[e] / 2;
-            if (f[d] == fine_grid->n[d]) c[d] = cg.n[d];
-            lv.coef[d][cg.face(d, c[0], c[1], c[2])] +=
-                (*fine_coef)[d][fine_grid->face(d, i, j, k)];
+      // gathered per coarse face (z-planes in parallel): coarse face C along d is fine face 2C
+      // (the last one the fine boundary face n_d), across d the fine faces 2C_e and 2C_e + 1;
+      // summed in the fine faces' (k, j, i) order, as a scatter over the fine faces would
+      const auto ffd = fine_grid->face_dims(d), cfd = cg.face_dims(d);
+      const Field& fc = (*fine_coef)[d];
+      Field& cc = lv.coef[d];
+      tbb::parallel_for(0, cfd[2], [&](int K) {
+        int lo[3], hi[3];
+        for (int J = 0; J < cfd[1]; ++J)
+          for (int I = 0; I < cfd[0]; ++I) {
+            const int C[3] = {I, J, K};
+            for (int e = 0; e < 3; ++e) {
+              if (e == d) {
+                lo[e] = hi[e] = C[e] == cg.n[d] ? fine_grid->n[d] : 2 * C[e];
+              } else {
+                lo[e] = 2 * C[e];
+                hi[e] = std::min(2 * C[e] + 1, ffd[e] - 1);
+              }
+            }
+            double acc = 0.0;
+            for (int k = lo[2]; k <= hi[2]; ++k)
+              for (int j = lo[1]; j <= hi[1]; ++j)
+                for (int i = lo[0]; i <= hi[0]; ++i) acc += fc[fine_grid->face(d, i, j, k)];
+            cc[cg.face(d, I, J, K)] = acc;
           }
+      });
     }
     inverse_diagonal(PressureSystem{lv.grid, lv.coef}, lv.inv_diag);
     fine_grid = &lv.grid;
@@ -223,6 +236,14 @@ struct LevelView {
 };
 
 constexpr int kSmoothingSweeps = 2;
+// The coarse correction, scaled: the Galerkin operator of piecewise-constant 2 × 2 × 2
+// aggregation is about twice as stiff as the coarse problem for smooth errors (a coarse face
+// sums 4 fine faces at twice the distance), so the unscaled correction is about half of what
+// smooth errors need. Scaled by ω < 2 the two-grid cycle stays a convergent, symmetric
+// preconditioner (its coarse step has error propagation I − ωΠ, Π an A-orthogonal projection,
+// eigenvalues 1 and 1 − ω). ω = 1.8 halves the CG iterations of the coupled quick scene
+// (docs/gas-speed.md); PressureSolver::solve falls back to Jacobi should it lose definiteness.
+constexpr double kCoarseCorrectionScale = 1.8;
 
 void v_cycle_on(std::vector<LevelView>& lv, std::size_t l) {
   LevelView& v = lv[l];
@@ -256,11 +277,11 @@ void v_cycle_on(std::vector<LevelView>& lv, std::size_t l) {
       }
   });
   v_cycle_on(lv, l + 1);
-  // prolongation: piecewise constant
+  // prolongation: piecewise constant, scaled by ω
   tbb::parallel_for(0, g.n[2], [&](int k) {
     for (int j = 0; j < g.n[1]; ++j)
       for (int i = 0; i < g.n[0]; ++i)
-        (*v.x)[g.cell(i, j, k)] += (*c.x)[cg.cell(i / 2, j / 2, k / 2)];
+        (*v.x)[g.cell(i, j, k)] += kCoarseCorrectionScale * (*c.x)[cg.cell(i / 2, j / 2, k / 2)];
   });
   for (int s = 0; s < kSmoothingSweeps; ++s) {
     gs_colour(g, *v.coef, *v.inv_diag, *v.b, *v.x, 1);
@@ -371,7 +392,15 @@ LinearSolveReport PressureSolver::solve(const PressureSystem& sys, const Field& 
                         }
                       });
     precondition();
-    const double rz_new = dot(r_, z_);
+    double rz_new = dot(r_, z_);
+    if (!(rz_new > 0.0) && !views.empty()) {
+      // the cycle lost definiteness on this system (never seen): restart as Jacobi-PCG
+      views.clear();
+      precondition();
+      rz_new = dot(r_, z_);
+      rz = rz_new;
+      std::fill(s_.begin(), s_.end(), 0.0);
+    }
     const double beta = rz_new / rz;
     rz = rz_new;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),

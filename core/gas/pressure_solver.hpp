@@ -7,7 +7,8 @@
 //   MgPcg    CG preconditioned by one symmetric V-cycle of a cell-centred aggregation
 //            multigrid: 2×2×2 cells per coarse cell, coarse face coefficients the sums of
 //            the fine ones (the Galerkin product for piecewise-constant transfer),
-//            red–black Gauss–Seidel smoothing, dense Cholesky on the coarsest level.
+//            red–black Gauss–Seidel smoothing, the coarse correction scaled by 1.8, dense
+//            Cholesky on the coarsest level.
 //   EigenCg  Eigen::ConjugateGradient with IncompleteCholesky on an assembled SparseMatrix.
 #pragma once
 #include <array>
