@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/gas/pressure_solver.hpp"
 #include "core/step/simulation.hpp"
 #include "io/scene.hpp"
 #include "tests/relative.hpp"
@@ -264,4 +265,48 @@ TEST_CASE(
     CAPTURE(order);
     CHECK(order == relative(1.0, 0.1));
   }
+}
+
+TEST_CASE("unit: multigrid-preconditioned CG solves a pressure system with 1e4 jumps") {
+  // c_f = 1 in the gas, 1e-4 across faces touching a block (a sphere's α_s = 1 cells); walls
+  // and the inlet 0, the outlet coupled to p' = 0: SPD. The scaled coarse correction (1.8)
+  // must keep the V-cycle a usable preconditioner: convergence to 1e-10, and faster than Jacobi.
+  Grid g;
+  g.n = {9, 7, 20};
+  g.cell_size_m = 0.01;
+  std::array<Field, 3> coef;
+  auto in_block = [](int i, int j, int k) {
+    return i >= 3 && i <= 5 && j >= 2 && j <= 4 && k >= 6 && k <= 9;
+  };
+  for (int d = 0; d < 3; ++d) {
+    const auto fd = g.face_dims(d);
+    coef[d].assign(g.face_count(d), 0.0);
+    for (int k = 0; k < fd[2]; ++k)
+      for (int j = 0; j < fd[1]; ++j)
+        for (int i = 0; i < fd[0]; ++i) {
+          const int f[3] = {i, j, k};
+          if (f[d] == 0 || (d < 2 && f[d] == g.n[d])) continue;  // walls, inlet
+          int lo[3] = {i, j, k};
+          --lo[d];
+          const bool block = in_block(lo[0], lo[1], lo[2]) || in_block(i, j, k);
+          coef[d][g.face(d, i, j, k)] = (block ? 1e-4 : 1.0) * (1.0 + 0.1 * ((i + 2 * j + k) % 3));
+        }
+  }
+  const PressureSystem sys{g, coef};
+  Field b(g.cell_count());
+  for (std::size_t c = 0; c < b.size(); ++c) b[c] = std::sin(0.37 * double(c)) + 0.2;
+  int iterations[2];
+  PressureSolverKind kinds[2] = {PressureSolverKind::MgPcg, PressureSolverKind::Pcg};
+  for (int s = 0; s < 2; ++s) {
+    PressureSolver solver(kinds[s], g.cell_count());
+    Field x(g.cell_count(), 0.0), ax(g.cell_count());
+    const LinearSolveReport rep = solver.solve(sys, b, x, 1e-10, 5000);
+    iterations[s] = rep.iterations;
+    apply_pressure_operator(sys, x, ax);
+    double rr = 0.0, bb = 0.0;
+    for (std::size_t c = 0; c < b.size(); ++c)
+      rr += (b[c] - ax[c]) * (b[c] - ax[c]), bb += b[c] * b[c];
+    CHECK(std::sqrt(rr / bb) < 1e-9);
+  }
+  CHECK(iterations[0] < iterations[1] / 3);
 }
