@@ -393,8 +393,8 @@ LinearSolveReport PressureSolver::solve(const PressureSystem& sys, const Field& 
                       });
     precondition();
     double rz_new = dot(r_, z_);
-    if (!(rz_new > 0.0) && !views.empty()) {
-      // the cycle lost definiteness on this system (never seen): restart as Jacobi-PCG
+    if (rz_new < 0.0 && !views.empty()) {
+      // the cycle lost definiteness on this system (not seen): restart as Jacobi-PCG
       views.clear();
       precondition();
       rz_new = dot(r_, z_);
