@@ -79,6 +79,7 @@ add_library(fictio_io STATIC
   io/scene.cpp
   io/scene_schema.cpp
   io/scene_spheres.cpp
+  io/scene_species.cpp
   io/vtk_writer.cpp
   io/vtk_file.cpp
   io/output_thread.cpp

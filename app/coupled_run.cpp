@@ -157,8 +157,7 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
       log.open(out);
       // the run's start: place the spheres, perturb (run.seed), carve particles out of them
       initial = start_state(bed, cs.dem.spheres, std::move(histories),
-                            StartSpec{cs.place_on_bed, cs.seed, cs.dem.particle_diameter_m,
-                                      cs.dem.particle_density_kg_m3});
+                            StartSpec{cs.place_on_bed, cs.seed, cs.dem.particle_diameter_m});
       bed = {};
       info.particles_carved = initial.carved;
       for (std::size_t j = 0; j < initial.spheres.size(); ++j) {

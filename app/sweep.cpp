@@ -62,6 +62,13 @@ std::string toml_value(const io::SceneValue& v) {
           std::string s = "[";
           for (int d = 0; d < 3; ++d) s += (d ? ", " : "") + round_trip(x[d]);
           return s + "]";
+        } else if constexpr (std::is_same_v<T, io::NumberList>) {
+          std::string s = "[";
+          for (std::size_t m = 0; m < x.size(); ++m) {
+            if (m) s += ", ";
+            s += round_trip(x[m]);
+          }
+          return s + "]";
         } else if constexpr (std::is_same_v<T, double>)
           return round_trip(x);
         else

@@ -63,6 +63,11 @@ const KeySpec* find_spec(const std::string& key) {
 const KeySpec* find_any_spec(const std::string& key) {
   if (const KeySpec* s = find_spec(key)) return s;
   std::string leaf;
+  if (species_index(key, &leaf)) {
+    const auto& l = species_leaves();
+    return std::find(l.begin(), l.end(), leaf) == l.end() ? nullptr
+                                                          : find_spec("bed.species." + leaf);
+  }
   if (!sphere_index(key, &leaf)) return nullptr;
   const auto& l = sphere_leaves();
   return std::find(l.begin(), l.end(), leaf) == l.end() ? nullptr : find_spec("sphere." + leaf);
@@ -82,6 +87,11 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
 
 std::string did_you_mean(const std::string& key, bool section = false) {
   std::string own;
+  if (const auto j = species_index(key, &own)) {  // one species' key: its leaves
+    std::string list;
+    for (const auto& l : species_leaves()) list += (list.empty() ? "" : ", ") + l;
+    return " (a species' own keys, bed.species." + std::to_string(*j) + ".<leaf>: " + list + ")";
+  }
   if (const auto j = sphere_index(key, &own)) {  // one sphere's key: the nearest leaf
     std::string best;
     std::size_t best_d = 1000;
@@ -128,6 +138,8 @@ std::string type_name(Type t) {
       return "a string";
     case Type::Vector:
       return "an array of 3 numbers";
+    case Type::List:
+      return "an array of numbers";
   }
   return "";
 }
@@ -158,6 +170,20 @@ std::optional<SceneValue> convert(const KeySpec& spec, const toml::node& node) {
           out[m] = *v;
         else if (auto w = e.value_exact<int64_t>())
           out[m] = double(*w);
+        else
+          return std::nullopt;
+      }
+      return SceneValue(out);
+    }
+    case Type::List: {
+      const toml::array* a = node.as_array();
+      if (!a || a->empty()) return std::nullopt;
+      NumberList out;
+      for (const toml::node& e : *a) {
+        if (auto v = e.value_exact<double>())
+          out.push_back(*v);
+        else if (auto w = e.value_exact<int64_t>())
+          out.push_back(double(*w));
         else
           return std::nullopt;
       }
@@ -200,6 +226,8 @@ void set_entry(Scene& scene, const KeySpec& spec, const toml::node& node, const 
     if (auto* i = std::get_if<long long>(&*v)) check(double(*i));
     if (auto* a = std::get_if<Vec3>(&*v))
       for (double x : *a) check(x);
+    if (auto* l = std::get_if<NumberList>(&*v))
+      for (double x : *l) check(x);
   }
   if (!spec.choices.empty()) {
     const std::string& s = std::get<std::string>(*v);
@@ -215,8 +243,9 @@ void set_entry(Scene& scene, const KeySpec& spec, const toml::node& node, const 
 // The file's spheres: index → where its table begins ([[sphere]] or [sphere.<j>])
 using SphereTables = std::map<std::size_t, std::string>;
 
-void walk(Scene& scene, const toml::table& table, const std::string& prefix,
-          SphereTables& spheres) {
+// `species`: the file's [[bed.species]] (or [bed.species.<j>]) tables, as `spheres`
+void walk(Scene& scene, const toml::table& table, const std::string& prefix, SphereTables& spheres,
+          SphereTables& species) {
   for (const auto& [name, node] : table) {
     const std::string key =
         prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
@@ -228,16 +257,30 @@ void walk(Scene& scene, const toml::table& table, const std::string& prefix,
         const toml::table& t = *a.get(j)->as_table();
         const std::string at = scene.path + ":" + std::to_string(t.source().begin.line);
         spheres[j] = at;
-        walk(scene, t, "sphere." + std::to_string(j), spheres);
+        walk(scene, t, "sphere." + std::to_string(j), spheres, species);
+      }
+      continue;
+    }
+    if (key == "bed.species" && node.is_array_of_tables()) {  // [[bed.species]]: one each
+      const toml::array& a = *node.as_array();
+      for (std::size_t j = 0; j < a.size(); ++j) {
+        const toml::table& t = *a.get(j)->as_table();
+        species[j] = scene.path + ":" + std::to_string(t.source().begin.line);
+        walk(scene, t, "bed.species." + std::to_string(j), spheres, species);
       }
       continue;
     }
     std::string leaf;
+    if (const auto m = species_index(key, &leaf); m && leaf.empty() && node.as_table()) {
+      species.emplace(*m, where);  // [bed.species.<j>]
+      walk(scene, *node.as_table(), key, spheres, species);
+      continue;
+    }
     const auto j = sphere_index(key, &leaf);
     if (const toml::table* t = node.as_table(); t && j && leaf.empty()) {  // [sphere.<j>]
       scene.entries["sphere.enabled"] = SceneEntry{true, where};
       spheres.emplace(*j, where);
-      walk(scene, *t, key, spheres);
+      walk(scene, *t, key, spheres, species);
       continue;
     }
     if (const toml::table* t = node.as_table()) {
@@ -246,7 +289,7 @@ void walk(Scene& scene, const toml::table& table, const std::string& prefix,
         if (s.key.rfind(key + ".", 0) == 0) is_section = true;
       if (!is_section) fail(where, key, "unknown section" + did_you_mean(key, true));
       if (key == "sphere") scene.entries["sphere.enabled"] = SceneEntry{true, where};
-      walk(scene, *t, key, spheres);
+      walk(scene, *t, key, spheres, species);
       continue;
     }
     const KeySpec* spec = find_any_spec(key);
@@ -301,6 +344,9 @@ void resolve(Scene& s) {
       fail(entry(s, "bed.file").origin, "bed.file", "no such file: " + c.bed.file);
   }
   c.bed.particle_diameter_m = num(s, "bed.particle_diameter");
+  if (has_size_distribution(s))  // [Eq. 22]'s one d_p: the bed's Sauter mean
+    c.bed.particle_diameter_m = scene_size_distribution(s).sauter_mean();
+  scene_species(s);  // checked here, for every kind of run
   c.bed.particle_fraction = num(s, "bed.particle_fraction");
   c.bed.height_m = num(s, "bed.height");
   c.bed.max_particle_fraction = num(s, "bed.max_particle_fraction");
@@ -348,7 +394,11 @@ std::string format_value(const SceneValue& v) {
           o << '"' << x << '"';
         else if constexpr (std::is_same_v<T, Vec3>)
           o << "[" << x[0] << ", " << x[1] << ", " << x[2] << "]";
-        else
+        else if constexpr (std::is_same_v<T, NumberList>) {
+          o << "[";
+          for (std::size_t m = 0; m < x.size(); ++m) o << (m ? ", " : "") << x[m];
+          o << "]";
+        } else
           o << x;
       },
       v);
@@ -356,7 +406,8 @@ std::string format_value(const SceneValue& v) {
 }
 
 std::vector<KeyInfo> scene_keys() {
-  static const char* const types[] = {"number", "integer", "bool", "string", "3 numbers"};
+  static const char* const types[] = {"number", "integer",   "bool",
+                                      "string", "3 numbers", "numbers"};
   std::vector<KeyInfo> out;
   for (const auto& s : schema()) {
     const auto also = checked_elsewhere().find(s.key);
@@ -375,6 +426,15 @@ std::vector<KeyInfo> resolved_keys(const Scene& scene) {
   std::vector<KeyInfo> out;
   for (const KeyInfo& k : all) {
     out.push_back(k);
+    if (k.key == "bed.species.friction")  // the last of the species block: each one's keys
+      for (std::size_t j = 0; j < scene.species_count; ++j)
+        for (const auto& leaf : species_leaves()) {
+          KeyInfo one = info("bed.species." + leaf);
+          one.key = "bed.species." + std::to_string(j) + "." + leaf;
+          one.description = "species " + std::to_string(j) + ": " + one.description;
+          one.inherits.clear();
+          out.push_back(std::move(one));
+        }
     if (k.key != "sphere.angular_velocity") continue;     // the last of the sphere block
     for (std::size_t j = 0; j < scene.sphere_count; ++j)  // each sphere's own keys
       for (const auto& leaf : sphere_leaves()) {
@@ -389,6 +449,7 @@ std::vector<KeyInfo> resolved_keys(const Scene& scene) {
 
 std::string sphere_template_key(const std::string& key) {
   std::string leaf;
+  if (species_index(key, &leaf) && find_any_spec(key)) return "bed.species." + leaf;
   if (!sphere_index(key, &leaf) || !find_any_spec(key)) return "";
   return "sphere." + leaf;
 }
@@ -416,8 +477,14 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     throw SceneError(path + ":" + std::to_string(src.begin.line) +
                      ": TOML syntax error: " + std::string(e.description()));
   }
-  SphereTables tables;
-  walk(scene, table, "", tables);
+  SphereTables tables, species;
+  walk(scene, table, "", tables, species);
+  for (const auto& [j, where] : species)  // counted from 0 without gaps
+    if (j >= species.size())
+      fail(where, "bed.species." + std::to_string(j),
+           "species are counted from 0 without gaps: expected bed.species." +
+               std::to_string(species.size() - 1) + " or lower here");
+  scene.species_count = species.size();
   for (const auto& [j, where] : tables)  // counted from 0 without gaps, as the outputs are
     if (j >= tables.size())
       fail(where, "sphere." + std::to_string(j),
@@ -432,6 +499,10 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
     const KeySpec* spec = find_any_spec(key);
     const std::string where = "--set " + o;
     if (!spec) fail(where, key, "unknown key" + did_you_mean(key));
+    if (const auto m = species_index(key); m && *m >= scene.species_count)
+      fail(where, key,
+           "unknown key: the scene has " + std::to_string(scene.species_count) +
+               " [[bed.species]] table(s); expected bed.species.<j> with j below that");
     if (const auto j = sphere_index(key)) {  // one sphere of the scene's (one when it has none)
       const std::size_t n = std::max<std::size_t>(scene.sphere_count, 1);
       if (*j >= n)
@@ -464,6 +535,13 @@ Scene load_scene(const std::string& path, const std::vector<std::string>& overri
   scene.sphere_count = on ? std::max<std::size_t>(scene.sphere_count, 1) : 0;
   for (auto it = scene.entries.begin(); it != scene.entries.end();)
     it = sphere_index(it->first) && !on ? scene.entries.erase(it) : std::next(it);
+  for (std::size_t j = 0; j < scene.species_count; ++j)  // each species' own keys
+    for (const auto& leaf : species_leaves()) {
+      const std::string key = "bed.species." + std::to_string(j) + "." + leaf,
+                        from = "bed.species." + leaf;
+      if (!scene.entries.count(key))
+        scene.entries[key] = SceneEntry{scene.entries.at(from).value, "inherited from " + from};
+    }
   for (std::size_t j = 0; j < scene.sphere_count; ++j)
     for (const auto& leaf : sphere_leaves()) {
       const std::string key = "sphere." + std::to_string(j) + "." + leaf, from = "sphere." + leaf;

@@ -84,7 +84,7 @@ dem::ParticleStore obtain(const Scene& scene, const CoupledScene& cs,
   out.reserve(p.size());
   std::vector<std::uint32_t> index(p.size(), kRemoved);  // packer id → index in `out`
   for (std::size_t i = 0; i < p.size(); ++i) {
-    out.add(p.position[i], p.radius[i], cs.dem.particle_density_kg_m3);
+    out.add_copy(p, i, p.position[i]);  // its radius, mass and species
     if (p.id[i] < index.size()) index[p.id[i]] = std::uint32_t(i);
   }
   renumber_histories(histories, index);

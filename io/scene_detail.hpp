@@ -27,7 +27,7 @@ inline Vec3 vec(const Scene& s, const std::string& key) {
   return std::get<Vec3>(entry(s, key).value);
 }
 
-enum class Type { Number, Integer, Bool, String, Vector };
+enum class Type { Number, Integer, Bool, String, Vector, List };
 
 // Allowed numbers of a key: the test and its words, made together so that the validator's
 // message ("expected a value " + words) and `fictio keys` say the same.
@@ -60,5 +60,10 @@ const std::vector<std::string>& sphere_leaves();
 std::optional<std::size_t> sphere_index(const std::string& key, std::string* leaf = nullptr);
 // The scene's spheres from their own keys, checked; errors name the key the scene set.
 std::vector<SphereConfig> resolve_spheres(const Scene& s, const Vec3& box);
+
+// The keys each particle species has of its own: bed.species.<j>.<leaf> (io/scene_species.cpp).
+const std::vector<std::string>& species_leaves();
+// "bed.species.<j>" or "bed.species.<j>.<leaf>" → j and the leaf; nullopt otherwise.
+std::optional<std::size_t> species_index(const std::string& key, std::string* leaf = nullptr);
 
 }  // namespace fictio::io::detail

@@ -32,7 +32,14 @@ std::string json_value(const SceneValue& v) {
           return json_string(x);
         else if constexpr (std::is_same_v<T, Vec3>)
           return json_vec_real(x);
-        else if constexpr (std::is_same_v<T, double>)
+        else if constexpr (std::is_same_v<T, NumberList>) {
+          std::string a = "[";
+          for (std::size_t m = 0; m < x.size(); ++m) {  // piece by piece: GCC 12 -Wrestrict
+            if (m) a += ",";
+            a += json_real(x[m]);
+          }
+          return a + "]";
+        } else if constexpr (std::is_same_v<T, double>)
           return json_real(x);
         else
           return std::to_string(x);
@@ -218,6 +225,14 @@ std::string describe_scene(const Scene& scene, const Plan& plan) {
     o << "  Re_s = u0 d_s / nu = " << d.sphere_reynolds << "   [Eq. 29]\n";
     o << "  d_s / dx = " << d.sphere_cells_across << "\n";
   }
+  if (has_size_distribution(scene)) {  // the model's one d_p [Eq. 22, §6]
+    const dem::SizeDistribution sd = scene_size_distribution(scene);
+    o << "  d_p = Sauter mean d_32 of bed.size_distribution = " << sd.sauter_mean()
+      << " m (diameters " << sd.min_diameter() << " to " << sd.max_diameter() << " m)\n";
+  }
+  for (const SpeciesConfig& sp : scene_species(scene))
+    o << "  species " << sp.name << ": " << sp.density_kg_m3 << " kg/m3, volume fraction "
+      << sp.fraction << "\n";
   if (scene.config.bed.kind == BedKind::Ideal || scene.config.bed.kind == BedKind::Frozen) {
     o << "  Re_p = rho u0 d_p / mu = " << d.particle_reynolds << "\n";
     o << "  d_fic = " << d.d_fic_m << " m\n";

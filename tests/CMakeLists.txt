@@ -12,6 +12,7 @@ add_executable(fictio_tests
   test_min_fluidization.cpp
   test_series_stats.cpp
   test_start_state.cpp
+  test_species.cpp
   test_keys.cpp
   test_settle_eta.cpp
   test_step.cpp

@@ -33,7 +33,8 @@ dem::ParticleStore lattice_bed() {
       for (int x = 0; x < kNx; ++x) {
         const dem::V3 c{1.5e-3 + x * kSpacing + j(rng), 1.5e-3 + y * kSpacing + j(rng),
                         kRadius + k * kSpacing + j(rng)};
-        bed.add(c, kRadius, 2500.0);
+        const bool odd = (x + y + k) % 2 == 1;  // a second species: char, 1200 kg/m3
+        bed.add(c, kRadius, odd ? 1200.0 : 2500.0, {}, false, odd ? 1 : 0);
       }
   return bed;
 }
@@ -89,7 +90,6 @@ TEST_CASE(
     StartSpec spec;
     spec.seed = seed;
     spec.particle_diameter_m = 2 * kRadius;
-    spec.particle_density_kg_m3 = 2400.0;
     const StartState s = start_state(bed, {sphere_at({0.0175, 0.0175, 0.015})}, {}, spec);
     const dem::SphereBody& sp = s.spheres[0];
     std::vector<std::size_t> expected_kept;
@@ -107,12 +107,14 @@ TEST_CASE(
     REQUIRE(s.particles.size() == expected_kept.size());
     bool same = true;
     for (std::size_t k = 0; k < expected_kept.size(); ++k) {
-      same = same && equal(s.particles.position[k], bed.position[expected_kept[k]]) &&
-             s.particles.radius[k] == bed.radius[expected_kept[k]] && s.particles.id[k] == k;
+      const std::size_t b = expected_kept[k];
+      same = same && equal(s.particles.position[k], bed.position[b]) &&
+             s.particles.radius[k] == bed.radius[b] && s.particles.id[k] == k &&
+             s.particles.inv_mass[k] == bed.inv_mass[b] && s.particles.type[k] == bed.type[b];
       CHECK_FALSE(overlaps(s.particles.position[k], s.particles.radius[k], sp));
     }
-    CHECK(same);  // the kept particles, in bed order, ids 0 … kept − 1
-    const double m = 2400.0 * 4.0 / 3.0 * M_PI * std::pow(kRadius, 3);
+    CHECK(same);  // the kept particles, in bed order, ids 0 … kept − 1, own mass and species
+    const double m = 2500.0 * 4.0 / 3.0 * M_PI * std::pow(kRadius, 3);
     CHECK(s.particles.mass(0) == doctest::Approx(m).epsilon(1e-14));
   }
 }

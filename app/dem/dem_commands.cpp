@@ -49,9 +49,7 @@ dem::ParticleStore initial_particles(const io::Scene& scene, const io::DemScene&
     for (const auto& s : d.spheres)
       inside = inside ||
                dem::norm(b.particles.position[i] - s.position) < s.radius + b.particles.radius[i];
-    if (!inside)
-      new_id[i] = std::uint32_t(
-          kept.add(b.particles.position[i], b.particles.radius[i], d.particle_density_kg_m3));
+    if (!inside) new_id[i] = std::uint32_t(kept.add_copy(b.particles, i, b.particles.position[i]));
   }
   io::renumber_histories(histories, new_id);
   return kept;

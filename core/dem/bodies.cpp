@@ -29,6 +29,21 @@ std::size_t ParticleStore::add(const V3& x, double r, double rho, const V3& v, b
   return position.size() - 1;
 }
 
+std::size_t ParticleStore::add_copy(const ParticleStore& src, std::size_t i, const V3& x,
+                                    const V3& v) {
+  position.push_back(x);
+  velocity.push_back(v);
+  omega.push_back({});
+  force.push_back({});
+  torque.push_back({});
+  radius.push_back(src.radius[i]);
+  inv_mass.push_back(src.inv_mass[i]);
+  inv_inertia.push_back(src.inv_inertia[i]);
+  type.push_back(src.type[i]);
+  id.push_back(std::uint32_t(id.size()));
+  return position.size() - 1;
+}
+
 namespace {
 template <class T>
 void apply(std::vector<T>& a, const std::vector<std::uint32_t>& perm, std::vector<T>& tmp) {

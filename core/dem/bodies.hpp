@@ -27,6 +27,8 @@ struct ParticleStore {
   // Appends a particle of density rho [kg/m³]; returns its index.
   std::size_t add(const V3& x, double r, double rho, const V3& v = {}, bool fixed = false,
                   std::uint8_t type = 0);
+  // Appends particle i of `src` (radius, mass, inertia and species as they are) at x, v.
+  std::size_t add_copy(const ParticleStore& src, std::size_t i, const V3& x, const V3& v = {});
   double mass(std::size_t i) const { return inv_mass[i] > 0.0 ? 1.0 / inv_mass[i] : 0.0; }
   double inertia(std::size_t i) const { return inv_inertia[i] > 0.0 ? 1.0 / inv_inertia[i] : 0.0; }
   // Applies a permutation: new index i holds old index perm[i]. The scratch keeps the old

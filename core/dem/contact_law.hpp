@@ -15,6 +15,7 @@
 // Half-period of the undamped-corrected oscillation (contact duration):
 //   t_c = π / sqrt(k_n/m_eff − (γ/(2 m_eff))²)
 #pragma once
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 #include <numbers>
@@ -55,6 +56,8 @@ struct ContactLaw {
 // Body kinds; a flat symmetric table of laws per pair of kinds (waLBerla-style).
 enum class BodyKind : int { Particle = 0, Sphere = 1, Wall = 2 };
 inline constexpr int kBodyKinds = 3;
+// Particle species (ParticleStore::type): at most this many, each pair with its own law.
+inline constexpr int kMaxSpecies = 8;
 
 class ContactTable {
  public:
@@ -67,10 +70,38 @@ class ContactTable {
   }
   const ContactLaw& operator()(BodyKind a, BodyKind b) const { return laws_[index(a, b)]; }
 
+  // Particle–particle laws per species pair (a flat symmetric kMaxSpecies² table, row =
+  // species of i). With one species (the default) the kernels use (Particle, Particle) alone.
+  void set_species(int a, int b, const ContactLaw& law) {
+    if (a < 0 || b < 0 || a >= kMaxSpecies || b >= kMaxSpecies)
+      throw std::invalid_argument("contact law: species index out of range");
+    species_[a * kMaxSpecies + b] = species_[b * kMaxSpecies + a] = law;
+    species_count_ = std::max({species_count_, a + 1, b + 1});
+  }
+  int species_count() const { return species_count_; }
+  const ContactLaw& species(int a, int b) const { return species_[a * kMaxSpecies + b]; }
+  const ContactLaw* species_table() const { return species_; }
+  // The law a particle pair of species a, b meets (the one (Particle, Particle) law alone for a
+  // single-species table).
+  const ContactLaw& particle_pair(int a, int b) const {
+    return species_count_ > 1 ? species(a, b) : laws_[0];
+  }
+
  private:
   static int index(BodyKind a, BodyKind b) { return int(a) * kBodyKinds + int(b); }
   ContactLaw laws_[kBodyKinds * kBodyKinds];
+  ContactLaw species_[kMaxSpecies * kMaxSpecies]{};
+  int species_count_ = 1;
 };
+
+// The law of a pair of unlike species from each one's own: the two springs in series, each
+// body contributing 2k (k_ab = 2 k_a k_b / (k_a + k_b), k for equal ones); e and μ the mean of
+// the two.
+inline ContactLaw mixed_law(const ContactLaw& a, const ContactLaw& b) {
+  auto series = [](double x, double y) { return x + y > 0.0 ? 2.0 * x * y / (x + y) : 0.0; };
+  return ContactLaw::from(series(a.kn, b.kn), series(a.kt, b.kt),
+                          0.5 * (a.restitution + b.restitution), 0.5 * (a.friction + b.friction));
+}
 
 struct ContactForce {
   double fn;  // normal force along n (positive: repulsive)

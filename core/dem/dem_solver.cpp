@@ -35,9 +35,14 @@ V3 wall_normal(int w) {  // from the wall into the box
 // the entries touch in a dense bed) were most of the cost of the one-pass loop.
 // Uniform: every particle has the same mass and radius, so m_eff, γ and r_i + r_j of particle
 // pairs are constants, and both contact-point lever arms are equal.
+// Species (never with Uniform): the particle pair's law from the flat kMaxSpecies² table by the
+// two species bytes; otherwise the one particle–particle law (the single-species kernels are the
+// code they were: the lookup is compiled out).
 struct Kernel {
   V3 *x, *v, *w, *f, *tq;
   const double *rad, *im;
+  const std::uint8_t* type;
+  const ContactLaw* species_laws;
   const std::uint32_t *offset, *other;
   F3* history;
   const Domain* dm;
@@ -51,8 +56,9 @@ struct Kernel {
 
   static constexpr int kChunk = 64;
 
-  template <bool Periodic, bool Uniform>
+  template <bool Periodic, bool Uniform, bool Species = false>
   void run(std::uint32_t i0, std::uint32_t i1, V3* acc) const {
+    static_assert(!(Uniform && Species));
     std::uint32_t touch[kChunk];
     // separations as scalar slots: a V3 temporary stored as 8-byte halves and reloaded as one
     // 16-byte copy stalled store forwarding (a fifth of the kernel's time, perf annotate)
@@ -62,6 +68,7 @@ struct Kernel {
     for (std::uint32_t i = i0; i < i1; ++i) {
       const V3 xi = x[i], vi = v[i], wi = w[i];
       const double ri = rad[i], imi = im[i];
+      const ContactLaw* row = Species ? species_laws + type[i] * kMaxSpecies : nullptr;
       V3 fi{}, ti{};
       std::uint32_t e = offset[i];
       const std::uint32_t e_end = offset[i + 1];
@@ -86,13 +93,14 @@ struct Kernel {
         // pass 2: the touching particle pairs
         for (int q = 0; q < nt; ++q) {
           const std::uint32_t ee = touch[q], j = other[ee];
+          const ContactLaw& lw = Species ? row[type[j]] : law;
           double gamma;
           if constexpr (Uniform) {
             gamma = gamma_pp;
           } else {
             const double inv_m = imi + im[j];
             if (inv_m == 0.0) continue;
-            gamma = law.damping_factor == 0.0 ? 0.0 : law.damping(1.0 / inv_m);
+            gamma = lw.damping_factor == 0.0 ? 0.0 : lw.damping(1.0 / inv_m);
           }
           const V3 sep{sx[q], sy[q], sz[q]};
           const double rj = Uniform ? ri : rad[j], dist = std::sqrt(dist2[q]),
@@ -105,7 +113,7 @@ struct Kernel {
           const V3 vr = Uniform ? vi - v[j] - cross(ai * (wi + w[j]), n)
                                 : vi - v[j] - cross(ai * wi + aj * w[j], n);
           const ContactForce c =
-              linear_contact_rotated(law, gamma, n, delta, vr, dt, xi, history[ee]);
+              linear_contact_rotated(lw, gamma, n, delta, vr, dt, xi, history[ee]);
           const V3 F = c.fn * n + c.ft;
           const V3 nxft = cross(n, c.ft);
           fi += F;
@@ -179,6 +187,12 @@ DemSolver::DemSolver(DemParameters params, ParticleStore particles, std::vector<
     if (params_.domain.periodic[d])
       params_.domain.walls[2 * d] = params_.domain.walls[2 * d + 1] = false;
   search_.configure(params_.domain, params_.skin_m, r_max);
+  const int species = params_.laws.species_count();
+  if (species > 1)
+    for (std::uint8_t t : p_.type)
+      if (t >= species)
+        throw std::invalid_argument("DEM: a particle of species " + std::to_string(t) +
+                                    " in a bed of " + std::to_string(species) + " species");
   const std::size_t S = spheres_.size();
   ss_history_.assign(S * S, F3{});
   sw_history_.assign(S * kWalls, F3{});
@@ -353,6 +367,8 @@ void DemSolver::contact_forces() {
       p_.torque.data(),
       p_.radius.data(),
       p_.inv_mass.data(),
+      p_.type.data(),
+      params_.laws.species_table(),
       list_.offset.data(),
       list_.other.data(),
       list_.history.data(),
@@ -366,11 +382,17 @@ void DemSolver::contact_forces() {
       overlap_bound_,
       &too_deep_};
   if (lpp.damping_factor == 0.0) kern.gamma_pp = 0.0;
-  const bool uniform = uniform_inv_mass_ > 0.0;
+  const bool species = params_.laws.species_count() > 1;
+  const bool uniform = uniform_inv_mass_ > 0.0 && !species;
   auto range_task = [&](int task, std::uint32_t i0, std::uint32_t i1) {
     if (i0 >= i1) return;
     V3* acc = S ? &sphere_acc_[std::size_t(task) * S * 2] : nullptr;
-    if (periodic) {
+    if (species) {
+      if (periodic)
+        kern.run<true, false, true>(i0, i1, acc);
+      else
+        kern.run<false, false, true>(i0, i1, acc);
+    } else if (periodic) {
       if (uniform)
         kern.run<true, true>(i0, i1, acc);
       else
@@ -543,6 +565,7 @@ Energies DemSolver::energies() const {
       const ContactLaw* law = &lpp;
       if (is_particle(j)) {
         delta = p_.radius[i] + p_.radius[j] - norm(dm.separation(p_.position[i], p_.position[j]));
+        law = &params_.laws.particle_pair(p_.type[i], p_.type[j]);
       } else if (is_wall(j)) {
         delta = p_.radius[i] - wall_gap(p_.position[i], dm.box, int(j - kWallTag));
         law = &params_.walls[j - kWallTag].particle_law;

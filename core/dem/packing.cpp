@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <random>
 #include <stdexcept>
@@ -14,11 +15,20 @@ std::size_t count_for_height(double height_m, double radius_m, const V3& box, do
   return std::size_t(std::llround(phi * box.x * box.y * height_m / vp));
 }
 
+std::size_t count_for_height(double height_m, const SizeDistribution& size, const V3& box,
+                             double phi) {
+  if (size.uniform()) return count_for_height(height_m, 0.5 * size.diameters[0], box, phi);
+  return std::size_t(std::llround(phi * box.x * box.y * height_m / size.mean_volume()));
+}
+
 ParticleStore rain(const RainSpec& s) {
-  const double r = s.radius_m, d = 2.0 * r;
+  const bool sized = !s.size.uniform();
+  const std::size_t n_species = s.species_density_kg_m3.size();
+  // r: the largest radius (the column's margins, the overlap grid); vp: the mean volume
+  const double r = sized ? 0.5 * s.size.max_diameter() : s.radius_m, d = 2.0 * r;
   if (!(r > 0.0) || !(s.loose_fraction > 0.0 && s.loose_fraction < 0.4))
     throw std::invalid_argument("rain: radius > 0 and loose fraction in (0, 0.4) expected");
-  const double vp = 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const double vp = sized ? s.size.mean_volume() : 4.0 / 3.0 * std::numbers::pi * r * r * r;
   const double column = s.count * vp / (s.loose_fraction * (s.box.x - d) * (s.box.y - d));
   if (column + d > s.box.z)
     throw std::invalid_argument("rain: a loose column of " + std::to_string(column) +
@@ -38,9 +48,19 @@ ParticleStore rain(const RainSpec& s) {
   ParticleStore p;
   p.reserve(s.count);
   std::size_t tries = 0;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  // the radii drawn first and placed largest first (a large one finds no hole late in the
+  // addition; redrawing a missed one would favour the small ones), each at a uniform place
+  std::vector<double> radii;
+  if (sized) {
+    radii.resize(s.count);
+    for (double& x : radii) x = 0.5 * s.size.sample(rng);
+    std::sort(radii.begin(), radii.end(), std::greater<>());
+  }
   while (p.size() < s.count) {
     if (++tries > 200 * s.count + 1000)
       throw std::runtime_error("rain: could not place the particles");
+    const double ri = sized ? radii[p.size()] : r;
     const V3 x{ux(rng), uy(rng), uz(rng)};
     int c[3];
     cell(x, c);
@@ -49,7 +69,8 @@ ParticleStore rain(const RainSpec& s) {
       for (int j = std::max(0, c[1] - 1); free && j <= std::min(ny - 1, c[1] + 1); ++j)
         for (int i = std::max(0, c[0] - 1); free && i <= std::min(nx - 1, c[0] + 1); ++i)
           for (std::uint32_t q : grid[i + std::size_t(nx) * (j + std::size_t(ny) * k)])
-            if (norm2(p.position[q] - x) < d * d * 1.0201) {  // 1 % gap
+            if (const double reach = sized ? ri + p.radius[q] : d;
+                norm2(p.position[q] - x) < reach * reach * 1.0201) {  // 1 % gap
               free = false;
               break;
             }
@@ -57,7 +78,11 @@ ParticleStore rain(const RainSpec& s) {
     const V3 v{uv(rng), uv(rng), uv(rng)};
     grid[c[0] + std::size_t(nx) * (c[1] + std::size_t(ny) * c[2])].push_back(
         std::uint32_t(p.size()));
-    p.add(x, r, s.density_kg_m3, v);
+    std::size_t t = 0;  // the species, by the volume fractions
+    if (n_species > 1)
+      for (double u = unit(rng); t + 1 < n_species && (u -= s.species_fraction[t]) >= 0.0;) ++t;
+    p.add(x, ri, n_species ? s.species_density_kg_m3[t] : s.density_kg_m3, v, false,
+          std::uint8_t(t));
   }
   return p;
 }

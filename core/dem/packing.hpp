@@ -2,7 +2,11 @@
 //
 //   rain:   N non-overlapping positions drawn at random (std::mt19937_64 from the seed,
 //           random sequential addition) in a loose column of solid fraction φ_0 above the
-//           floor, velocities uniform in [−v0, v0]³; the column falls under gravity
+//           floor, velocities uniform in [−v0, v0]³; the column falls under gravity. A size
+//           distribution draws each particle's diameter first (by number), a bed of several
+//           species each particle's species by the species' volume fractions (independent of
+//           size, so number and volume fractions agree); one size and one species draw nothing
+//           more (the same bed, bit for bit, as before either existed)
 //   settle: stage A with the settling laws (default μ = 0, e = 0.3: dense and quick, as the
 //           LIGGGHTS deck of the peer) until KE/N < threshold; stage B with the scene's
 //           laws for `final_steps` steps and then until KE/N < threshold again
@@ -15,6 +19,7 @@
 #include <string>
 
 #include "core/dem/dem_solver.hpp"
+#include "core/dem/size_distribution.hpp"
 
 namespace fictio::dem {
 
@@ -25,11 +30,17 @@ struct RainSpec {
   double loose_fraction = 0.3;  // φ_0 of the initial column
   double speed_m_s = 0.05;      // v0
   std::uint64_t seed = 1;
+  SizeDistribution size;  // Single: every particle of radius_m
+  // several species: each one's density and volume fraction (Σ = 1); empty: one, density_kg_m3
+  std::vector<double> species_density_kg_m3, species_fraction;
 };
 // Throws when the loose column does not fit in the box.
 ParticleStore rain(const RainSpec& spec);
 // Particle count for a bed of height H at packing fraction φ: φ A H / V_p.
 std::size_t count_for_height(double height_m, double radius_m, const V3& box, double phi = 0.62);
+// The same for a size distribution: φ A H / E[V_p] (by number).
+std::size_t count_for_height(double height_m, const SizeDistribution& size, const V3& box,
+                             double phi = 0.62);
 
 struct BedMetrics {
   double kinetic_energy_J = 0.0;

@@ -56,7 +56,13 @@ void update_beta(const GasSolver& gas_solver, const DragLaw& law, const FpmParam
             for (int d = 0; d < 3; ++d) slip[d] -= solid->u[d][c];
           const double speed = std::sqrt(slip[0] * slip[0] + slip[1] * slip[1] + slip[2] * slip[2]);
           const double ep = particle_fraction.empty() ? 0.0 : particle_fraction[c];
-          beta[c] = fpm_beta(law, fpm, gas, ep, sphere_fraction[c], speed);
+          if (fpm.local_diameter && (*fpm.local_diameter)[c] > 0.0) {  // [Eq. 22], local d_32
+            FpmParameters here = fpm;
+            here.particle_diameter_m = (*fpm.local_diameter)[c];
+            beta[c] = fpm_beta(law, here, gas, ep, sphere_fraction[c], speed);
+          } else {
+            beta[c] = fpm_beta(law, fpm, gas, ep, sphere_fraction[c], speed);
+          }
         }
   });
 }

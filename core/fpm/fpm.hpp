@@ -3,6 +3,7 @@
 //   ε       = 1 − ε_p − ε_s ε_fic                                   [Eq. 8]
 //   U_FPM   = (ε_p U_p + ε_s ε_fic U_s) / (1 − ε)                   [Eq. 15], U_s [Eq. 17]
 //   <d_FPM> = (1 − ε) / (ε_p/d_p + ε_s ε_fic/d_fic)                 [Eq. 22]
+//             d_p: the cell's Sauter mean of its particles in a bed of several sizes
 //   β_FPM   = drag law(ε, <d_FPM>, |U_FPM − u|)                      [Eqs. 10–14]
 //             β_inside where α_s = 1 (set directly)                  [§6, Eq. 30]
 //   F_D,j   = Σ_cells ε_sj V [β ε_fic/(1−ε) (u − U_sj) − ε_fic ∇p]  [Eq. 28]
@@ -21,6 +22,10 @@ struct FpmParameters {
   double fictitious_diameter_m = 1e-3;  // d_fic (cut cells)
   double fictitious_fraction = 0.74;    // ε_fic
   double beta_inside = 0.0;             // β where α_s = 1 [kg m⁻³ s⁻¹]
+  // A bed of several sizes: each cell's Sauter mean of its particles, Σ w V_i / Σ w V_i/d_i
+  // (deposit_sauter_mean), the d_p of [Eq. 22] there (0 in a cell without particles); null:
+  // d_p everywhere. Owned by the simulation that deposits it.
+  const Field* local_diameter = nullptr;
 };
 
 // β at α_s = 1: factor × β_Ergun(ε = 0.4, d_p) [Eq. 30] at the emulsion's Reynolds number

@@ -141,6 +141,24 @@ void deposit_particles(const Grid& g, std::size_t count, Position position, Volu
   });
 }
 
+// The Sauter mean diameter of each cell's particles, with the deposit's weights:
+//   d_32(c) = Σ_i w_ic V_i / Σ_i w_ic V_i / d_i        (0 where no particle reaches)
+// the d_p of [Eq. 22] in a bed of several sizes (ε_p/d_32 = Σ_i w_ic V_i / (d_i V_cell)).
+template <class Position, class Volume, class Diameter>
+void deposit_sauter_mean(const Grid& g, std::size_t count, Position position, Volume volume,
+                         Diameter diameter, DepositWork& work, Field& sauter) {
+  Field over_d(sauter.size(), 0.0);
+  std::fill(sauter.begin(), sauter.end(), 0.0);
+  scatter_particles(g, count, position, work, [&](std::uint32_t c, double w, std::uint32_t i) {
+    const double wv = w * volume(i);
+    sauter[c] += wv;
+    over_d[c] += wv / diameter(i);
+  });
+  tbb::parallel_for(std::size_t(0), sauter.size(), [&](std::size_t c) {
+    sauter[c] = over_d[c] > 0.0 ? sauter[c] / over_d[c] : 0.0;
+  });
+}
+
 // A cell field at a point, with the deposit's weights (the adjoint of the scatter).
 template <class Point>
 double interpolate_cells(const Grid& g, const Field& cells, const Point& x) {

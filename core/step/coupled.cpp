@@ -47,6 +47,9 @@ CoupledSimulation::CoupledSimulation(CoupledConfig config, dem::ParticleStore pa
     particle_velocity_[d].assign(nc, 0.0), solid_.u[d].assign(nc, 0.0);
   }
   contact_sum_.assign(dem_->spheres().size(), dem::V3{});
+  const auto& radius = dem_->particles().radius;  // several sizes: [Eq. 22] with the local d_32
+  if (std::any_of(radius.begin(), radius.end(), [&](double r) { return r != radius[0]; }))
+    particle_sauter_.assign(nc, 0.0), config_.fpm.local_diameter = &particle_sauter_;
 
   // initial state: fractions of the loaded solids, uniform inflow, 1-D pressure estimate
   deposit();
@@ -213,6 +216,11 @@ void CoupledSimulation::deposit() {
       [&](std::size_t i) { return 4.0 / 3.0 * kPi * p.radius[i] * p.radius[i] * p.radius[i]; },
       [&](std::size_t i) { return p.velocity[i]; }, deposit_work_, particle_fraction_raw_,
       &particle_velocity_);
+  if (!particle_sauter_.empty())
+    deposit_sauter_mean(
+        grid(), p.size(), [&](std::size_t i) { return p.position[i]; },
+        [&](std::size_t i) { return 4.0 / 3.0 * kPi * p.radius[i] * p.radius[i] * p.radius[i]; },
+        [&](std::size_t i) { return 2.0 * p.radius[i]; }, deposit_work_, particle_sauter_);
 }
 
 // ε_sj by subdivision at the spheres' current positions [Eq. 18]: every sphere at set-up, the

@@ -230,6 +230,7 @@ class CoupledSimulation final : public Stepper {
   SolidVelocityField solid_;
   std::vector<SphereCells> sphere_cells_;
   DepositWork deposit_work_;
+  Field particle_sauter_;  // a bed of several sizes: each cell's d_32 [Eq. 22]; else empty
   ExchangeBalance exchange_;
   ClippedVolume clip_;
   StepRecord record_;

@@ -152,6 +152,14 @@ void Simulation::frozen_bed_fraction() {
         return Vec3{0, 0, 0};
       },
       work, particle_fraction_, nullptr);
+  if (std::any_of(radii.begin(), radii.end(), [&](double r) { return r != radii[0]; })) {
+    particle_sauter_.assign(particle_fraction_.size(), 0.0);  // [Eq. 22] with the local d_32
+    deposit_sauter_mean(
+        g, kept.size(), [&](std::size_t m) { return centres[kept[m]]; },
+        [&](std::size_t m) { return 4.0 / 3.0 * M_PI * std::pow(radii[kept[m]], 3); },
+        [&](std::size_t m) { return 2.0 * radii[kept[m]]; }, work, particle_sauter_);
+    fpm_.local_diameter = &particle_sauter_;
+  }
   const double max_fraction = config_.bed.max_particle_fraction;
   double total = 0.0, clipped = 0.0;
   for (std::size_t c = 0; c < particle_fraction_.size(); ++c) {

@@ -163,6 +163,7 @@ class Simulation {
   DragLaw drag_law_;
   std::unique_ptr<GasSolver> gas_;
   Field particle_fraction_, sphere_fraction_, void_fraction_, beta_;
+  Field particle_sauter_;  // a frozen bed of several sizes: each cell's d_32 [Eq. 22]
   std::vector<SphereCells> sphere_cells_;
   Plan plan_;
   std::vector<std::pair<std::string, double>> setup_seconds_;

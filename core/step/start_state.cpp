@@ -34,8 +34,7 @@ StartState start_state(const dem::ParticleStore& bed, std::vector<dem::SphereBod
     }
     dem::V3 v = bed.velocity[i];
     if (spec.seed > 0) v += 1e-3 * dem::V3{unit(rng), unit(rng), unit(rng)};
-    new_id[i] = std::uint32_t(
-        out.particles.add(bed.position[i], bed.radius[i], spec.particle_density_kg_m3, v));
+    new_id[i] = std::uint32_t(out.particles.add_copy(bed, i, bed.position[i], v));
   }
   dem::renumber_histories(histories, new_id);  // springs of carved particles are dropped
   out.spheres = std::move(spheres);

@@ -5,7 +5,8 @@
 //   2. seed > 0 perturbs the start (std::mt19937_64 from the seed): each sphere's x and y by
 //      up to ±d_p/2, each kept particle's velocity by up to ±1 mm/s per component;
 //   3. particles whose centre lies within (sphere radius + particle radius) of a sphere's centre
-//      are carved out; the others are kept in bed order, at particle_density_kg_m3;
+//      are carved out; the others are kept in bed order with their own radius, mass and species
+//      (the bed's: a loaded bed file's densities and species are kept);
 //   4. the bed's contact histories (particles named by bed index) are renamed to the kept
 //      particles; records of carved particles are dropped.
 #pragma once
@@ -22,7 +23,6 @@ struct StartSpec {
   std::vector<bool> place_on_bed;    // per sphere: sphere.<j>.place = "bed-surface"
   std::uint64_t seed = 0;            // run.seed (0: no perturbation)
   double particle_diameter_m = 0.0;  // d_p: the spheres' x, y move by up to ±d_p/2
-  double particle_density_kg_m3 = 2500.0;
 };
 
 struct StartState {

@@ -229,25 +229,49 @@ BedFile load_scene_bed(const Scene& scene, const std::string& key, const std::st
                        ", " + box_entry.origin + ")");
   const std::vector<BedRecord>& p = r.particles;
   if (p.empty()) throw SceneError(where + ": the bed has no particles");
-  const SceneEntry& d_entry = scene.entries.at("bed.particle_diameter");
-  const double d_p = std::get<double>(d_entry.value);
-  double mean_d = 0.0;
-  for (const BedRecord& q : p) mean_d += 2.0 * q.radius / double(p.size());
-  if (std::abs(mean_d - d_p) > 0.01 * d_p)
-    throw SceneError(where + ": its particles have a mean diameter of " +
-                     format_value(SceneValue(mean_d)) +
-                     " m; expected bed.particle_diameter = " + format_value(d_entry.value) +
-                     " m (" + d_entry.origin + ") within 1 %" + holds);
-  if (check_density) {
-    const SceneEntry& rho_entry = scene.entries.at("bed.particle_density");
-    const double rho = std::get<double>(rho_entry.value);
-    for (std::size_t i = 0; i < p.size(); ++i)
+  if (!has_size_distribution(scene)) {
+    const SceneEntry& d_entry = scene.entries.at("bed.particle_diameter");
+    const double d_p = std::get<double>(d_entry.value);
+    double mean_d = 0.0;
+    for (const BedRecord& q : p) mean_d += 2.0 * q.radius / double(p.size());
+    if (std::abs(mean_d - d_p) > 0.01 * d_p)
+      throw SceneError(where + ": its particles have a mean diameter of " +
+                       format_value(SceneValue(mean_d)) +
+                       " m; expected bed.particle_diameter = " + format_value(d_entry.value) +
+                       " m (" + d_entry.origin + ") within 1 %" + holds);
+  } else {  // a size distribution: the bed's Sauter mean Σ d³ / Σ d² against the law's
+    const double d32 = scene_size_distribution(scene).sauter_mean();
+    double m3 = 0.0, m2 = 0.0;
+    for (const BedRecord& q : p) m3 += std::pow(q.radius, 3), m2 += q.radius * q.radius;
+    const double bed_d32 = 2.0 * m3 / m2;
+    if (std::abs(bed_d32 - d32) > 0.01 * d32)
+      throw SceneError(where + ": its particles' Sauter mean diameter is " +
+                       format_value(SceneValue(bed_d32)) + " m; expected the " +
+                       "bed.size_distribution's, " + format_value(SceneValue(d32)) +
+                       " m, within 1 %" + holds);
+  }
+  if (check_density) {  // each particle's density: its species' (bed.particle_density: one)
+    const std::vector<SpeciesConfig> species = scene_species(scene);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const std::size_t t = p[i].species;
+      const std::string key = species.empty() ? "bed.particle_density"
+                                              : "bed.species." + std::to_string(t) + ".density";
+      if (!species.empty() && t >= species.size())
+        throw SceneError(where + ": particle " + std::to_string(i) + " is of species " +
+                         std::to_string(t) + "; the scene has " + std::to_string(species.size()) +
+                         " [[bed.species]] table(s)" + holds);
+      if (species.empty() && t != 0)
+        throw SceneError(where + ": particle " + std::to_string(i) + " is of species " +
+                         std::to_string(t) +
+                         "; a scene without [[bed.species]] tables has species 0 alone" + holds);
+      const SceneEntry& rho_entry = scene.entries.at(key);
+      const double rho = std::get<double>(rho_entry.value);
       if (std::abs(p[i].density - rho) > 1e-6 * rho)
-        throw SceneError(
-            where + ": particle " + std::to_string(i) + " has a density of " +
-            format_value(SceneValue(p[i].density)) +
-            " kg/m3; expected bed.particle_density = " + format_value(rho_entry.value) +
-            " kg/m3 (" + rho_entry.origin + ") within 1e-6" + holds);
+        throw SceneError(where + ": particle " + std::to_string(i) + " has a density of " +
+                         format_value(SceneValue(p[i].density)) + " kg/m3; expected " + key +
+                         " = " + format_value(rho_entry.value) + " kg/m3 (" + rho_entry.origin +
+                         ") within 1e-6" + holds);
+    }
   }
   return bed_file_of(std::move(r));
 }
@@ -256,6 +280,7 @@ std::string pack_cache_key_text(const Scene& scene) {
   auto shapes_bed = [](const std::string& k) {
     auto starts = [&](const char* p) { return k.rfind(p, 0) == 0; };
     if (k == "grid.box") return true;
+    if (starts("bed.size_distribution.") || starts("bed.species.")) return false;  // below
     if (starts("bed."))
       return k != "bed.kind" && k != "bed.file" && k != "bed.pack_cache" &&
              k != "bed.particle_fraction" && k != "bed.nominal_bulk_density";
@@ -266,6 +291,14 @@ std::string pack_cache_key_text(const Scene& scene) {
   for (const KeyInfo& k : scene_keys())
     if (shapes_bed(k.key))
       text += k.key + " = " + format_value(scene.entries.at(k.key).value) + "\n";
+  // sizes and species only when the scene has them (the name of a one-size, one-species bed's
+  // cache is the one it had before these keys existed)
+  for (const KeyInfo& k : resolved_keys(scene)) {
+    const bool sizes = k.key.rfind("bed.size_distribution.", 0) == 0;
+    const bool species = k.key.rfind("bed.species.", 0) == 0 && sphere_template_key(k.key) != "";
+    if ((sizes && has_size_distribution(scene)) || species)
+      text += k.key + " = " + format_value(scene.entries.at(k.key).value) + "\n";
+  }
   return text;
 }
 

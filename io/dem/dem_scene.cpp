@@ -1,5 +1,6 @@
 #include "io/dem/dem_scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace fictio::io {
@@ -48,10 +49,17 @@ DemScene dem_scene(const Scene& s) {
   }
   p.gravity = vec(s, "dem.gravity");
   p.dt_s = num(s, "dem.dt");
-  d.particle_diameter_m = num(s, "bed.particle_diameter");
+  d.particle_diameter_m = s.config.bed.particle_diameter_m;  // d_32 with a distribution
   d.particle_density_kg_m3 = num(s, "bed.particle_density");
+  const SizeDistribution size = scene_size_distribution(s);
+  d.species = scene_species(s);
   p.skin_m = num(s, "dem.skin") * d.particle_diameter_m;
   p.laws.set(BodyKind::Particle, BodyKind::Particle, law(s, "particle_particle"));
+  // several species: the flat per-pair table (like pairs: the species' own law)
+  for (std::size_t a = 0; d.species.size() > 1 && a < d.species.size(); ++a)
+    for (std::size_t b = a; b < d.species.size(); ++b)
+      p.laws.set_species(int(a), int(b),
+                         a == b ? d.species[a].law : mixed_law(d.species[a].law, d.species[b].law));
   p.laws.set(BodyKind::Particle, BodyKind::Sphere, law(s, "particle_sphere"));
   p.laws.set(BodyKind::Sphere, BodyKind::Sphere, law(s, "sphere_sphere"));
   p.laws.set(BodyKind::Particle, BodyKind::Wall, law(s, "particle_wall"));
@@ -70,7 +78,14 @@ DemScene dem_scene(const Scene& s) {
   // stability of the explicit step: ~ 20 steps per contact is comfortable, fewer than 3 is
   // refused (the §8.3 bed has 4.5 per particle–particle contact); every law a particle meets:
   // particle–particle (m_eff = m/2), particle–sphere and each enabled wall's (m_eff ≈ m)
-  const double m = d.particle_density_kg_m3 * M_PI / 6.0 * std::pow(d.particle_diameter_m, 3);
+  // the lightest particle (the smallest of the lightest species) sets the shortest contact
+  double rho_min = d.particle_density_kg_m3;
+  if (!d.species.empty()) {
+    rho_min = d.species[0].density_kg_m3;
+    for (const SpeciesConfig& c : d.species) rho_min = std::min(rho_min, c.density_kg_m3);
+  }
+  const double d_min = size.uniform() ? d.particle_diameter_m : size.min_diameter();
+  const double m = rho_min * M_PI / 6.0 * std::pow(d_min, 3);
   auto check_dt = [&](const ContactLaw& law, double m_eff, const std::string& which) {
     const double tc = law.contact_time(m_eff);
     if (tc / p.dt_s < 3.0)
@@ -79,6 +94,10 @@ DemScene dem_scene(const Scene& s) {
                " s (contact time t_c = " + format_value(tc) + " s of the " + which + " contacts)");
   };
   check_dt(p.laws(BodyKind::Particle, BodyKind::Particle), m / 2, "particle–particle");
+  for (std::size_t a = 0; d.species.size() > 1 && a < d.species.size(); ++a)
+    for (std::size_t b = a; b < d.species.size(); ++b)
+      check_dt(p.laws.species(int(a), int(b)), m / 2,
+               "particle–particle " + d.species[a].name + "–" + d.species[b].name);
   if (!s.config.spheres.empty())
     check_dt(p.laws(BodyKind::Particle, BodyKind::Sphere), m, "particle–sphere");
   for (int w = 0; w < kWalls; ++w) {
@@ -102,19 +121,24 @@ DemScene dem_scene(const Scene& s) {
   r.box = box;
   r.seed = std::uint64_t(integer(s, "bed.seed"));
   r.loose_fraction = num(s, "pack.loose_fraction");
+  r.size = size;
+  for (const SpeciesConfig& c : d.species)
+    r.species_density_kg_m3.push_back(c.density_kg_m3), r.species_fraction.push_back(c.fraction);
   r.count = std::size_t(integer(s, "bed.particle_count"));
   if (r.count == 0) {
     const double h = num(s, "bed.height");
-    if (h > 0.0) r.count = count_for_height(h, r.radius_m, box);
+    if (h > 0.0) r.count = count_for_height(h, size, box);
   }
   if (r.count == 0 && d.bed_file.empty())
     fail(s, "bed.particle_count",
          "a DEM bed needs bed.particle_count > 0, bed.height > 0 or bed.file");
   if (d.bed_file.empty()) {
-    const double vp = 4.0 / 3.0 * M_PI * std::pow(r.radius_m, 3);
+    const double vp =
+        size.uniform() ? 4.0 / 3.0 * M_PI * std::pow(r.radius_m, 3) : size.mean_volume();
+    const double rmax = size.uniform() ? r.radius_m : 0.5 * size.max_diameter();
     const double column =
-        r.count * vp / (r.loose_fraction * (box.x - 2 * r.radius_m) * (box.y - 2 * r.radius_m));
-    if (column + 2 * r.radius_m > box.z)
+        r.count * vp / (r.loose_fraction * (box.x - 2 * rmax) * (box.y - 2 * rmax));
+    if (column + 2 * rmax > box.z)
       fail(s, "bed.particle_count",
            "the raining column (" + format_value(column) + " m at solid fraction " +
                format_value(r.loose_fraction) + ") does not fit in the box height " +
@@ -131,6 +155,11 @@ DemScene dem_scene(const Scene& s) {
     for (int b = 0; b < kBodyKinds; ++b) {
       const ContactLaw& l = p.laws(BodyKind(a), BodyKind(b));
       k.settle_laws.set(BodyKind(a), BodyKind(b), ContactLaw::from(l.kn, l.kt, es, mus));
+    }
+  for (int a = 0; p.laws.species_count() > 1 && a < p.laws.species_count(); ++a)
+    for (int b = a; b < p.laws.species_count(); ++b) {
+      const ContactLaw& l = p.laws.species(a, b);
+      k.settle_laws.set_species(a, b, ContactLaw::from(l.kn, l.kt, es, mus));
     }
   for (int w = 0; w < kWalls; ++w) {
     const Wall& src = p.walls[w];

@@ -15,8 +15,9 @@ struct DemScene {
   dem::RainSpec rain;    // used when bed_file is empty
   std::string bed_file;  // packed-bed file to load
   dem::PackSpec pack;
-  double particle_diameter_m = 2.3e-3;
-  double particle_density_kg_m3 = 2500.0;
+  double particle_diameter_m = 2.3e-3;     // d_p: the bed's Sauter mean with a distribution
+  double particle_density_kg_m3 = 2500.0;  // bed.particle_density (one species)
+  std::vector<SpeciesConfig> species;      // [[bed.species]]; empty: one species
   long steps = 1000;
   long output_every = 0;
 };
