@@ -261,7 +261,7 @@ void walk(Scene& scene, const toml::table& table, const std::string& prefix, Sph
       }
       continue;
     }
-    if (key == "bed.species" && node.is_array_of_tables()) {  // [[bed.species]]: one each
+    if (key + "." == kSpeciesPrefix && node.is_array_of_tables()) {  // [[bed.species]]: one each
       const toml::array& a = *node.as_array();
       for (std::size_t j = 0; j < a.size(); ++j) {
         const toml::table& t = *a.get(j)->as_table();

@@ -61,6 +61,7 @@ std::optional<std::size_t> sphere_index(const std::string& key, std::string* lea
 // The scene's spheres from their own keys, checked; errors name the key the scene set.
 std::vector<SphereConfig> resolve_spheres(const Scene& s, const Vec3& box);
 
+inline const std::string kSpeciesPrefix = "bed.species.";  // bed.species.<j>.<leaf>
 // The keys each particle species has of its own: bed.species.<j>.<leaf> (io/scene_species.cpp).
 const std::vector<std::string>& species_leaves();
 // "bed.species.<j>" or "bed.species.<j>.<leaf>" → j and the leaf; nullopt otherwise.

@@ -19,7 +19,7 @@ const std::vector<std::string>& species_leaves() {
 }
 
 std::optional<std::size_t> species_index(const std::string& key, std::string* leaf) {
-  static const std::string head = "bed.species.";
+  const std::string& head = kSpeciesPrefix;
   if (key.rfind(head, 0) != 0) return std::nullopt;
   const std::size_t dot = key.find('.', head.size());
   const std::string digits =
@@ -89,7 +89,8 @@ dem::SizeDistribution scene_size_distribution(const Scene& s) {
 std::vector<SpeciesConfig> scene_species(const Scene& s) {
   std::vector<SpeciesConfig> out;
   if (s.species_count > std::size_t(dem::kMaxSpecies))
-    fail(entry(s, "bed.species.0.name").origin, "bed.species",
+    fail(entry(s, kSpeciesPrefix + std::to_string(dem::kMaxSpecies) + ".name").origin,
+         kSpeciesPrefix + std::to_string(dem::kMaxSpecies),
          "at most " + std::to_string(dem::kMaxSpecies) + " species, got " +
              std::to_string(s.species_count));
   double sum = 0.0;

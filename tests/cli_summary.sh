@@ -57,7 +57,8 @@ check(len(types) > 100, "fictio keys lists %d keys" % len(types))
 is_real = lambda v: isinstance(v, float)
 want_type = {"number": is_real, "integer": lambda v: isinstance(v, int) and not isinstance(v, bool),
              "bool": lambda v: isinstance(v, bool), "string": lambda v: isinstance(v, str),
-             "3 numbers": lambda v: isinstance(v, list) and len(v) == 3 and all(map(is_real, v))}
+             "3 numbers": lambda v: isinstance(v, list) and len(v) == 3 and all(map(is_real, v)),
+             "numbers": lambda v: isinstance(v, list) and len(v) >= 1 and all(map(is_real, v))}
 
 def plan_of_check(text):
     """the stage ids under 'each step:' of the plan `fictio check` prints"""

@@ -103,6 +103,7 @@ TEST_CASE("unit: keys: each range in words is exactly what the validator accepts
     for (const auto& [v, accepted] : probes) {
       std::string text = number(v, integer);
       if (k.type == "3 numbers") text = "[" + text + ", " + text + ", " + text + "]";
+      if (k.type == "numbers") text = "[" + text + "]";
       const std::string e = error_of(kFixed, {k.key + "=" + text});
       const bool refused =
           e.find("key '" + k.key + "': expected a value " + k.range) != std::string::npos;

@@ -64,6 +64,7 @@ TEST_CASE("unit: every scene in cases/ builds exactly the plan expected of it") 
       {"bubbling_bed_sphere.toml", {"coupled", {}, kCoupledSphere}},
       {"bubbling_bed_sphere_quick.toml", {"coupled", {}, kCoupledSphere}},
       {"two_spheres_quick.toml", {"coupled", {}, kCoupledSphere}},  // two free spheres
+      {"binary_bed_quick.toml", {"coupled", {}, kCoupledSphere}},   // sizes and species
       {"min_fluidization.toml",
        {"coupled",
         {},
