@@ -62,10 +62,7 @@ dem::SizeDistribution scene_size_distribution(const Scene& s) {
     d.diameters = {num(s, "bed.particle_diameter")}, d.fractions = {1.0};
     return d;
   }
-  if (entry(s, "bed.particle_diameter").origin != "default")
-    fail(entry(s, "bed.particle_diameter").origin, "bed.particle_diameter",
-         "not with bed.size_distribution.kind = \"" + kind +
-             "\": the model's d_p is then the distribution's Sauter mean (fictio check shows it)");
+  // bed.particle_diameter is not used then (a sweep member's scene.toml writes every key)
   d.kind = kind == "list" ? K::List : kind == "normal" ? K::Normal : K::LogNormal;
   std::string key = p + "kind";
   if (d.kind == K::List) {

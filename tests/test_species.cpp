@@ -233,8 +233,9 @@ TEST_CASE("unit: species and size keys, the pack cache key and a bed file's spec
             .find("bed.size_distribution.diameters") != std::string::npos);
   CHECK(err("e3.toml", "[bed.size_distribution]\nkind = \"normal\"\nmin = 3e-3\nmax = 2e-3\n")
             .find("bed.size_distribution.max") != std::string::npos);
-  CHECK(test::error_of(bed_scene("e4.toml", "particle_diameter = 2e-3\n", kBinary))
-            .find("bed.particle_diameter") != std::string::npos);
+  // bed.particle_diameter beside a distribution is not used: d_p is the d_32
+  CHECK(io::load_scene(bed_scene("e4.toml", "particle_diameter = 3e-3\n", kBinary))
+            .config.bed.particle_diameter_m == relative(2.0e-3, 1e-12));
 
   // a bed file keeps each particle's density and species, a run loads them as they are
   dem::RainSpec rain = d.rain;
@@ -252,8 +253,8 @@ TEST_CASE("unit: species and size keys, the pack cache key and a bed file's spec
   for (std::size_t i = 0; i < bed.size(); ++i)
     same = same && loaded.particles.type[i] == bed.type[i] &&
            loaded.particles.radius[i] == bed.radius[i] &&
-           std::abs(loaded.particles.inv_mass[i] / bed.inv_mass[i] - 1.0) < 1e-12;
-  CHECK(same);
+           loaded.particles.inv_mass[i] == bed.inv_mass[i];
+  CHECK(same);  // to the bit: the mass of the species' density, not of the file's m / V
   // the same file for a scene whose char is denser: refused, naming the key
   const io::Scene other =
       io::load_scene(bed_scene("other.toml", "", two + ""), {"bed.species.1.density=1300"});

@@ -272,6 +272,11 @@ BedFile load_scene_bed(const Scene& scene, const std::string& key, const std::st
                          " = " + format_value(rho_entry.value) + " kg/m3 (" + rho_entry.origin +
                          ") within 1e-6" + holds);
     }
+    // the particles get their species' density itself: the file's (m / V, written from the
+    // mass) can differ in its last bits, and a bubbling bed is chaotic
+    for (BedRecord& q : r.particles)
+      q.density = species.empty() ? std::get<double>(scene.entries.at("bed.particle_density").value)
+                                  : species[q.species].density_kg_m3;
   }
   return bed_file_of(std::move(r));
 }
