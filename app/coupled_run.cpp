@@ -313,13 +313,13 @@ CoupledOutcome run_coupled(const io::Scene& scene, const RunOptions& opt) {
           }
         }
         info.u_mf_m_per_s = minimum_fluidization_velocity(ramp_u, ramp_dp);
-        // the bed's weight per unit of the box's cross-section (no buoyancy: the gas momentum
-        // equation carries no gravity, docs/model.md §2, so ∇p has no hydrostatic part)
+        // the bed's weight per unit of the box's cross-section, Σ m_p |g| / A = ρ_b H_i |g|
+        // (each particle's own mass: a bed of several species too; no buoyancy: the gas
+        // momentum equation carries no gravity, docs/model.md §2, so ∇p has no hydrostatic part)
         io::MinFluidizationInfo& mf = info.min_fluidization;
-        const auto& box = cs.config.dem.domain.box;
         mf.measured = true;
-        mf.weight_per_area_Pa = cs.dem.particle_density_kg_m3 * dem::norm(cs.config.dem.gravity) *
-                                info.solids_volume_start_m3 / (box.x * box.y);
+        mf.weight_per_area_Pa = sim.initial_bulk_density_kg_m3() * sim.initial_bed_height_m() *
+                                dem::norm(cs.config.dem.gravity);
         mf.rising = fluidization_intersection(ramp_u, ramp_dp, mf.weight_per_area_Pa);
         mf.has_falling = cs.config.phases.ramp_down_s > 0.0;
         if (mf.has_falling)

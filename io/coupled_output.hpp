@@ -48,7 +48,7 @@ std::string history_csv_row(const StepRecord& r);
 // u_mf of a ramped run (phases.ramp_to > 0) by fluidization_intersection, per branch
 struct MinFluidizationInfo {
   bool measured = false;
-  double weight_per_area_Pa = 0.0;  // ρ_p |g| V_p / (box x · box y)
+  double weight_per_area_Pa = 0.0;  // Σ m_p |g| / (box x · box y) = ρ_b H_i |g|
   FluidizationIntersection rising, falling;
   bool has_falling = false;  // phases.ramp_down > 0
 };
