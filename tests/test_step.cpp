@@ -323,7 +323,10 @@ TEST_CASE("regression: a coupled run through the runner stops where its own loop
   CoupledSimulation sim = small_bed(1.0, n);
   const double end = 10 * sim.step_s();
   long records = 0;
-  CHECK(run_until_stop(sim, StopRules{end, {}}, [&] { ++records; }) == StopReason::EndTime);
+  // (the stop request after 50 records ends a run whose end time is broken: a failure, not
+  // a hang: its phases would run for 1e9 s)
+  CHECK(run_until_stop(sim, StopRules{end, [&] { return records > 50; }}, [&] { ++records; }) ==
+        StopReason::EndTime);
   CHECK(sim.steps() == 10);
   CHECK(records == 10);
   CHECK(sim.last_record().step == 10);

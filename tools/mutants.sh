@@ -202,6 +202,21 @@ mutation guard-pair-overlap-unchecked core/dem/dem_solver.cpp \
   'if (false)' \
   'the guard: a particle pair overlapping beyond guard.max_overlap not flagged'
 
+mutation runner-end-time-unchecked core/step/runner.cpp \
+  'if (end_time_reached(s.time_s(), rules.end_time_s, s.step_s())) return StopReason::EndTime;' \
+  '(void)rules.end_time_s;' \
+  'the runner: run.end_time never stops a run'
+
+mutation output-failure-dropped io/output_thread.cpp \
+  'if (failure_) std::rethrow_exception(std::exchange(failure_, nullptr));' \
+  'failure_ = nullptr;' \
+  'the output thread: a failed snapshot write never raised'
+
+mutation bubble-at-level core/fractions/bed_measures.hpp \
+  'bubble_cells += void_fraction[c] > bubble_level;' \
+  'bubble_cells += void_fraction[c] >= bubble_level;' \
+  'bed measures: a cell at ε = 0.8 counted as a bubble'
+
 
 # ---------------------------------------------------------------------------------------------
 
