@@ -8,6 +8,7 @@
 #     OUTDIR  the study's folder: one run folder per setting and bed, study.csv, the plots
 #     BEDS    bed seeds, comma-separated (bed.seed: each packs its own bed once, ~1 min)
 #     JOBS    runs at a time (default 1), each with THREADS/JOBS threads (THREADS default 2)
+#   ONLY="default|tolerance" (an extended regex) runs only the settings whose names match
 # then:  /usr/bin/python3 tools/plot_coupled_accuracy.py OUTDIR
 # Settings (the Courant check, gas Δt ≤ cell / 10 m/s, refuses 8 sub-steps at 5.56 mm cells and
 # 4 at 2.78 mm, so the half cell runs with 2):
@@ -43,6 +44,7 @@ run_one() {  # NAME SETS SEED
 n=0
 for b in "${BEDS[@]}"; do
   for s in "${settings[@]}"; do
+    [ -z "${ONLY:-}" ] || echo "${s%%|*}" | grep -Eq "$ONLY" || continue
     run_one "${s%%|*}" "${s#*|}" "$b" &
     n=$((n + 1)); [ $((n % JOBS)) -ne 0 ] || wait
   done
