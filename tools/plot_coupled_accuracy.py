@@ -31,7 +31,10 @@ def read_csv(path):
 
 
 def run_row(folder):
-    s = json.load(open(os.path.join(folder, "summary.json")))
+    path = os.path.join(folder, "summary.json")
+    if not os.path.exists(path):  # a run still going, or one that never started
+        return None
+    s = json.load(open(path))
     if s.get("status") != "done":
         return None
     name, bed = os.path.basename(folder).rsplit("_bed", 1)
