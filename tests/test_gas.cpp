@@ -199,8 +199,9 @@ double vortex_amplitude_ratio(int steps, double dt) {
   GasSolver solver(g, params);
   const double eps0 = 0.4, beta0 = 600.0, a0 = 1e-3, L = g.n[0] * g.cell_size_m;
   const Field eps(g.cell_count(), eps0), beta(g.cell_count(), beta0);
-  // ψ = a0 (L/π) sin(πx/L) sin(πy/L): u = ∂ψ/∂y, v = −∂ψ/∂x (discretely divergence-free on
-  // the MAC grid, and a slip-wall eigenmode of the Laplacian); w = u0/ε through the bed
+  // ψ = a0 (L/π) sin(πx/L) sin(πy/L): u = ∂ψ/∂y, v = −∂ψ/∂x (discretely
+  // divergence-free on the MAC grid, and a slip-wall eigenmode of the Laplacian); w = u0/ε
+  // through the bed
   std::array<Field, 3> vel;
   for (int d = 0; d < 3; ++d) vel[d].assign(g.face_count(d), 0.0);
   const double h = g.cell_size_m, pi = 3.14159265358979323846;
@@ -239,11 +240,11 @@ double vortex_amplitude_ratio(int steps, double dt) {
 
 TEST_CASE(
     "physics: transient vortex decays under drag as implicit Euler predicts, first order in dt") {
-  // Linearised momentum in a uniform bed: ρ ε ∂u/∂t = μ ε ∇²u − β u [Eqs. 2, 7, 9], so a
-  // divergence-free horizontal mode decays as exp(−λt), λ = β/(ρε) + ν k² with the discrete
-  // slip-wall eigenvalue k² = 2 · (4/h²) sin²(πh/2L). Implicit Euler gives (1 + λΔt)^−n exactly
-  // (to the outer-iteration and convection residue: measured 2e-6 relative); its error against
-  // exp(−λT) halves with Δt (order 1). Reference: the analytic decay; tolerances: 1e-4 relative
+  // Linearised momentum in a uniform bed: ρ ε ∂u/∂t = μ ε ∇²u − β u [Eqs. 2, 7, 9],
+  // so a divergence-free horizontal mode decays as exp(−λt), λ = β/(ρε) + ν k² with the
+  // discrete slip-wall eigenvalue k² = 2 · (4/h²) sin²(πh/2L). Implicit Euler gives
+  // (1 + λΔt)^−n exactly (to the outer-iteration and convection residue: measured 2e-6
+  // relative); its error against exp(−λT) halves with Δt (order 1). Reference: the analytic decay; tolerances: 1e-4 relative
   // on the discrete product, order 1 ± 0.1.
   const double rho = 1.205, mu = 1.81e-5, eps0 = 0.4, beta0 = 600.0, h = 0.005, L = 0.08;
   const double pi = 3.14159265358979323846, s = std::sin(pi * h / (2 * L));
