@@ -244,8 +244,8 @@ TEST_CASE(
   // so a divergence-free horizontal mode decays as exp(−λt), λ = β/(ρε) + ν k² with the
   // discrete slip-wall eigenvalue k² = 2 · (4/h²) sin²(πh/2L). Implicit Euler gives
   // (1 + λΔt)^−n exactly (to the outer-iteration and convection residue: measured 2e-6
-  // relative); its error against exp(−λT) halves with Δt (order 1). Reference: the analytic decay; tolerances: 1e-4 relative
-  // on the discrete product, order 1 ± 0.1.
+  // relative); its error against exp(−λT) halves with Δt (order 1). Reference: the analytic
+  // decay; tolerances: 1e-4 relative on the discrete product, order 1 ± 0.1.
   const double rho = 1.205, mu = 1.81e-5, eps0 = 0.4, beta0 = 600.0, h = 0.005, L = 0.08;
   const double pi = 3.14159265358979323846, s = std::sin(pi * h / (2 * L));
   const double lambda = beta0 / (rho * eps0) + mu / rho * 8.0 / (h * h) * s * s;
