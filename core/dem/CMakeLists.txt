@@ -7,6 +7,7 @@ add_library(fictio_dem STATIC
   contact_search.cpp
   dem_solver.cpp
   dem_state.cpp
+  dem_energies.cpp
   packing.cpp
 )
 target_link_libraries(fictio_dem PUBLIC fictio_core TBB::tbb)

@@ -104,4 +104,16 @@ std::vector<std::pair<std::uint64_t, std::uint64_t>> list_pairs(
     const ParticleStore& p, const std::vector<SphereBody>& spheres, const Domain& domain,
     const NeighbourList& list, double gap);
 
+// Wall w (0…5: x0 x1 y0 y1 z0 z1) of the box: the distance of x from it, and its normal into
+// the box.
+inline double wall_gap(const V3& x, const V3& box, int w) {
+  const int d = w / 2;
+  return (w % 2 == 0) ? x[d] : box[d] - x[d];
+}
+inline V3 wall_normal(int w) {
+  V3 n;
+  n[w / 2] = (w % 2 == 0) ? 1.0 : -1.0;
+  return n;
+}
+
 }  // namespace fictio::dem

@@ -18,16 +18,6 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-double wall_gap(const V3& x, const V3& box, int w) {
-  const int d = w / 2;
-  return (w % 2 == 0) ? x[d] : box[d] - x[d];
-}
-V3 wall_normal(int w) {  // from the wall into the box
-  V3 n;
-  n[w / 2] = (w % 2 == 0) ? 1.0 : -1.0;
-  return n;
-}
-
 // The contact-force kernel over a particle range [i0, i1). Per particle i, its list entries are
 // taken in chunks: pass 1 tests every particle entry for overlap without branching and
 // compacts the touching ones (with their separation) into a small buffer; pass 2 evaluates the
@@ -548,57 +538,6 @@ Overlap DemSolver::max_overlap() const {
         return o;
       },
       deeper);
-}
-
-Energies DemSolver::energies() const {
-  Energies e;
-  e.kinetic_J = kinetic_energy();
-  const Domain& dm = params_.domain;
-  const ContactLaw& lpp = params_.laws(BodyKind::Particle, BodyKind::Particle);
-  const ContactLaw& lps = params_.laws(BodyKind::Particle, BodyKind::Sphere);
-  for (std::size_t i = 0; i < p_.size(); ++i) {
-    if (p_.inv_mass[i] > 0.0)
-      e.potential_J -= dot(params_.gravity, p_.position[i]) / p_.inv_mass[i];
-    for (std::uint32_t k = list_.offset[i]; k < list_.offset[i + 1]; ++k) {
-      const std::uint32_t j = list_.other[k];
-      double delta = 0.0;
-      const ContactLaw* law = &lpp;
-      if (is_particle(j)) {
-        delta = p_.radius[i] + p_.radius[j] - norm(dm.separation(p_.position[i], p_.position[j]));
-        law = &params_.laws.particle_pair(p_.type[i], p_.type[j]);
-      } else if (is_wall(j)) {
-        delta = p_.radius[i] - wall_gap(p_.position[i], dm.box, int(j - kWallTag));
-        law = &params_.walls[j - kWallTag].particle_law;
-      } else {
-        const SphereBody& b = spheres_[j - kSphereTag];
-        delta = p_.radius[i] + b.radius - norm(dm.separation(p_.position[i], b.position));
-        law = &lps;
-      }
-      if (delta > 0.0)
-        e.elastic_J += 0.5 * law->kn * delta * delta + 0.5 * law->kt * norm2(list_.history[k].v());
-    }
-  }
-  const std::size_t S = spheres_.size();
-  for (std::size_t a = 0; a < S; ++a) {
-    const SphereBody& A = spheres_[a];
-    if (!A.fixed) e.potential_J -= A.mass * dot(params_.gravity, A.position);
-    const ContactLaw& lss = params_.laws(BodyKind::Sphere, BodyKind::Sphere);
-    for (std::size_t b = a + 1; b < S; ++b) {
-      const double delta =
-          A.radius + spheres_[b].radius - norm(dm.separation(A.position, spheres_[b].position));
-      if (delta > 0.0)
-        e.elastic_J +=
-            0.5 * lss.kn * delta * delta + 0.5 * lss.kt * norm2(ss_history_[a * S + b].v());
-    }
-    for (int wl = 0; wl < kWalls; ++wl) {
-      const double delta = A.radius - wall_gap(A.position, dm.box, wl);
-      const ContactLaw& l = params_.walls[wl].sphere_law;
-      if (dm.walls[wl] && !A.fixed && delta > 0.0)
-        e.elastic_J +=
-            0.5 * l.kn * delta * delta + 0.5 * l.kt * norm2(sw_history_[a * kWalls + wl].v());
-    }
-  }
-  return e;
 }
 
 std::size_t DemSolver::bytes() const {
