@@ -9,6 +9,7 @@
 #include "core/step/simulation.hpp"
 #include "io/dem/dem_scene.hpp"
 #include "io/scene.hpp"
+#include "tests/frozen_bed_ergun.hpp"
 #include "tests/relative.hpp"
 
 using namespace fictio;
@@ -43,33 +44,11 @@ TEST_CASE(
   const RunResult r = sim.run();
   REQUIRE(r.converged);
 
-  // plane means of ε and p between 20% and 70% of the bed height (away from floor and surface)
-  const Grid& g = config.grid;
-  auto plane_mean = [&](const Field& f, int k) {
-    double s = 0.0;
-    for (int j = 0; j < g.n[1]; ++j)
-      for (int i = 0; i < g.n[0]; ++i) s += f[g.cell(i, j, k)];
-    return s / (g.n[0] * g.n[1]);
-  };
-  const int k1 = int(std::ceil(0.2 * bed_height / g.cell_size_m));
-  const int k2 = int(std::floor(0.7 * bed_height / g.cell_size_m));
-  REQUIRE(k2 > k1);
-  const double mu = 1.81e-5, rho = 1.205, dp = 2.3e-3;
-  auto ergun = [&](double eps) {  // [Eq. 30] as a pressure gradient, superficial velocity u0
-    return 150.0 * mu * (1 - eps) * (1 - eps) * u0 / (eps * eps * eps * dp * dp) +
-           1.75 * rho * (1 - eps) * u0 * u0 / (eps * eps * eps * dp);
-  };
-  double expected = 0.0;
-  for (int k = k1; k < k2; ++k)
-    expected += 0.5 *
-                (ergun(plane_mean(sim.void_fraction(), k)) +
-                 ergun(plane_mean(sim.void_fraction(), k + 1))) *
-                g.cell_size_m;
-  const double measured =
-      plane_mean(sim.gas().state().pressure_Pa, k1) - plane_mean(sim.gas().state().pressure_Pa, k2);
-  CAPTURE(expected);
-  CAPTURE(plane_mean(sim.void_fraction(), (k1 + k2) / 2));
-  CHECK(measured == relative(expected, 0.05));
+  const fictio::test::ErgunComparison c =
+      fictio::test::ergun_between(sim, bed_height, 2.3e-3, u0, 1);
+  CAPTURE(c.expected_Pa);
+  CAPTURE(c.mid_void_fraction);
+  CHECK(c.measured_Pa == relative(c.expected_Pa, 0.05));
 }
 
 TEST_CASE("physics: frozen bed, ε_p in sphere cells capped at the packing limit 0.64 (1 - α_s)") {

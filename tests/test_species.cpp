@@ -14,6 +14,7 @@
 #include "io/dem/bed_file.hpp"
 #include "io/dem/dem_scene.hpp"
 #include "io/scene.hpp"
+#include "tests/frozen_bed_ergun.hpp"
 #include "tests/relative.hpp"
 #include "tests/scene_files.hpp"
 
@@ -147,33 +148,11 @@ TEST_CASE("physics: binary frozen bed, pressure drop equals Ergun with the Saute
   Simulation sim(config);
   const RunResult r = sim.run();
   REQUIRE(r.converged);
-  const Grid& g = config.grid;
-  auto plane_mean = [&](const Field& f, int k) {
-    double s = 0.0;
-    for (int j = 0; j < g.n[1]; ++j)
-      for (int i = 0; i < g.n[0]; ++i) s += f[g.cell(i, j, k)];
-    return s / (g.n[0] * g.n[1]);
-  };
-  const int k1 = int(std::ceil(0.2 * top / g.cell_size_m));
-  const int k2 = int(std::floor(0.7 * top / g.cell_size_m));
-  REQUIRE(k2 > k1 + 2);
-  const double mu = 1.81e-5, rho = 1.205;
-  auto ergun = [&](double eps) {
-    return 150.0 * mu * (1 - eps) * (1 - eps) * u0 / (eps * eps * eps * d32 * d32) +
-           1.75 * rho * (1 - eps) * u0 * u0 / (eps * eps * eps * d32);
-  };
-  double expected = 0.0;
-  for (int k = k1; k < k2; ++k)
-    expected += 0.5 *
-                (ergun(plane_mean(sim.void_fraction(), k)) +
-                 ergun(plane_mean(sim.void_fraction(), k + 1))) *
-                g.cell_size_m;
-  const double measured =
-      plane_mean(sim.gas().state().pressure_Pa, k1) - plane_mean(sim.gas().state().pressure_Pa, k2);
-  MESSAGE("binary frozen bed: " << bed.size() << " particles, d_32 " << d32 << " m, dp " << measured
-                                << " Pa, Ergun " << expected << " Pa, mid ε "
-                                << plane_mean(sim.void_fraction(), (k1 + k2) / 2));
-  CHECK(measured == relative(expected, 0.05));
+  const fictio::test::ErgunComparison c = fictio::test::ergun_between(sim, top, d32, u0, 3);
+  MESSAGE("binary frozen bed: " << bed.size() << " particles, d_32 " << d32 << " m, dp "
+                                << c.measured_Pa << " Pa, Ergun " << c.expected_Pa << " Pa, mid ε "
+                                << c.mid_void_fraction);
+  CHECK(c.measured_Pa == relative(c.expected_Pa, 0.05));
   // the bed's number mean diameter is more than 10 % from d_32: the test tells the two apart
   double mean_d = 0.0;
   for (double rr : config.bed.frozen_radii_m) mean_d += 2.0 * rr / double(bed.size());
