@@ -11,6 +11,11 @@ add_library(fictio_dem STATIC
   packing.cpp
 )
 target_link_libraries(fictio_dem PUBLIC fictio_core TBB::tbb)
+# sqrt as the instruction (no errno to set) and selects of divides and roots that may not trap:
+# the contact kernel's batch loop vectorizes only so (the values are the same)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(fictio_dem PRIVATE -fno-math-errno -fno-trapping-math)
+endif()
 
 add_library(fictio_dem_io STATIC
   ${FICTIO_ROOT}/io/dem/dem_scene.cpp
@@ -31,6 +36,7 @@ target_link_libraries(fictio PRIVATE fictio_dem_io)
 add_executable(fictio_dem_tests
   ${FICTIO_ROOT}/tests/dem/test_main.cpp
   ${FICTIO_ROOT}/tests/dem/test_contact_law.cpp
+  ${FICTIO_ROOT}/tests/dem/test_contact_forces.cpp
   ${FICTIO_ROOT}/tests/dem/test_contact_search.cpp
   ${FICTIO_ROOT}/tests/dem/test_energy.cpp
   ${FICTIO_ROOT}/tests/dem/test_bed.cpp

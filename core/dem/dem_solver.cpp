@@ -6,9 +6,10 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <chrono>
 #include <stdexcept>
+
+#include "core/dem/contact_kernel.hpp"
 
 namespace fictio::dem {
 
@@ -18,153 +19,6 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// The contact-force kernel over a particle range [i0, i1). Per particle i, its list entries are
-// taken in chunks: pass 1 tests every particle entry for overlap without branching and
-// compacts the touching ones (with their separation) into a small buffer; pass 2 evaluates the
-// law on the touching ones only. Branch mispredictions on "touching or not" (about a third of
-// the entries touch in a dense bed) were most of the cost of the one-pass loop.
-// Uniform: every particle has the same mass and radius, so m_eff, γ and r_i + r_j of particle
-// pairs are constants, and both contact-point lever arms are equal.
-// Species (never with Uniform): the particle pair's law from the flat kMaxSpecies² table by the
-// two species bytes; otherwise the one particle–particle law (the single-species kernels are the
-// code they were: the lookup is compiled out).
-struct Kernel {
-  V3 *x, *v, *w, *f, *tq;
-  const double *rad, *im;
-  const std::uint8_t* type;
-  const ContactLaw* species_laws;
-  const std::uint32_t *offset, *other;
-  F3* history;
-  const Domain* dm;
-  const ContactLaw *lpp, *lps;
-  const WallSet* walls;
-  const SphereBody* spheres;
-  double dt, gamma_pp;
-  // the guard: set when a contact overlaps by more than this share of the particle's radius
-  double overlap_bound;
-  bool* too_deep;  // written through std::atomic_ref (tasks race to set it)
-
-  static constexpr int kChunk = 64;
-
-  template <bool Periodic, bool Uniform, bool Species = false>
-  void run(std::uint32_t i0, std::uint32_t i1, V3* acc) const {
-    static_assert(!(Uniform && Species));
-    std::uint32_t touch[kChunk];
-    // separations as scalar slots: a V3 temporary stored as 8-byte halves and reloaded as one
-    // 16-byte copy stalled store forwarding (a fifth of the kernel's time, perf annotate)
-    double sx[kChunk], sy[kChunk], sz[kChunk], dist2[kChunk];
-    std::uint32_t apart[kChunk];
-    const ContactLaw& law = *lpp;
-    for (std::uint32_t i = i0; i < i1; ++i) {
-      const V3 xi = x[i], vi = v[i], wi = w[i];
-      const double ri = rad[i], imi = im[i];
-      const ContactLaw* row = Species ? species_laws + type[i] * kMaxSpecies : nullptr;
-      V3 fi{}, ti{};
-      std::uint32_t e = offset[i];
-      const std::uint32_t e_end = offset[i + 1];
-      while (e < e_end) {
-        const std::uint32_t e_stop = std::min<std::uint32_t>(e_end, e + kChunk);
-        int nt = 0, na = 0;
-        // pass 1: particle entries (they come first in an entry list), branch-free compaction
-        for (; e < e_stop; ++e) {
-          const std::uint32_t j = other[e];
-          if (!is_particle(j)) break;
-          const V3 d = Periodic ? dm->separation(xi, x[j]) : xi - x[j];
-          const double R = Uniform ? ri + ri : ri + rad[j], r2 = norm2(d);
-          const bool t = r2 < R * R;
-          touch[nt] = e, sx[nt] = d.x, sy[nt] = d.y, sz[nt] = d.z, dist2[nt] = r2;
-          apart[na] = e;
-          nt += t, na += !t;
-        }
-        for (int q = 0; q < na; ++q) {  // separated: forget the history (no needless stores)
-          F3& h = history[apart[q]];
-          if (h.x != 0.f || h.y != 0.f || h.z != 0.f) h = F3{};
-        }
-        // pass 2: the touching particle pairs
-        for (int q = 0; q < nt; ++q) {
-          const std::uint32_t ee = touch[q], j = other[ee];
-          const ContactLaw& lw = Species ? row[type[j]] : law;
-          double gamma;
-          if constexpr (Uniform) {
-            gamma = gamma_pp;
-          } else {
-            const double inv_m = imi + im[j];
-            if (inv_m == 0.0) continue;
-            gamma = lw.damping_factor == 0.0 ? 0.0 : lw.damping(1.0 / inv_m);
-          }
-          const V3 sep{sx[q], sy[q], sz[q]};
-          const double rj = Uniform ? ri : rad[j], dist = std::sqrt(dist2[q]),
-                       delta = ri + rj - dist;
-          if (delta > overlap_bound * (Uniform ? ri : std::min(ri, rj)))
-            std::atomic_ref<bool>(*too_deep).store(true, std::memory_order_relaxed);
-          const V3 n = (1.0 / dist) * sep;
-          const V3 xi = rotate_history(history[ee].v(), n, 1.0);  // one divide fewer than by sep
-          const double ai = ri - 0.5 * delta, aj = Uniform ? ai : rj - 0.5 * delta;
-          const V3 vr = Uniform ? vi - v[j] - cross(ai * (wi + w[j]), n)
-                                : vi - v[j] - cross(ai * wi + aj * w[j], n);
-          const ContactForce c =
-              linear_contact_rotated(lw, gamma, n, delta, vr, dt, xi, history[ee]);
-          const V3 F = c.fn * n + c.ft;
-          const V3 nxft = cross(n, c.ft);
-          fi += F;
-          ti -= ai * nxft;
-          f[j] -= F;
-          tq[j] -= aj * nxft;
-        }
-        // spheres and walls (the tail of the entry list)
-        for (; e < e_stop; ++e) {
-          const std::uint32_t j = other[e];
-          F3& hist = history[e];
-          if (is_particle(j)) break;  // not reached: particles come first
-          if (is_wall(j)) {
-            const int wl = int(j - kWallTag);
-            const double gap = wall_gap(xi, dm->box, wl);
-            if (gap >= ri || imi == 0.0) {
-              hist = F3{};
-              continue;
-            }
-            const V3 n = wall_normal(wl);
-            const double delta = ri - gap, ai = ri - 0.5 * delta;
-            if (delta > overlap_bound * ri)
-              std::atomic_ref<bool>(*too_deep).store(true, std::memory_order_relaxed);
-            const V3 vr = vi - ai * cross(wi, n);
-            const ContactForce c =
-                linear_contact((*walls)[wl].particle_law, n, delta, vr, 1.0 / imi, dt, hist);
-            fi += c.fn * n + c.ft;
-            ti -= ai * cross(n, c.ft);
-          } else {  // a large sphere: exact geometry on its own radius
-            const std::uint32_t s = j - kSphereTag;
-            const SphereBody& b = spheres[s];
-            const V3 d = Periodic ? dm->separation(xi, b.position) : xi - b.position;
-            const double R = ri + b.radius, r2 = norm2(d);
-            if (r2 >= R * R) {
-              hist = F3{};
-              continue;
-            }
-            const double inv_m = imi + b.inv_mass();
-            if (inv_m == 0.0) continue;
-            const double dist = std::sqrt(r2), delta = R - dist;
-            if (delta > overlap_bound * ri)
-              std::atomic_ref<bool>(*too_deep).store(true, std::memory_order_relaxed);
-            const V3 n = (1.0 / dist) * d;  // from the sphere centre to the particle
-            const double ai = ri - 0.5 * delta,
-                         as = b.radius - 0.5 * delta;  // contact point on the line of centres
-            const V3 vr = vi - b.velocity - cross(ai * wi + as * b.omega, n);
-            const ContactForce c = linear_contact(*lps, n, delta, vr, 1.0 / inv_m, dt, hist);
-            const V3 F = c.fn * n + c.ft;
-            const V3 nxft = cross(n, c.ft);
-            fi += F;
-            ti -= ai * nxft;
-            acc[2 * s] -= F;
-            acc[2 * s + 1] -= as * nxft;
-          }
-        }
-      }
-      f[i] += fi;
-      tq[i] += ti;
-    }
-  }
-};
 }  // namespace
 
 DemSolver::DemSolver(DemParameters params, ParticleStore particles, std::vector<SphereBody> spheres)
@@ -349,7 +203,7 @@ void DemSolver::contact_forces() {
   const int tasks = use_slabs ? 2 * kSlabs : std::max(layers, 0) * strips;
   sphere_acc_.assign(std::size_t(tasks) * S * 2, V3{});
 
-  Kernel kern{
+  detail::ContactKernel kern{
       p_.position.data(),
       p_.velocity.data(),
       p_.omega.data(),

@@ -1,0 +1,293 @@
+// The contact-force kernel of DemSolver::contact_forces over a particle range [i0, i1) (internal
+// to dem_solver.cpp). The law is contact_law.hpp's; this file only orders the work:
+//   pass 1  per particle i, its particle entries: every one tested for overlap without
+//           branching; the touching ones (with their separation) are appended to a batch,
+//           the separated ones have their history cleared. Branch mispredictions on "touching
+//           or not" (about a third of the entries touch in a dense bed) were most of the cost
+//           of a one-pass loop.
+//           Each touching pair's partner data (v, ω, F, T of j) is prefetched here.
+//   batch   up to kBatch touching pairs of consecutive owners, evaluated together when the
+//           batch is full: a gather loop (velocities, spins, histories; in cache by then), then
+//           the law in one loop without branches (sliding or sticking is a select), which the
+//           compiler vectorizes.
+//   scatter in the order of the one-contact-at-a-time loop: per owner, its pairs (F on i,
+//           −F on j), then its wall and sphere entries (few: scalar, as before), then f[i].
+// The bed's partner accesses miss the L2 (333,775 particles); the batch's delay between the
+// prefetch and the use is what made this kernel 1.3× the one-pass one (docs/dem-benchmark.md).
+// Uniform: every particle has the same mass and radius, so m_eff, γ and r_i + r_j of particle
+// pairs are constants, and both contact-point lever arms are equal.
+// Species (never with Uniform): the particle pair's law from the flat kMaxSpecies² table by the
+// two species bytes; otherwise the one particle–particle law (compiled out).
+#pragma once
+#include <algorithm>
+#include <atomic>
+#include <cstdint>
+
+#include "core/dem/bodies.hpp"
+#include "core/dem/contact_law.hpp"
+#include "core/dem/contact_search.hpp"
+
+namespace fictio::dem::detail {
+
+struct ContactKernel {
+  V3 *x, *v, *w, *f, *tq;
+  const double *rad, *im;
+  const std::uint8_t* type;
+  const ContactLaw* species_laws;
+  const std::uint32_t *offset, *other;
+  F3* history;
+  const Domain* dm;
+  const ContactLaw *lpp, *lps;
+  const WallSet* walls;
+  const SphereBody* spheres;
+  double dt, gamma_pp;
+  // the guard: set when a contact overlaps by more than this share of the particle's radius
+  double overlap_bound;
+  bool* too_deep;  // written through std::atomic_ref (tasks race to set it)
+
+  static constexpr int kBatch = 128;
+
+  // One batch of touching particle pairs, as scalar slots (a V3 stored as 8-byte halves and
+  // reloaded as one 16-byte copy stalls store forwarding).
+  struct Batch {
+    int n = 0;                                  // pairs held
+    std::uint32_t e[kBatch], j[kBatch];         // entry, partner
+    double sx[kBatch], sy[kBatch], sz[kBatch];  // separation x_i − x_j
+    double r2[kBatch];
+    // gathered: v_i − v_j, spins (Uniform: ω_i + ω_j in wa), history, per-pair constants
+    double dvx[kBatch], dvy[kBatch], dvz[kBatch];
+    double wax[kBatch], way[kBatch], waz[kBatch], wbx[kBatch], wby[kBatch], wbz[kBatch];
+    double hx[kBatch], hy[kBatch], hz[kBatch];
+    double ri[kBatch], rj[kBatch], gamma[kBatch], kn[kBatch], kt[kBatch], mu[kBatch];
+    bool skip[kBatch];  // both bodies fixed: no force, history kept
+    // results: force on i, torques on i and j
+    double Fx[kBatch], Fy[kBatch], Fz[kBatch];
+    double tix[kBatch], tiy[kBatch], tiz[kBatch], tjx[kBatch], tjy[kBatch], tjz[kBatch];
+    // owners whose particle entries are all in: index, their last pair + 1, their tail entries
+    int owners = 0;
+    std::uint32_t owner[kBatch + 1], owner_end[kBatch + 1], tail0[kBatch + 1], tail1[kBatch + 1];
+  };
+  // The owner whose pairs are being summed across batches (more pairs than one batch holds).
+  struct Open {
+    V3 fi{}, ti{};
+  };
+
+  template <bool Periodic, bool Uniform, bool Species = false>
+  void run(std::uint32_t i0, std::uint32_t i1, V3* acc) const {
+    static_assert(!(Uniform && Species));
+    Batch b;
+    Open open;
+    std::uint32_t apart[kBatch];
+    for (std::uint32_t i = i0; i < i1; ++i) {
+      const V3 xi = x[i];
+      const double r_i = rad[i];
+      std::uint32_t e = offset[i];
+      const std::uint32_t e_end = offset[i + 1];
+      bool particles_left = true;
+      while (particles_left && e < e_end) {
+        if (b.n == kBatch) flush<Uniform, Species>(b, open, acc, i);
+        const std::uint32_t e_stop = std::min<std::uint32_t>(e_end, e + (kBatch - b.n));
+        int nt = b.n, na = 0;
+        for (; e < e_stop; ++e) {  // pass 1: branch-free compaction (particles come first)
+          const std::uint32_t jj = other[e];
+          if (!is_particle(jj)) {
+            particles_left = false;
+            break;
+          }
+          const V3 d = Periodic ? dm->separation(xi, x[jj]) : xi - x[jj];
+          const double R = Uniform ? r_i + r_i : r_i + rad[jj], r2 = norm2(d);
+          const bool t = r2 < R * R;
+          b.e[nt] = e, b.j[nt] = jj, b.sx[nt] = d.x, b.sy[nt] = d.y, b.sz[nt] = d.z;
+          b.r2[nt] = r2;
+          apart[na] = e;
+          nt += t, na += !t;
+        }
+        for (int q = 0; q < na; ++q) {  // separated: forget the history (no needless stores)
+          F3& h = history[apart[q]];
+          if (h.x != 0.f || h.y != 0.f || h.z != 0.f) h = F3{};
+        }
+        for (int q = b.n; q < nt; ++q) {  // what the flush reads and writes, on its way now
+          const std::uint32_t jj = b.j[q];
+          __builtin_prefetch(&v[jj]), __builtin_prefetch(&w[jj]);
+          __builtin_prefetch(&f[jj], 1), __builtin_prefetch(&tq[jj], 1);
+        }
+        b.n = nt;
+      }
+      const int o = b.owners++;
+      b.owner[o] = i, b.owner_end[o] = std::uint32_t(b.n), b.tail0[o] = e, b.tail1[o] = e_end;
+      if (b.owners == kBatch) flush<Uniform, Species>(b, open, acc, i);
+    }
+    flush<Uniform, Species>(b, open, acc, i1);
+  }
+
+ private:
+  // What pass 2 needs of pairs [q0, q1) of owner i, gathered into the batch's slots.
+  template <bool Uniform, bool Species>
+  void gather(Batch& b, int q0, int q1, std::uint32_t i) const {
+    const V3 vi = v[i], wi = w[i];
+    const double r_i = rad[i], imi = im[i];
+    const ContactLaw* row = Species ? species_laws + type[i] * kMaxSpecies : nullptr;
+    for (int q = q0; q < q1; ++q) {
+      const std::uint32_t jj = b.j[q];
+      const V3 dv = vi - v[jj], wj = w[jj], h = history[b.e[q]].v();
+      b.dvx[q] = dv.x, b.dvy[q] = dv.y, b.dvz[q] = dv.z;
+      b.hx[q] = h.x, b.hy[q] = h.y, b.hz[q] = h.z;
+      if constexpr (Uniform) {
+        const V3 ws = wi + wj;
+        b.wax[q] = ws.x, b.way[q] = ws.y, b.waz[q] = ws.z;
+      } else {
+        const ContactLaw& lw = Species ? row[type[jj]] : *lpp;
+        b.wax[q] = wi.x, b.way[q] = wi.y, b.waz[q] = wi.z;
+        b.wbx[q] = wj.x, b.wby[q] = wj.y, b.wbz[q] = wj.z;
+        b.ri[q] = r_i, b.rj[q] = rad[jj];
+        const double inv_m = imi + im[jj];
+        b.skip[q] = inv_m == 0.0;
+        b.gamma[q] = lw.damping_factor == 0.0 || inv_m == 0.0 ? 0.0 : lw.damping(1.0 / inv_m);
+        b.kn[q] = lw.kn, b.kt[q] = lw.kt, b.mu[q] = lw.friction;
+      }
+    }
+  }
+
+  // The law [docs/model.md §7] on pairs [0, n), as linear_contact_rotated with the history
+  // rotated by rotate_history, written without branches; each pair's new history is stored.
+  template <bool Uniform>
+  void evaluate(Batch& b) const {
+    const ContactLaw& law = *lpp;
+    const double r0 = rad[b.j[0]];  // Uniform: every radius
+    int deep = 0;
+#pragma GCC ivdep
+    for (int q = 0; q < b.n; ++q) {
+      const double ri = Uniform ? r0 : b.ri[q], rj = Uniform ? r0 : b.rj[q];
+      const double kn = Uniform ? law.kn : b.kn[q], kt = Uniform ? law.kt : b.kt[q];
+      const double mu = Uniform ? law.friction : b.mu[q], gamma = Uniform ? gamma_pp : b.gamma[q];
+      const double dist = std::sqrt(b.r2[q]), delta = ri + rj - dist;
+      bool too_deep_here = delta > overlap_bound * (Uniform ? ri : std::min(ri, rj));
+      if constexpr (!Uniform) too_deep_here = too_deep_here & !b.skip[q];
+      deep |= int(too_deep_here);
+      const double inv = 1.0 / dist;
+      const V3 n{inv * b.sx[q], inv * b.sy[q], inv * b.sz[q]};
+      // ξ ← |ξ| unit(ξ − (ξ·n) n)
+      const V3 h0{b.hx[q], b.hy[q], b.hz[q]};
+      const double xi2 = norm2(h0);
+      const V3 hr = h0 - dot(h0, n) * n;
+      const double hr2 = norm2(hr), ratio = xi2 / hr2;  // computed, then selected: no branch
+      V3 xi = std::sqrt(hr2 > 0.0 ? ratio : 1.0) * hr;
+      const double ai = ri - 0.5 * delta, aj = Uniform ? ai : rj - 0.5 * delta;
+      const V3 dv{b.dvx[q], b.dvy[q], b.dvz[q]}, wa{b.wax[q], b.way[q], b.waz[q]};
+      const V3 vr = Uniform ? dv - cross(ai * wa, n)
+                            : dv - cross(ai * wa + aj * V3{b.wbx[q], b.wby[q], b.wbz[q]}, n);
+      const double vn = dot(vr, n);
+      const V3 vt = vr - vn * n;
+      const double fn = kn * delta - gamma * vn;
+      xi += dt * vt;
+      const double fmax = mu * std::abs(fn), q2 = norm2(xi);
+      const bool slide = kt * kt * q2 > fmax * fmax;  // spring capped at μ|F_n|
+      const double cap = fmax / (kt * std::sqrt(q2));
+      xi *= slide ? cap : 1.0;
+      const V3 ft = -kt * xi - (slide ? 0.0 : gamma) * vt;  // dash-pot while sticking
+      b.hx[q] = xi.x, b.hy[q] = xi.y, b.hz[q] = xi.z;
+      const V3 F = fn * n + ft, nxft = cross(n, ft), ti = ai * nxft;
+      b.Fx[q] = F.x, b.Fy[q] = F.y, b.Fz[q] = F.z;
+      b.tix[q] = ti.x, b.tiy[q] = ti.y, b.tiz[q] = ti.z;
+      if constexpr (!Uniform) {
+        const V3 tj = aj * nxft;
+        b.tjx[q] = tj.x, b.tjy[q] = tj.y, b.tjz[q] = tj.z;
+      }
+    }
+    if (deep) std::atomic_ref<bool>(*too_deep).store(true, std::memory_order_relaxed);
+  }
+
+  // Gathers and evaluates the batch, and adds its forces in the one-at-a-time order; owners
+  // complete in it get their tails and their totals. Pairs after the last complete owner belong
+  // to open_owner (the particle pass 1 is on), whose sums carry over to the next batch.
+  template <bool Uniform, bool Species>
+  void flush(Batch& b, Open& open, V3* acc, std::uint32_t open_owner) const {
+    int q = 0;
+    for (int o = 0; o < b.owners; ++o) {
+      gather<Uniform, Species>(b, q, int(b.owner_end[o]), b.owner[o]);
+      q = int(b.owner_end[o]);
+    }
+    if (q < b.n) gather<Uniform, Species>(b, q, b.n, open_owner);
+    if (b.n > 0) evaluate<Uniform>(b);
+    q = 0;
+    auto add_pairs = [&](int q_end) {
+      for (; q < q_end; ++q) {
+        const std::uint32_t jj = b.j[q];
+        if constexpr (!Uniform)
+          if (b.skip[q]) continue;
+        const V3 F{b.Fx[q], b.Fy[q], b.Fz[q]}, ti{b.tix[q], b.tiy[q], b.tiz[q]};
+        history[b.e[q]] = F3::of(V3{b.hx[q], b.hy[q], b.hz[q]});
+        open.fi += F;
+        open.ti -= ti;
+        f[jj] -= F;
+        tq[jj] -= Uniform ? ti : V3{b.tjx[q], b.tjy[q], b.tjz[q]};
+      }
+    };
+    for (int o = 0; o < b.owners; ++o) {
+      const std::uint32_t i = b.owner[o];
+      add_pairs(int(b.owner_end[o]));
+      tail(i, b.tail0[o], b.tail1[o], open, acc);
+      f[i] += open.fi;
+      tq[i] += open.ti;
+      open = Open{};
+    }
+    add_pairs(b.n);
+    b.n = 0;
+    b.owners = 0;
+  }
+
+  // Owner i's sphere and wall entries [e0, e1) (the tail of its entry list).
+  void tail(std::uint32_t i, std::uint32_t e0, std::uint32_t e1, Open& open, V3* acc) const {
+    if (e0 == e1) return;
+    const V3 xi = x[i], vi = v[i], wi = w[i];
+    const double ri = rad[i], imi = im[i];
+    for (std::uint32_t e = e0; e < e1; ++e) {
+      const std::uint32_t j = other[e];
+      F3& hist = history[e];
+      if (is_wall(j)) {
+        const int wl = int(j - kWallTag);
+        const double gap = wall_gap(xi, dm->box, wl);
+        if (gap >= ri || imi == 0.0) {
+          hist = F3{};
+          continue;
+        }
+        const V3 n = wall_normal(wl);
+        const double delta = ri - gap, ai = ri - 0.5 * delta;
+        if (delta > overlap_bound * ri)
+          std::atomic_ref<bool>(*too_deep).store(true, std::memory_order_relaxed);
+        const V3 vr = vi - ai * cross(wi, n);
+        const ContactForce c =
+            linear_contact((*walls)[wl].particle_law, n, delta, vr, 1.0 / imi, dt, hist);
+        open.fi += c.fn * n + c.ft;
+        open.ti -= ai * cross(n, c.ft);
+      } else {  // a large sphere: exact geometry on its own radius
+        const std::uint32_t s = j - kSphereTag;
+        const SphereBody& sb = spheres[s];
+        const V3 d = dm->any_periodic() ? dm->separation(xi, sb.position) : xi - sb.position;
+        const double R = ri + sb.radius, r2 = norm2(d);
+        if (r2 >= R * R) {
+          hist = F3{};
+          continue;
+        }
+        const double inv_m = imi + sb.inv_mass();
+        if (inv_m == 0.0) continue;
+        const double dist = std::sqrt(r2), delta = R - dist;
+        if (delta > overlap_bound * ri)
+          std::atomic_ref<bool>(*too_deep).store(true, std::memory_order_relaxed);
+        const V3 n = (1.0 / dist) * d;  // from the sphere centre to the particle
+        const double ai = ri - 0.5 * delta,
+                     as = sb.radius - 0.5 * delta;  // contact point on the line of centres
+        const V3 vr = vi - sb.velocity - cross(ai * wi + as * sb.omega, n);
+        const ContactForce c = linear_contact(*lps, n, delta, vr, 1.0 / inv_m, dt, hist);
+        const V3 F = c.fn * n + c.ft;
+        const V3 nxft = cross(n, c.ft);
+        open.fi += F;
+        open.ti -= ai * nxft;
+        acc[2 * s] -= F;
+        acc[2 * s + 1] -= as * nxft;
+      }
+    }
+  }
+};
+
+}  // namespace fictio::dem::detail

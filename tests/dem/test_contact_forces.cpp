@@ -1,0 +1,179 @@
+// The contact-force pass of a whole bed against the law applied pair by pair: the solver's
+// kernel (batches of touching pairs, evaluated together, then added in order) must give every
+// particle and the sphere the forces, torques and new tangential springs that linear_contact
+// (contact_law.hpp) gives each contact of the neighbour list on its own.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+
+#include "core/dem/packing.hpp"
+#include "helpers.hpp"
+
+using namespace fictio::dem;
+using namespace fictio::dem::test;
+
+namespace {
+enum class Bed { Equal, TwoSizes, TwoSpecies, Periodic };
+
+struct Reference {
+  std::vector<V3> force, torque;
+  V3 sphere_force;
+  std::vector<F3> history;  // per list entry, after the pass
+  std::size_t sliding = 0;  // particle pairs whose spring is capped at μ|F_n|
+};
+
+// Every entry of the neighbour list through linear_contact, as the law reads (docs/model.md §7).
+Reference pair_by_pair(const DemState& st, const DemParameters& prm) {
+  const ParticleStore& p = st.particles;
+  const Domain& dm = prm.domain;
+  const std::size_t N = p.size();
+  Reference r{std::vector<V3>(N), std::vector<V3>(N), V3{}, st.list.history};
+  const ContactLaw& lps = prm.laws(BodyKind::Particle, BodyKind::Sphere);
+  for (std::size_t i = 0; i < N; ++i)
+    for (std::uint32_t e = st.list.offset[i]; e < st.list.offset[i + 1]; ++e) {
+      const std::uint32_t j = st.list.other[e];
+      F3& h = r.history[e];
+      const double ri = p.radius[i];
+      if (is_particle(j)) {
+        const V3 d = dm.separation(p.position[i], p.position[j]);
+        const double R = ri + p.radius[j];
+        if (norm2(d) >= R * R) {
+          h = F3{};
+          continue;
+        }
+        const double dist = norm(d), delta = R - dist;
+        const V3 n = (1.0 / dist) * d;
+        const double ai = ri - 0.5 * delta, aj = p.radius[j] - 0.5 * delta;
+        const V3 vr = p.velocity[i] - p.velocity[j] - cross(ai * p.omega[i] + aj * p.omega[j], n);
+        const ContactLaw& law = prm.laws.particle_pair(p.type[i], p.type[j]);
+        const ContactForce c =
+            linear_contact(law, n, delta, vr, 1.0 / (p.inv_mass[i] + p.inv_mass[j]), prm.dt_s, h);
+        const V3 F = c.fn * n + c.ft;
+        r.sliding += law.kt * norm(h.v()) >= (1.0 - 1e-6) * law.friction * std::abs(c.fn);
+        r.force[i] += F, r.force[j] -= F;
+        r.torque[i] -= ai * cross(n, c.ft), r.torque[j] -= aj * cross(n, c.ft);
+      } else if (is_wall(j)) {
+        const int w = int(j - kWallTag);
+        const double gap = wall_gap(p.position[i], dm.box, w);
+        if (gap >= ri) {
+          h = F3{};
+          continue;
+        }
+        const V3 n = wall_normal(w);
+        const double delta = ri - gap, ai = ri - 0.5 * delta;
+        const V3 vr = p.velocity[i] - ai * cross(p.omega[i], n);
+        const ContactForce c = linear_contact(prm.walls[w].particle_law, n, delta, vr,
+                                              1.0 / p.inv_mass[i], prm.dt_s, h);
+        r.force[i] += c.fn * n + c.ft;
+        r.torque[i] -= ai * cross(n, c.ft);
+      } else {
+        const SphereBody& b = st.spheres[j - kSphereTag];
+        const V3 d = dm.separation(p.position[i], b.position);
+        const double R = ri + b.radius;
+        if (norm2(d) >= R * R) {
+          h = F3{};
+          continue;
+        }
+        const double dist = norm(d), delta = R - dist;
+        const V3 n = (1.0 / dist) * d;
+        const double ai = ri - 0.5 * delta, as = b.radius - 0.5 * delta;
+        const V3 vr = p.velocity[i] - b.velocity - cross(ai * p.omega[i] + as * b.omega, n);
+        const ContactForce c =
+            linear_contact(lps, n, delta, vr, 1.0 / (p.inv_mass[i] + b.inv_mass()), prm.dt_s, h);
+        const V3 F = c.fn * n + c.ft;
+        r.force[i] += F, r.sphere_force -= F;
+        r.torque[i] -= ai * cross(n, c.ft);
+      }
+    }
+  return r;
+}
+
+double largest(const std::vector<V3>& a) {
+  double m = 0.0;
+  for (const V3& v : a) m = std::max(m, norm(v));
+  return m;
+}
+}  // namespace
+
+TEST_SUITE("dem_contact_law") {
+  // A bed rained into a box with a free sphere in it, stepped until it is dense and its
+  // springs are loaded; then one more step's contact pass, by the solver and pair by pair.
+  // The beds take each kernel: equal particles (the hoisted constants), two sizes, two species
+  // (the law per pair), periodic in x and y (minimum image). A difference at rounding level
+  // (the compiler fuses multiply-adds differently in the vector loop) is allowed: 1e-10 of the
+  // largest force; a pair's force booked on the wrong particle would be of the force's size.
+  TEST_CASE("a bed's contact forces, torques and springs equal the law applied pair by pair") {
+    for (const Bed bed : {Bed::Equal, Bed::TwoSizes, Bed::TwoSpecies, Bed::Periodic}) {
+      CAPTURE(int(bed));
+      const ContactLaw law = ContactLaw::from(800, 200, 0.9, 0.5);
+      DemParameters prm = free_space(law, 7e-5, {0.035, 0.035, 0.08});
+      prm.gravity = {0, 0, -9.81};
+      prm.domain.walls = {true, true, true, true, true, false};
+      if (bed == Bed::Periodic) {
+        prm.domain.periodic = {true, true, false};
+        prm.domain.walls = {false, false, false, false, true, false};
+      }
+      if (bed == Bed::TwoSpecies) {
+        const ContactLaw soft = ContactLaw::from(400, 100, 0.5, 0.3);
+        prm.laws.set_species(0, 0, law), prm.laws.set_species(1, 1, soft);
+        prm.laws.set_species(0, 1, mixed_law(law, soft));
+      }
+      RainSpec rs;
+      rs.count = 2500;
+      rs.box = prm.domain.box;
+      rs.loose_fraction = 0.35;
+      rs.seed = 5;
+      ParticleStore p = rain(rs);
+      for (std::size_t i = 0; i < p.size(); i += 3) {
+        if (bed == Bed::TwoSizes) {  // every third particle 0.8 d, same density
+          p.radius[i] *= 0.8;
+          p.inv_mass[i] /= 0.512;
+          p.inv_inertia[i] /= 0.512 * 0.64;
+        }
+        if (bed == Bed::TwoSpecies) p.type[i] = 1;
+      }
+      std::vector<SphereBody> spheres{
+          SphereBody::make({0.0175, 0.0175, 0.012}, 2 * kD, 2500, false)};
+      ParticleStore q;  // the sphere carved free of particles
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (norm(p.position[i] - spheres[0].position) > spheres[0].radius + p.radius[i])
+          q.add_copy(p, i, p.position[i], p.velocity[i]);
+      DemSolver s(prm, std::move(q), spheres);
+      s.run(1200);
+      s.kick_drift();
+      s.search();
+      const DemState before = s.state();
+      const Reference ref = pair_by_pair(before, s.parameters());
+      s.contact_forces();
+
+      const ParticleStore& got = s.particles();
+      const double f_max = largest(ref.force), t_max = largest(ref.torque);
+      double df = 0.0, dt = 0.0, dh = 0.0, h_max = 0.0;
+      std::size_t touching = 0;
+      for (std::size_t i = 0; i < got.size(); ++i) {
+        df = std::max(df, norm(got.force[i] - ref.force[i]));
+        dt = std::max(dt, norm(got.torque[i] - ref.torque[i]));
+      }
+      const auto& hist = s.neighbours().history;
+      REQUIRE(hist.size() == ref.history.size());
+      for (std::size_t e = 0; e < hist.size(); ++e) {
+        const V3 a = hist[e].v(), b = ref.history[e].v();
+        dh = std::max(dh, norm(a - b));
+        h_max = std::max(h_max, norm(b));
+        touching += norm(b) > 0.0;
+      }
+      const V3 fs = s.spheres()[0].force;
+      MESSAGE("largest force " << f_max << " N, difference " << df << " N; torque " << t_max
+                               << " N m, difference " << dt << "; springs " << touching << " ("
+                               << ref.sliding << " sliding pairs), difference " << dh << " m of "
+                               << h_max);
+      CHECK(touching > got.size());  // a dense bed: most particles touch several others
+      CHECK(ref.sliding > 0);        // both branches of the law ran
+      CHECK(df <= 1e-10 * f_max);
+      CHECK(dt <= 1e-10 * t_max);
+      CHECK(dh <= 1e-6 * h_max);  // the springs are stored in single precision
+      CHECK(norm(ref.sphere_force) > 0.0);
+      CHECK(norm(fs - ref.sphere_force) <= 1e-10 * f_max);
+    }
+  }
+}
