@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <cstring>
 
 #include "core/dem/bodies.hpp"
 #include "core/dem/contact_law.hpp"
@@ -51,7 +52,7 @@ struct ContactKernel {
   // reloaded as one 16-byte copy stalls store forwarding).
   struct Batch {
     int n = 0;                                  // pairs held
-    std::uint32_t e[kBatch], j[kBatch];         // entry, partner
+    std::uint32_t e[kBatch];                    // entry (the partner is other[e])
     double sx[kBatch], sy[kBatch], sz[kBatch];  // separation x_i − x_j
     double r2[kBatch];
     // gathered: v_i − v_j, spins (Uniform: ω_i + ω_j in wa), history, per-pair constants
@@ -97,17 +98,19 @@ struct ContactKernel {
           const V3 d = Periodic ? dm->separation(xi, x[jj]) : xi - x[jj];
           const double R = Uniform ? r_i + r_i : r_i + rad[jj], r2 = norm2(d);
           const bool t = r2 < R * R;
-          b.e[nt] = e, b.j[nt] = jj, b.sx[nt] = d.x, b.sy[nt] = d.y, b.sz[nt] = d.z;
+          b.e[nt] = e, b.sx[nt] = d.x, b.sy[nt] = d.y, b.sz[nt] = d.z;
           b.r2[nt] = r2;
           apart[na] = e;
           nt += t, na += !t;
         }
         for (int q = 0; q < na; ++q) {  // separated: forget the history (no needless stores)
           F3& h = history[apart[q]];
-          if (h.x != 0.f || h.y != 0.f || h.z != 0.f) h = F3{};
+          std::uint32_t bits[3];  // one test of the three floats' bits (−0 counts as set)
+          std::memcpy(bits, &h, sizeof bits);
+          if ((bits[0] | bits[1] | bits[2]) != 0u) h = F3{};
         }
         for (int q = b.n; q < nt; ++q) {  // what the flush reads and writes, on its way now
-          const std::uint32_t jj = b.j[q];
+          const std::uint32_t jj = other[b.e[q]];
           __builtin_prefetch(&v[jj]), __builtin_prefetch(&w[jj]);
           __builtin_prefetch(&f[jj], 1), __builtin_prefetch(&tq[jj], 1);
         }
@@ -128,7 +131,7 @@ struct ContactKernel {
     const double r_i = rad[i], imi = im[i];
     const ContactLaw* row = Species ? species_laws + type[i] * kMaxSpecies : nullptr;
     for (int q = q0; q < q1; ++q) {
-      const std::uint32_t jj = b.j[q];
+      const std::uint32_t jj = other[b.e[q]];
       const V3 dv = vi - v[jj], wj = w[jj], h = history[b.e[q]].v();
       b.dvx[q] = dv.x, b.dvy[q] = dv.y, b.dvz[q] = dv.z;
       b.hx[q] = h.x, b.hy[q] = h.y, b.hz[q] = h.z;
@@ -153,7 +156,7 @@ struct ContactKernel {
   template <bool Uniform>
   void evaluate(Batch& b) const {
     const ContactLaw& law = *lpp;
-    const double r0 = rad[b.j[0]];  // Uniform: every radius
+    const double r0 = rad[other[b.e[0]]];  // Uniform: every radius
     int deep = 0;
 #pragma GCC ivdep
     for (int q = 0; q < b.n; ++q) {
@@ -212,7 +215,7 @@ struct ContactKernel {
     q = 0;
     auto add_pairs = [&](int q_end) {
       for (; q < q_end; ++q) {
-        const std::uint32_t jj = b.j[q];
+        const std::uint32_t jj = other[b.e[q]];
         if constexpr (!Uniform)
           if (b.skip[q]) continue;
         const V3 F{b.Fx[q], b.Fy[q], b.Fz[q]}, ti{b.tix[q], b.tiy[q], b.tiz[q]};
