@@ -41,8 +41,10 @@ struct CicStencil {
 template <class Point>
 CicStencil cic_stencil(const Grid& g, const Point& x) {
   if (x[2] > g.origin_m[2] + g.n[2] * g.cell_size_m) return CicStencil{};
-  int lo[3];
-  double t[3];
+  // the lower corner's cell, the index step to the upper one (0 in a one-cell direction) and
+  // the weights of the lower and upper side per direction
+  std::size_t base = 0, step[3], layer = 1;
+  double side[3][2];
   for (int d = 0; d < 3; ++d) {
     const double s = (x[d] - g.origin_m[d]) / g.cell_size_m - 0.5;
     int i0 = int(std::floor(s));
@@ -50,20 +52,16 @@ CicStencil cic_stencil(const Grid& g, const Point& x) {
     if (i0 < 0) i0 = 0, f = 0.0;  // below the first centre
     if (i0 >= g.n[d] - 1)
       i0 = std::max(g.n[d] - 2, 0), f = (g.n[d] > 1 ? 1.0 : 0.0);  // above the last
-    lo[d] = i0;
-    t[d] = f;
+    base += std::size_t(i0) * layer;
+    step[d] = g.n[d] > 1 ? layer : 0;
+    layer *= std::size_t(g.n[d]);
+    side[d][0] = 1.0 - f, side[d][1] = f;
   }
   CicStencil st;
-  for (int corner = 0; corner < 8; ++corner) {
-    int idx[3];
-    double w = 1.0;
-    for (int d = 0; d < 3; ++d) {
-      const int up = (corner >> d) & 1;
-      idx[d] = std::min(lo[d] + up, g.n[d] - 1);
-      w *= up ? t[d] : 1.0 - t[d];
-    }
-    st.cell[corner] = std::uint32_t(g.cell(idx[0], idx[1], idx[2]));
-    st.weight[corner] = w;
+  for (int corner = 0; corner < 8; ++corner) {  // corner bit d: the upper side along d
+    const int ux = corner & 1, uy = (corner >> 1) & 1, uz = (corner >> 2) & 1;
+    st.cell[corner] = std::uint32_t(base + ux * step[0] + uy * step[1] + uz * step[2]);
+    st.weight[corner] = side[0][ux] * side[1][uy] * side[2][uz];
   }
   return st;
 }

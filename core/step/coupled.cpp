@@ -349,6 +349,14 @@ void CoupledSimulation::particle_forces() {
     index_of_id_.resize(N);
     for (std::size_t i = 0; i < N; ++i) index_of_id_[ps.id[i]] = std::uint32_t(i);
   }
+  force_cells_.resize(g.cell_count());
+  tbb::parallel_for(std::size_t(0), g.cell_count(), [&](std::size_t c) {
+    force_cells_[c] = {deposit_share_[c],          ex.kappa[c],
+                       ex.gas_velocity[0][c],      ex.gas_velocity[1][c],
+                       ex.gas_velocity[2][c],      ex.pressure_gradient[0][c],
+                       ex.pressure_gradient[1][c], ex.pressure_gradient[2][c]};
+  });
+  const std::array<bool, 3> active = ex.active;
   particle_drag_ = tbb::parallel_deterministic_reduce(
       tbb::blocked_range<std::size_t>(0, N, 2048), dem::V3{},
       [&](const auto& r, dem::V3 acc) {
@@ -360,12 +368,11 @@ void CoupledSimulation::particle_forces() {
           for (int m = 0; m < 8; ++m) {
             const double w = st.weight[m];
             if (w == 0.0) continue;
-            const std::size_t c = st.cell[m];
-            const double share = deposit_share_[c];  // r_c
+            const std::array<double, 8>& cell = force_cells_[st.cell[m]];
+            const double share = cell[0], kappa = cell[1];  // r_c, κ_c
             for (int d = 0; d < 3; ++d) {
-              if (ex.active[d])
-                drag[d] += w * share * vp * ex.kappa[c] * (ex.gas_velocity[d][c] - pvel[q][d]);
-              pressure[d] -= w * vp * ex.pressure_gradient[d][c];
+              if (active[d]) drag[d] += w * share * vp * kappa * (cell[2 + d] - pvel[q][d]);
+              pressure[d] -= w * vp * cell[5 + d];
             }
           }
           ps.external_force[i] = drag + pressure;

@@ -226,6 +226,9 @@ class CoupledSimulation final : public Stepper {
       void_fraction_, beta_;
   std::array<Field, 3> particle_velocity_;
   CellExchange cell_exchange_;
+  // what [Eq. 25] reads of a cell, side by side (one cache line per stencil corner): r_c, κ_c,
+  // ũ_c, ∇p_c
+  std::vector<std::array<double, 8>> force_cells_;
   dem::V3 particle_drag_, sphere_drag_;  // the solids' gains of this step
   SolidVelocityField solid_;
   std::vector<SphereCells> sphere_cells_;
