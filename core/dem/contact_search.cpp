@@ -170,22 +170,13 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
     }
   }
 
-  // 5. candidates of particle i in cell c (i's own pairs only), calling f(entry)
-  auto visit = [&](std::size_t i, std::size_t c, auto&& f) {
-    const V3 xi = p.position[i];
-    const double ri = p.radius[i];
+  // 5. the forward cells of cell c (the half stencil, wrapped where periodic), once per cell;
+  //    then the candidates of particle i in cell c (i's own pairs only), calling f(entry)
+  auto forward_cells = [&](std::size_t c, std::array<std::uint32_t, 13>& out) {
     const int ci = int(c % n_[0]), cj = int((c / n_[0]) % n_[1]), ck = int(c / nxy);
-    auto test_cell = [&](std::size_t cc, std::size_t first) {
-      for (std::size_t j = std::max<std::size_t>(first, cell_start_[cc]); j < cell_start_[cc + 1];
-           ++j) {
-        const double cut = ri + p.radius[j] + skin_;
-        if (norm2(domain_.separation(xi, p.position[j])) < cut * cut) f(std::uint32_t(j));
-      }
-    };
-    test_cell(c, i + 1);
+    int nf = 0;
     for (const Offset& o : kForward) {
-      int a = ci + o.dx, b = cj + o.dy, z = ck + o.dz;
-      const int q[3] = {a, b, z};
+      const int q[3] = {ci + o.dx, cj + o.dy, ck + o.dz};
       bool skip = false;
       int w[3];
       for (int d = 0; d < 3; ++d) {
@@ -198,9 +189,25 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
           w[d] = (q[d] + n_[d]) % n_[d];
         }
       }
-      if (skip) continue;
-      test_cell(std::size_t(w[0]) + n_[0] * (std::size_t(w[1]) + std::size_t(n_[1]) * w[2]), 0);
+      if (!skip)
+        out[nf++] = std::uint32_t(std::size_t(w[0]) +
+                                  n_[0] * (std::size_t(w[1]) + std::size_t(n_[1]) * w[2]));
     }
+    return nf;
+  };
+  auto visit = [&](std::size_t i, std::size_t c, const std::array<std::uint32_t, 13>& fc, int nf,
+                   auto&& f) {
+    const V3 xi = p.position[i];
+    const double ri = p.radius[i];
+    auto test_cell = [&](std::size_t cc, std::size_t first) {
+      for (std::size_t j = std::max<std::size_t>(first, cell_start_[cc]); j < cell_start_[cc + 1];
+           ++j) {
+        const double cut = ri + p.radius[j] + skin_;
+        if (norm2(domain_.separation(xi, p.position[j])) < cut * cut) f(std::uint32_t(j));
+      }
+    };
+    test_cell(c, i + 1);
+    for (int k = 0; k < nf; ++k) test_cell(fc[k], 0);
     for (std::uint32_t k = sphere_start_[c]; k < sphere_start_[c + 1]; ++k) {
       const SphereBody& s = spheres[sphere_ids_[k]];
       const double cut = ri + s.radius + skin_;
@@ -211,30 +218,42 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
         f(kWallTag + std::uint32_t(wl));
   };
 
-  // 6. count, scan, fill (parallel over cells), in place: the list's storage is reused, as
-  //    fresh allocations of the ~40 MB of a 333,775-particle list cost more in page faults
-  //    (~100 ms in a VM) than building it
+  // 6. one pass over the candidates, in place: each block of cells writes its particles'
+  //    entries into its own buffer (kept between rebuilds) and their counts; a scan; then each
+  //    buffer is copied to its place. The list's storage is reused too, as fresh allocations of
+  //    the ~40 MB of a 333,775-particle list cost more in page faults (~100 ms in a VM) than
+  //    building it. (Counting first and filling after tested every candidate twice.)
   NeighbourList& fresh = list;
   fresh.offset.assign(N + 1, 0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ncell, 64), [&](const auto& r) {
-    for (std::size_t c = r.begin(); c < r.end(); ++c)
-      for (std::size_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i) {
-        std::uint32_t n = 0;
-        visit(i, c, [&](std::uint32_t) { ++n; });
-        fresh.offset[i + 1] = n;
+  const std::size_t blocks = (ncell + kCellsPerBlock - 1) / kCellsPerBlock;
+  block_entries_.resize(blocks);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
+    std::array<std::uint32_t, 13> fc;
+    for (std::size_t b = r.begin(); b < r.end(); ++b) {
+      std::vector<std::uint32_t>& out = block_entries_[b];
+      out.clear();
+      for (std::size_t c = b * kCellsPerBlock; c < std::min(ncell, (b + 1) * kCellsPerBlock); ++c) {
+        if (cell_start_[c] == cell_start_[c + 1]) continue;
+        const int nf = forward_cells(c, fc);
+        for (std::size_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i) {
+          const std::size_t n0 = out.size();
+          visit(i, c, fc, nf, [&](std::uint32_t e) { out.push_back(e); });
+          fresh.offset[i + 1] = std::uint32_t(out.size() - n0);
+        }
       }
+    }
   });
   std::partial_sum(fresh.offset.begin(), fresh.offset.end(), fresh.offset.begin());
   reserve_with_headroom(fresh.other, fresh.offset[N]);
   reserve_with_headroom(fresh.history, fresh.offset[N]);
   fresh.other.resize(fresh.offset[N]);
   fresh.history.assign(fresh.offset[N], F3{});
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, ncell, 64), [&](const auto& r) {
-    for (std::size_t c = r.begin(); c < r.end(); ++c)
-      for (std::size_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i) {
-        std::uint32_t at = fresh.offset[i];
-        visit(i, c, [&](std::uint32_t e) { fresh.other[at++] = e; });
-      }
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
+    for (std::size_t b = r.begin(); b < r.end(); ++b) {
+      const std::vector<std::uint32_t>& in = block_entries_[b];
+      const std::size_t first = cell_start_[std::min(ncell, b * kCellsPerBlock)];
+      std::copy(in.begin(), in.end(), fresh.other.begin() + fresh.offset[first]);
+    }
   });
   fresh.layer_start.resize(n_[2] + 1);
   for (int k = 0; k <= n_[2]; ++k) fresh.layer_start[k] = cell_start_[std::size_t(k) * nxy];

@@ -68,6 +68,11 @@ class ContactSearch {
   std::array<int, 3> cells() const { return n_; }
   double cell_size(int d) const { return h_[d]; }
   double skin() const { return skin_; }
+  std::size_t block_bytes() const {
+    std::size_t b = block_entries_.capacity() * sizeof(std::vector<std::uint32_t>);
+    for (const auto& v : block_entries_) b += v.capacity() * 4;
+    return b;
+  }
   std::size_t bytes() const {
     return (cell_start_.capacity() + sphere_start_.capacity() + sphere_ids_.capacity() +
             cell_of_.capacity()) *
@@ -75,7 +80,7 @@ class ContactSearch {
            saved_.capacity() * sizeof(SavedSpring) +
            (perm_.capacity() + new_of_.capacity() + permute_scratch_.u32.capacity()) * 4 +
            permute_scratch_.v3.capacity() * sizeof(V3) + permute_scratch_.d.capacity() * 8 +
-           permute_scratch_.u8.capacity();
+           permute_scratch_.u8.capacity() + block_bytes();
   }
 
  private:
@@ -90,8 +95,10 @@ class ContactSearch {
     F3 xi;
   };
   std::vector<SavedSpring> saved_;
-  std::vector<std::uint32_t> perm_, new_of_;       // rebuild work arrays, kept
-  ParticleStore::PermuteScratch permute_scratch_;  // (fresh buffers cost page faults)
+  std::vector<std::uint32_t> perm_, new_of_;  // rebuild work arrays, kept
+  static constexpr std::size_t kCellsPerBlock = 64;
+  std::vector<std::vector<std::uint32_t>> block_entries_;  // a rebuild's entries per cell block
+  ParticleStore::PermuteScratch permute_scratch_;          // (fresh buffers cost page faults)
 };
 
 // Brute force (tests): every pair of bodies closer than r_a + r_b + gap, as (id_a, entry) with
