@@ -5,6 +5,9 @@
 # so that a drifting host hits them alike. One row per run: wall s per simulated s and the split.
 #   docs/bench/bubbling_bed_ab.sh BED.fbed SIM ROUNDS label=BINARY [label=BINARY ...]
 #   e.g. docs/bench/bubbling_bed_ab.sh runs/bed/packed_bed.fbed 0.042 3 old=/tmp/fictio_old new=build/bin/fictio
+# Builds before the species (f795e73 and older) read bed files of version 1 only:
+# docs/bench/bed_to_v1.py writes one (the same particles and springs). SCENE picks another scene
+# (default cases/bubbling_bed_sphere.toml; the quick scene with its own bed).
 # THREADS (default 2) sets the threads, SETS more scene keys for every run (e.g. SETS="--set
 # output.interval=0.01 --set output.particles=true": output on). coupling = the step's stages
 # but the DEM and the gas (deposit, subdivision, fractions, exchange, forces, monitor).
@@ -16,17 +19,25 @@ for r in $(seq "$ROUNDS"); do
   for spec in "$@"; do
     label=${spec%%=*}; bin=${spec#*=}
     out="$WORK/$label"
-    "$bin" run cases/bubbling_bed_sphere.toml --set "bed.file=$BED" --set phases.fluidize="$SIM" \
-      --set phases.settle=0 --set output.interval=0 --set output.fields=false --set output.particles=false \
-      --threads "${THREADS:-2}" ${SETS:-} --quiet --overwrite --out "$out"
+    rm -rf "$out"  # (builds before the runner have no --overwrite)
+    "$bin" run "${SCENE:-cases/bubbling_bed_sphere.toml}" --set "bed.file=$BED" \
+      --set phases.fluidize="$SIM" --set phases.settle=0 --set output.interval=0 \
+      --set output.fields=false --set output.particles=false \
+      --threads "${THREADS:-2}" ${SETS:-} --quiet --out "$out"
     /usr/bin/python3 - "$out/summary.json" "$label" "$r" <<'PY'
 import json, sys
-d = json.load(open(sys.argv[1])); step = d["timings_s"]["step"]; dem = step["dem"]
-coupling = step["total"] - dem["total"] - step["gas"]  # deposit, subdivision, fractions, forces, …
+d = json.load(open(sys.argv[1])); t = d["timings_s"]
+if "step" in t:  # the summary schema since the runner (2026-12-20)
+    step = t["step"]; dem = step["dem"]; gas = step["gas"]
+    coupling = step["total"] - dem["total"] - gas  # deposit, subdivision, fractions, forces, …
+else:  # the flat keys of builds before it (e.g. f795e73)
+    dem = {"total": t["dem"], "contact_search": t["dem_contact_search"],
+           "contact_forces": t["dem_contact_forces"], "integration": t["dem_integration"]}
+    gas, coupling = t["gas"], t["coupling"]
 print(f'{sys.argv[2]} round={sys.argv[3]} wall_s_per_simulated_s={d["wall_s_per_simulated_s"]:.1f} '
       f'min_per_simulated_s={d["wall_s_per_simulated_s"] / 60:.2f} dem={dem["total"]:.2f} '
       f'(search {dem["contact_search"]:.2f} forces {dem["contact_forces"]:.2f} integration {dem["integration"]:.2f}) '
-      f'gas={step["gas"]:.2f} coupling={coupling:.2f} output={d["timings_s"]["output"]:.2f} '
+      f'gas={gas:.2f} coupling={coupling:.2f} output={t["output"]:.2f} '
       f'peak_memory_MB={d["peak_memory_bytes"] / 1e6:.0f}')
 PY
   done
