@@ -110,12 +110,12 @@ mutation pressure-force-dropped core/step/coupled.cpp \
   'particles [Eq. 25]: the - V_p grad p(x_i) term dropped'
 
 mutation deposit-weights core/fractions/particle_deposit.hpp \
-  'w *= up ? t[d] : 1.0 - t[d];' \
-  'w *= up ? t[d] : 1.0 - 0.9 * t[d];' \
+  'side[d][0] = 1.0 - f, side[d][1] = f;' \
+  'side[d][0] = 1.0 - 0.9 * f, side[d][1] = f;' \
   'cloud-in-cell weights: the lower factor 1 - 0.9 t instead of 1 - t (weights sum to 1 + 0.1 t per axis)'
 
 mutation tangential-not-rotated core/dem/contact_law.hpp \
-  'return std::sqrt(r2 > 0.0 ? xi2 / r2 : 1.0) * r;' \
+  'return std::sqrt(r2 > 0.0 ? ratio : 1.0) * r;' \
   'return xi;' \
   'rotate_history(): the tangential spring is not projected/rotated into the current contact plane'
 
@@ -197,9 +197,9 @@ mutation checkpoint-checksum-ignored io/checkpoint.cpp \
   '(false && fnv1a(b.substr(0, b.size() - 8)) != sum))' \
   'checkpoint reader: the checksum never compared'
 
-mutation guard-pair-overlap-unchecked core/dem/dem_solver.cpp \
-  'if (delta > overlap_bound * (Uniform ? ri : std::min(ri, rj)))' \
-  'if (false)' \
+mutation guard-pair-overlap-unchecked core/dem/contact_kernel.hpp \
+  'bool too_deep_here = delta > overlap_bound * (Uniform ? ri : std::min(ri, rj));' \
+  'bool too_deep_here = false;' \
   'the guard: a particle pair overlapping beyond guard.max_overlap not flagged'
 
 mutation runner-end-time-unchecked core/step/runner.cpp \

@@ -151,8 +151,8 @@ struct ContactKernel {
     }
   }
 
-  // The law [docs/model.md §7] on pairs [0, n), as linear_contact_rotated with the history
-  // rotated by rotate_history, written without branches; each pair's new history is stored.
+  // The law [docs/model.md §7] on pairs [0, n): rotate_history and contact_update of
+  // contact_law.hpp (no branches: the loop vectorizes); each pair's new history is stored.
   template <bool Uniform>
   void evaluate(Batch& b) const {
     const ContactLaw& law = *lpp;
@@ -169,27 +169,14 @@ struct ContactKernel {
       deep |= int(too_deep_here);
       const double inv = 1.0 / dist;
       const V3 n{inv * b.sx[q], inv * b.sy[q], inv * b.sz[q]};
-      // ξ ← |ξ| unit(ξ − (ξ·n) n)
-      const V3 h0{b.hx[q], b.hy[q], b.hz[q]};
-      const double xi2 = norm2(h0);
-      const V3 hr = h0 - dot(h0, n) * n;
-      const double hr2 = norm2(hr), ratio = xi2 / hr2;  // computed, then selected: no branch
-      V3 xi = std::sqrt(hr2 > 0.0 ? ratio : 1.0) * hr;
+      const V3 xi = rotate_history(V3{b.hx[q], b.hy[q], b.hz[q]}, n, 1.0);
       const double ai = ri - 0.5 * delta, aj = Uniform ? ai : rj - 0.5 * delta;
       const V3 dv{b.dvx[q], b.dvy[q], b.dvz[q]}, wa{b.wax[q], b.way[q], b.waz[q]};
       const V3 vr = Uniform ? dv - cross(ai * wa, n)
                             : dv - cross(ai * wa + aj * V3{b.wbx[q], b.wby[q], b.wbz[q]}, n);
-      const double vn = dot(vr, n);
-      const V3 vt = vr - vn * n;
-      const double fn = kn * delta - gamma * vn;
-      xi += dt * vt;
-      const double fmax = mu * std::abs(fn), q2 = norm2(xi);
-      const bool slide = kt * kt * q2 > fmax * fmax;  // spring capped at μ|F_n|
-      const double cap = fmax / (kt * std::sqrt(q2));
-      xi *= slide ? cap : 1.0;
-      const V3 ft = -kt * xi - (slide ? 0.0 : gamma) * vt;  // dash-pot while sticking
-      b.hx[q] = xi.x, b.hy[q] = xi.y, b.hz[q] = xi.z;
-      const V3 F = fn * n + ft, nxft = cross(n, ft), ti = ai * nxft;
+      const ContactUpdate u = contact_update(kn, kt, mu, gamma, n, delta, vr, dt, xi);
+      b.hx[q] = u.xi.x, b.hy[q] = u.xi.y, b.hz[q] = u.xi.z;
+      const V3 F = u.fn * n + u.ft, nxft = cross(n, u.ft), ti = ai * nxft;
       b.Fx[q] = F.x, b.Fy[q] = F.y, b.Fz[q] = F.z;
       b.tix[q] = ti.x, b.tiy[q] = ti.y, b.tiz[q] = ti.z;
       if constexpr (!Uniform) {

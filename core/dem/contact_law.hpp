@@ -111,36 +111,46 @@ struct ContactForce {
 // The history rotated into the plane normal to a (any length, |a|² = a2 > 0), magnitude kept:
 // ξ ← |ξ| unit(ξ − (ξ·a) a / |a|²). Given the separation d (not n = d/|d|), it needs no
 // square root of |d|², so it runs beside the normal's sqrt and divide instead of after them.
+// Without branches (the ratio is computed, then selected), so that a loop of contacts vectorizes.
 inline V3 rotate_history(const V3& xi, const V3& a, double a2) {
   const double xi2 = norm2(xi);
   const V3 r = xi - (dot(xi, a) / a2) * a;
-  const double r2 = norm2(r);
-  return std::sqrt(r2 > 0.0 ? xi2 / r2 : 1.0) * r;
+  const double r2 = norm2(r), ratio = xi2 / r2;
+  return std::sqrt(r2 > 0.0 ? ratio : 1.0) * r;
 }
 
-// The law above with the normal damping γ given (the kernels hoist it when every particle has
-// the same mass) and the history already rotated (xi); writes the new history. Valid for δ > 0,
-// |n| = 1. The sliding test k_t|ξ| > μ|F_n| is done on squares (the same test up to rounding;
-// no square root while the contact sticks).
+// The law above on an already rotated history xi, with the normal damping γ given (the kernels
+// hoist it when every particle has the same mass): F_n, F_t and the new history. Valid for
+// δ > 0, |n| = 1. The sliding test k_t|ξ| > μ|F_n| is done on squares (the same test up to
+// rounding). Sliding or sticking is a select, not a branch, so that the contact kernel's loop
+// over a batch of contacts vectorizes (core/dem/contact_kernel.hpp); the values are those of
+// the two branches.
+struct ContactUpdate {
+  double fn;  // normal force along n (positive: repulsive)
+  V3 ft;      // tangential force on body i
+  V3 xi;      // the new tangential spring
+};
+inline ContactUpdate contact_update(double kn, double kt, double friction, double gamma,
+                                    const V3& n, double overlap, const V3& vr, double dt, V3 xi) {
+  const double vn = dot(vr, n);
+  const V3 vt = vr - vn * n;
+  const double fn = kn * overlap - gamma * vn;
+  xi += dt * vt;
+  const double fmax = friction * std::abs(fn), q2 = norm2(xi);
+  const bool slide = kt * kt * q2 > fmax * fmax;  // sliding: spring capped at μ|F_n|
+  const double cap = fmax / (kt * std::sqrt(q2));
+  xi *= slide ? cap : 1.0;
+  const V3 ft = -kt * xi - (slide ? 0.0 : gamma) * vt;  // the dash-pot acts while sticking
+  return {fn, ft, xi};
+}
+
+// The same for one contact, writing its history.
 inline ContactForce linear_contact_rotated(const ContactLaw& p, double gamma, const V3& n,
                                            double overlap, const V3& vr, double dt, V3 xi,
                                            F3& history) {
-  const double vn = dot(vr, n);
-  const V3 vt = vr - vn * n;
-  const double fn = p.kn * overlap - gamma * vn;
-  xi += dt * vt;
-  const double fmax = p.friction * std::abs(fn), q2 = norm2(xi);
-  const bool slide = p.kt * p.kt * q2 > fmax * fmax;  // sliding: spring capped at μ|F_n|
-  V3 ft;
-  if (slide) {  // a branch, not a select: sticking is the common case in a dense bed, and the
-                // predicted branch lets the next contact start before this one's sqrt and divide
-    xi *= fmax / (p.kt * std::sqrt(q2));
-    ft = -p.kt * xi;
-  } else {
-    ft = -p.kt * xi - gamma * vt;
-  }
-  history = F3::of(xi);
-  return {fn, ft};
+  const ContactUpdate u = contact_update(p.kn, p.kt, p.friction, gamma, n, overlap, vr, dt, xi);
+  history = F3::of(u.xi);
+  return {u.fn, u.ft};
 }
 
 // The same with the history rotated here (by n).
