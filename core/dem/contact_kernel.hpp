@@ -169,14 +169,14 @@ struct ContactKernel {
       deep |= int(too_deep_here);
       const double inv = 1.0 / dist;
       const V3 n{inv * b.sx[q], inv * b.sy[q], inv * b.sz[q]};
-      const V3 xi = rotate_history(V3{b.hx[q], b.hy[q], b.hz[q]}, n, 1.0);
+      V3 xi = rotate_history(V3{b.hx[q], b.hy[q], b.hz[q]}, n, 1.0), ft;
       const double ai = ri - 0.5 * delta, aj = Uniform ? ai : rj - 0.5 * delta;
       const V3 dv{b.dvx[q], b.dvy[q], b.dvz[q]}, wa{b.wax[q], b.way[q], b.waz[q]};
       const V3 vr = Uniform ? dv - cross(ai * wa, n)
                             : dv - cross(ai * wa + aj * V3{b.wbx[q], b.wby[q], b.wbz[q]}, n);
-      const ContactUpdate u = contact_update(kn, kt, mu, gamma, n, delta, vr, dt, xi);
-      b.hx[q] = u.xi.x, b.hy[q] = u.xi.y, b.hz[q] = u.xi.z;
-      const V3 F = u.fn * n + u.ft, nxft = cross(n, u.ft), ti = ai * nxft;
+      const double fn = contact_update(kn, kt, mu, gamma, n, delta, vr, dt, xi, ft);
+      b.hx[q] = xi.x, b.hy[q] = xi.y, b.hz[q] = xi.z;
+      const V3 F = fn * n + ft, nxft = cross(n, ft), ti = ai * nxft;
       b.Fx[q] = F.x, b.Fy[q] = F.y, b.Fz[q] = F.z;
       b.tix[q] = ti.x, b.tiy[q] = ti.y, b.tiz[q] = ti.z;
       if constexpr (!Uniform) {

@@ -119,38 +119,36 @@ inline V3 rotate_history(const V3& xi, const V3& a, double a2) {
   return std::sqrt(r2 > 0.0 ? ratio : 1.0) * r;
 }
 
-// The law above on an already rotated history xi, with the normal damping γ given (the kernels
-// hoist it when every particle has the same mass): F_n, F_t and the new history. Valid for
-// δ > 0, |n| = 1. The sliding test k_t|ξ| > μ|F_n| is done on squares (the same test up to
-// rounding). Sliding or sticking is a select, not a branch, so that the contact kernel's loop
-// over a batch of contacts vectorizes (core/dem/contact_kernel.hpp); the values are those of
-// the two branches.
-struct ContactUpdate {
-  double fn;  // normal force along n (positive: repulsive)
-  V3 ft;      // tangential force on body i
-  V3 xi;      // the new tangential spring
-};
-inline ContactUpdate contact_update(double kn, double kt, double friction, double gamma,
-                                    const V3& n, double overlap, const V3& vr, double dt, V3 xi) {
+// The law above on the rotated history xi (replaced by the new one), with the normal damping γ
+// given (the kernels hoist it when every particle has the same mass); returns F_n and writes
+// F_t. Valid for δ > 0, |n| = 1. The sliding test k_t|ξ| > μ|F_n| is done on squares (the same
+// test up to rounding). Sliding or sticking is a select, not a branch, and the results are
+// stored component by component (a returned struct of vectors stops GCC's vectorizer), so that
+// the contact kernel's loop over a batch of contacts vectorizes (core/dem/contact_kernel.hpp);
+// the values are those of the two branches.
+inline double contact_update(double kn, double kt, double friction, double gamma, const V3& n,
+                             double overlap, const V3& vr, double dt, V3& xi, V3& ft) {
   const double vn = dot(vr, n);
   const V3 vt = vr - vn * n;
   const double fn = kn * overlap - gamma * vn;
-  xi += dt * vt;
-  const double fmax = friction * std::abs(fn), q2 = norm2(xi);
+  const V3 q = xi + dt * vt;
+  const double fmax = friction * std::abs(fn), q2 = norm2(q);
   const bool slide = kt * kt * q2 > fmax * fmax;  // sliding: spring capped at μ|F_n|
   const double cap = fmax / (kt * std::sqrt(q2));
-  xi *= slide ? cap : 1.0;
-  const V3 ft = -kt * xi - (slide ? 0.0 : gamma) * vt;  // the dash-pot acts while sticking
-  return {fn, ft, xi};
+  const double scale = slide ? cap : 1.0, g = slide ? 0.0 : gamma;  // dash-pot while sticking
+  xi.x = q.x * scale, xi.y = q.y * scale, xi.z = q.z * scale;
+  ft.x = -kt * xi.x - g * vt.x, ft.y = -kt * xi.y - g * vt.y, ft.z = -kt * xi.z - g * vt.z;
+  return fn;
 }
 
 // The same for one contact, writing its history.
 inline ContactForce linear_contact_rotated(const ContactLaw& p, double gamma, const V3& n,
                                            double overlap, const V3& vr, double dt, V3 xi,
                                            F3& history) {
-  const ContactUpdate u = contact_update(p.kn, p.kt, p.friction, gamma, n, overlap, vr, dt, xi);
-  history = F3::of(u.xi);
-  return {u.fn, u.ft};
+  V3 ft;
+  const double fn = contact_update(p.kn, p.kt, p.friction, gamma, n, overlap, vr, dt, xi, ft);
+  history = F3::of(xi);
+  return {fn, ft};
 }
 
 // The same with the history rotated here (by n).
