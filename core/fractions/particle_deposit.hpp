@@ -70,13 +70,17 @@ CicStencil cic_stencil(const Grid& g, const Point& x) {
 struct DepositWork {
   std::vector<std::uint32_t> order;        // particle indices bucketed by stencil plane
   std::vector<std::uint32_t> plane_start;  // n_z + 1 offsets into order
+  std::vector<std::uint32_t> plane;        // each particle's bucket
+  // per cell Σ w V and Σ w V u side by side: one cache line per stencil corner, not four
+  std::vector<std::array<double, 4>> sums;
 };
 
 // Buckets particles by the lower z-plane of their stencil.
 template <class Position>
 void bucket_by_plane(const Grid& g, std::size_t count, Position position, DepositWork& work) {
   const int nz = g.n[2];
-  std::vector<std::uint32_t> plane(count);
+  std::vector<std::uint32_t>& plane = work.plane;
+  plane.resize(count);
   work.plane_start.assign(std::size_t(nz) + 1, 0);
   for (std::size_t i = 0; i < count; ++i) {
     const double s = (position(i)[2] - g.origin_m[2]) / g.cell_size_m - 0.5;
@@ -118,23 +122,22 @@ template <class Position, class Volume, class Velocity>
 void deposit_particles(const Grid& g, std::size_t count, Position position, Volume volume,
                        Velocity velocity, DepositWork& work, Field& particle_fraction,
                        std::array<Field, 3>* particle_velocity) {
-  std::fill(particle_fraction.begin(), particle_fraction.end(), 0.0);
-  if (particle_velocity)
-    for (auto& f : *particle_velocity) std::fill(f.begin(), f.end(), 0.0);
+  std::vector<std::array<double, 4>>& sums = work.sums;
+  sums.assign(particle_fraction.size(), std::array<double, 4>{});
   scatter_particles(g, count, position, work, [&](std::uint32_t c, double w, std::uint32_t i) {
     const double wv = w * volume(i);
-    particle_fraction[c] += wv;
+    std::array<double, 4>& sum = sums[c];
+    sum[0] += wv;
     if (particle_velocity) {
       const auto& u = velocity(i);
-      for (int d = 0; d < 3; ++d) (*particle_velocity)[d][c] += wv * u[d];
+      for (int d = 0; d < 3; ++d) sum[1 + d] += wv * u[d];
     }
   });
   const double inv_cell = 1.0 / g.cell_volume();
   tbb::parallel_for(std::size_t(0), particle_fraction.size(), [&](std::size_t c) {
-    const double v = particle_fraction[c];
+    const double v = sums[c][0];
     if (particle_velocity)
-      for (int d = 0; d < 3; ++d)
-        (*particle_velocity)[d][c] = v > 0.0 ? (*particle_velocity)[d][c] / v : 0.0;
+      for (int d = 0; d < 3; ++d) (*particle_velocity)[d][c] = v > 0.0 ? sums[c][1 + d] / v : 0.0;
     particle_fraction[c] = v * inv_cell;
   });
 }
