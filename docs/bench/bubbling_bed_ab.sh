@@ -4,7 +4,8 @@
 # the packed bed for SIM seconds, two or more fictio binaries alternating per round (A B A B …),
 # so that a drifting host hits them alike. One row per run: wall s per simulated s and the split.
 #   docs/bench/bubbling_bed_ab.sh BED.fbed SIM ROUNDS label=BINARY [label=BINARY ...]
-#   e.g. docs/bench/bubbling_bed_ab.sh runs/bed/packed_bed.fbed 0.042 3 old=/tmp/fictio_old new=build/bin/fictio
+#   e.g. docs/bench/bubbling_bed_ab.sh runs/bed/packed_bed.fbed 0.042 3 old=/tmp/fictio_old \
+#          new=build/bin/fictio
 # Builds before the species (f795e73 and older) read bed files of version 1 only:
 # docs/bench/bed_to_v1.py writes one (the same particles and springs). SCENE picks another scene
 # (default cases/bubbling_bed_sphere.toml; the quick scene with its own bed).
@@ -36,7 +37,8 @@ else:  # the flat keys of builds before it (e.g. f795e73)
     gas, coupling = t["gas"], t["coupling"]
 print(f'{sys.argv[2]} round={sys.argv[3]} wall_s_per_simulated_s={d["wall_s_per_simulated_s"]:.1f} '
       f'min_per_simulated_s={d["wall_s_per_simulated_s"] / 60:.2f} dem={dem["total"]:.2f} '
-      f'(search {dem["contact_search"]:.2f} forces {dem["contact_forces"]:.2f} integration {dem["integration"]:.2f}) '
+      f'(search {dem["contact_search"]:.2f} forces {dem["contact_forces"]:.2f} '
+      f'integration {dem["integration"]:.2f}) '
       f'gas={gas:.2f} coupling={coupling:.2f} output={t["output"]:.2f} '
       f'peak_memory_MB={d["peak_memory_bytes"] / 1e6:.0f}')
 PY

@@ -22,7 +22,10 @@ FICTIO=${FICTIO:-$ROOT/build/bin/fictio}
 WORKDIR=${WORKDIR:-/tmp/dem_peers}
 LIGDIR=$WORKDIR/liggghts
 mkdir -p "$WORKDIR" "$LIGDIR"
-med() { sort -g | awk '{a[NR]=$1} END {if (NR%2) print a[(NR+1)/2]; else printf "%.6g\n", (a[NR/2]+a[NR/2+1])/2}'; }
+med() {
+  sort -g | awk '{a[NR]=$1} END {if (NR%2) print a[(NR+1)/2];
+                               else printf "%.6g\n", (a[NR/2]+a[NR/2+1])/2}'
+}
 pss() { sed -nE 's/.*particle_steps_per_s=([0-9.e+]+).*/\1/p' | tail -n 1; }
 echo "# $(date -u +%FT%TZ) $(lscpu | sed -nE 's/^Model name: +//p'), $(nproc) CPUs; $(uptime)"
 
@@ -45,9 +48,11 @@ fictio_run() {  # N STEPS THREADS
   /usr/bin/python3 -c "
 import json, sys
 s = json.load(open(sys.argv[1])); t = s['timings_s']['step']
-print('fictio N=%s threads=%s particle_steps_per_s=%.6g forces_s=%.3f search_s=%.3f integration_s=%.3f rebuilds=%d contacts_per_particle=%.2f' % (
+print('fictio N=%s threads=%s particle_steps_per_s=%.6g forces_s=%.3f search_s=%.3f '
+      'integration_s=%.3f rebuilds=%d contacts_per_particle=%.2f' % (
   sys.argv[2], sys.argv[3], s['particle_steps_per_s'], t['contact_forces'], t['contact_search'],
-  t['integration'], s['neighbour_rebuilds'], s['contacts_per_particle']))" "$out/summary.json" "$1" "$3"
+  t['integration'], s['neighbour_rebuilds'], s['contacts_per_particle']))" \
+    "$out/summary.json" "$1" "$3"
 }
 
 declare -A V
