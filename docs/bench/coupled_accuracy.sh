@@ -42,7 +42,7 @@ run_one() {  # NAME SETS SEED
   if [ -f "$dir/summary.json" ] && grep -q '"status": "done"' "$dir/summary.json"; then return; fi
   # shellcheck disable=SC2086
   "$FICTIO" run "$SCENE" --set run.tolerance=1e-4 $2 --set bed.seed="$3" --set output.interval=0 \
-    --set output.particles=false --quiet --threads "$per" --overwrite --out "$dir" > "$dir.log" 2>&1 \
+    --set output.particles=false --quiet --threads "$per" --overwrite --out "$dir" >"$dir.log" 2>&1 \
     || echo "failed: $dir (see $dir.log)"
   echo "$(date -u +%H:%M:%S) done: $1, bed $3"
 }
