@@ -217,6 +217,16 @@ mutation bubble-at-level core/fractions/bed_measures.hpp \
   'bubble_cells += void_fraction[c] >= bubble_level;' \
   'bed measures: a cell at ε = 0.8 counted as a bubble'
 
+mutation kernel-open-owner core/dem/contact_kernel.hpp \
+  'if (q < b.n) gather<Uniform, Species>(b, q, b.n, open_owner);' \
+  'if (q < b.n) gather<Uniform, Species>(b, q, b.n, open_owner + 1);' \
+  'contact kernel: the pairs of an owner split across two batches gathered for the next particle'
+
+mutation kernel-tail-dropped core/dem/contact_kernel.hpp \
+  'tail(i, b.tail0[o], b.tail1[o], open, acc);' \
+  '(void)acc;' \
+  'contact kernel: the wall and sphere entries of each owner skipped'
+
 
 # ---------------------------------------------------------------------------------------------
 
