@@ -70,19 +70,9 @@ TEST_SUITE("dem_bed") {
         DemParameters prm = free_space(law, 7e-5, {0.035, 0.035, 0.08});
         prm.gravity = {0, 0, -9.81};
         prm.domain.walls = {true, true, true, true, true, false};
-        RainSpec rs;
-        rs.count = 2500;
-        rs.box = prm.domain.box;
-        rs.loose_fraction = 0.35;
-        rs.seed = 7;
-        ParticleStore p = rain(rs);
-        if (two_sizes)
-          for (std::size_t i = 0; i < p.size();
-               i += 3) {  // every third particle 0.8 d, same density
-            p.radius[i] *= 0.8;
-            p.inv_mass[i] /= 0.512;
-            p.inv_inertia[i] /= 0.512 * 0.64;
-          }
+        ParticleStore p = rain_loose(prm.domain.box, 2500, 7);
+        if (two_sizes)  // every third particle 0.8 d, same density
+          for (std::size_t i = 0; i < p.size(); i += 3) shrink(p, i);
         DemSolver s(prm, std::move(p));
         s.run(1500);
         return s;
@@ -111,21 +101,12 @@ TEST_SUITE("dem_bed") {
         prm.domain.periodic = {true, true, z_periodic};
         prm.domain.walls = {false, false, false, false, !z_periodic, false};
         prm.gravity = {0, 0, z_periodic ? 0.0 : -9.81};
-        RainSpec rs;
-        rs.count = z_periodic ? 800 : 1400;
-        rs.box = prm.domain.box;
-        rs.loose_fraction = 0.35;
-        rs.speed_m_s = z_periodic ? 0.5 : 0.05;
-        rs.seed = 11;
-        ParticleStore p = rain(rs);
+        ParticleStore p =
+            rain_loose(prm.domain.box, z_periodic ? 800 : 1400, 11, z_periodic ? 0.5 : 0.05);
         std::vector<SphereBody> spheres;
         if (!z_periodic) {  // a 4 d sphere near the top of the column, carved free of particles
           spheres.push_back(SphereBody::make({0.00525, 0.00525, 0.15}, 2 * kD, 1500, false));
-          ParticleStore q;
-          for (std::size_t i = 0; i < p.size(); ++i)
-            if (norm(p.position[i] - spheres[0].position) > spheres[0].radius + p.radius[i])
-              q.add(p.position[i], p.radius[i], 2500, p.velocity[i], false, 0);
-          p = std::move(q);
+          p = carved(p, spheres[0]);
         }
         DemSolver s(prm, std::move(p), spheres);
         s.run(1500);

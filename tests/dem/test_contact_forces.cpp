@@ -6,7 +6,6 @@
 
 #include <algorithm>
 
-#include "core/dem/packing.hpp"
 #include "helpers.hpp"
 
 using namespace fictio::dem;
@@ -118,27 +117,14 @@ TEST_SUITE("dem_contact_law") {
         prm.laws.set_species(0, 0, law), prm.laws.set_species(1, 1, soft);
         prm.laws.set_species(0, 1, mixed_law(law, soft));
       }
-      RainSpec rs;
-      rs.count = 2500;
-      rs.box = prm.domain.box;
-      rs.loose_fraction = 0.35;
-      rs.seed = 5;
-      ParticleStore p = rain(rs);
-      for (std::size_t i = 0; i < p.size(); i += 3) {
-        if (bed == Bed::TwoSizes) {  // every third particle 0.8 d, same density
-          p.radius[i] *= 0.8;
-          p.inv_mass[i] /= 0.512;
-          p.inv_inertia[i] /= 0.512 * 0.64;
-        }
+      ParticleStore p = rain_loose(prm.domain.box, 2500, 5);
+      for (std::size_t i = 0; i < p.size(); i += 3) {  // every third: 0.8 d, or species 1
+        if (bed == Bed::TwoSizes) shrink(p, i);
         if (bed == Bed::TwoSpecies) p.type[i] = 1;
       }
       std::vector<SphereBody> spheres{
           SphereBody::make({0.0175, 0.0175, 0.012}, 2 * kD, 2500, false)};
-      ParticleStore q;  // the sphere carved free of particles
-      for (std::size_t i = 0; i < p.size(); ++i)
-        if (norm(p.position[i] - spheres[0].position) > spheres[0].radius + p.radius[i])
-          q.add_copy(p, i, p.position[i], p.velocity[i]);
-      DemSolver s(prm, std::move(q), spheres);
+      DemSolver s(prm, carved(p, spheres[0]), spheres);
       s.run(1200);
       s.kick_drift();
       s.search();
