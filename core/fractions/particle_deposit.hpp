@@ -18,6 +18,7 @@
 // (stable counting sort); even planes, then odd planes, run in parallel (a bucket writes only
 // its plane and the next), each bucket in particle order.
 #pragma once
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -38,8 +39,9 @@ struct CicStencil {
 // Cloud-in-cell stencil of a point (clamped at the walls); weights sum to 1, or are all 0 for a
 // point above the outlet (z beyond the last cell's top face): outside the gas grid, a particle
 // thrown out of an open-topped bed has no cells to share its volume with or take a force from.
+// (Always inlined: the scatter and the force loop keep the stencil in registers.)
 template <class Point>
-CicStencil cic_stencil(const Grid& g, const Point& x) {
+[[gnu::always_inline]] inline CicStencil cic_stencil(const Grid& g, const Point& x) {
   if (x[2] > g.origin_m[2] + g.n[2] * g.cell_size_m) return CicStencil{};
   // the lower corner's cell, the index step to the upper one (0 in a one-cell direction) and
   // the weights of the lower and upper side per direction
@@ -75,19 +77,21 @@ struct DepositWork {
   std::vector<std::array<double, 4>> sums;
 };
 
-// Buckets particles by the lower z-plane of their stencil.
+// Buckets particles by the lower z-plane of their stencil (the planes in parallel, then a
+// stable counting sort).
 template <class Position>
 void bucket_by_plane(const Grid& g, std::size_t count, Position position, DepositWork& work) {
   const int nz = g.n[2];
   std::vector<std::uint32_t>& plane = work.plane;
   plane.resize(count);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 4096), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+      const double s = (position(i)[2] - g.origin_m[2]) / g.cell_size_m - 0.5;
+      plane[i] = std::uint32_t(std::clamp(int(std::floor(s)), 0, std::max(nz - 2, 0)));
+    }
+  });
   work.plane_start.assign(std::size_t(nz) + 1, 0);
-  for (std::size_t i = 0; i < count; ++i) {
-    const double s = (position(i)[2] - g.origin_m[2]) / g.cell_size_m - 0.5;
-    const int k = std::clamp(int(std::floor(s)), 0, std::max(nz - 2, 0));
-    plane[i] = std::uint32_t(k);
-    ++work.plane_start[std::size_t(k) + 1];
-  }
+  for (std::size_t i = 0; i < count; ++i) ++work.plane_start[std::size_t(plane[i]) + 1];
   for (int k = 0; k < nz; ++k)
     work.plane_start[std::size_t(k) + 1] += work.plane_start[std::size_t(k)];
   work.order.resize(count);
@@ -95,11 +99,12 @@ void bucket_by_plane(const Grid& g, std::size_t count, Position position, Deposi
   for (std::size_t i = 0; i < count; ++i) work.order[fill[plane[i]]++] = std::uint32_t(i);
 }
 
-// Scatters value(i) (a scalar or any fixed set of scalars through `add`) of every particle to
-// cells: add(cell, weight, i) is called once per stencil corner, race-free.
-template <class Position, class Add>
-void scatter_particles(const Grid& g, std::size_t count, Position position, DepositWork& work,
-                       Add add) {
+// Scatters a value of every particle to cells: value(i) is taken once per particle (a copy, so
+// that the writes to cells cannot alias what it read), then add(cell, weight, value) is called
+// once per stencil corner, race-free.
+template <class Position, class Value, class Add>
+void scatter_values(const Grid& g, std::size_t count, Position position, DepositWork& work,
+                    Value value, Add add) {
   bucket_by_plane(g, count, position, work);
   const int nz = g.n[2];
   for (int parity = 0; parity < 2; ++parity) {
@@ -110,11 +115,20 @@ void scatter_particles(const Grid& g, std::size_t count, Position position, Depo
            m < work.plane_start[std::size_t(k) + 1]; ++m) {
         const std::uint32_t i = work.order[m];
         const CicStencil st = cic_stencil(g, position(i));
+        const auto v = value(i);
         for (int c = 0; c < 8; ++c)
-          if (st.weight[c] != 0.0) add(st.cell[c], st.weight[c], i);
+          if (st.weight[c] != 0.0) add(st.cell[c], st.weight[c], v);
       }
     });
   }
+}
+
+// The same with add(cell, weight, i): any fixed set of scalars of particle i.
+template <class Position, class Add>
+void scatter_particles(const Grid& g, std::size_t count, Position position, DepositWork& work,
+                       Add add) {
+  scatter_values(
+      g, count, position, work, [](std::uint32_t i) { return i; }, add);
 }
 
 // ε_p and (when particle_velocity is given) U_p of every cell.
@@ -124,15 +138,27 @@ void deposit_particles(const Grid& g, std::size_t count, Position position, Volu
                        std::array<Field, 3>* particle_velocity) {
   std::vector<std::array<double, 4>>& sums = work.sums;
   sums.assign(particle_fraction.size(), std::array<double, 4>{});
-  scatter_particles(g, count, position, work, [&](std::uint32_t c, double w, std::uint32_t i) {
-    const double wv = w * volume(i);
-    std::array<double, 4>& sum = sums[c];
-    sum[0] += wv;
-    if (particle_velocity) {
-      const auto& u = velocity(i);
-      for (int d = 0; d < 3; ++d) sum[1 + d] += wv * u[d];
-    }
-  });
+  struct Carried {
+    double volume;
+    std::array<double, 3> velocity;
+  };
+  if (particle_velocity)
+    scatter_values(
+        g, count, position, work,
+        [&](std::uint32_t i) {
+          const auto& u = velocity(i);
+          return Carried{volume(i), {u[0], u[1], u[2]}};
+        },
+        [&](std::uint32_t c, double w, const Carried& p) {
+          const double wv = w * p.volume;
+          std::array<double, 4>& sum = sums[c];
+          sum[0] += wv;
+          for (int d = 0; d < 3; ++d) sum[1 + d] += wv * p.velocity[d];
+        });
+  else
+    scatter_values(
+        g, count, position, work, [&](std::uint32_t i) { return volume(i); },
+        [&](std::uint32_t c, double w, double v) { sums[c][0] += w * v; });
   const double inv_cell = 1.0 / g.cell_volume();
   tbb::parallel_for(std::size_t(0), particle_fraction.size(), [&](std::size_t c) {
     const double v = sums[c][0];

@@ -357,24 +357,29 @@ void CoupledSimulation::particle_forces() {
                        ex.pressure_gradient[1][c], ex.pressure_gradient[2][c]};
   });
   const std::array<bool, 3> active = ex.active;
+  const std::array<double, 8>* const cells = force_cells_.data();
   particle_drag_ = tbb::parallel_deterministic_reduce(
       tbb::blocked_range<std::size_t>(0, N, 2048), dem::V3{},
       [&](const auto& r, dem::V3 acc) {
         for (std::size_t q = r.begin(); q < r.end(); ++q) {
           const std::size_t i = lagged ? index_of_id_[snap_id_[q]] : q;  // where it is now
-          const double vp = 4.0 / 3.0 * kPi * ps.radius[i] * ps.radius[i] * ps.radius[i];
+          const double ri = ps.radius[i], vp = 4.0 / 3.0 * kPi * ri * ri * ri;
+          const dem::V3 up = pvel[q];  // copies: the loop below reads no store's target
           const CicStencil st = cic_stencil(g, pos[q]);
           dem::V3 drag, pressure;
           for (int m = 0; m < 8; ++m) {
             const double w = st.weight[m];
             if (w == 0.0) continue;
-            const std::array<double, 8>& cell = force_cells_[st.cell[m]];
+            const std::array<double, 8>& cell = cells[st.cell[m]];
             const double share = cell[0], kappa = cell[1];  // r_c, κ_c
+            const double a = w * share * vp * kappa, b = w * vp;
             for (int d = 0; d < 3; ++d) {
-              if (active[d]) drag[d] += w * share * vp * kappa * (cell[2 + d] - pvel[q][d]);
-              pressure[d] -= w * vp * cell[5 + d];
+              drag[d] += a * (cell[2 + d] - up[d]);
+              pressure[d] -= b * cell[5 + d];
             }
           }
+          for (int d = 0; d < 3; ++d)
+            if (!active[d]) drag[d] = 0.0;  // a direction the gas does not solve
           ps.external_force[i] = drag + pressure;
           acc += drag;
         }
