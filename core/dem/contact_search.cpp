@@ -195,15 +195,28 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
     }
     return nf;
   };
-  auto visit = [&](std::size_t i, std::size_t c, const std::array<std::uint32_t, 13>& fc, int nf,
-                   auto&& f) {
+  // candidates of particle i written to out[n...] without a branch per candidate (out holds
+  // room for every candidate of the cells visited); returns the new n. Particle pairs test
+  // |x_i − x_j| < r_i + r_j + skin, plain differences unless a direction is periodic, one
+  // cut-off when every radius is the same.
+  auto visit = [&]<bool Periodic, bool Uniform>(std::size_t i, std::size_t c,
+                                                const std::array<std::uint32_t, 13>& fc, int nf,
+                                                std::uint32_t* out, std::size_t n) {
     const V3 xi = p.position[i];
-    const double ri = p.radius[i];
+    const double ri = p.radius[i], cut_u = 2.0 * ri + skin_, cut2_u = cut_u * cut_u;
+    const V3* const x = p.position.data();
+    const double* const rad = p.radius.data();
     auto test_cell = [&](std::size_t cc, std::size_t first) {
-      for (std::size_t j = std::max<std::size_t>(first, cell_start_[cc]); j < cell_start_[cc + 1];
-           ++j) {
-        const double cut = ri + p.radius[j] + skin_;
-        if (norm2(domain_.separation(xi, p.position[j])) < cut * cut) f(std::uint32_t(j));
+      const std::size_t j1 = cell_start_[cc + 1];
+      for (std::size_t j = std::max<std::size_t>(first, cell_start_[cc]); j < j1; ++j) {
+        const V3 d = Periodic ? domain_.separation(xi, x[j]) : xi - x[j];
+        double cut2 = cut2_u;
+        if constexpr (!Uniform) {
+          const double cut = ri + rad[j] + skin_;
+          cut2 = cut * cut;
+        }
+        out[n] = std::uint32_t(j);
+        n += norm2(d) < cut2;
       }
     };
     test_cell(c, i + 1);
@@ -211,12 +224,17 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
     for (std::uint32_t k = sphere_start_[c]; k < sphere_start_[c + 1]; ++k) {
       const SphereBody& s = spheres[sphere_ids_[k]];
       const double cut = ri + s.radius + skin_;
-      if (norm2(domain_.separation(xi, s.position)) < cut * cut) f(kSphereTag + sphere_ids_[k]);
+      if (norm2(domain_.separation(xi, s.position)) < cut * cut)
+        out[n++] = kSphereTag + sphere_ids_[k];
     }
     for (int wl = 0; wl < kWalls; ++wl)
       if (domain_.walls[wl] && wall_distance(xi, box, wl) < ri + skin_)
-        f(kWallTag + std::uint32_t(wl));
+        out[n++] = kWallTag + std::uint32_t(wl);
+    return n;
   };
+  bool uniform = true;
+  for (std::size_t i = 1; i < N && uniform; ++i) uniform = p.radius[i] == p.radius[0];
+  const bool periodic = domain_.any_periodic();
 
   // 6. one pass over the candidates, in place: each block of cells writes its particles'
   //    entries into its own buffer (kept between rebuilds) and their counts; a scan; then each
@@ -227,20 +245,32 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
   fresh.offset.assign(N + 1, 0);
   const std::size_t blocks = (ncell + kCellsPerBlock - 1) / kCellsPerBlock;
   block_entries_.resize(blocks);
+  block_used_.assign(blocks, 0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
     std::array<std::uint32_t, 13> fc;
     for (std::size_t b = r.begin(); b < r.end(); ++b) {
       std::vector<std::uint32_t>& out = block_entries_[b];
-      out.clear();
+      std::size_t n = 0;
       for (std::size_t c = b * kCellsPerBlock; c < std::min(ncell, (b + 1) * kCellsPerBlock); ++c) {
         if (cell_start_[c] == cell_start_[c + 1]) continue;
         const int nf = forward_cells(c, fc);
+        // room for every candidate of a particle of this cell
+        std::size_t most = cell_start_[c + 1] - cell_start_[c] + kWalls +
+                           (sphere_start_[c + 1] - sphere_start_[c]);
+        for (int k = 0; k < nf; ++k) most += cell_start_[fc[k] + 1] - cell_start_[fc[k]];
         for (std::size_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i) {
-          const std::size_t n0 = out.size();
-          visit(i, c, fc, nf, [&](std::uint32_t e) { out.push_back(e); });
-          fresh.offset[i + 1] = std::uint32_t(out.size() - n0);
+          if (out.size() < n + most) out.resize(std::max(2 * out.size(), n + most));
+          const std::size_t n0 = n;
+          if (periodic)
+            n = uniform ? visit.template operator()<true, true>(i, c, fc, nf, out.data(), n)
+                        : visit.template operator()<true, false>(i, c, fc, nf, out.data(), n);
+          else
+            n = uniform ? visit.template operator()<false, true>(i, c, fc, nf, out.data(), n)
+                        : visit.template operator()<false, false>(i, c, fc, nf, out.data(), n);
+          fresh.offset[i + 1] = std::uint32_t(n - n0);
         }
       }
+      block_used_[b] = n;
     }
   });
   std::partial_sum(fresh.offset.begin(), fresh.offset.end(), fresh.offset.begin());
@@ -252,7 +282,8 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
     for (std::size_t b = r.begin(); b < r.end(); ++b) {
       const std::vector<std::uint32_t>& in = block_entries_[b];
       const std::size_t first = cell_start_[std::min(ncell, b * kCellsPerBlock)];
-      std::copy(in.begin(), in.end(), fresh.other.begin() + fresh.offset[first]);
+      std::copy(in.begin(), in.begin() + std::ptrdiff_t(block_used_[b]),
+                fresh.other.begin() + fresh.offset[first]);
     }
   });
   fresh.layer_start.resize(n_[2] + 1);

@@ -71,6 +71,7 @@ class ContactSearch {
   std::size_t block_bytes() const {
     std::size_t b = block_entries_.capacity() * sizeof(std::vector<std::uint32_t>);
     for (const auto& v : block_entries_) b += v.capacity() * 4;
+    b += block_used_.capacity() * sizeof(std::size_t);
     return b;
   }
   std::size_t bytes() const {
@@ -98,6 +99,7 @@ class ContactSearch {
   std::vector<std::uint32_t> perm_, new_of_;  // rebuild work arrays, kept
   static constexpr std::size_t kCellsPerBlock = 64;
   std::vector<std::vector<std::uint32_t>> block_entries_;  // a rebuild's entries per cell block
+  std::vector<std::size_t> block_used_;                    // ... how many of them are in use
   ParticleStore::PermuteScratch permute_scratch_;          // (fresh buffers cost page faults)
 };
 
