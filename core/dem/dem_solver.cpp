@@ -68,6 +68,10 @@ void DemSolver::find_uniform_mass() {
       uniform_inv_mass_ = 0.0;
       break;
     }
+  // the same 1/I too (the integration's constant; the kernels need 1/m and r only)
+  uniform_inv_inertia_ = uniform_inv_mass_ > 0.0 ? p_.inv_inertia[0] : 0.0;
+  for (std::size_t i = 0; i < p_.size() && uniform_inv_inertia_ > 0.0; ++i)
+    if (p_.inv_inertia[i] != uniform_inv_inertia_) uniform_inv_inertia_ = 0.0;
 }
 
 // `kicks` half kicks with the current forces [Eqs. 23-24, 26-27], then (drift) the drift and the
@@ -80,27 +84,35 @@ void DemSolver::integrate(int kicks, bool drift) {
   const V3 g = params_.gravity;
   const std::size_t N = p_.size();
   const V3* const ext = p_.external_force.empty() ? nullptr : p_.external_force.data();
+  // a bed of one particle kind reads its 1/m and 1/I once, not per particle (this pass is
+  // bound by memory traffic)
+  const double uim = uniform_inv_mass_, uii = uniform_inv_inertia_;
+  auto body = [&]<bool Uniform>(const auto& r, double acc) {
+    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+      const double im = Uniform ? uim : p_.inv_mass[i];
+      if (!Uniform && im == 0.0) {
+        if (drift) p_.force[i] = {}, p_.torque[i] = {};
+        continue;
+      }
+      V3 v = p_.velocity[i], w = p_.omega[i];
+      const V3 f = ext ? p_.force[i] + ext[i] : p_.force[i];  // contacts + gas [Eq. 25]
+      const V3 dv = h * (im * f + g);                         // [Eq. 23]
+      const V3 dw = (h * (Uniform ? uii : p_.inv_inertia[i])) * p_.torque[i];  // [Eq. 24]
+      for (int k = 0; k < kicks; ++k) v += dv, w += dw;
+      p_.velocity[i] = v, p_.omega[i] = w;
+      if (!drift) continue;
+      p_.position[i] += dt * v;
+      p_.force[i] = {}, p_.torque[i] = {};
+      acc = std::max(acc, norm2(p_.position[i] - x_ref_[i]));
+    }
+    return acc;
+  };
+  const bool uniform = uim > 0.0 && uii > 0.0;
   double m2 = tbb::parallel_reduce(
       tbb::blocked_range<std::size_t>(0, N, 4096), 0.0,
       [&](const auto& r, double acc) {
-        for (std::size_t i = r.begin(); i < r.end(); ++i) {
-          const double im = p_.inv_mass[i];
-          if (im == 0.0) {
-            if (drift) p_.force[i] = {}, p_.torque[i] = {};
-            continue;
-          }
-          V3 v = p_.velocity[i], w = p_.omega[i];
-          const V3 f = ext ? p_.force[i] + ext[i] : p_.force[i];  // contacts + gas [Eq. 25]
-          const V3 dv = h * (im * f + g);                         // [Eq. 23]
-          const V3 dw = (h * p_.inv_inertia[i]) * p_.torque[i];   // [Eq. 24]
-          for (int k = 0; k < kicks; ++k) v += dv, w += dw;
-          p_.velocity[i] = v, p_.omega[i] = w;
-          if (!drift) continue;
-          p_.position[i] += dt * v;
-          p_.force[i] = {}, p_.torque[i] = {};
-          acc = std::max(acc, norm2(p_.position[i] - x_ref_[i]));
-        }
-        return acc;
+        return uniform ? body.template operator()<true>(r, acc)
+                       : body.template operator()<false>(r, acc);
       },
       [](double a, double b) { return std::max(a, b); });
   for (std::size_t s = 0; s < spheres_.size(); ++s) {

@@ -140,7 +140,8 @@ class DemSolver {
   double overlap_bound_ = 1e300;
   bool too_deep_ = false;
   double max_disp2_ = 0.0;
-  double uniform_inv_mass_ = 0.0;  // > 0 when every particle has this 1/m (set at rebuild)
+  double uniform_inv_mass_ = 0.0;     // > 0 when every particle has this 1/m (set at rebuild)
+  double uniform_inv_inertia_ = 0.0;  // > 0 when, besides, every one has this 1/I
   double time_s_ = 0.0;
   DemTimings timings_;
 

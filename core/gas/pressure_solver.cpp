@@ -125,16 +125,26 @@ void gs_colour(const Grid& g, const std::array<Field, 3>& coef, const Field& inv
   const double* cy = coef[1].data();
   const double* cz = coef[2].data();
   for_each_row(g, [&](const StencilRow& row) {
-    for (int i = ((row.j + row.k + colour) & 1); i < nx; i += 2) {
+    auto update = [&](int i, bool xm, bool xp, bool ym, bool yp, bool zm, bool zp) {
       const std::size_t c = row.cell + i;
       double acc = b[c];
-      if (i > 0) acc += cx[row.x_face + i] * x[c - 1];
-      if (i + 1 < nx) acc += cx[row.x_face + i + 1] * x[c + 1];
-      if (row.has_ym) acc += cy[row.y_face + i] * x[c - nx];
-      if (row.has_yp) acc += cy[row.y_face + nx + i] * x[c + nx];
-      if (row.has_zm) acc += cz[c] * x[c - sz];
-      if (row.has_zp) acc += cz[c + sz] * x[c + sz];
+      if (xm) acc += cx[row.x_face + i] * x[c - 1];
+      if (xp) acc += cx[row.x_face + i + 1] * x[c + 1];
+      if (ym) acc += cy[row.y_face + i] * x[c - nx];
+      if (yp) acc += cy[row.y_face + nx + i] * x[c + nx];
+      if (zm) acc += cz[c] * x[c - sz];
+      if (zp) acc += cz[c + sz] * x[c + sz];
       x[c] = acc * inv_diag[c];
+    };
+    int i = (row.j + row.k + colour) & 1;
+    if (row.has_ym && row.has_yp && row.has_zm && row.has_zp) {
+      // an interior row: its inner cells have all six neighbours (no test per cell)
+      if (i == 0) update(0, false, nx > 1, true, true, true, true), i += 2;
+      for (; i + 1 < nx; i += 2) update(i, true, true, true, true, true, true);
+      if (i < nx) update(i, true, false, true, true, true, true);
+    } else {
+      for (; i < nx; i += 2)
+        update(i, i > 0, i + 1 < nx, row.has_ym, row.has_yp, row.has_zm, row.has_zp);
     }
   });
 }
