@@ -227,6 +227,11 @@ mutation kernel-tail-dropped core/dem/contact_kernel.hpp \
   '(void)acc;' \
   'contact kernel: the wall and sphere entries of each owner skipped'
 
+mutation search-uniform-cut core/dem/contact_search.cpp \
+  'cut_u = 2.0 * ri + skin_,' \
+  'cut_u = 2.0 * ri + 0.9 * skin_,' \
+  'contact search: the one cut-off of a bed of one size without a tenth of the skin'
+
 
 # ---------------------------------------------------------------------------------------------
 

@@ -17,7 +17,9 @@ struct Config {
   Domain domain;
 };
 
-Config random_config(std::uint64_t seed, std::array<bool, 3> periodic, std::size_t n, int spheres) {
+// polydisperse: radii in 0.7–1.3 r; otherwise every particle has r (the search's one cut-off)
+Config random_config(std::uint64_t seed, std::array<bool, 3> periodic, std::size_t n, int spheres,
+                     bool polydisperse = true) {
   Config c;
   c.domain.box = {20 * kD, 17 * kD, 23 * kD};
   c.domain.periodic = periodic;
@@ -27,7 +29,7 @@ Config random_config(std::uint64_t seed, std::array<bool, 3> periodic, std::size
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (std::size_t i = 0; i < n; ++i) {
-    const double r = kR * (0.7 + 0.6 * u(rng));  // polydisperse
+    const double r = polydisperse ? kR * (0.7 + 0.6 * u(rng)) : kR;
     V3 x{u(rng) * c.domain.box.x, u(rng) * c.domain.box.y, u(rng) * c.domain.box.z};
     c.p.add(x, r, kRho);
   }
@@ -88,6 +90,10 @@ TEST_SUITE("dem_contact_search") {
   TEST_CASE("cell lists equal brute force: periodic x y, and x y z") {
     check_equal(random_config(3, {true, true, false}, 2500, 2));
     check_equal(random_config(4, {true, true, true}, 2500, 2));
+  }
+  TEST_CASE("cell lists equal brute force: one particle size, walls and periodic") {
+    check_equal(random_config(11, {false, false, false}, 3000, 2, false));
+    check_equal(random_config(12, {true, false, true}, 3000, 1, false));
   }
   TEST_CASE("tangential history survives a rebuild, with its sign") {
     Config c = random_config(5, {true, false, false}, 3000, 1);
