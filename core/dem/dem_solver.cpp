@@ -107,7 +107,7 @@ void DemSolver::integrate(int kicks, bool drift) {
     }
     return acc;
   };
-  const bool uniform = uim > 0.0 && uii > 0.0;
+  const bool uniform = uii > 0.0;  // (set only when 1/m is uniform too)
   double m2 = tbb::parallel_reduce(
       tbb::blocked_range<std::size_t>(0, N, 4096), 0.0,
       [&](const auto& r, double acc) {
