@@ -135,4 +135,5 @@ install(TARGETS fictio RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 file(GLOB FICTIO_TOOLS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tools/*.py)
 install(PROGRAMS ${FICTIO_TOOLS} DESTINATION ${CMAKE_INSTALL_DATADIR}/fictio/tools)
 install(DIRECTORY cases/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fictio/cases)
-install(FILES LICENSE CITATION.cff README.md docs/model.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES LICENSE CITATION.cff README.md docs/model.md docs/numerics.md docs/usage.md
+              docs/scenes.md docs/output.md docs/tests.md DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -145,7 +145,7 @@ int main(int argc, char** argv) {
       "keys", "list the scene keys: type, default, unit, allowed values, meaning");
   keys->add_option("prefix", key_prefix,
                    "only keys starting with this (e.g. gas, contact.wall_x0)");
-  keys->add_flag("--markdown", markdown, "a Markdown table (the README's is made from it)");
+  keys->add_flag("--markdown", markdown, "a Markdown table (docs/scenes.md's is made from it)");
 
   app::BedCommands bed_commands;  // fictio import, fictio export
   app::add_bed_commands(cli, bed_commands);

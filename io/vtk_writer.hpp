@@ -10,7 +10,7 @@
 
 namespace fictio::io {
 
-// Writes DIR/fields_<label>.vti with cell arrays (README, "Arrays of fields_*.vti")
+// Writes DIR/fields_<label>.vti with cell arrays (docs/output.md, "A gas run")
 //   void_fraction ε [-], sphere_fraction α_s [-], particle_fraction ε_p [-],
 //   gas_velocity interstitial u [m/s] (float32), pressure gauge p [Pa],
 //   exchange_coefficient β_FPM [kg m^-3 s^-1],

@@ -35,12 +35,12 @@ foreach(label unit physics stability regression)
 endforeach()
 add_test(NAME cli_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_bad_input PROPERTIES LABELS unit)
-# fictio keys = the keys the validator accepts; README's table = fictio keys --markdown
+# fictio keys = the keys the validator accepts; docs/scenes.md's table = fictio keys --markdown
 add_test(NAME cli_keys COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_keys.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_keys PROPERTIES LABELS unit)
-add_test(NAME readme_keys COMMAND ${PROJECT_SOURCE_DIR}/tools/readme_keys.sh --check $<TARGET_FILE:fictio>
-  ${PROJECT_SOURCE_DIR}/README.md)
-set_tests_properties(readme_keys PROPERTIES LABELS unit)
+add_test(NAME keys_table COMMAND ${PROJECT_SOURCE_DIR}/tools/keys_table.sh --check $<TARGET_FILE:fictio>
+  ${PROJECT_SOURCE_DIR}/docs/scenes.md)
+set_tests_properties(keys_table PROPERTIES LABELS unit)
 add_test(NAME smoke_fixed_sphere COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_fixed_sphere.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})
 set_tests_properties(smoke_fixed_sphere PROPERTIES LABELS regression)
 add_test(NAME cli_sweep_check COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_sweep.sh $<TARGET_FILE:fictio> ${PROJECT_SOURCE_DIR})

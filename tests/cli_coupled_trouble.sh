@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The trouble path of a coupled run (app/coupled_run.cpp): exit status 3, summary.json with the
-# trouble text, the last good state or the state at the trouble on disk, as README promises.
+# trouble text, the last good state or the state at the trouble on disk, as docs/output.md promises.
 # Trouble is provoked with an absurd inflow: u0 = 30 m/s through the packed bed (ε ≈ 0.41) is
 # an interstitial velocity u0/ε ≈ 73 m/s, above the coupled guard |u| ≤ 50 m/s
 # (CoupledConfig::velocity_limit_m_s): any gas solution trips it at the first gas step.

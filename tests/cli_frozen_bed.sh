@@ -35,7 +35,7 @@ fb = s.get("frozen_bed", {})
 check(fb.get("particles_carved_out") == 0 and fb.get("solids_volume_clipped") == 0, "frozen_bed %s (no sphere)" % fb)
 f = vti_fields.read(os.path.join(run, "fields_final.vti"))
 check(f.n == (7, 7, 24) and abs(f.h - 0.005) < 1e-12, "grid %s, %s m" % (f.n, f.h))
-# cloud-in-cell is conservative: sum of eps_p V_cell = N pi d_p^3 / 6 (README, frozen bed)
+# cloud-in-cell is conservative: sum of eps_p V_cell = N pi d_p^3 / 6 (docs/numerics.md, frozen bed)
 solids = sum(f.cell["particle_fraction"]) * f.h ** 3
 exact = n * math.pi / 6 * 2.3e-3 ** 3
 check(abs(solids / exact - 1) < 1e-9, "deposited solids volume / file's = %.12f" % (solids / exact))

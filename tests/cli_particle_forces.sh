@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# output.particle_forces through `fictio run` (README, "Arrays of particles_*.vtp"): the same
+# output.particle_forces through `fictio run` (docs/output.md, "A coupled run"): the same
 # short coupled run with the key off and on. Off: particles.vtp holds the arrays it always
 # held. On: it also holds fluid_force and contact_force, float32, 3 components, one tuple per
 # particle and sphere, finite, the gas pushing every particle after the first gas step. Either

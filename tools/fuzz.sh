@@ -92,7 +92,7 @@ PY
 # a dictionary for the scene target: every key and its last part, and TOML's punctuation
 scene_dict() {
   local f=$1
-  { grep -o '^| `[a-z0-9_.]*`' README.md | tr -d '|` ' | sort -u | while read -r k; do
+  { grep -o '^| `[a-z0-9_.]*`' docs/scenes.md | tr -d '|` ' | sort -u | while read -r k; do
       printf '"%s"\n"%s"\n' "$k" "${k##*.}"; done
     printf '"[["\n"]]"\n"["\n"]"\n"="\n"true"\n"false"\n"%%%%set\\x0a"\n"1e308"\n"-0.0"\n"nan"\n"inf"\n'
   } | sort -u > "$f"
