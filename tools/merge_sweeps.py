@@ -5,7 +5,8 @@ format `fictio sweep` writes (mean, sample standard deviation, min, max of the s
 H_i per sphere.density; rho_s/rho_b with the nominal rho_b and with each run's measured one), then
 the plots. rho_b comes from the sources: sweep.csv's columns, else each member's summary.json,
 else (the nominal ratio of sweeps older than those columns) the source's series.csv; what none
-of them holds is left empty.
+of them holds is left empty. sweep.csv adds `bed_seed` after `seed`: each run's bed (the varied
+bed.seed, else the member's summary.json), and `repeat` counts the runs of each density.
 Usage: merge_sweeps.py OUT SWEEP_DIR [SWEEP_DIR ...]"""
 import csv
 import json
@@ -60,18 +61,22 @@ def main(out, sweeps):
             seed = m.get("run.seed") or m["seed"]
             src = os.path.join(os.path.abspath(sw), m["member"])
             summ = summary(src)
+            # the bed: a varied bed.seed, else the member's own (its summary.json), else unknown
+            bed_seed = m.get("bed.seed") or m.get("bed_seed") or \
+                str(summ.get("parameters", {}).get("bed.seed", ""))
             rho_s = float(m[KEY])
             rho_b = number(m.get("bulk_density_kg_m3")) or number(summ.get("bulk_density_kg_m3"))
             rho_b_nominal = number(summ.get("nominal_bulk_density_kg_m3"))
             nominal = number(m.get("rho_s_over_rho_b")) or (rho_s / rho_b_nominal if rho_b_nominal else None) \
                 or nominal_of.get(m[KEY])
-            rows.append(dict(src=src, density=m[KEY], seed=seed, h=m["settled_height_over_Hi"], rho_b=rho_b,
+            rows.append(dict(src=src, density=m[KEY], seed=seed, bed_seed=bed_seed,
+                             h=m["settled_height_over_Hi"], rho_b=rho_b,
                              nominal=nominal, measured=rho_s / rho_b if rho_b else None, phase=m["final_phase"],
                              sim=m["simulated_time_s"], steps=m["gas_steps"], wall=m["wall_time_s"],
                              threads=m["threads"], trouble=m["trouble"]))
-    rows.sort(key=lambda r: (float(r["density"]), int(r["seed"])))
+    rows.sort(key=lambda r: (float(r["density"]), r["bed_seed"], int(r["seed"])))
     with open(os.path.join(out, "sweep.csv"), "w") as f:
-        f.write(f"member,repeat,seed,{KEY},settled_height_over_Hi,bulk_density_kg_m3,rho_s_over_rho_b,"
+        f.write(f"member,repeat,seed,bed_seed,{KEY},settled_height_over_Hi,bulk_density_kg_m3,rho_s_over_rho_b,"
                 "rho_s_over_rho_b_measured,final_phase,simulated_time_s,gas_steps,wall_time_s,threads,trouble\n")
         for i, r in enumerate(rows):
             name = f"member_{i:03d}"
@@ -79,7 +84,9 @@ def main(out, sweeps):
             if os.path.islink(link):
                 os.remove(link)
             os.symlink(r["src"], link)
-            f.write(f"{name},{int(r['seed']) - 1},{r['seed']},{r['density']},{r['h']},{fmt(r['rho_b'])},"
+            repeat = sum(1 for q in rows[:i] if q["density"] == r["density"])  # n-th of its density
+            f.write(f"{name},{repeat},{r['seed']},{r['bed_seed']},{r['density']},{r['h']},"
+                    f"{fmt(r['rho_b'])},"
                     f"{fmt(r['nominal'])},{fmt(r['measured'])},{r['phase']},{r['sim']},{r['steps']},"
                     f"{r['wall']},{r['threads']},{r['trouble']}\n")
     with open(os.path.join(out, "series.csv"), "w") as f:
