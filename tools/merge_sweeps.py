@@ -5,8 +5,8 @@ format `fictio sweep` writes (mean, sample standard deviation, min, max of the s
 H_i per sphere.density; rho_s/rho_b with the nominal rho_b and with each run's measured one), then
 the plots. rho_b comes from the sources: sweep.csv's columns, else each member's summary.json,
 else (the nominal ratio of sweeps older than those columns) the source's series.csv; what none
-of them holds is left empty. sweep.csv adds `bed_seed` after `seed`: each run's bed (the varied
-bed.seed, else the member's summary.json), and `repeat` counts the runs of each density.
+of them holds is left empty. sweep.csv adds `bed_seed` after `seed`: each run's bed.seed (the
+varied one, else the member's summary.json; one seed packs other beds on other CPUs), and `repeat` counts the runs of each density.
 Usage: merge_sweeps.py OUT SWEEP_DIR [SWEEP_DIR ...]"""
 import csv
 import json
@@ -74,7 +74,8 @@ def main(out, sweeps):
                              nominal=nominal, measured=rho_s / rho_b if rho_b else None, phase=m["final_phase"],
                              sim=m["simulated_time_s"], steps=m["gas_steps"], wall=m["wall_time_s"],
                              threads=m["threads"], trouble=m["trouble"]))
-    rows.sort(key=lambda r: (float(r["density"]), r["bed_seed"], int(r["seed"])))
+    seed_key = lambda x: (0, int(x)) if str(x).isdigit() else (1, str(x))  # noqa: E731
+    rows.sort(key=lambda r: (float(r["density"]), seed_key(r["bed_seed"]), int(r["seed"])))
     with open(os.path.join(out, "sweep.csv"), "w") as f:
         f.write(f"member,repeat,seed,bed_seed,{KEY},settled_height_over_Hi,bulk_density_kg_m3,rho_s_over_rho_b,"
                 "rho_s_over_rho_b_measured,final_phase,simulated_time_s,gas_steps,wall_time_s,threads,trouble\n")

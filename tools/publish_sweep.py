@@ -4,8 +4,9 @@ docs/: each member's summary.json and its sphere trajectories, every Nth row (th
 last always kept); no snapshots, no fields, no particles. DST is a folder emitted by the same
 `fictio sweep ... --emit slurm DST` command as SRC; a member is copied only when its scene.toml
 in SRC resolves to the same keys as in DST (the files equal but for their header comments), so
-a folder of another scene or other values is refused. Members SRC has not finished are left out
-and listed. Run `fictio sweep --collect DST` afterwards for sweep.csv, series.csv and the plots.
+a folder of another scene or other values is refused. "Finished": summary.json says done or
+trouble. Members SRC has not finished are listed and left as they are in DST (results copied
+there by hand stay). Then `fictio sweep --collect DST` makes sweep.csv, series.csv and the plots.
 Usage: publish_sweep.py SRC DST [--every N] (N: 4 unless given)"""
 import json
 import os
@@ -20,9 +21,10 @@ def keys_text(path):
 
 
 def finished(member_dir):
+    """a run that ended with its result: done, or stopped by numerical trouble (collect lists it)"""
     try:
         with open(os.path.join(member_dir, "summary.json")) as f:
-            return json.load(f).get("status") == "done"
+            return json.load(f).get("status") in ("done", "trouble")
     except (OSError, ValueError):
         return False
 
@@ -30,7 +32,8 @@ def finished(member_dir):
 def copy_every(src, dst, every):
     """the header, then rows 0, N, 2N, ... and the last row"""
     with open(src) as f:
-        header, *rows = f.readlines()
+        lines = f.readlines()
+    header, rows = (lines[0], lines[1:]) if lines else ("", [])
     kept = rows[::every]
     if rows and (len(rows) - 1) % every != 0:
         kept.append(rows[-1])
@@ -58,6 +61,10 @@ def main(argv):
         print(__doc__, file=sys.stderr)
         return 2
     src, dst = args
+    if not os.path.isdir(src) or not os.path.isdir(dst):
+        print(f"publish_sweep.py: {src if not os.path.isdir(src) else dst}: not a folder",
+              file=sys.stderr)
+        return 2
     names = sorted(n for n in os.listdir(dst) if n.startswith("member_"))
     if not names:
         print(f"publish_sweep.py: {dst}: no member folders (emit the sweep into it first)",
@@ -66,6 +73,10 @@ def main(argv):
     missing = []
     for name in names:
         s, d = os.path.join(src, name), os.path.join(dst, name)
+        if not os.path.exists(os.path.join(d, "scene.toml")):
+            print(f"publish_sweep.py: {d}/scene.toml: missing (emit the sweep into {dst})",
+                  file=sys.stderr)
+            return 2
         if not os.path.exists(os.path.join(s, "scene.toml")):
             missing.append(name)
             continue

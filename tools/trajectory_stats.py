@@ -43,7 +43,7 @@ def stats(s, rows, t0):
         for k in range(1, len(h)):
             if h[k - 1] < mean <= h[k] and (not ups or t[k] - ups[-1] > 0.1):
                 ups.append(t[k])
-        out["period"] = (ups[-1] - ups[0]) / (len(ups) - 1) if len(ups) > 2 else None
+        out["period"] = (ups[-1] - ups[0]) / (len(ups) - 1) if len(ups) >= 2 else None
     on_floor = None
     for r in reversed(fl):
         if float(r["z_m"]) - radius > 2.0 * d_p:
@@ -69,18 +69,21 @@ def main(argv):
     print("| member | ρ_s/ρ_b | bed seed | H_i (m) | ρ_b (kg/m³) | mean / H_i | min | max "
           "| period (s) | on the floor from (s) | settled / H_i | final speed (cm/s) |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
-    f = lambda x, fmt: "–" if x is None else fmt.format(x)
+    f = lambda x, fmt: "–" if x is None else fmt.format(x)  # noqa: E731
     for name in sorted(n for n in os.listdir(sweep) if n.startswith("member_")):
         d = os.path.join(sweep, name)
         try:
             s, rows = load(d)
-        except (OSError, ValueError, KeyError):
+            o = stats(s, rows, t0)
+        except (OSError, ValueError, KeyError, IndexError, TypeError) as e:
+            print(f"trajectory_stats.py: {name} left out ({type(e).__name__}: {e})",
+                  file=sys.stderr)
             continue
-        o = stats(s, rows, t0)
-        print(f"| {name} | {o['rho']:.3f} | {s['parameters']['bed.seed']} | {o['H']:.4f} "
-              f"| {o['rho_b']:.1f} | {f(o.get('mean'), '{:.3f}')} | {f(o.get('min'), '{:.3f}')} "
-              f"| {f(o.get('max'), '{:.3f}')} | {f(o.get('period'), '{:.2f}')} "
-              f"| {f(o['floor'], '{:.2f}')} | {o['settled']:.3f} | {100 * o['speed']:.1f} |")
+        print(f"| {name} | {f(o['rho'], '{:.3f}')} | {s['parameters']['bed.seed']} "
+              f"| {o['H']:.4f} | {f(o['rho_b'], '{:.1f}')} | {f(o.get('mean'), '{:.3f}')} "
+              f"| {f(o.get('min'), '{:.3f}')} | {f(o.get('max'), '{:.3f}')} "
+              f"| {f(o.get('period'), '{:.2f}')} | {f(o['floor'], '{:.2f}')} "
+              f"| {f(o['settled'], '{:.3f}')} | {f(100 * o['speed'], '{:.1f}')} |")
     return 0
 
 
