@@ -40,7 +40,8 @@ constexpr double kCellIterationCoreS = 3.5e-7;  // per cell and gas outer iterat
 // packing, per particle: docs/dem-benchmark.md's 333,775-particle pack (1,406 s on 2 threads of
 // the loaded VM); the quick bed's 44,226 took 1.3e-3 (shorter column): an upper bound
 constexpr double kPackParticleCoreS = 8.4e-3;
-// peak resident memory: libraries, then per particle and per cell (docs/performance.md: 251-279 B per cell)
+// peak resident memory: libraries, then per particle and per cell (docs/performance.md:
+// 251-279 B per cell)
 constexpr double kBaseMemoryB = 32e6, kParticleMemoryB = 600, kCellMemoryB = 300;
 
 struct Cost {
