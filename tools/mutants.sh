@@ -227,6 +227,17 @@ mutation kernel-tail-dropped core/dem/contact_kernel.hpp \
   '(void)acc;' \
   'contact kernel: the wall and sphere entries of each owner skipped'
 
+mutation kernel-spring-never-cleared core/dem/contact_kernel.hpp \
+  'if (was > t) history[e] = F3{};' \
+  '(void)was;' \
+  'contact kernel: a particle pair that separates keeps its tangential spring'
+
+mutation springs-stale-after-restore core/dem/dem_state.cpp \
+  '  list_ = std::move(s.list);
+  spring_set_stale_ = true;' \
+  '  list_ = std::move(s.list);' \
+  'DEM restore: the kernel'"'"'s per-entry spring flags kept from the list before the restart'
+
 mutation search-uniform-cut core/dem/contact_search.cpp \
   'cut_u = 2.0 * ri + skin_,' \
   'cut_u = 2.0 * ri + 0.9 * skin_,' \

@@ -1,10 +1,12 @@
 // The contact-force kernel of DemSolver::contact_forces over a particle range [i0, i1) (internal
 // to dem_solver.cpp). The law is contact_law.hpp's; this file only orders the work:
 //   pass 1  per particle i, its particle entries: every one tested for overlap without
-//           branching; the touching ones (with their separation) are appended to a batch,
-//           the separated ones have their history cleared. Branch mispredictions on "touching
-//           or not" (about a third of the entries touch in a dense bed) were most of the cost
-//           of a one-pass loop.
+//           branching; the touching ones (with their separation) are appended to a batch.
+//           Branch mispredictions on "touching or not" (about a third of the entries touch in
+//           a dense bed) were most of the cost of a one-pass loop. A byte per entry says
+//           whether it touched at the last pass (spring_set); a separated entry's history is
+//           cleared only when it did (contacts that open: rare), so the separated entries'
+//           histories (two thirds of them) are never read: 5.5 % of the kernel's time.
 //           Each touching pair's partner data (v, ω, F, T of j) is prefetched here.
 //   batch   up to kBatch touching pairs of consecutive owners, evaluated together when the
 //           batch is full: a gather loop (velocities, spins, histories; in cache by then), then
@@ -22,7 +24,6 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
-#include <cstring>
 
 #include "core/dem/bodies.hpp"
 #include "core/dem/contact_law.hpp"
@@ -37,6 +38,9 @@ struct ContactKernel {
   const ContactLaw* species_laws;
   const std::uint32_t *offset, *other;
   F3* history;
+  // per entry: 1 when its spring may be set (it touched at the last evaluation); 0 guarantees
+  // history 0, so that a separated entry is cleared without reading its history
+  std::uint8_t* spring_set;
   const Domain* dm;
   const ContactLaw *lpp, *lps;
   const WallSet* walls;
@@ -78,7 +82,6 @@ struct ContactKernel {
     static_assert(!(Uniform && Species));
     Batch b;
     Open open;
-    std::uint32_t apart[kBatch];
     for (std::uint32_t i = i0; i < i1; ++i) {
       const V3 xi = x[i];
       const double r_i = rad[i];
@@ -88,7 +91,7 @@ struct ContactKernel {
       while (particles_left && e < e_end) {
         if (b.n == kBatch) flush<Uniform, Species>(b, open, acc, i);
         const std::uint32_t e_stop = std::min<std::uint32_t>(e_end, e + (kBatch - b.n));
-        int nt = b.n, na = 0;
+        int nt = b.n;
         for (; e < e_stop; ++e) {  // pass 1: branch-free compaction (particles come first)
           const std::uint32_t jj = other[e];
           if (!is_particle(jj)) {
@@ -100,14 +103,10 @@ struct ContactKernel {
           const bool t = r2 < R * R;
           b.e[nt] = e, b.sx[nt] = d.x, b.sy[nt] = d.y, b.sz[nt] = d.z;
           b.r2[nt] = r2;
-          apart[na] = e;
-          nt += t, na += !t;
-        }
-        for (int q = 0; q < na; ++q) {  // separated: forget the history (no needless stores)
-          F3& h = history[apart[q]];
-          std::uint32_t bits[3];  // one test of the three floats' bits (−0 counts as set)
-          std::memcpy(bits, &h, sizeof bits);
-          if ((bits[0] | bits[1] | bits[2]) != 0u) h = F3{};
+          nt += t;
+          const bool was = spring_set[e];  // separated now: forget the history (rare)
+          spring_set[e] = t;
+          if (was > t) history[e] = F3{};
         }
         for (int q = b.n; q < nt; ++q) {  // what the flush reads and writes, on its way now
           const std::uint32_t jj = other[b.e[q]];

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cstring>
 #include <stdexcept>
 
 #include "core/dem/contact_kernel.hpp"
@@ -51,6 +52,7 @@ void DemSolver::set_laws(const ContactTable& laws, const WallSet& walls) {
 
 void DemSolver::rebuild() {
   search_.rebuild(p_, spheres_, list_, &x_ref_);  // x_ref_ is reset just below
+  spring_set_stale_ = true;
   x_ref_ = p_.position;
   sphere_x_ref_.resize(spheres_.size());
   for (std::size_t s = 0; s < spheres_.size(); ++s) sphere_x_ref_[s] = spheres_[s].position;
@@ -214,6 +216,18 @@ void DemSolver::contact_forces() {
   }
   const int tasks = use_slabs ? 2 * kSlabs : std::max(layers, 0) * strips;
   sphere_acc_.assign(std::size_t(tasks) * S * 2, V3{});
+  if (spring_set_stale_) {  // after a rebuild or a restore: set where ξ ≠ 0 (−0 counts)
+    spring_set_.resize(list_.history.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, spring_set_.size(), 16384),
+                      [&](const auto& r) {
+                        for (std::size_t k = r.begin(); k < r.end(); ++k) {
+                          std::uint32_t bits[3];
+                          std::memcpy(bits, &list_.history[k], sizeof bits);
+                          spring_set_[k] = (bits[0] | bits[1] | bits[2]) != 0u;
+                        }
+                      });
+    spring_set_stale_ = false;
+  }
 
   detail::ContactKernel kern{
       p_.position.data(),
@@ -228,6 +242,7 @@ void DemSolver::contact_forces() {
       list_.offset.data(),
       list_.other.data(),
       list_.history.data(),
+      spring_set_.data(),
       &dm,
       &lpp,
       &lps,
@@ -407,8 +422,8 @@ Overlap DemSolver::max_overlap() const {
 }
 
 std::size_t DemSolver::bytes() const {
-  return p_.bytes() + list_.bytes() + search_.bytes() + x_ref_.capacity() * sizeof(V3) +
-         sphere_acc_.capacity() * sizeof(V3);
+  return p_.bytes() + list_.bytes() + search_.bytes() + spring_set_.capacity() +
+         x_ref_.capacity() * sizeof(V3) + sphere_acc_.capacity() * sizeof(V3);
 }
 
 }  // namespace fictio::dem

@@ -133,6 +133,10 @@ class DemSolver {
   std::vector<SphereBody> spheres_;
   ContactSearch search_;
   NeighbourList list_;
+  // per list entry: whether its spring may be set (the kernel's; 0 guarantees ξ = 0); derived
+  // from the histories again after each change of the list (stale)
+  std::vector<std::uint8_t> spring_set_;
+  bool spring_set_stale_ = true;
   std::vector<V3> x_ref_, sphere_x_ref_;
   std::vector<V3> sphere_acc_;               // per layer × sphere: force, torque
   std::vector<F3> ss_history_, sw_history_;  // sphere–sphere (S×S), sphere–wall (S×6)

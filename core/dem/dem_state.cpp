@@ -61,6 +61,7 @@ std::size_t DemSolver::set_contact_histories(const std::vector<ContactHistory>& 
   std::fill(ss_history_.begin(), ss_history_.end(), F3{});
   std::fill(sw_history_.begin(), sw_history_.end(), F3{});
   place();
+  spring_set_stale_ = true;
   std::fill(p_.force.begin(), p_.force.end(), V3{});
   std::fill(p_.torque.begin(), p_.torque.end(), V3{});
   for (SphereBody& b : spheres_) b.force = {}, b.torque = {};
@@ -125,6 +126,7 @@ void DemSolver::restore(DemState s) {
   p_ = std::move(s.particles);
   spheres_ = std::move(s.spheres);
   list_ = std::move(s.list);
+  spring_set_stale_ = true;
   x_ref_ = std::move(s.x_ref);
   sphere_x_ref_ = std::move(s.sphere_x_ref);
   ss_history_ = std::move(s.ss_history);

@@ -131,35 +131,43 @@ TEST_SUITE("dem_contact_law") {
       const DemState before = s.state();
       const Reference ref = pair_by_pair(before, s.parameters());
       s.contact_forces();
+      // The same pass in a second solver that continues from the state (a restart): it must
+      // clear the springs of the contacts that separate, as the first does.
+      DemSolver restarted(prm, carved(p, spheres[0]), spheres);
+      restarted.restore(before);
+      restarted.contact_forces();
 
-      const ParticleStore& got = s.particles();
-      const double f_max = largest(ref.force), t_max = largest(ref.torque);
-      double df = 0.0, dt = 0.0, dh = 0.0, h_max = 0.0;
-      std::size_t touching = 0;
-      for (std::size_t i = 0; i < got.size(); ++i) {
-        df = std::max(df, norm(got.force[i] - ref.force[i]));
-        dt = std::max(dt, norm(got.torque[i] - ref.torque[i]));
+      for (const DemSolver* solver : {&s, &restarted}) {
+        CAPTURE(solver == &restarted);
+        const ParticleStore& got = solver->particles();
+        const double f_max = largest(ref.force), t_max = largest(ref.torque);
+        double df = 0.0, dt = 0.0, dh = 0.0, h_max = 0.0;
+        std::size_t touching = 0;
+        for (std::size_t i = 0; i < got.size(); ++i) {
+          df = std::max(df, norm(got.force[i] - ref.force[i]));
+          dt = std::max(dt, norm(got.torque[i] - ref.torque[i]));
+        }
+        const auto& hist = solver->neighbours().history;
+        REQUIRE(hist.size() == ref.history.size());
+        for (std::size_t e = 0; e < hist.size(); ++e) {
+          const V3 a = hist[e].v(), b = ref.history[e].v();
+          dh = std::max(dh, norm(a - b));
+          h_max = std::max(h_max, norm(b));
+          touching += norm(b) > 0.0;
+        }
+        const V3 fs = solver->spheres()[0].force;
+        MESSAGE("largest force " << f_max << " N, difference " << df << " N; torque " << t_max
+                                 << " N m, difference " << dt << "; springs " << touching << " ("
+                                 << ref.sliding << " sliding pairs), difference " << dh << " m of "
+                                 << h_max);
+        CHECK(touching > got.size());  // a dense bed: most particles touch several others
+        CHECK(ref.sliding > 0);        // both branches of the law ran
+        CHECK(df <= 1e-10 * f_max);
+        CHECK(dt <= 1e-10 * t_max);
+        CHECK(dh <= 1e-6 * h_max);  // the springs are stored in single precision
+        CHECK(norm(ref.sphere_force) > 0.0);
+        CHECK(norm(fs - ref.sphere_force) <= 1e-10 * f_max);
       }
-      const auto& hist = s.neighbours().history;
-      REQUIRE(hist.size() == ref.history.size());
-      for (std::size_t e = 0; e < hist.size(); ++e) {
-        const V3 a = hist[e].v(), b = ref.history[e].v();
-        dh = std::max(dh, norm(a - b));
-        h_max = std::max(h_max, norm(b));
-        touching += norm(b) > 0.0;
-      }
-      const V3 fs = s.spheres()[0].force;
-      MESSAGE("largest force " << f_max << " N, difference " << df << " N; torque " << t_max
-                               << " N m, difference " << dt << "; springs " << touching << " ("
-                               << ref.sliding << " sliding pairs), difference " << dh << " m of "
-                               << h_max);
-      CHECK(touching > got.size());  // a dense bed: most particles touch several others
-      CHECK(ref.sliding > 0);        // both branches of the law ran
-      CHECK(df <= 1e-10 * f_max);
-      CHECK(dt <= 1e-10 * t_max);
-      CHECK(dh <= 1e-6 * h_max);  // the springs are stored in single precision
-      CHECK(norm(ref.sphere_force) > 0.0);
-      CHECK(norm(fs - ref.sphere_force) <= 1e-10 * f_max);
     }
   }
 }
