@@ -82,6 +82,12 @@ struct ContactKernel {
     static_assert(!(Uniform && Species));
     Batch b;
     Open open;
+    // pass 1's arrays as locals: its byte stores (spring_set) may alias any member, which the
+    // compiler would otherwise load again after each one
+    const V3* const xs = x;
+    const std::uint32_t* const others = other;
+    std::uint8_t* const springs = spring_set;
+    F3* const histories = history;
     for (std::uint32_t i = i0; i < i1; ++i) {
       const V3 xi = x[i];
       const double r_i = rad[i];
@@ -93,20 +99,20 @@ struct ContactKernel {
         const std::uint32_t e_stop = std::min<std::uint32_t>(e_end, e + (kBatch - b.n));
         int nt = b.n;
         for (; e < e_stop; ++e) {  // pass 1: branch-free compaction (particles come first)
-          const std::uint32_t jj = other[e];
+          const std::uint32_t jj = others[e];
           if (!is_particle(jj)) {
             particles_left = false;
             break;
           }
-          const V3 d = Periodic ? dm->separation(xi, x[jj]) : xi - x[jj];
+          const V3 d = Periodic ? dm->separation(xi, xs[jj]) : xi - xs[jj];
           const double R = Uniform ? r_i + r_i : r_i + rad[jj], r2 = norm2(d);
           const bool t = r2 < R * R;
           b.e[nt] = e, b.sx[nt] = d.x, b.sy[nt] = d.y, b.sz[nt] = d.z;
           b.r2[nt] = r2;
           nt += t;
-          const bool was = spring_set[e];  // separated now: forget the history (rare)
-          spring_set[e] = t;
-          if (was > t) history[e] = F3{};
+          const bool was = springs[e];  // separated now: forget the history (rare)
+          springs[e] = t;
+          if (was > t) histories[e] = F3{};
         }
         for (int q = b.n; q < nt; ++q) {  // what the flush reads and writes, on its way now
           const std::uint32_t jj = other[b.e[q]];
