@@ -228,7 +228,7 @@ mutation kernel-tail-dropped core/dem/contact_kernel.hpp \
   'contact kernel: the wall and sphere entries of each owner skipped'
 
 mutation kernel-spring-never-cleared core/dem/contact_kernel.hpp \
-  'if (was > t) history[e] = F3{};' \
+  'if (was > t) histories[e] = F3{};' \
   '(void)was;' \
   'contact kernel: a particle pair that separates keeps its tangential spring'
 
