@@ -7,7 +7,10 @@
 //           whether it touched at the last pass (spring_set); a separated entry's history is
 //           cleared only when it did (contacts that open: rare), so the separated entries'
 //           histories (two thirds of them) are never read: 5.5 % of the kernel's time.
-//           Each touching pair's partner data (v, ω, F, T of j) is prefetched here.
+//           Each touching pair's partner data (v, ω, F, T of j) is prefetched here when
+//           `prefetch` is set: the solver times the kernel with and without on its first
+//           passes and keeps the faster (the same bits either way; it is 1.2–1.3× on one CPU
+//           and 0.88–0.98× on another, docs/dem-engine.md).
 //   batch   up to kBatch touching pairs of consecutive owners, evaluated together when the
 //           batch is full: a gather loop (velocities, spins, histories; in cache by then), then
 //           the law in one loop without branches (sliding or sticking is a select), which the
@@ -48,7 +51,8 @@ struct ContactKernel {
   double dt, gamma_pp;
   // the guard: set when a contact overlaps by more than this share of the particle's radius
   double overlap_bound;
-  bool* too_deep;  // written through std::atomic_ref (tasks race to set it)
+  bool* too_deep;        // written through std::atomic_ref (tasks race to set it)
+  bool prefetch = true;  // the touching partners' v, ω, F, T, a batch before their use
 
   static constexpr int kBatch = 128;
 
@@ -114,11 +118,12 @@ struct ContactKernel {
           springs[e] = t;
           if (was > t) histories[e] = F3{};
         }
-        for (int q = b.n; q < nt; ++q) {  // what the flush reads and writes, on its way now
-          const std::uint32_t jj = other[b.e[q]];
-          __builtin_prefetch(&v[jj]), __builtin_prefetch(&w[jj]);
-          __builtin_prefetch(&f[jj], 1), __builtin_prefetch(&tq[jj], 1);
-        }
+        if (prefetch)
+          for (int q = b.n; q < nt; ++q) {  // what the flush reads and writes, on its way now
+            const std::uint32_t jj = others[b.e[q]];
+            __builtin_prefetch(&v[jj]), __builtin_prefetch(&w[jj]);
+            __builtin_prefetch(&f[jj], 1), __builtin_prefetch(&tq[jj], 1);
+          }
         b.n = nt;
       }
       const int o = b.owners++;

@@ -253,6 +253,10 @@ void DemSolver::contact_forces() {
       overlap_bound_,
       &too_deep_};
   if (lpp.damping_factor == 0.0) kern.gamma_pp = 0.0;
+  // the partner prefetch: on and off by turns on the first passes, then the faster one
+  const bool trial = kernel_passes_ < kPrefetchTrials;
+  kern.prefetch = trial ? kernel_passes_ % 2 == 0 : prefetch_;
+  const auto t_kernel = Clock::now();
   const bool species = params_.laws.species_count() > 1;
   const bool uniform = uniform_inv_mass_ > 0.0 && !species;
   auto range_task = [&](int task, std::uint32_t i0, std::uint32_t i1) {
@@ -323,6 +327,11 @@ void DemSolver::contact_forces() {
           range_task(blocks[q], i0, i1);
         });
       }
+  }
+  if (trial) {
+    double& best = prefetch_best_s_[kern.prefetch ? 1 : 0];
+    best = std::min(best, since(t_kernel));
+    if (++kernel_passes_ == kPrefetchTrials) prefetch_ = prefetch_best_s_[1] <= prefetch_best_s_[0];
   }
   for (int task = 0; task < tasks; ++task)
     for (std::size_t s = 0; s < S; ++s) {

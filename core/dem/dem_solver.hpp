@@ -123,6 +123,8 @@ class DemSolver {
   bool overlapped_beyond_bound() const { return too_deep_; }
   void clear_overlap_flag() { too_deep_ = false; }
   std::size_t bytes() const;  // heap bytes of particles, lists and cells
+  // Whether the contact kernel prefetches its partners (decided on the first passes).
+  bool kernel_prefetch() const { return prefetch_; }
 
  private:
   void rebuild();
@@ -137,6 +139,12 @@ class DemSolver {
   // from the histories again after each change of the list (stale)
   std::vector<std::uint8_t> spring_set_;
   bool spring_set_stale_ = true;
+  // The kernel's partner prefetch, chosen by timing: passes [0, kPrefetchTrials) alternate it
+  // on and off, then the faster (by each one's quickest pass) is kept.
+  static constexpr int kPrefetchTrials = 6;
+  int kernel_passes_ = 0;
+  double prefetch_best_s_[2] = {1e300, 1e300};  // [off, on]
+  bool prefetch_ = true;
   std::vector<V3> x_ref_, sphere_x_ref_;
   std::vector<V3> sphere_acc_;               // per layer × sphere: force, torque
   std::vector<F3> ss_history_, sw_history_;  // sphere–sphere (S×S), sphere–wall (S×6)
