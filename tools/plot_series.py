@@ -96,7 +96,8 @@ def main(sweep):
     else:
         ax.set_xlabel(r"$\rho_s$ [kg/m$^3$] (series.csv has no $\rho_b$)")
     ax.set_ylabel("settled sphere centre height / $H_i$")
-    runs = max(int(s["runs"]) for s in series)
+    counts = sorted({int(s["runs"]) for s in series})
+    runs = str(counts[0]) if len(counts) == 1 else f"{counts[0]}–{counts[-1]}"  # (a merged series)
     ax.set_title(f"density series ({runs} run(s) per density)", fontsize=10)
     ax.legend()
     fig.tight_layout()
