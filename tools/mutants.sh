@@ -238,6 +238,12 @@ mutation springs-stale-after-restore core/dem/dem_state.cpp \
   '  list_ = std::move(s.list);' \
   'DEM restore: the kernel'"'"'s per-entry spring flags kept from the list before the restart'
 
+mutation springs-stale-after-placing core/dem/dem_state.cpp \
+  '  spring_set_stale_ = true;
+  return placed;' \
+  '  return placed;' \
+  'placed springs (a bed file'"'"'s): the kernel'"'"'s spring flags kept from the pass before the last placing'
+
 mutation search-uniform-cut core/dem/contact_search.cpp \
   'cut_u = 2.0 * ri + skin_,' \
   'cut_u = 2.0 * ri + 0.9 * skin_,' \

@@ -66,7 +66,9 @@ std::size_t DemSolver::set_contact_histories(const std::vector<ContactHistory>& 
   std::fill(p_.torque.begin(), p_.torque.end(), V3{});
   for (SphereBody& b : spheres_) b.force = {}, b.torque = {};
   contact_forces();
-  return place();
+  const std::size_t placed = place();  // (after the pass: its spring_set bytes are stale again)
+  spring_set_stale_ = true;
+  return placed;
 }
 
 DemState DemSolver::state() const {

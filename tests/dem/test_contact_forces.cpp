@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <string>
 
 #include "helpers.hpp"
 
@@ -136,9 +137,17 @@ TEST_SUITE("dem_contact_law") {
       DemSolver restarted(prm, carved(p, spheres[0]), spheres);
       restarted.restore(before);
       restarted.contact_forces();
+      // contacts that open in this pass: the springs the kernel must clear
+      std::size_t opened = 0;
+      for (std::size_t e = 0; e < ref.history.size(); ++e) {
+        const V3 a = before.list.history[e].v(), b = ref.history[e].v();
+        opened += is_particle(before.list.other[e]) && norm(a) > 0.0 && norm(b) == 0.0;
+      }
+      MESSAGE(opened << " particle contacts open in the checked pass");
+      CHECK(opened > 0);
 
-      for (const DemSolver* solver : {&s, &restarted}) {
-        CAPTURE(solver == &restarted);
+      auto check = [&](const DemSolver* solver, const std::string& which) {
+        CAPTURE(which);
         const ParticleStore& got = solver->particles();
         const double f_max = largest(ref.force), t_max = largest(ref.torque);
         double df = 0.0, dt = 0.0, dh = 0.0, h_max = 0.0;
@@ -167,7 +176,35 @@ TEST_SUITE("dem_contact_law") {
         CHECK(dh <= 1e-6 * h_max);  // the springs are stored in single precision
         CHECK(norm(ref.sphere_force) > 0.0);
         CHECK(norm(fs - ref.sphere_force) <= 1e-10 * f_max);
-      }
+      };
+      check(&s, "the solver");
+      check(&restarted, "a new solver restored from the state");
+      // the same solver set back to the state (the same list, its spring bytes from the pass
+      // since): they must be derived from the state's springs again
+      s.restore(before);
+      s.contact_forces();
+      check(&s, "the solver restored from the state");
     }
+  }
+}
+
+TEST_SUITE("dem_contact_law") {
+  // A spring placed on a listed pair that does not touch (a bed file may hold one) is cleared by
+  // the next force pass, as on any pair that separates; the kernel's per-entry "spring set"
+  // bytes must know of it (they are derived again after springs are placed).
+  TEST_CASE("a placed spring on a pair apart is cleared by the next pass") {
+    const ContactLaw law = ContactLaw::from(800, 200, 0.9, 0.5);
+    DemParameters prm = free_space(law, 7e-5, {0.02, 0.02, 0.02});
+    ParticleStore p;
+    p.add({0.008, 0.01, 0.01}, kR, kRho);
+    p.add({0.008 + 2 * kR + 0.2 * kR, 0.01, 0.01}, kR, kRho);  // apart by 0.1 d: in the list
+    DemSolver s(prm, std::move(p));
+    REQUIRE(s.neighbours().other.size() >= 1);
+    const std::vector<ContactHistory> record = {{0, 1, {1e-5f, 0.f, 0.f}}};
+    REQUIRE(s.set_contact_histories(record) == 1);
+    CHECK(s.contact_histories().size() == 1);  // placed as recorded
+    s.step();
+    CHECK(s.contact_histories().empty());
+    for (const F3& h : s.neighbours().history) CHECK((h.x == 0.f && h.y == 0.f && h.z == 0.f));
   }
 }
