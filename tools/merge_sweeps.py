@@ -6,7 +6,8 @@ H_i per sphere.density; rho_s/rho_b with the nominal rho_b and with each run's m
 the plots. rho_b comes from the sources: sweep.csv's columns, else each member's summary.json,
 else (the nominal ratio of sweeps older than those columns) the source's series.csv; what none
 of them holds is left empty. sweep.csv adds `bed_seed` after `seed`: each run's bed.seed (the
-varied one, else the member's summary.json; one seed packs other beds on other CPUs), and `repeat` counts the runs of each density.
+varied one, else the member's summary.json; one seed packs other beds on other CPUs), and
+`repeat` counts the runs of each density.
 Usage: merge_sweeps.py OUT SWEEP_DIR [SWEEP_DIR ...]"""
 import csv
 import json
@@ -79,13 +80,15 @@ def main(out, sweeps):
     with open(os.path.join(out, "sweep.csv"), "w") as f:
         f.write(f"member,repeat,seed,bed_seed,{KEY},settled_height_over_Hi,bulk_density_kg_m3,rho_s_over_rho_b,"
                 "rho_s_over_rho_b_measured,final_phase,simulated_time_s,gas_steps,wall_time_s,threads,trouble\n")
+        runs_of = {}  # density -> runs written so far (rows are sorted by density)
         for i, r in enumerate(rows):
             name = f"member_{i:03d}"
             link = os.path.join(out, name)
             if os.path.islink(link):
                 os.remove(link)
             os.symlink(r["src"], link)
-            repeat = sum(1 for q in rows[:i] if q["density"] == r["density"])  # n-th of its density
+            repeat = runs_of.get(r["density"], 0)  # the n-th run of its density
+            runs_of[r["density"]] = repeat + 1
             f.write(f"{name},{repeat},{r['seed']},{r['bed_seed']},{r['density']},{r['h']},"
                     f"{fmt(r['rho_b'])},"
                     f"{fmt(r['nominal'])},{fmt(r['measured'])},{r['phase']},{r['sim']},{r['steps']},"

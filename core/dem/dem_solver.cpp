@@ -257,7 +257,7 @@ void DemSolver::contact_forces() {
   // the partner prefetch: on and off by turns on the first passes, then the faster one
   const bool trial = kernel_passes_ < kPrefetchTrials;
   kern.prefetch = trial ? kernel_passes_ % 2 == 0 : prefetch_;
-  const auto t_kernel = Clock::now();
+  const auto t_kernel = trial ? Clock::now() : Clock::time_point{};
   const bool species = params_.laws.species_count() > 1;
   const bool uniform = uniform_inv_mass_ > 0.0 && !species;
   auto range_task = [&](int task, std::uint32_t i0, std::uint32_t i1) {

@@ -186,9 +186,7 @@ TEST_SUITE("dem_contact_law") {
       check(&s, "the solver restored from the state");
     }
   }
-}
 
-TEST_SUITE("dem_contact_law") {
   // A spring placed on a listed pair that does not touch (a bed file may hold one) is cleared by
   // the next force pass, as on any pair that separates; the kernel's per-entry "spring set"
   // bytes must know of it (they are derived again after springs are placed).
