@@ -5,6 +5,8 @@
 #include <tbb/parallel_reduce.h>
 #include <tbb/partitioner.h>
 
+#include "core/grid/plane_loop.hpp"
+
 // GCC 12 with -march=native (AVX-512) warns "'__Y' may be used uninitialized" in
 // avx512fintrin.h, inlined from Eigen's dense product kernel (gebp_kernel → ploadquad, via the
 // Cholesky solve) and its conjugate_gradient: Eigen's packet code builds on
@@ -43,9 +45,7 @@ double diagonal(const PressureSystem& s, int i, int j, int k) {
 
 template <class Body>
 void for_planes(const Grid& g, Body&& body) {
-  tbb::parallel_for(tbb::blocked_range<int>(0, g.n[2]), [&](const tbb::blocked_range<int>& r) {
-    for (int k = r.begin(); k < r.end(); ++k) body(k);
-  });
+  for_planes_in(0, g.n[2], std::size_t(g.n[0]) * g.n[1], body);
 }
 
 // One row (j, k) of the 7-point stencil: index bases of its cells, x-faces and y-faces
@@ -69,8 +69,23 @@ void for_each_row(const Grid& g, Body&& body) {
   });
 }
 
-// Deterministic (thread-count independent) dot product.
+// The dot product's sum over [m0, m1) split as TBB's deterministic reduction splits it (halves
+// while longer than kGrain, left + right), on the calling thread.
+double dot_tree(const Field& a, const Field& b, std::size_t m0, std::size_t m1) {
+  if (m1 - m0 <= kGrain) {
+    double acc = 0.0;
+    for (std::size_t m = m0; m < m1; ++m) acc += a[m] * b[m];
+    return acc;
+  }
+  const std::size_t mid = m0 + (m1 - m0) / 2;
+  const double left = dot_tree(a, b, m0, mid);
+  return left + dot_tree(a, b, mid, m1);
+}
+
+// Deterministic (thread-count independent) dot product; a short one on the calling thread, in
+// the same order of sums (so the same bits).
 double dot(const Field& a, const Field& b) {
+  if (a.size() <= 4 * kGrain) return dot_tree(a, b, 0, a.size());
   return tbb::parallel_deterministic_reduce(
       tbb::blocked_range<std::size_t>(0, a.size(), kGrain), 0.0,
       [&](const tbb::blocked_range<std::size_t>& r, double acc) {
@@ -189,7 +204,7 @@ void PressureSolver::setup_multigrid(const PressureSystem& sys) {
       const auto ffd = fine_grid->face_dims(d), cfd = cg.face_dims(d);
       const Field& fc = (*fine_coef)[d];
       Field& cc = lv.coef[d];
-      tbb::parallel_for(0, cfd[2], [&](int K) {
+      for_planes_in(0, cfd[2], std::size_t(cfd[0]) * cfd[1], [&](int K) {
         int lo[3], hi[3];
         for (int J = 0; J < cfd[1]; ++J)
           for (int I = 0; I < cfd[0]; ++I) {
@@ -273,7 +288,7 @@ void v_cycle_on(std::vector<LevelView>& lv, std::size_t l) {
   // restriction: coarse right-hand side = Σ of the children's residuals
   LevelView& c = lv[l + 1];
   const Grid& cg = *c.grid;
-  tbb::parallel_for(0, cg.n[2], [&](int K) {
+  for_planes_in(0, cg.n[2], 8 * std::size_t(cg.n[0]) * cg.n[1], [&](int K) {
     for (int J = 0; J < cg.n[1]; ++J)
       for (int I = 0; I < cg.n[0]; ++I) {
         double acc = 0.0;
@@ -288,7 +303,7 @@ void v_cycle_on(std::vector<LevelView>& lv, std::size_t l) {
   });
   v_cycle_on(lv, l + 1);
   // prolongation: piecewise constant, scaled by ω
-  tbb::parallel_for(0, g.n[2], [&](int k) {
+  for_planes(g, [&](int k) {
     for (int j = 0; j < g.n[1]; ++j)
       for (int i = 0; i < g.n[0]; ++i)
         (*v.x)[g.cell(i, j, k)] += kCoarseCorrectionScale * (*c.x)[cg.cell(i / 2, j / 2, k / 2)];
@@ -362,7 +377,7 @@ LinearSolveReport PressureSolver::solve(const PressureSystem& sys, const Field& 
 
   // CG, matrix-free; Jacobi or multigrid preconditioner
   apply_pressure_operator(sys, x, q_);
-  tbb::parallel_for(std::size_t(0), n, [&](std::size_t m) { r_[m] = rhs[m] - q_[m]; });
+  for_cells(n, [&](std::size_t m) { r_[m] = rhs[m] - q_[m]; });
   inverse_diagonal(sys, inv_diag_);
   std::vector<LevelView> views;
   if (kind_ == PressureSolverKind::MgPcg) {
@@ -380,11 +395,7 @@ LinearSolveReport PressureSolver::solve(const PressureSystem& sys, const Field& 
       v_cycle_on(views, 0);
       return;
     }
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        for (std::size_t m = r.begin(); m < r.end(); ++m)
-                          z_[m] = r_[m] * inv_diag_[m];
-                      });
+    for_cells(n, [&](std::size_t m) { z_[m] = r_[m] * inv_diag_[m]; });
   };
   precondition();
   s_ = z_;
@@ -394,13 +405,10 @@ LinearSolveReport PressureSolver::solve(const PressureSystem& sys, const Field& 
   while (r_norm > rel_tol * b_norm && it < max_iterations) {
     apply_pressure_operator(sys, s_, q_);
     const double alpha = rz / dot(s_, q_);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        for (std::size_t m = r.begin(); m < r.end(); ++m) {
-                          x[m] += alpha * s_[m];
-                          r_[m] -= alpha * q_[m];
-                        }
-                      });
+    for_cells(n, [&](std::size_t m) {
+      x[m] += alpha * s_[m];
+      r_[m] -= alpha * q_[m];
+    });
     precondition();
     double rz_new = dot(r_, z_);
     if (rz_new < 0.0 && !views.empty()) {
@@ -413,11 +421,7 @@ LinearSolveReport PressureSolver::solve(const PressureSystem& sys, const Field& 
     }
     const double beta = rz_new / rz;
     rz = rz_new;
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                        for (std::size_t m = r.begin(); m < r.end(); ++m)
-                          s_[m] = z_[m] + beta * s_[m];
-                      });
+    for_cells(n, [&](std::size_t m) { s_[m] = z_[m] + beta * s_[m]; });
     r_norm = std::sqrt(dot(r_, r_));
     ++it;
   }

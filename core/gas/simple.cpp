@@ -10,6 +10,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/grid/plane_loop.hpp"
+
 namespace fictio {
 
 namespace {
@@ -42,10 +44,9 @@ template <class Body>
 void for_face_rows(const Grid& g, int d, Body&& body) {
   const auto fd = g.face_dims(d);
   const std::size_t cs[3] = {1, std::size_t(g.n[0]), std::size_t(g.n[0]) * g.n[1]};
-  tbb::parallel_for(tbb::blocked_range<int>(0, fd[2]), [&](const tbb::blocked_range<int>& r) {
-    for (int k = r.begin(); k < r.end(); ++k)
-      for (int j = 0; j < fd[1]; ++j)
-        body(FaceRow{d, j, k, fd[0], g.face(d, 0, j, k), cs[1] * j + cs[2] * k, cs[d], g.n[d]});
+  for_planes_in(0, fd[2], std::size_t(fd[0]) * fd[1], [&](int k) {
+    for (int j = 0; j < fd[1]; ++j)
+      body(FaceRow{d, j, k, fd[0], g.face(d, 0, j, k), cs[1] * j + cs[2] * k, cs[d], g.n[d]});
   });
 }
 
@@ -271,22 +272,20 @@ void GasSolver::momentum(int d, const Field& beta, const SolidVelocityField* sol
   for (int sweep = 0; sweep < pp.momentum_sweeps; ++sweep) {
     const bool final_sweep = (sweep + 1 == pp.momentum_sweeps);
     for (int colour = 0; colour < 2; ++colour) {
-      tbb::parallel_for(
-          tbb::blocked_range<int>(lo[2], hi[2] + 1), [&](const tbb::blocked_range<int>& r) {
-            for (int k = r.begin(); k < r.end(); ++k)
-              for (int j = lo[1]; j <= hi[1]; ++j)
-                for (int i = lo[0] + ((lo[0] + j + k + colour) & 1); i <= hi[0]; i += 2) {
-                  const FaceEquation eq = equation(i, j, k);
-                  const std::size_t fi = i + fs[1] * j + fs[2] * k;
-                  u[fi] = eq.rhs / eq.ap;
-                  if (final_sweep) {
-                    // SIMPLEC: d_f = ε_f A / (a_P/α − Σ a_nb); stored as the pressure
-                    // equation's c_f = ρ ε_f A d_f (faces not solved keep c_f = 0)
-                    const double denom = std::max(eq.ap - eq.sum_anb, 0.05 * eq.ap);
-                    state_.coef[d][fi] = rho * eps_d[fi] * area * (eps_d[fi] * area / denom);
-                  }
-                }
-          });
+      for_planes_in(lo[2], hi[2] + 1, std::size_t(fd[0]) * fd[1], [&](int k) {
+        for (int j = lo[1]; j <= hi[1]; ++j)
+          for (int i = lo[0] + ((lo[0] + j + k + colour) & 1); i <= hi[0]; i += 2) {
+            const FaceEquation eq = equation(i, j, k);
+            const std::size_t fi = i + fs[1] * j + fs[2] * k;
+            u[fi] = eq.rhs / eq.ap;
+            if (final_sweep) {
+              // SIMPLEC: d_f = ε_f A / (a_P/α − Σ a_nb); stored as the pressure
+              // equation's c_f = ρ ε_f A d_f (faces not solved keep c_f = 0)
+              const double denom = std::max(eq.ap - eq.sum_anb, 0.05 * eq.ap);
+              state_.coef[d][fi] = rho * eps_d[fi] * area * (eps_d[fi] * area / denom);
+            }
+          }
+      });
     }
   }
 }
@@ -296,22 +295,20 @@ void GasSolver::mass_imbalance(const Field& eps, Field& out) const {
   const double rho_area = params_.gas.density_kg_m3 * g.face_area();
   const auto& v = state_.velocity;
   const auto& ef = state_.void_fraction_face;
-  tbb::parallel_for(tbb::blocked_range<int>(0, g.n[2]), [&](const tbb::blocked_range<int>& r) {
-    for (int k = r.begin(); k < r.end(); ++k)
-      for (int j = 0; j < g.n[1]; ++j)
-        for (int i = 0; i < g.n[0]; ++i) {
-          const std::size_t x0 = g.face(0, i, j, k), y0 = g.face(1, i, j, k),
-                            z0 = g.face(2, i, j, k);
-          const std::size_t x1 = x0 + 1, y1 = y0 + g.n[0], z1 = z0 + std::size_t(g.n[0]) * g.n[1];
-          double m = ef[0][x1] * v[0][x1] - ef[0][x0] * v[0][x0] + ef[1][y1] * v[1][y1] -
-                     ef[1][y0] * v[1][y0] + ef[2][z1] * v[2][z1] - ef[2][z0] * v[2][z0];
-          m *= rho_area;
-          const std::size_t c = g.cell(i, j, k);
-          if (params_.transient)
-            m += params_.gas.density_kg_m3 * g.cell_volume() *
-                 (eps[c] - state_.void_fraction_old_step[c]) / params_.dt_s;
-          out[c] = m;
-        }
+  for_planes_in(0, g.n[2], std::size_t(g.n[0]) * g.n[1], [&](int k) {
+    for (int j = 0; j < g.n[1]; ++j)
+      for (int i = 0; i < g.n[0]; ++i) {
+        const std::size_t x0 = g.face(0, i, j, k), y0 = g.face(1, i, j, k), z0 = g.face(2, i, j, k);
+        const std::size_t x1 = x0 + 1, y1 = y0 + g.n[0], z1 = z0 + std::size_t(g.n[0]) * g.n[1];
+        double m = ef[0][x1] * v[0][x1] - ef[0][x0] * v[0][x0] + ef[1][y1] * v[1][y1] -
+                   ef[1][y0] * v[1][y0] + ef[2][z1] * v[2][z1] - ef[2][z0] * v[2][z0];
+        m *= rho_area;
+        const std::size_t c = g.cell(i, j, k);
+        if (params_.transient)
+          m += params_.gas.density_kg_m3 * g.cell_volume() *
+               (eps[c] - state_.void_fraction_old_step[c]) / params_.dt_s;
+        out[c] = m;
+      }
   });
 }
 
@@ -398,7 +395,7 @@ GasIteration GasSolver::iterate(const Field& eps, const Field& beta,
   }
   const double ap = params_.pressure_relaxation;
   auto& p = state_.pressure_Pa;
-  tbb::parallel_for(std::size_t(0), p.size(), [&](std::size_t m) { p[m] += ap * pc[m]; });
+  for_cells(p.size(), [&](std::size_t m) { p[m] += ap * pc[m]; });
   return rep;
 }
 
