@@ -1,12 +1,16 @@
 // Gas solver (SIMPLEC on a MAC grid) against Ergun, continuity, and the β_inside stability series.
 #include <doctest/doctest.h>
+#include <tbb/global_control.h>
 
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/gas/pressure_solver.hpp"
+#include "core/grid/plane_loop.hpp"
 #include "core/step/simulation.hpp"
 #include "io/scene.hpp"
 #include "tests/relative.hpp"
@@ -310,4 +314,38 @@ TEST_CASE("unit: multigrid-preconditioned CG solves a pressure system with 1e4 j
     CHECK(std::sqrt(rr / bb) < 1e-9);
   }
   CHECK(iterations[0] < iterations[1] / 3);
+}
+
+TEST_CASE("unit: the gas loops visit every plane and cell once; small ones stay on this thread") {
+  // core/grid/plane_loop.hpp on 2 threads: planes of 196 cells (the quick scene's), 729 (the
+  // full case's) and 5000; a range of at most 2 × kMinCellsPerTask cells runs on the caller
+  tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 2);
+  const auto caller = std::this_thread::get_id();
+  for (const std::size_t per_plane : {std::size_t(196), std::size_t(729), std::size_t(5000)})
+    for (const int planes : {1, 5, 40, 108}) {
+      CAPTURE(per_plane);
+      CAPTURE(planes);
+      std::vector<std::atomic<int>> visits(std::size_t(planes) + 3);
+      std::atomic<int> elsewhere{0};
+      for_planes_in(3, planes + 3, per_plane, [&](int k) {
+        visits[std::size_t(k)]++;
+        if (std::this_thread::get_id() != caller) ++elsewhere;
+      });
+      int wrong = 0;
+      for (int k = 0; k < planes + 3; ++k) wrong += visits[std::size_t(k)].load() != (k >= 3);
+      CHECK(wrong == 0);
+      if (std::size_t(planes) * per_plane <= 2 * kMinCellsPerTask) CHECK(elsewhere.load() == 0);
+    }
+  for (const std::size_t n : {std::size_t(1), std::size_t(2048), std::size_t(78732)}) {
+    std::vector<std::atomic<int>> visits(n);
+    std::atomic<int> elsewhere{0};
+    for_cells(n, [&](std::size_t m) {
+      visits[m]++;
+      if (std::this_thread::get_id() != caller) ++elsewhere;
+    });
+    int wrong = 0;
+    for (auto& v : visits) wrong += v.load() != 1;
+    CHECK(wrong == 0);
+    if (n <= 2 * kMinCellsPerTask) CHECK(elsewhere.load() == 0);
+  }
 }
