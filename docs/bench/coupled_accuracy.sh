@@ -22,6 +22,7 @@ settings=(
   "default|"
   "tolerance 1e-3|--set run.tolerance=1e-3"
   "tolerance 1e-5|--set run.tolerance=1e-5"
+  "explicit coupling|--set run.tolerance=1e-3 --set time.overlap=true"
   "substeps 1|--set time.dem_substeps=1"
   "substeps 2|--set time.dem_substeps=2"
   "substeps 7|--set time.dem_substeps=7"
