@@ -124,6 +124,10 @@ check(pack.get("particles") == 4000 and pack.get("pack", {}).get("settled") is T
 check("spheres" in cpl and "gas_steps" in cpl and cpl.get("coupled") is True, "coupled results")
 check(dem.get("timings_s", {}).get("step", {}).get("contact_forces", -1) > 0, "dem step timings %r" % dem.get("timings_s"))
 check(cpl["timings_s"]["step"].get("dem", {}).get("contact_forces", -1) > 0, "coupled dem timings %r" % cpl["timings_s"])
+# the contact kernel's prefetch choice, a JSON boolean in DEM and coupled summaries
+check(isinstance(dem.get("contact_kernel_prefetch"), bool), "dem contact_kernel_prefetch %r" % dem.get("contact_kernel_prefetch"))
+check(isinstance(cpl.get("dem_contact_kernel_prefetch"), bool),
+      "coupled dem_contact_kernel_prefetch %r" % cpl.get("dem_contact_kernel_prefetch"))
 
 # run.end_time = 0.01 s stops the coupled run in its fluidization phase (phases.fluidize = 1 s)
 gas_dt = cpl["parameters"]["dem.dt"] * cpl["parameters"]["time.dem_substeps"]
