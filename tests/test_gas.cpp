@@ -336,6 +336,20 @@ TEST_CASE("unit: the gas loops visit every plane and cell once; small ones stay 
       CHECK(wrong == 0);
       if (std::size_t(planes) * per_plane <= 2 * kMinCellsPerTask) CHECK(elsewhere.load() == 0);
     }
+  // the pieces' grain: its half (the shortest piece) holds ≥ kMinCellsPerTask cells, and is
+  // the fewest planes that do
+  for (const std::size_t per_plane : {0, 1, 196, 729, 1023, 1024, 1025, 5000}) {
+    CAPTURE(per_plane);
+    const std::size_t cells = std::max<std::size_t>(per_plane, 1);
+    const int half = plane_grain(per_plane) / 2;
+    CHECK(std::size_t(half) * cells >= kMinCellsPerTask);
+    CHECK((half == 1 || std::size_t(half - 1) * cells < kMinCellsPerTask));
+  }
+  // an empty range visits nothing
+  int calls = 0;
+  for_planes_in(5, 5, 196, [&](int) { ++calls; });
+  for_planes_in(5, 2, 196, [&](int) { ++calls; });
+  CHECK(calls == 0);
   for (const std::size_t n : {std::size_t(1), std::size_t(2048), std::size_t(78732)}) {
     std::vector<std::atomic<int>> visits(n);
     std::atomic<int> elsewhere{0};

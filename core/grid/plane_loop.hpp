@@ -16,13 +16,18 @@ namespace fictio {
 
 inline constexpr std::size_t kMinCellsPerTask = 1024;
 
+// The grain of for_planes_in's TBB range: twice the fewest planes that hold kMinCellsPerTask.
+// TBB halves a range while it is longer than its grain: pieces of [grain / 2, grain] planes.
+inline int plane_grain(std::size_t cells_per_plane) {
+  const std::size_t per_plane = std::max<std::size_t>(cells_per_plane, 1);
+  const std::size_t planes = (kMinCellsPerTask + per_plane - 1) / per_plane;
+  return int(2 * std::max<std::size_t>(planes, 1));
+}
+
 // body(k) for k in [k0, k1), planes of cells_per_plane cells (or faces) each.
 template <class Body>
 void for_planes_in(int k0, int k1, std::size_t cells_per_plane, Body&& body) {
-  // TBB halves a range while it is longer than its grain: pieces of (grain / 2, grain] planes
-  const std::size_t per_plane = std::max<std::size_t>(cells_per_plane, 1);
-  const std::size_t planes = (kMinCellsPerTask + per_plane - 1) / per_plane;
-  const int grain = int(2 * std::max<std::size_t>(planes, 1));
+  const int grain = plane_grain(cells_per_plane);
   if (k1 - k0 <= grain) {
     for (int k = k0; k < k1; ++k) body(k);
     return;

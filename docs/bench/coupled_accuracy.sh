@@ -21,6 +21,8 @@ SCENE=cases/bubbling_bed_sphere_quick.toml
 settings=(
   "default|"
   "tolerance 1e-3|--set run.tolerance=1e-3"
+  "tolerance 3e-3|--set run.tolerance=3e-3"
+  "tolerance 1e-2|--set run.tolerance=1e-2"
   "tolerance 1e-5|--set run.tolerance=1e-5"
   "explicit coupling|--set run.tolerance=1e-3 --set time.overlap=true"
   "substeps 1|--set time.dem_substeps=1"
