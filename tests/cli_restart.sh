@@ -34,7 +34,8 @@ same_as_reference() {
   /usr/bin/python3 - "$tmp/ref/summary.json" "$dir/summary.json" "$what" <<'PY' || fail=1
 import json, sys
 skip = {"timings_s", "command", "date", "peak_memory_MiB", "peak_memory_bytes", "restarts",
-        "wall_time_s", "wall_s_per_simulated_s"}
+        "wall_time_s", "wall_s_per_simulated_s",
+        "dem_contact_kernel_prefetch"}  # chosen by timing in each process, not a result
 may_change = ("run.end_time", "checkpoint.")  # keys a restart may change
 def strip(x):
     if isinstance(x, dict):
