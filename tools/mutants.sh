@@ -244,6 +244,11 @@ mutation springs-stale-after-placing core/dem/dem_state.cpp \
   '  return placed;' \
   'placed springs (a bed file'"'"'s): the kernel'"'"'s spring flags kept from the pass before the last placing'
 
+mutation plane-grain-halved core/grid/plane_loop.hpp \
+  'return int(2 * std::max<std::size_t>(planes, 1));' \
+  'return int(std::max<std::size_t>(planes, 1));' \
+  'the gas loops'"'"' grain: pieces of half the minimum cells (the shortest piece too short)'
+
 mutation search-uniform-cut core/dem/contact_search.cpp \
   'cut_u = 2.0 * ri + skin_,' \
   'cut_u = 2.0 * ri + 0.9 * skin_,' \

@@ -1,7 +1,6 @@
 #include "core/gas/pressure_solver.hpp"
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
 #include <tbb/partitioner.h>
 
@@ -41,11 +40,6 @@ double diagonal(const PressureSystem& s, int i, int j, int k) {
   return s.coef[0][g.face(0, i, j, k)] + s.coef[0][g.face(0, i + 1, j, k)] +
          s.coef[1][g.face(1, i, j, k)] + s.coef[1][g.face(1, i, j + 1, k)] +
          s.coef[2][g.face(2, i, j, k)] + s.coef[2][g.face(2, i, j, k + 1)];
-}
-
-template <class Body>
-void for_planes(const Grid& g, Body&& body) {
-  for_planes_in(0, g.n[2], std::size_t(g.n[0]) * g.n[1], body);
 }
 
 // One row (j, k) of the 7-point stencil: index bases of its cells, x-faces and y-faces

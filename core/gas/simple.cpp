@@ -1,10 +1,6 @@
 #include "core/gas/simple.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
-#include <tbb/parallel_reduce.h>
-#include <tbb/partitioner.h>
 
 #include <algorithm>
 #include <cmath>
@@ -295,7 +291,7 @@ void GasSolver::mass_imbalance(const Field& eps, Field& out) const {
   const double rho_area = params_.gas.density_kg_m3 * g.face_area();
   const auto& v = state_.velocity;
   const auto& ef = state_.void_fraction_face;
-  for_planes_in(0, g.n[2], std::size_t(g.n[0]) * g.n[1], [&](int k) {
+  for_planes(g, [&](int k) {
     for (int j = 0; j < g.n[1]; ++j)
       for (int i = 0; i < g.n[0]; ++i) {
         const std::size_t x0 = g.face(0, i, j, k), y0 = g.face(1, i, j, k), z0 = g.face(2, i, j, k);

@@ -12,6 +12,8 @@
 #include <algorithm>
 #include <cstddef>
 
+#include "core/grid/grid.hpp"
+
 namespace fictio {
 
 inline constexpr std::size_t kMinCellsPerTask = 1024;
@@ -35,6 +37,12 @@ void for_planes_in(int k0, int k1, std::size_t cells_per_plane, Body&& body) {
   tbb::parallel_for(tbb::blocked_range<int>(k0, k1, grain), [&](const tbb::blocked_range<int>& r) {
     for (int k = r.begin(); k < r.end(); ++k) body(k);
   });
+}
+
+// body(k) for every z-plane of a grid's cells.
+template <class Body>
+void for_planes(const Grid& g, Body&& body) {
+  for_planes_in(0, g.n[2], std::size_t(g.n[0]) * g.n[1], body);
 }
 
 // body(m) for m in [0, n): flat arrays (a field's cells) in pieces of ≥ kMinCellsPerTask.
