@@ -349,15 +349,18 @@ void CoupledSimulation::particle_forces() {
     index_of_id_.resize(N);
     for (std::size_t i = 0; i < N; ++i) index_of_id_[ps.id[i]] = std::uint32_t(i);
   }
+  // per cell, one 64-byte line: ũ (3), −∇p (3), r_c, κ_c; a corner's drag and pressure terms
+  // are then one 8-lane multiply-add (the same products and sums, in the same order, as three
+  // scalar ones each)
   force_cells_.resize(g.cell_count());
   tbb::parallel_for(std::size_t(0), g.cell_count(), [&](std::size_t c) {
-    force_cells_[c] = {deposit_share_[c],          ex.kappa[c],
-                       ex.gas_velocity[0][c],      ex.gas_velocity[1][c],
-                       ex.gas_velocity[2][c],      ex.pressure_gradient[0][c],
-                       ex.pressure_gradient[1][c], ex.pressure_gradient[2][c]};
+    force_cells_[c] = ForceCell{ex.gas_velocity[0][c],       ex.gas_velocity[1][c],
+                                ex.gas_velocity[2][c],       -ex.pressure_gradient[0][c],
+                                -ex.pressure_gradient[1][c], -ex.pressure_gradient[2][c],
+                                deposit_share_[c],           ex.kappa[c]};
   });
   const std::array<bool, 3> active = ex.active;
-  const std::array<double, 8>* const cells = force_cells_.data();
+  const ForceCell* const cells = force_cells_.data();
   particle_drag_ = tbb::parallel_deterministic_reduce(
       tbb::blocked_range<std::size_t>(0, N, 2048), dem::V3{},
       [&](const auto& r, dem::V3 acc) {
@@ -366,21 +369,19 @@ void CoupledSimulation::particle_forces() {
           const double ri = ps.radius[i], vp = 4.0 / 3.0 * kPi * ri * ri * ri;
           const dem::V3 up = pvel[q];  // copies: the loop below reads no store's target
           const CicStencil st = cic_stencil(g, pos[q]);
-          dem::V3 drag, pressure;
+          const ForceCell up_lanes{up[0], up[1], up[2], 0.0, 0.0, 0.0, 0.0, 0.0};
+          ForceCell sum{};  // drag (3), pressure force (3) [Eq. 25]
           for (int m = 0; m < 8; ++m) {
             const double w = st.weight[m];
-            if (w == 0.0) continue;
-            const std::array<double, 8>& cell = cells[st.cell[m]];
-            const double share = cell[0], kappa = cell[1];  // r_c, κ_c
-            const double a = w * share * vp * kappa, b = w * vp;
-            for (int d = 0; d < 3; ++d) {
-              drag[d] += a * (cell[2 + d] - up[d]);
-              pressure[d] -= b * cell[5 + d];
-            }
+            const ForceCell cell = cells[st.cell[m]];
+            const double a = w * cell[6] * vp * cell[7], b = w * vp;  // w r_c V_p κ_c, w V_p
+            const ForceCell coef{a, a, a, b, b, b, 0.0, 0.0};
+            sum += coef * (cell - up_lanes);  // (a (ũ − u_p), b (−∇p)); 0 where w = 0
           }
+          dem::V3 drag{sum[0], sum[1], sum[2]};
           for (int d = 0; d < 3; ++d)
             if (!active[d]) drag[d] = 0.0;  // a direction the gas does not solve
-          ps.external_force[i] = drag + pressure;
+          ps.external_force[i] = drag + dem::V3{sum[3], sum[4], sum[5]};
           acc += drag;
         }
         return acc;

@@ -226,9 +226,10 @@ class CoupledSimulation final : public Stepper {
       void_fraction_, beta_;
   std::array<Field, 3> particle_velocity_;
   CellExchange cell_exchange_;
-  // what [Eq. 25] reads of a cell, side by side (one cache line per stencil corner): r_c, κ_c,
-  // ũ_c, ∇p_c
-  std::vector<std::array<double, 8>> force_cells_;
+  // what [Eq. 25] reads of a cell, in one cache line and one 8-lane vector (GCC's vector
+  // extension; two registers on AVX2): ũ_c (3), −∇p_c (3), r_c, κ_c
+  using ForceCell = double __attribute__((vector_size(64)));
+  std::vector<ForceCell> force_cells_;
   dem::V3 particle_drag_, sphere_drag_;  // the solids' gains of this step
   SolidVelocityField solid_;
   std::vector<SphereCells> sphere_cells_;
