@@ -73,8 +73,10 @@ struct DepositWork {
   std::vector<std::uint32_t> order;        // particle indices bucketed by stencil plane
   std::vector<std::uint32_t> plane_start;  // n_z + 1 offsets into order
   std::vector<std::uint32_t> plane;        // each particle's bucket
-  // per cell Σ w V and Σ w V u side by side: one cache line per stencil corner, not four
-  std::vector<std::array<double, 4>> sums;
+  // per cell Σ w V and Σ w V u side by side (half a cache line per stencil corner, not four
+  // lines), as one 4-lane vector: a corner's four sums are one multiply-add
+  using Sums = double __attribute__((vector_size(32)));
+  std::vector<Sums> sums;
 };
 
 // Buckets particles by the lower z-plane of their stencil (the planes in parallel, then a
@@ -136,24 +138,17 @@ template <class Position, class Volume, class Velocity>
 void deposit_particles(const Grid& g, std::size_t count, Position position, Volume volume,
                        Velocity velocity, DepositWork& work, Field& particle_fraction,
                        std::array<Field, 3>* particle_velocity) {
-  std::vector<std::array<double, 4>>& sums = work.sums;
-  sums.assign(particle_fraction.size(), std::array<double, 4>{});
-  struct Carried {
-    double volume;
-    std::array<double, 3> velocity;
-  };
+  std::vector<DepositWork::Sums>& sums = work.sums;
+  sums.assign(particle_fraction.size(), DepositWork::Sums{});
   if (particle_velocity)
     scatter_values(
         g, count, position, work,
         [&](std::uint32_t i) {
           const auto& u = velocity(i);
-          return Carried{volume(i), {u[0], u[1], u[2]}};
+          return std::pair{volume(i), DepositWork::Sums{1.0, u[0], u[1], u[2]}};
         },
-        [&](std::uint32_t c, double w, const Carried& p) {
-          const double wv = w * p.volume;
-          std::array<double, 4>& sum = sums[c];
-          sum[0] += wv;
-          for (int d = 0; d < 3; ++d) sum[1 + d] += wv * p.velocity[d];
+        [&](std::uint32_t c, double w, const std::pair<double, DepositWork::Sums>& p) {
+          sums[c] += (w * p.first) * p.second;  // w V (1, u): one multiply-add of 4 lanes
         });
   else
     scatter_values(
