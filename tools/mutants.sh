@@ -105,7 +105,7 @@ mutation umf-fixed-bed-threshold core/step/min_fluidization.hpp \
   'u_mf: fixed-bed branch taken below 0.9 instead of 0.7 of the plateau'
 
 mutation pressure-force-dropped core/step/coupled.cpp \
-  'ps.external_force[i] = drag + pressure;' \
+  'ps.external_force[i] = drag + dem::V3{sum[3], sum[4], sum[5]};' \
   'ps.external_force[i] = drag;' \
   'particles [Eq. 25]: the - V_p grad p(x_i) term dropped'
 
@@ -253,6 +253,16 @@ mutation search-uniform-cut core/dem/contact_search.cpp \
   'cut_u = 2.0 * ri + skin_,' \
   'cut_u = 2.0 * ri + 0.9 * skin_,' \
   'contact search: the one cut-off of a bed of one size without a tenth of the skin'
+
+mutation rebuild-bytes-walls-too core/dem/contact_search.cpp \
+  'if (known && !known[m] && is_particle(list.other[m])) return false;' \
+  'if (known && !known[m]) return false;' \
+  'rebuild: the kernel'"'"'s spring bytes trusted for wall and sphere entries too (their springs lost)'
+
+mutation rebuild-bytes-unmarked core/dem/contact_search.cpp \
+  'marks = spring_set->data();' \
+  'marks = nullptr;' \
+  'rebuild: the new list'"'"'s spring bytes all 0 (a carried spring that opens is never cleared)'
 
 
 # ---------------------------------------------------------------------------------------------

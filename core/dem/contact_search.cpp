@@ -68,7 +68,8 @@ int ContactSearch::cell_coord(double x, int d) const {
 }
 
 void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& spheres,
-                            NeighbourList& list, std::vector<V3>* v3_scratch) {
+                            NeighbourList& list, std::vector<V3>* v3_scratch,
+                            std::vector<std::uint8_t>* spring_set, bool spring_set_valid) {
   const std::size_t N = p.size();
   const std::size_t nxy = std::size_t(n_[0]) * n_[1], ncell = nxy * n_[2];
   const V3 box = domain_.box;
@@ -91,15 +92,23 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
   //    bed), so that the list itself can be rebuilt in place
   saved_.clear();
   if (list.offset.size() == N + 1 && N > 0) {
+    // a particle entry whose byte is 0 has no spring: its history is not read (two thirds of
+    // them). (The kernel keeps the bytes of particle entries only; walls and spheres are read.)
+    const std::uint8_t* const known =
+        spring_set && spring_set_valid && spring_set->size() == list.history.size()
+            ? spring_set->data()
+            : nullptr;
+    auto has_spring = [&](std::uint32_t m) {
+      if (known && !known[m] && is_particle(list.other[m])) return false;
+      const F3 h = list.history[m];
+      return h.x != 0.f || h.y != 0.f || h.z != 0.f;
+    };
     std::vector<std::uint32_t>& count = new_of_;  // per owner, then offsets (reused below)
     count.assign(N + 1, 0);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, N, 4096), [&](const auto& r) {
       for (std::size_t i = r.begin(); i < r.end(); ++i) {
         std::uint32_t n = 0;
-        for (std::uint32_t m = list.offset[i]; m < list.offset[i + 1]; ++m) {
-          const F3 h = list.history[m];
-          n += (h.x != 0.f || h.y != 0.f || h.z != 0.f);
-        }
+        for (std::uint32_t m = list.offset[i]; m < list.offset[i + 1]; ++m) n += has_spring(m);
         count[i + 1] = n;
       }
     });
@@ -109,11 +118,9 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, N, 4096), [&](const auto& r) {
       for (std::size_t i = r.begin(); i < r.end(); ++i) {
         std::uint32_t at = count[i];
-        for (std::uint32_t m = list.offset[i]; m < list.offset[i + 1]; ++m) {
-          const F3 h = list.history[m];
-          if (h.x != 0.f || h.y != 0.f || h.z != 0.f)
-            saved_[at++] = SavedSpring{std::uint32_t(i), list.other[m], h};
-        }
+        for (std::uint32_t m = list.offset[i]; m < list.offset[i + 1]; ++m)
+          if (has_spring(m))
+            saved_[at++] = SavedSpring{std::uint32_t(i), list.other[m], list.history[m]};
       }
     });
   }
@@ -294,7 +301,13 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
     fresh.row_start[r] = cell_start_[r * n_[0]];
 
   // 7. the saved springs back into the new list, each to its pair under either owner
-  //    (ξ_ji = −ξ_ij); a pair sits in a list once, so no two records write the same entry
+  //    (ξ_ji = −ξ_ij); a pair sits in a list once, so no two records write the same entry.
+  //    Each one written marks its entry's byte (a saved ξ has a component ≠ ±0); the rest 0.
+  std::uint8_t* marks = nullptr;
+  if (spring_set) {
+    spring_set->assign(fresh.history.size(), 0);
+    marks = spring_set->data();
+  }
   if (!saved_.empty()) {
     std::vector<std::uint32_t>& new_of = new_of_;  // old index → new index
     new_of.resize(N);
@@ -311,10 +324,12 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
         const SavedSpring& sp = saved_[q];
         const std::uint32_t ni = new_of[sp.owner];
         const std::uint32_t key = is_particle(sp.entry) ? new_of[sp.entry] : sp.entry;
-        if (F3* at = find(ni, key))
+        F3* at = find(ni, key);
+        if (at)
           *at = sp.xi;
         else if (is_particle(sp.entry))
-          if (F3* rev = find(key, ni)) *rev = F3{-sp.xi.x, -sp.xi.y, -sp.xi.z};
+          if ((at = find(key, ni))) *at = F3{-sp.xi.x, -sp.xi.y, -sp.xi.z};
+        if (at && marks) marks[at - list.history.data()] = 1;
       }
     });
   }

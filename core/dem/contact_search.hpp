@@ -63,8 +63,13 @@ class ContactSearch {
   // list with histories carried over from `list`, which it replaces.
   // v3_scratch: an array of N vectors the caller overwrites after the rebuild anyway (the
   // solver's rebuild reference positions), used for the permutation instead of a kept one.
+  // spring_set (the contact kernel's bytes, one per entry: 0 guarantees ξ = 0): when given,
+  // it is rewritten for the new list (1 where a spring was carried over, else 0); when
+  // `spring_set_valid`, its bytes for the old list also spare reading the histories of the
+  // entries marked 0.
   void rebuild(ParticleStore& particles, const std::vector<SphereBody>& spheres,
-               NeighbourList& list, std::vector<V3>* v3_scratch = nullptr);
+               NeighbourList& list, std::vector<V3>* v3_scratch = nullptr,
+               std::vector<std::uint8_t>* spring_set = nullptr, bool spring_set_valid = false);
   std::array<int, 3> cells() const { return n_; }
   double cell_size(int d) const { return h_[d]; }
   double skin() const { return skin_; }

@@ -51,8 +51,9 @@ void DemSolver::set_laws(const ContactTable& laws, const WallSet& walls) {
 }
 
 void DemSolver::rebuild() {
-  search_.rebuild(p_, spheres_, list_, &x_ref_);  // x_ref_ is reset just below
-  spring_set_stale_ = true;
+  // x_ref_ is reset just below; the spring bytes come back set for the new list
+  search_.rebuild(p_, spheres_, list_, &x_ref_, &spring_set_, !spring_set_stale_);
+  spring_set_stale_ = false;
   x_ref_ = p_.position;
   sphere_x_ref_.resize(spheres_.size());
   for (std::size_t s = 0; s < spheres_.size(); ++s) sphere_x_ref_[s] = spheres_[s].position;

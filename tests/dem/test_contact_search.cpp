@@ -127,4 +127,46 @@ TEST_SUITE("dem_contact_search") {
     CHECK(wrong == 0);
     CHECK(kept > before / 2);
   }
+  TEST_CASE(
+      "the kernel's spring bytes spare the histories marked 0 and come back for the new list") {
+    Config c = random_config(6, {true, false, false}, 3000, 1);
+    ContactSearch search;
+    search.configure(c.domain, 0.5 * kD, 0.65 * kD);
+    NeighbourList list;
+    search.rebuild(c.p, c.spheres, list);
+    // as the kernel leaves them: a particle entry's byte 0 guarantees ξ = 0 (here every third);
+    // wall and sphere entries carry springs whatever their (stale) byte says
+    std::vector<std::uint8_t> bytes(list.history.size(), 0);
+    std::size_t walls_marked_0 = 0;
+    for (std::size_t i = 0; i < c.p.size(); ++i)
+      for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1]; ++k) {
+        const bool particle = is_particle(list.other[k]);
+        const bool set = particle ? k % 3 != 0 : k % 2 == 0;
+        bytes[k] = set;
+        walls_marked_0 += !particle && !set;
+        list.history[k] = particle && !set ? F3{} : F3{float(c.p.id[i]) + 0.25f, -1.f, 2.f};
+      }
+    REQUIRE(walls_marked_0 > 0);
+    std::mt19937_64 rng(4);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (auto& x : c.p.position) x += V3{u(rng), u(rng), u(rng)} * (0.2 * kD);
+    Config c_ref = c;
+    NeighbourList list_ref = list;
+    ContactSearch search_ref = search;
+    search_ref.rebuild(c_ref.p, c_ref.spheres, list_ref);  // every history read
+    search.rebuild(c.p, c.spheres, list, nullptr, &bytes, true);
+    REQUIRE(list.other == list_ref.other);
+    REQUIRE(bytes.size() == list.history.size());
+    std::size_t differ = 0, wrong_bytes = 0, carried = 0;
+    for (std::size_t k = 0; k < list.history.size(); ++k) {
+      const F3 a = list.history[k], b = list_ref.history[k];
+      differ += a.x != b.x || a.y != b.y || a.z != b.z;
+      const bool nonzero = a.x != 0.f || a.y != 0.f || a.z != 0.f;
+      wrong_bytes += bytes[k] != std::uint8_t(nonzero);
+      carried += nonzero;
+    }
+    CHECK(differ == 0);
+    CHECK(wrong_bytes == 0);
+    CHECK(carried > 0);
+  }
 }
