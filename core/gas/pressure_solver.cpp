@@ -324,10 +324,11 @@ PressureSolver::PressureSolver(PressureSolverKind kind, std::size_t cells) : kin
 }
 
 LinearSolveReport PressureSolver::solve(const PressureSystem& sys, const Field& rhs, Field& x,
-                                        double rel_tol, int max_iterations) {
+                                        double rel_tol, int max_iterations, bool from_zero) {
   const Grid& g = sys.grid;
   const std::size_t n = g.cell_count();
   LinearSolveReport rep;
+  if (from_zero) for_cells(n, [&](std::size_t m) { x[m] = 0.0; });
   const double b_norm = std::sqrt(dot(rhs, rhs));
   if (b_norm == 0.0) {
     std::fill(x.begin(), x.end(), 0.0);
@@ -370,8 +371,12 @@ LinearSolveReport PressureSolver::solve(const PressureSystem& sys, const Field& 
   }
 
   // CG, matrix-free; Jacobi or multigrid preconditioner
-  apply_pressure_operator(sys, x, q_);
-  for_cells(n, [&](std::size_t m) { r_[m] = rhs[m] - q_[m]; });
+  if (from_zero) {
+    r_ = rhs;  // A 0 = 0
+  } else {
+    apply_pressure_operator(sys, x, q_);
+    for_cells(n, [&](std::size_t m) { r_[m] = rhs[m] - q_[m]; });
+  }
   inverse_diagonal(sys, inv_diag_);
   std::vector<LevelView> views;
   if (kind_ == PressureSolverKind::MgPcg) {

@@ -40,9 +40,10 @@ class PressureSolver {
   PressureSolver(PressureSolverKind kind, std::size_t cells);
   ~PressureSolver();
   PressureSolver(PressureSolver&&) noexcept;
-  // Solves A x = b to ‖r‖ ≤ rel_tol ‖b‖; x holds the initial guess on entry.
+  // Solves A x = b to ‖r‖ ≤ rel_tol ‖b‖; x holds the initial guess on entry, or, with
+  // `from_zero`, is set to 0 first (the first residual is then b itself: no operator pass).
   LinearSolveReport solve(const PressureSystem& sys, const Field& rhs, Field& x, double rel_tol,
-                          int max_iterations);
+                          int max_iterations, bool from_zero = false);
 
  private:
   PressureSolverKind kind_;

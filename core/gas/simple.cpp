@@ -366,10 +366,9 @@ GasIteration GasSolver::iterate(const Field& eps, const Field& beta,
   // A p' = −ṁ, solved in place of ṁ (negated) to save a cell field
   Field& rhs = state_.mass_imbalance;
   for (double& m : rhs) m = -m;
-  std::fill(state_.pressure_correction.begin(), state_.pressure_correction.end(), 0.0);
   const LinearSolveReport lin =
       pressure_solver_.solve(PressureSystem{g, state_.coef}, rhs, state_.pressure_correction,
-                             params_.pressure_rel_tol, params_.pressure_max_iterations);
+                             params_.pressure_rel_tol, params_.pressure_max_iterations, true);
   for (double& m : rhs) m = -m;
   rep.pressure_iterations = lin.iterations;
 
