@@ -148,8 +148,7 @@ rm -rf "$tmp/array/member_001"
 rm "$tmp/array/member_002/summary.json"
 jid=$(sbatch --parsable --array=2 "$tmp/array/job.sh")
 for _ in $(seq 240); do [ "$(squeue -h -j "$jid" -o %T 2> /dev/null | head -1)" = RUNNING ] && break; sleep 0.25; done
-sleep 0.5  # (the member runs ~2 s on a fast CPU: a longer wait let it finish before the cancel)
-scancel "$jid"
+scancel "$jid"  # at once: the member runs ~2 s on a fast CPU (a 2 s wait let it finish first)
 drain
 set +e; "$FICTIO" sweep --collect "$tmp/array" --quiet > "$tmp/collect.out"; rc=$?; set -e
 cat "$tmp/collect.out"

@@ -316,6 +316,41 @@ TEST_CASE("unit: multigrid-preconditioned CG solves a pressure system with 1e4 j
   CHECK(iterations[0] < iterations[1] / 3);
 }
 
+TEST_CASE("unit: a pressure solve from zero equals one started from a zeroed guess, bit for bit") {
+  // solve(…, from_zero): x is zeroed by the solver and the first residual is b itself (no
+  // operator pass); the same iterates as a solve handed a guess of 0, for all three solvers
+  Grid g;
+  g.n = {9, 7, 20};
+  g.cell_size_m = 0.01;
+  std::array<Field, 3> coef;
+  for (int d = 0; d < 3; ++d) {
+    const auto fd = g.face_dims(d);
+    coef[d].assign(g.face_count(d), 0.0);
+    for (int k = 0; k < fd[2]; ++k)
+      for (int j = 0; j < fd[1]; ++j)
+        for (int i = 0; i < fd[0]; ++i) {
+          const int f[3] = {i, j, k};
+          if (f[d] == 0 || (d < 2 && f[d] == g.n[d])) continue;  // walls, inlet
+          coef[d][g.face(d, i, j, k)] = 1.0 + 0.1 * ((i + 2 * j + k) % 3);
+        }
+  }
+  const PressureSystem sys{g, coef};
+  Field b(g.cell_count());
+  for (std::size_t c = 0; c < b.size(); ++c) b[c] = std::sin(0.37 * double(c)) + 0.2;
+  for (const PressureSolverKind kind :
+       {PressureSolverKind::MgPcg, PressureSolverKind::Pcg, PressureSolverKind::EigenCg}) {
+    CAPTURE(int(kind));
+    PressureSolver a(kind, g.cell_count()), z(kind, g.cell_count());
+    Field xa(g.cell_count(), 0.0), xz(g.cell_count());
+    for (std::size_t c = 0; c < xz.size(); ++c) xz[c] = 1e3 * std::cos(double(c));  // garbage
+    const LinearSolveReport ra = a.solve(sys, b, xa, 1e-8, 500);
+    const LinearSolveReport rz = z.solve(sys, b, xz, 1e-8, 500, true);
+    CHECK(ra.iterations == rz.iterations);
+    CHECK(ra.iterations > 0);
+    CHECK(xa == xz);
+  }
+}
+
 TEST_CASE("unit: the gas loops visit every plane and cell once; small ones stay on this thread") {
   // core/grid/plane_loop.hpp on 2 threads: planes of 196 cells (the quick scene's), 729 (the
   // full case's) and 5000; a range of at most 2 × kMinCellsPerTask cells runs on the caller

@@ -41,8 +41,9 @@ struct ContactKernel {
   const ContactLaw* species_laws;
   const std::uint32_t *offset, *other;
   F3* history;
-  // per entry: 1 when its spring may be set (it touched at the last evaluation); 0 guarantees
-  // history 0, so that a separated entry is cleared without reading its history
+  // per particle entry: 1 when its spring may be set (it touched at the last evaluation); 0
+  // guarantees history 0, so that a separated entry is cleared without reading its history
+  // (wall and sphere entries' bytes are not kept: pass 1 does not visit them)
   std::uint8_t* spring_set;
   const Domain* dm;
   const ContactLaw *lpp, *lps;

@@ -63,7 +63,8 @@ class ContactSearch {
   // list with histories carried over from `list`, which it replaces.
   // v3_scratch: an array of N vectors the caller overwrites after the rebuild anyway (the
   // solver's rebuild reference positions), used for the permutation instead of a kept one.
-  // spring_set (the contact kernel's bytes, one per entry: 0 guarantees ξ = 0): when given,
+  // spring_set (the contact kernel's bytes, one per entry: for particle entries 0 guarantees
+  // ξ = 0; wall and sphere entries are always read): when given,
   // it is rewritten for the new list (1 where a spring was carried over, else 0); when
   // `spring_set_valid`, its bytes for the old list also spare reading the histories of the
   // entries marked 0.

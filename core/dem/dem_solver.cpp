@@ -217,7 +217,7 @@ void DemSolver::contact_forces() {
   }
   const int tasks = use_slabs ? 2 * kSlabs : std::max(layers, 0) * strips;
   sphere_acc_.assign(std::size_t(tasks) * S * 2, V3{});
-  // after a rebuild, a restore or placed springs: set where ξ ≠ 0 (−0 counts)
+  // after a restore or placed springs: set where ξ ≠ 0 (−0 counts); a rebuild sets them itself
   if (spring_set_stale_ || spring_set_.size() != list_.history.size()) {
     spring_set_.resize(list_.history.size());
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, spring_set_.size(), 16384),

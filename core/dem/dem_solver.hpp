@@ -135,8 +135,9 @@ class DemSolver {
   std::vector<SphereBody> spheres_;
   ContactSearch search_;
   NeighbourList list_;
-  // per list entry: whether its spring may be set (the kernel's; 0 guarantees ξ = 0); derived
-  // from the histories again after each change of the list (stale)
+  // per list entry: whether its spring may be set (the kernel's; for particle entries 0
+  // guarantees ξ = 0, wall and sphere entries' bytes are not kept); written by each rebuild,
+  // derived from the histories again after a restore or placed springs (stale)
   std::vector<std::uint8_t> spring_set_;
   bool spring_set_stale_ = true;
   // The kernel's partner prefetch, chosen by timing: passes [0, kPrefetchTrials) alternate it

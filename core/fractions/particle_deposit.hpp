@@ -75,7 +75,10 @@ struct DepositWork {
   std::vector<std::uint32_t> plane;        // each particle's bucket
   // per cell Σ w V and Σ w V u side by side (half a cache line per stencil corner, not four
   // lines), as one 4-lane vector: a corner's four sums are one multiply-add
-  using Sums = double __attribute__((vector_size(32)));
+  using Lanes4 = double __attribute__((vector_size(32)));
+  struct alignas(32) Sums {  // (GCC aligns the vector type to 32 bytes only with AVX)
+    Lanes4 v;
+  };
   std::vector<Sums> sums;
 };
 
@@ -145,20 +148,20 @@ void deposit_particles(const Grid& g, std::size_t count, Position position, Volu
         g, count, position, work,
         [&](std::uint32_t i) {
           const auto& u = velocity(i);
-          return std::pair{volume(i), DepositWork::Sums{1.0, u[0], u[1], u[2]}};
+          return std::pair{volume(i), DepositWork::Lanes4{1.0, u[0], u[1], u[2]}};
         },
-        [&](std::uint32_t c, double w, const std::pair<double, DepositWork::Sums>& p) {
-          sums[c] += (w * p.first) * p.second;  // w V (1, u): one multiply-add of 4 lanes
+        [&](std::uint32_t c, double w, const std::pair<double, DepositWork::Lanes4>& p) {
+          sums[c].v += (w * p.first) * p.second;  // w V (1, u): one multiply-add of 4 lanes
         });
   else
     scatter_values(
         g, count, position, work, [&](std::uint32_t i) { return volume(i); },
-        [&](std::uint32_t c, double w, double v) { sums[c][0] += w * v; });
+        [&](std::uint32_t c, double w, double v) { sums[c].v[0] += w * v; });
   const double inv_cell = 1.0 / g.cell_volume();
   tbb::parallel_for(std::size_t(0), particle_fraction.size(), [&](std::size_t c) {
-    const double v = sums[c][0];
+    const double v = sums[c].v[0];
     if (particle_velocity)
-      for (int d = 0; d < 3; ++d) (*particle_velocity)[d][c] = v > 0.0 ? sums[c][1 + d] / v : 0.0;
+      for (int d = 0; d < 3; ++d) (*particle_velocity)[d][c] = v > 0.0 ? sums[c].v[1 + d] / v : 0.0;
     particle_fraction[c] = v * inv_cell;
   });
 }

@@ -372,7 +372,7 @@ LinearSolveReport PressureSolver::solve(const PressureSystem& sys, const Field& 
 
   // CG, matrix-free; Jacobi or multigrid preconditioner
   if (from_zero) {
-    r_ = rhs;  // A 0 = 0
+    for_cells(n, [&](std::size_t m) { r_[m] = rhs[m]; });  // A 0 = 0
   } else {
     apply_pressure_operator(sys, x, q_);
     for_cells(n, [&](std::size_t m) { r_[m] = rhs[m] - q_[m]; });

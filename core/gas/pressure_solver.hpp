@@ -41,7 +41,8 @@ class PressureSolver {
   ~PressureSolver();
   PressureSolver(PressureSolver&&) noexcept;
   // Solves A x = b to ‖r‖ ≤ rel_tol ‖b‖; x holds the initial guess on entry, or, with
-  // `from_zero`, is set to 0 first (the first residual is then b itself: no operator pass).
+  // `from_zero`, is set to 0 first (the CG solvers then take b itself as the first residual:
+  // no operator pass; Eigen's solver forms it as before).
   LinearSolveReport solve(const PressureSystem& sys, const Field& rhs, Field& x, double rel_tol,
                           int max_iterations, bool from_zero = false);
 

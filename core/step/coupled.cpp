@@ -354,10 +354,10 @@ void CoupledSimulation::particle_forces() {
   // scalar ones each)
   force_cells_.resize(g.cell_count());
   tbb::parallel_for(std::size_t(0), g.cell_count(), [&](std::size_t c) {
-    force_cells_[c] = ForceCell{ex.gas_velocity[0][c],       ex.gas_velocity[1][c],
-                                ex.gas_velocity[2][c],       -ex.pressure_gradient[0][c],
-                                -ex.pressure_gradient[1][c], -ex.pressure_gradient[2][c],
-                                deposit_share_[c],           ex.kappa[c]};
+    force_cells_[c] =
+        ForceCell{Lanes8{ex.gas_velocity[0][c], ex.gas_velocity[1][c], ex.gas_velocity[2][c],
+                         -ex.pressure_gradient[0][c], -ex.pressure_gradient[1][c],
+                         -ex.pressure_gradient[2][c], deposit_share_[c], ex.kappa[c]}};
   });
   const std::array<bool, 3> active = ex.active;
   const ForceCell* const cells = force_cells_.data();
@@ -369,14 +369,15 @@ void CoupledSimulation::particle_forces() {
           const double ri = ps.radius[i], vp = 4.0 / 3.0 * kPi * ri * ri * ri;
           const dem::V3 up = pvel[q];  // copies: the loop below reads no store's target
           const CicStencil st = cic_stencil(g, pos[q]);
-          const ForceCell up_lanes{up[0], up[1], up[2], 0.0, 0.0, 0.0, 0.0, 0.0};
-          ForceCell sum{};  // drag (3), pressure force (3) [Eq. 25]
+          const Lanes8 up_lanes{up[0], up[1], up[2], 0.0, 0.0, 0.0, 0.0, 0.0};
+          Lanes8 sum{};  // drag (3), pressure force (3) [Eq. 25]
           for (int m = 0; m < 8; ++m) {
             const double w = st.weight[m];
-            const ForceCell cell = cells[st.cell[m]];
+            const Lanes8 cell = cells[st.cell[m]].v;
             const double a = w * cell[6] * vp * cell[7], b = w * vp;  // w r_c V_p κ_c, w V_p
-            const ForceCell coef{a, a, a, b, b, b, 0.0, 0.0};
-            sum += coef * (cell - up_lanes);  // (a (ũ − u_p), b (−∇p)); 0 where w = 0
+            const Lanes8 coef{a, a, a, b, b, b, 0.0, 0.0};
+            // (a (ũ − u_p), b (−∇p)); 0 where w = 0 (the cells' data are finite)
+            sum += coef * (cell - up_lanes);
           }
           dem::V3 drag{sum[0], sum[1], sum[2]};
           for (int d = 0; d < 3; ++d)

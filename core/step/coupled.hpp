@@ -228,7 +228,10 @@ class CoupledSimulation final : public Stepper {
   CellExchange cell_exchange_;
   // what [Eq. 25] reads of a cell, in one cache line and one 8-lane vector (GCC's vector
   // extension; two registers on AVX2): ũ_c (3), −∇p_c (3), r_c, κ_c
-  using ForceCell = double __attribute__((vector_size(64)));
+  using Lanes8 = double __attribute__((vector_size(64)));
+  struct alignas(64) ForceCell {  // (GCC aligns the vector type to 64 bytes on AVX-512 only)
+    Lanes8 v;
+  };
   std::vector<ForceCell> force_cells_;
   dem::V3 particle_drag_, sphere_drag_;  // the solids' gains of this step
   SolidVelocityField solid_;
