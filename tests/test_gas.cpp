@@ -272,20 +272,26 @@ TEST_CASE(
   }
 }
 
-TEST_CASE("unit: multigrid-preconditioned CG solves a pressure system with 1e4 jumps") {
-  // c_f = 1 in the gas, 1e-4 across faces touching a block (a sphere's α_s = 1 cells); walls
-  // and the inlet 0, the outlet coupled to p' = 0: SPD. The scaled coarse correction (1.8)
-  // must keep the V-cycle a usable preconditioner: convergence to 1e-10, and faster than Jacobi.
-  Grid g;
+namespace {
+// A 9 × 7 × 20 pressure system: c_f = 1 (± 10 % by position) in the gas, 1e-4 across faces
+// touching a block of cells (a sphere's α_s = 1 cells); walls and the inlet 0, the outlet
+// coupled to p' = 0: SPD. And a right-hand side without symmetry.
+struct TestPressureSystem {
+  Grid grid;
+  std::array<Field, 3> coef;
+  Field rhs;
+};
+TestPressureSystem pressure_system_with_block() {
+  TestPressureSystem t;
+  Grid& g = t.grid;
   g.n = {9, 7, 20};
   g.cell_size_m = 0.01;
-  std::array<Field, 3> coef;
   auto in_block = [](int i, int j, int k) {
     return i >= 3 && i <= 5 && j >= 2 && j <= 4 && k >= 6 && k <= 9;
   };
   for (int d = 0; d < 3; ++d) {
     const auto fd = g.face_dims(d);
-    coef[d].assign(g.face_count(d), 0.0);
+    t.coef[d].assign(g.face_count(d), 0.0);
     for (int k = 0; k < fd[2]; ++k)
       for (int j = 0; j < fd[1]; ++j)
         for (int i = 0; i < fd[0]; ++i) {
@@ -294,12 +300,23 @@ TEST_CASE("unit: multigrid-preconditioned CG solves a pressure system with 1e4 j
           int lo[3] = {i, j, k};
           --lo[d];
           const bool block = in_block(lo[0], lo[1], lo[2]) || in_block(i, j, k);
-          coef[d][g.face(d, i, j, k)] = (block ? 1e-4 : 1.0) * (1.0 + 0.1 * ((i + 2 * j + k) % 3));
+          t.coef[d][g.face(d, i, j, k)] =
+              (block ? 1e-4 : 1.0) * (1.0 + 0.1 * ((i + 2 * j + k) % 3));
         }
   }
-  const PressureSystem sys{g, coef};
-  Field b(g.cell_count());
-  for (std::size_t c = 0; c < b.size(); ++c) b[c] = std::sin(0.37 * double(c)) + 0.2;
+  t.rhs.resize(g.cell_count());
+  for (std::size_t c = 0; c < t.rhs.size(); ++c) t.rhs[c] = std::sin(0.37 * double(c)) + 0.2;
+  return t;
+}
+}  // namespace
+
+TEST_CASE("unit: multigrid-preconditioned CG solves a pressure system with 1e4 jumps") {
+  // the system of pressure_system_with_block. The scaled coarse correction (1.8) must keep the
+  // V-cycle a usable preconditioner: convergence to 1e-10, and faster than Jacobi.
+  const TestPressureSystem t = pressure_system_with_block();
+  const Grid& g = t.grid;
+  const PressureSystem sys{g, t.coef};
+  const Field& b = t.rhs;
   int iterations[2];
   PressureSolverKind kinds[2] = {PressureSolverKind::MgPcg, PressureSolverKind::Pcg};
   for (int s = 0; s < 2; ++s) {
@@ -319,24 +336,10 @@ TEST_CASE("unit: multigrid-preconditioned CG solves a pressure system with 1e4 j
 TEST_CASE("unit: a pressure solve from zero equals one started from a zeroed guess, bit for bit") {
   // solve(…, from_zero): x is zeroed by the solver and the first residual is b itself (no
   // operator pass); the same iterates as a solve handed a guess of 0, for all three solvers
-  Grid g;
-  g.n = {9, 7, 20};
-  g.cell_size_m = 0.01;
-  std::array<Field, 3> coef;
-  for (int d = 0; d < 3; ++d) {
-    const auto fd = g.face_dims(d);
-    coef[d].assign(g.face_count(d), 0.0);
-    for (int k = 0; k < fd[2]; ++k)
-      for (int j = 0; j < fd[1]; ++j)
-        for (int i = 0; i < fd[0]; ++i) {
-          const int f[3] = {i, j, k};
-          if (f[d] == 0 || (d < 2 && f[d] == g.n[d])) continue;  // walls, inlet
-          coef[d][g.face(d, i, j, k)] = 1.0 + 0.1 * ((i + 2 * j + k) % 3);
-        }
-  }
-  const PressureSystem sys{g, coef};
-  Field b(g.cell_count());
-  for (std::size_t c = 0; c < b.size(); ++c) b[c] = std::sin(0.37 * double(c)) + 0.2;
+  const TestPressureSystem t = pressure_system_with_block();
+  const Grid& g = t.grid;
+  const PressureSystem sys{g, t.coef};
+  const Field& b = t.rhs;
   for (const PressureSolverKind kind :
        {PressureSolverKind::MgPcg, PressureSolverKind::Pcg, PressureSolverKind::EigenCg}) {
     CAPTURE(int(kind));

@@ -254,6 +254,11 @@ mutation search-uniform-cut core/dem/contact_search.cpp \
   'cut_u = 2.0 * ri + 0.9 * skin_,' \
   'contact search: the one cut-off of a bed of one size without a tenth of the skin'
 
+mutation pressure-from-zero-kept-guess core/gas/pressure_solver.cpp \
+  'if (from_zero) for_cells(n, [&](std::size_t m) { x[m] = 0.0; });' \
+  '' \
+  'pressure solve from zero: the guess not zeroed (the residual b belongs to x = 0)'
+
 mutation rebuild-bytes-walls-too core/dem/contact_search.cpp \
   'if (known && !known[m] && is_particle(list.other[m])) return false;' \
   'if (known && !known[m]) return false;' \
