@@ -158,6 +158,17 @@ void gs_colour(const Grid& g, const std::array<Field, 3>& coef, const Field& inv
   });
 }
 
+// The first colour-0 half sweep from x = 0 (every neighbour 0): x_P = b_P / Σ c_f.
+void gs_colour_from_zero(const Grid& g, const Field& inv_diag, const Field& b, Field& x) {
+  const int nx = g.n[0];
+  for_each_row(g, [&](const StencilRow& row) {
+    for (int i = (row.j + row.k) & 1; i < nx; i += 2) {
+      const std::size_t c = row.cell + i;
+      x[c] = b[c] * inv_diag[c];
+    }
+  });
+}
+
 void inverse_diagonal(const PressureSystem& sys, Field& inv_diag) {
   const Grid& g = sys.grid;
   for_planes(g, [&](int k) {
@@ -273,8 +284,12 @@ void v_cycle_on(std::vector<LevelView>& lv, std::size_t l) {
     x = v.coarsest->solve(b);
     return;
   }
-  std::fill(v.x->begin(), v.x->end(), 0.0);
-  for (int s = 0; s < kSmoothingSweeps; ++s) {
+  // pre-smoothing from x = 0: the first colour-0 half sweep needs b alone (its neighbours are
+  // colour 1, still 0), and colour 1 is then written from colour 0 before anything reads it, so
+  // x is not filled with zeros first (the same values as sweeping a zeroed x)
+  gs_colour_from_zero(g, *v.inv_diag, *v.b, *v.x);
+  gs_colour(g, *v.coef, *v.inv_diag, *v.b, *v.x, 1);
+  for (int s = 1; s < kSmoothingSweeps; ++s) {
     gs_colour(g, *v.coef, *v.inv_diag, *v.b, *v.x, 0);
     gs_colour(g, *v.coef, *v.inv_diag, *v.b, *v.x, 1);
   }
@@ -296,10 +311,11 @@ void v_cycle_on(std::vector<LevelView>& lv, std::size_t l) {
       }
   });
   v_cycle_on(lv, l + 1);
-  // prolongation: piecewise constant, scaled by ω
+  // prolongation: piecewise constant, scaled by ω, on colour 0 only: the post-smoothing's first
+  // half sweep (colour 1) overwrites colour 1 from its colour-0 neighbours without reading it
   for_planes(g, [&](int k) {
     for (int j = 0; j < g.n[1]; ++j)
-      for (int i = 0; i < g.n[0]; ++i)
+      for (int i = (j + k) & 1; i < g.n[0]; i += 2)
         (*v.x)[g.cell(i, j, k)] += kCoarseCorrectionScale * (*c.x)[cg.cell(i / 2, j / 2, k / 2)];
   });
   for (int s = 0; s < kSmoothingSweeps; ++s) {
