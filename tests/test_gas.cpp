@@ -312,7 +312,7 @@ TestPressureSystem pressure_system_with_block() {
 
 TEST_CASE("unit: multigrid-preconditioned CG solves a pressure system with 1e4 jumps") {
   // the system of pressure_system_with_block. The scaled coarse correction (1.8) must keep the
-  // V-cycle a usable preconditioner: convergence to 1e-10, and faster than Jacobi.
+  // V-cycle a usable preconditioner: convergence to 1e-10, and far faster than Jacobi.
   const TestPressureSystem t = pressure_system_with_block();
   const Grid& g = t.grid;
   const PressureSystem sys{g, t.coef};
@@ -330,7 +330,9 @@ TEST_CASE("unit: multigrid-preconditioned CG solves a pressure system with 1e4 j
       rr += (b[c] - ax[c]) * (b[c] - ax[c]), bb += b[c] * b[c];
     CHECK(std::sqrt(rr / bb) < 1e-9);
   }
-  CHECK(iterations[0] < iterations[1] / 3);
+  // 10 against Jacobi's 108 (2026-12-24); the V-cycle's smoothing alone, its coarse correction
+  // lost, takes 31: the coarse levels must at least halve that
+  CHECK(iterations[0] <= iterations[1] / 7);
 }
 
 TEST_CASE("unit: a pressure solve from zero equals one started from a zeroed guess, bit for bit") {

@@ -259,6 +259,16 @@ mutation pressure-from-zero-kept-guess core/gas/pressure_solver.cpp \
   '' \
   'pressure solve from zero: the guess not zeroed (the residual b belongs to x = 0)'
 
+mutation vcycle-from-zero-undivided core/gas/pressure_solver.cpp \
+  'x[c] = b[c] * inv_diag[c];' \
+  'x[c] = b[c];' \
+  'multigrid: the first half sweep from zero without the division by the diagonal'
+
+mutation vcycle-prolongation-wrong-colour core/gas/pressure_solver.cpp \
+  'for (int i = (j + k) & 1; i < g.n[0]; i += 2)' \
+  'for (int i = 1 - ((j + k) & 1); i < g.n[0]; i += 2)' \
+  'multigrid: the coarse correction added to colour 1 (which the next half sweep overwrites)'
+
 mutation rebuild-bytes-walls-too core/dem/contact_search.cpp \
   'if (known && !known[m] && is_particle(list.other[m])) return false;' \
   'if (known && !known[m]) return false;' \
