@@ -330,8 +330,8 @@ TEST_CASE("unit: multigrid-preconditioned CG solves a pressure system with 1e4 j
       rr += (b[c] - ax[c]) * (b[c] - ax[c]), bb += b[c] * b[c];
     CHECK(std::sqrt(rr / bb) < 1e-9);
   }
-  // 10 against Jacobi's 108 (2026-12-24); the V-cycle's smoothing alone, its coarse correction
-  // lost, takes 31: the coarse levels must at least halve that
+  // 10 against Jacobi's 108 (2026-12-24), so the bound is 108 / 7 = 15; the V-cycle's smoothing
+  // alone, its coarse correction lost, takes 31
   CHECK(iterations[0] <= iterations[1] / 7);
 }
 

@@ -158,7 +158,8 @@ void gs_colour(const Grid& g, const std::array<Field, 3>& coef, const Field& inv
   });
 }
 
-// The first colour-0 half sweep from x = 0 (every neighbour 0): x_P = b_P / Σ c_f.
+// The first colour-0 half sweep from x = 0 (every neighbour 0): x_P = b_P / Σ c_f; colour 1
+// is left as it was.
 void gs_colour_from_zero(const Grid& g, const Field& inv_diag, const Field& b, Field& x) {
   const int nx = g.n[0];
   for_each_row(g, [&](const StencilRow& row) {
@@ -266,6 +267,7 @@ struct LevelView {
 };
 
 constexpr int kSmoothingSweeps = 2;
+static_assert(kSmoothingSweeps >= 1, "v_cycle_on's first sweep starts from x = 0");
 // The coarse correction, scaled: the Galerkin operator of piecewise-constant 2 × 2 × 2
 // aggregation is about twice as stiff as the coarse problem for smooth errors (a coarse face
 // sums 4 fine faces at twice the distance), so the unscaled correction is about half of what
