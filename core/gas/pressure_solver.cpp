@@ -170,14 +170,21 @@ void gs_colour_from_zero(const Grid& g, const Field& inv_diag, const Field& b, F
   });
 }
 
+// 1 / diagonal() per cell, by rows (the same sum in the same order).
 void inverse_diagonal(const PressureSystem& sys, Field& inv_diag) {
   const Grid& g = sys.grid;
+  const auto& [cx, cy, cz] = sys.coef;
   for_planes(g, [&](int k) {
-    for (int j = 0; j < g.n[1]; ++j)
+    for (int j = 0; j < g.n[1]; ++j) {
+      const double* xf = &cx[g.face(0, 0, j, k)];
+      const double *ym = &cy[g.face(1, 0, j, k)], *yp = &cy[g.face(1, 0, j + 1, k)];
+      const double *zm = &cz[g.face(2, 0, j, k)], *zp = &cz[g.face(2, 0, j, k + 1)];
+      double* out = &inv_diag[g.cell(0, j, k)];
       for (int i = 0; i < g.n[0]; ++i) {
-        const double dg = diagonal(sys, i, j, k);
-        inv_diag[g.cell(i, j, k)] = dg > 0.0 ? 1.0 / dg : 1.0;
+        const double dg = xf[i] + xf[i + 1] + ym[i] + yp[i] + zm[i] + zp[i];
+        out[i] = dg > 0.0 ? 1.0 / dg : 1.0;
       }
+    }
   });
 }
 
@@ -210,25 +217,34 @@ void PressureSolver::setup_multigrid(const PressureSystem& sys) {
       const auto ffd = fine_grid->face_dims(d), cfd = cg.face_dims(d);
       const Field& fc = (*fine_coef)[d];
       Field& cc = lv.coef[d];
+      // the fine index range [lo, hi] of coarse index C along e
+      auto fine_range = [&](int e, int C, int& lo, int& hi) {
+        if (e == d) {
+          lo = hi = C == cg.n[d] ? fine_grid->n[d] : 2 * C;
+        } else {
+          lo = 2 * C;
+          hi = std::min(2 * C + 1, ffd[e] - 1);
+        }
+      };
       for_planes_in(0, cfd[2], std::size_t(cfd[0]) * cfd[1], [&](int K) {
-        int lo[3], hi[3];
-        for (int J = 0; J < cfd[1]; ++J)
+        for (int J = 0; J < cfd[1]; ++J) {
+          // the (at most 4) fine face rows of coarse row (J, K), in (k, j) order
+          const double* rows[4];
+          int nr = 0, j0, j1, k0, k1;
+          fine_range(1, J, j0, j1);
+          fine_range(2, K, k0, k1);
+          for (int k = k0; k <= k1; ++k)
+            for (int j = j0; j <= j1; ++j) rows[nr++] = &fc[fine_grid->face(d, 0, j, k)];
+          double* out = &cc[cg.face(d, 0, J, K)];
           for (int I = 0; I < cfd[0]; ++I) {
-            const int C[3] = {I, J, K};
-            for (int e = 0; e < 3; ++e) {
-              if (e == d) {
-                lo[e] = hi[e] = C[e] == cg.n[d] ? fine_grid->n[d] : 2 * C[e];
-              } else {
-                lo[e] = 2 * C[e];
-                hi[e] = std::min(2 * C[e] + 1, ffd[e] - 1);
-              }
-            }
+            int i0, i1;
+            fine_range(0, I, i0, i1);
             double acc = 0.0;
-            for (int k = lo[2]; k <= hi[2]; ++k)
-              for (int j = lo[1]; j <= hi[1]; ++j)
-                for (int i = lo[0]; i <= hi[0]; ++i) acc += fc[fine_grid->face(d, i, j, k)];
-            cc[cg.face(d, I, J, K)] = acc;
+            for (int r = 0; r < nr; ++r)
+              for (int i = i0; i <= i1; ++i) acc += rows[r][i];
+            out[I] = acc;
           }
+        }
       });
     }
     inverse_diagonal(PressureSystem{lv.grid, lv.coef}, lv.inv_diag);
