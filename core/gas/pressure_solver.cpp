@@ -316,25 +316,31 @@ void v_cycle_on(std::vector<LevelView>& lv, std::size_t l) {
   LevelView& c = lv[l + 1];
   const Grid& cg = *c.grid;
   for_planes_in(0, cg.n[2], 8 * std::size_t(cg.n[0]) * cg.n[1], [&](int K) {
-    for (int J = 0; J < cg.n[1]; ++J)
+    for (int J = 0; J < cg.n[1]; ++J) {
+      // the (at most 4) fine rows of coarse row (J, K), in (k, j) order
+      std::size_t rows[4];
+      int nr = 0;
+      for (int k = 2 * K; k < std::min(2 * K + 2, g.n[2]); ++k)
+        for (int j = 2 * J; j < std::min(2 * J + 2, g.n[1]); ++j) rows[nr++] = g.cell(0, j, k);
+      double* out = &(*c.b)[cg.cell(0, J, K)];
       for (int I = 0; I < cg.n[0]; ++I) {
+        const int i1 = std::min(2 * I + 2, g.n[0]);
         double acc = 0.0;
-        for (int k = 2 * K; k < std::min(2 * K + 2, g.n[2]); ++k)
-          for (int j = 2 * J; j < std::min(2 * J + 2, g.n[1]); ++j)
-            for (int i = 2 * I; i < std::min(2 * I + 2, g.n[0]); ++i) {
-              const std::size_t f = g.cell(i, j, k);
-              acc += (*v.b)[f] - (*v.r)[f];
-            }
-        (*c.b)[cg.cell(I, J, K)] = acc;
+        for (int q = 0; q < nr; ++q)
+          for (int i = 2 * I; i < i1; ++i) acc += (*v.b)[rows[q] + i] - (*v.r)[rows[q] + i];
+        out[I] = acc;
       }
+    }
   });
   v_cycle_on(lv, l + 1);
   // prolongation: piecewise constant, scaled by ω, on colour 0 only: the post-smoothing's first
   // half sweep (colour 1) overwrites colour 1 from its colour-0 neighbours without reading it
   for_planes(g, [&](int k) {
-    for (int j = 0; j < g.n[1]; ++j)
-      for (int i = (j + k) & 1; i < g.n[0]; i += 2)
-        (*v.x)[g.cell(i, j, k)] += kCoarseCorrectionScale * (*c.x)[cg.cell(i / 2, j / 2, k / 2)];
+    for (int j = 0; j < g.n[1]; ++j) {
+      double* x = &(*v.x)[g.cell(0, j, k)];
+      const double* xc = &(*c.x)[cg.cell(0, j / 2, k / 2)];
+      for (int i = (j + k) & 1; i < g.n[0]; i += 2) x[i] += kCoarseCorrectionScale * xc[i / 2];
+    }
   });
   for (int s = 0; s < kSmoothingSweeps; ++s) {
     gs_colour(g, *v.coef, *v.inv_diag, *v.b, *v.x, 1);
