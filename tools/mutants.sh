@@ -146,8 +146,8 @@ mutation last-good-one-iterate core/step/coupled.cpp \
   'numerical trouble restores only the last outer iteration, not the gas at the step'"'"'s start'
 
 mutation time-term-halved core/gas/simple.cpp \
-  'const double m = rho * volume * cv / pp.dt_s;' \
-  'const double m = 0.5 * rho * volume * cv / pp.dt_s;' \
+  'const double m = m_step * cv;' \
+  'const double m = 0.5 * m_step * cv;' \
   'gas momentum: the implicit-Euler time term rho eps V / dt halved (steady states unchanged)'
 
 mutation umf-rising-plateau core/step/min_fluidization.hpp \

@@ -177,40 +177,53 @@ void GasSolver::momentum(int d, const Field& beta, const SolidVelocityField* sol
   const bool no_slip = pp.walls == WallKind::NoSlip;
   const double relax_keep = (1.0 - alpha) / alpha;
 
-  auto equation = [&](int i, int j, int k) {
+  // The face's equation. Interior: every neighbour across d exists and the face is not an
+  // outlet face, so the boundary tests drop out and a row of such faces vectorizes (the same
+  // terms in the same order). The arrays as raw pointers, so that the compiler sees them
+  // constant over a row.
+  const double *const flux_dp = flux_d.data(), *const eps_dp = eps_d.data(), *const u_p = u.data();
+  const double *const p_p = p.data(), *const beta_p = beta.data(), *const uprev_p = uprev[d].data();
+  const double* const us_p = solid ? solid->u[d].data() : nullptr;
+  const double* const eo_p = state_.void_fraction_old_step.data();
+  const double* const uold_p = state_.velocity_old_step[d].data();
+  const int across[2] = {d == 0 ? 1 : 0, d == 2 ? 1 : 2};  // the directions e ≠ d, in order
+  const double* const flux_ep[2] = {mass_flux[across[0]].data(), mass_flux[across[1]].data()};
+  const double m_step = pp.transient ? rho * volume / pp.dt_s : 0.0;  // ρ V / Δt
+  const int nz = g.n[2];
+  auto equation = [=]<bool Interior, bool Solid, bool Transient>(int i, int j, int k) {
     FaceEquation eq;
     const int f[3] = {i, j, k};
     const std::size_t fi = i + fs[1] * j + fs[2] * k;
-    const bool outlet = (d == 2 && k == g.n[2]);
+    const bool outlet = !Interior && (d == 2 && k == nz);
     const double cv = outlet ? 0.5 : 1.0;  // the outlet face owns half a cell
-    const double eps_p = eps_d[fi];
+    const double eps_p = eps_dp[fi];
     const std::size_t cell_hi = i + cs[1] * j + cs[2] * k;  // cell f (not valid on the outlet)
     const std::size_t cell_lo = cell_hi - cs[d];            // cell f − e_d
     double ap = 0.0, b = 0.0, sum_anb = 0.0;
     // along d: neighbours are faces of the same direction, one cell away
     {
       const std::size_t fm = fi - fs[d];
-      const double f_in = 0.5 * (flux_d[fm] + flux_d[fi]);  // through the CV face at cell f − e_d
+      const double f_in = 0.5 * (flux_dp[fm] + flux_dp[fi]);  // through the CV face at f − e_d
       ap += std::max(-f_in, 0.0) + diff * eps_p;
-      const double a_m = std::max(f_in, 0.0) + diff * eps_d[fm];
+      const double a_m = std::max(f_in, 0.0) + diff * eps_dp[fm];
       sum_anb += a_m;
-      b += a_m * u[fm];
+      b += a_m * u_p[fm];
       if (!outlet) {
         const std::size_t fp = fi + fs[d];
-        const double f_out = 0.5 * (flux_d[fi] + flux_d[fp]);
+        const double f_out = 0.5 * (flux_dp[fi] + flux_dp[fp]);
         ap += std::max(f_out, 0.0) + diff * eps_p;
-        const double a_p = std::max(-f_out, 0.0) + diff * eps_d[fp];
+        const double a_p = std::max(-f_out, 0.0) + diff * eps_dp[fp];
         sum_anb += a_p;
-        b += a_p * u[fp];
+        b += a_p * u_p[fp];
       } else {
-        ap += std::max(flux_d[fi], 0.0);  // zero-gradient outflow carries u_P out
+        ap += std::max(flux_dp[fi], 0.0);  // zero-gradient outflow carries u_P out
       }
     }
     // across: neighbours are faces of direction d displaced along e ≠ d
     const double dcoef = diff * cv;
-    for (int e = 0; e < 3; ++e) {
-      if (e == d) continue;
-      const Field& flux_e = mass_flux[e];
+    for (int q = 0; q < 2; ++q) {
+      const int e = across[q];
+      const double* const flux_e = flux_ep[q];
       const std::size_t ef = i + es[e][1] * j + es[e][2] * k;  // e-face with f's indices
       const std::size_t ef_lo = ef - es[e][d];                 // ... of cell f − e_d
       for (int side = -1; side <= 1; side += 2) {
@@ -218,14 +231,14 @@ void GasSolver::momentum(int d, const Field& beta, const SolidVelocityField* sol
         const std::size_t shift = side > 0 ? es[e][e] : 0;
         const double f_side = outlet ? 0.5 * flux_e[ef_lo + shift]
                                      : 0.5 * (flux_e[ef_lo + shift] + flux_e[ef + shift]);
-        const double f_out = side * f_side;  // outward
+        const double f_out = side > 0 ? f_side : -f_side;  // outward
         const int nb_index = f[e] + side;
-        if (nb_index >= 0 && nb_index < fd[e]) {
+        if (Interior || (nb_index >= 0 && nb_index < fd[e])) {
           const std::size_t nb = side > 0 ? fi + fs[e] : fi - fs[e];
           ap += std::max(f_out, 0.0) + dcoef * eps_p;
-          const double a_nb = std::max(-f_out, 0.0) + dcoef * eps_d[nb];
+          const double a_nb = std::max(-f_out, 0.0) + dcoef * eps_dp[nb];
           sum_anb += a_nb;
-          b += a_nb * u[nb];
+          b += a_nb * u_p[nb];
         } else if (e == 2 && side < 0) {
           ap += 2.0 * dcoef * eps_p;  // inlet: tangential velocity 0, inflow carries none
         } else if (e == 2 && side > 0) {
@@ -236,54 +249,76 @@ void GasSolver::momentum(int d, const Field& beta, const SolidVelocityField* sol
       }
     }
     // pressure [−ε ∇p], drag [β (U − u)] implicit, time derivative
-    const double p_hi = outlet ? 0.0 : p[cell_hi];
-    b += eps_p * area * (p[cell_lo] - p_hi);
-    const double beta_f = outlet ? beta[cell_lo] : 0.5 * (beta[cell_lo] + beta[cell_hi]);
+    const double p_hi = outlet ? 0.0 : p_p[cell_hi];
+    b += eps_p * area * (p_p[cell_lo] - p_hi);
+    const double beta_f = outlet ? beta_p[cell_lo] : 0.5 * (beta_p[cell_lo] + beta_p[cell_hi]);
     ap += beta_f * volume * cv;
-    if (solid) {  // Σ_c ½V β_c U_c over the cells sharing the face: the solids' share is its
-                  // negative
-      const Field& us = solid->u[d];
+    if constexpr (Solid) {  // Σ_c ½V β_c U_c over the cells sharing the face: the solids'
+                            // share is its negative
       b += volume * cv *
-           (outlet ? beta[cell_lo] * us[cell_lo]
-                   : 0.5 * (beta[cell_lo] * us[cell_lo] + beta[cell_hi] * us[cell_hi]));
+           (outlet ? beta_p[cell_lo] * us_p[cell_lo]
+                   : 0.5 * (beta_p[cell_lo] * us_p[cell_lo] + beta_p[cell_hi] * us_p[cell_hi]));
     }
-    if (pp.transient) {
-      const Field& eo = state_.void_fraction_old_step;
-      const double m = rho * volume * cv / pp.dt_s;
+    if constexpr (Transient) {
+      const double m = m_step * cv;
       ap += m * eps_p;
-      b += m * (outlet ? eo[cell_lo] : 0.5 * (eo[cell_lo] + eo[cell_hi])) *
-           state_.velocity_old_step[d][fi];
+      b += m * (outlet ? eo_p[cell_lo] : 0.5 * (eo_p[cell_lo] + eo_p[cell_hi])) * uold_p[fi];
     }
     // under-relaxation
     eq.ap = ap / alpha;
-    eq.rhs = b + relax_keep * ap * uprev[d][fi];
+    eq.rhs = b + relax_keep * ap * uprev_p[fi];
     eq.sum_anb = sum_anb;
     return eq;
   };
-
-  // faces solved: interior ones, plus the outlet faces for w
-  const int first = 1, last = (d == 2) ? fd[d] - 1 : fd[d] - 2;
-  int lo[3] = {0, 0, 0}, hi[3] = {fd[0] - 1, fd[1] - 1, fd[2] - 1};
-  lo[d] = first, hi[d] = last;
-  for (int sweep = 0; sweep < pp.momentum_sweeps; ++sweep) {
-    const bool final_sweep = (sweep + 1 == pp.momentum_sweeps);
-    for (int colour = 0; colour < 2; ++colour) {
-      for_planes_in(lo[2], hi[2] + 1, std::size_t(fd[0]) * fd[1], [&](int k) {
-        for (int j = lo[1]; j <= hi[1]; ++j)
-          for (int i = lo[0] + ((lo[0] + j + k + colour) & 1); i <= hi[0]; i += 2) {
-            const FaceEquation eq = equation(i, j, k);
-            const std::size_t fi = i + fs[1] * j + fs[2] * k;
-            u[fi] = eq.rhs / eq.ap;
-            if (final_sweep) {
-              // SIMPLEC: d_f = ε_f A / (a_P/α − Σ a_nb); stored as the pressure
-              // equation's c_f = ρ ε_f A d_f (faces not solved keep c_f = 0)
-              const double denom = std::max(eq.ap - eq.sum_anb, 0.05 * eq.ap);
-              state_.coef[d][fi] = rho * eps_d[fi] * area * (eps_d[fi] * area / denom);
+  // the sweep with the solid and transient terms chosen once
+  auto sweeps = [&]<bool Solid, bool Transient>() {
+    // faces solved: interior ones, plus the outlet faces for w
+    const int first = 1, last = (d == 2) ? fd[d] - 1 : fd[d] - 2;
+    int lo[3] = {0, 0, 0}, hi[3] = {fd[0] - 1, fd[1] - 1, fd[2] - 1};
+    lo[d] = first, hi[d] = last;
+    // a row's interior faces along x: [i0, i1] (all of them when d = 0)
+    const int i0 = d == 0 ? lo[0] : 1, i1 = d == 0 ? hi[0] : fd[0] - 2;
+    for (int sweep = 0; sweep < pp.momentum_sweeps; ++sweep) {
+      const bool final_sweep = (sweep + 1 == pp.momentum_sweeps);
+      for (int colour = 0; colour < 2; ++colour) {
+        for_planes_in(lo[2], hi[2] + 1, std::size_t(fd[0]) * fd[1], [&](int k) {
+          std::vector<FaceEquation> row_eq(std::size_t(std::max(i1 - i0 + 1, 0)));
+          for (int j = lo[1]; j <= hi[1]; ++j) {
+            // whether this row's faces have their neighbours across d along y and z; the
+            // outlet plane never. Its interior faces' equations, both colours, in one loop
+            const bool row_inner = i1 >= i0 && (d == 1 || (j >= 1 && j + 2 <= fd[1])) &&
+                                   (d == 2 ? k < nz : (k >= 1 && k + 2 <= fd[2]));
+            if (row_inner) {
+              FaceEquation* const out = row_eq.data();
+#pragma GCC ivdep
+              for (int i = i0; i <= i1; ++i)
+                out[i - i0] = equation.template operator()<true, Solid, Transient>(i, j, k);
+            }
+            for (int i = lo[0] + ((lo[0] + j + k + colour) & 1); i <= hi[0]; i += 2) {
+              const FaceEquation eq =
+                  row_inner && i >= i0 && i <= i1
+                      ? row_eq[std::size_t(i - i0)]
+                      : equation.template operator()<false, Solid, Transient>(i, j, k);
+              const std::size_t fi = i + fs[1] * j + fs[2] * k;
+              u[fi] = eq.rhs / eq.ap;
+              if (final_sweep) {
+                // SIMPLEC: d_f = ε_f A / (a_P/α − Σ a_nb); stored as the pressure
+                // equation's c_f = ρ ε_f A d_f (faces not solved keep c_f = 0)
+                const double denom = std::max(eq.ap - eq.sum_anb, 0.05 * eq.ap);
+                state_.coef[d][fi] = rho * eps_d[fi] * area * (eps_d[fi] * area / denom);
+              }
             }
           }
-      });
+        });
+      }
     }
-  }
+  };
+  if (solid)
+    pp.transient ? sweeps.template operator()<true, true>()
+                 : sweeps.template operator()<true, false>();
+  else
+    pp.transient ? sweeps.template operator()<false, true>()
+                 : sweeps.template operator()<false, false>();
 }
 
 void GasSolver::mass_imbalance(const Field& eps, Field& out) const {
