@@ -150,6 +150,11 @@ mutation time-term-halved core/gas/simple.cpp \
   'const double m = 0.5 * m_step * cv;' \
   'gas momentum: the implicit-Euler time term rho eps V / dt halved (steady states unchanged)'
 
+mutation momentum-interior-wall-row core/gas/simple.cpp \
+  'j >= 1 && j + 2 <= fd[1]' \
+  'j >= 0 && j + 2 <= fd[1]' \
+  'gas momentum: the faces of the row at the y = 0 wall formed as interior ones (their wall side read as a neighbour)'
+
 mutation umf-rising-plateau core/step/min_fluidization.hpp \
   'slope * (u_max - top_start) > 0.1 * plateau' \
   'slope * (u_max - top_start) > 10.0 * plateau' \
