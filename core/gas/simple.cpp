@@ -179,8 +179,8 @@ void GasSolver::momentum(int d, const Field& beta, const SolidVelocityField* sol
 
   // The face's equation. Interior: every neighbour across d exists and the face is not an
   // outlet face, so the boundary tests drop out and a row of such faces vectorizes (the same
-  // terms in the same order). The arrays as raw pointers, so that the compiler sees them
-  // constant over a row.
+  // terms in the same order; with cv the constant 1, GCC fuses some multiply-adds otherwise).
+  // The arrays as raw pointers, so that the compiler sees them constant over a row.
   const double *const flux_dp = flux_d.data(), *const eps_dp = eps_d.data(), *const u_p = u.data();
   const double *const p_p = p.data(), *const beta_p = beta.data(), *const uprev_p = uprev[d].data();
   const double* const us_p = solid ? solid->u[d].data() : nullptr;
