@@ -16,31 +16,37 @@ void cell_exchange(const GasSolver& gas_solver, const Field& void_fraction, cons
     out.gas_velocity[d].resize(nc), out.pressure_gradient[d].resize(nc);
     out.active[d] = g.n[d] >= 2 || d == 2;
   }
+  // strides of cells and of each direction's faces along that direction
+  const std::size_t cs[3] = {1, std::size_t(g.n[0]), std::size_t(g.n[0]) * g.n[1]};
+  std::size_t fs[3];
+  for (int d = 0; d < 3; ++d) {
+    const auto fd = g.face_dims(d);
+    fs[d] = d == 0 ? 1 : (d == 1 ? std::size_t(fd[0]) : std::size_t(fd[0]) * fd[1]);
+  }
   tbb::parallel_for(0, g.n[2], [&](int k) {
-    for (int j = 0; j < g.n[1]; ++j)
+    for (int j = 0; j < g.n[1]; ++j) {
+      const std::size_t c0 = g.cell(0, j, k);
+      const std::size_t f0[3] = {g.face(0, 0, j, k), g.face(1, 0, j, k), g.face(2, 0, j, k)};
       for (int i = 0; i < g.n[0]; ++i) {
-        const std::size_t c = g.cell(i, j, k);
+        const std::size_t c = c0 + i;
         const double solids = 1.0 - void_fraction[c];
         out.kappa[c] = solids > 0.0 ? beta[c] / solids : 0.0;
         const int ijk[3] = {i, j, k};
         for (int d = 0; d < 3; ++d) {
           // solved faces along d: the low one (i ≥ 1), the high one (inside, or the outlet)
           const bool lo = ijk[d] >= 1, hi = ijk[d] + 1 <= g.n[d] - 1 || d == 2;
-          int up[3] = {i, j, k}, dn[3] = {i, j, k};
-          up[d] += 1, dn[d] -= 1;
           double gradient = 0.0;
-          if (lo) gradient += (p[c] - p[g.cell(dn[0], dn[1], dn[2])]) / h;
+          if (lo) gradient += (p[c] - p[c - cs[d]]) / h;
           if (hi)
-            gradient += d == 2 && k == g.n[2] - 1 ? (0.0 - p[c]) / (0.5 * h)
-                                                  : (p[g.cell(up[0], up[1], up[2])] - p[c]) / h;
+            gradient +=
+                d == 2 && k == g.n[2] - 1 ? (0.0 - p[c]) / (0.5 * h) : (p[c + cs[d]] - p[c]) / h;
           const int count = int(lo) + int(hi);
           out.pressure_gradient[d][c] = count > 0 ? gradient / count : 0.0;
-          out.gas_velocity[d][c] =
-              count > 0
-                  ? 0.5 * (vel[d][g.face(d, i, j, k)] + vel[d][g.face(d, up[0], up[1], up[2])])
-                  : 0.0;
+          const std::size_t f = f0[d] + i;  // face (i, j, k) of direction d, and f + fs[d]
+          out.gas_velocity[d][c] = count > 0 ? 0.5 * (vel[d][f] + vel[d][f + fs[d]]) : 0.0;
         }
       }
+    }
   });
 }
 
