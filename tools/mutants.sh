@@ -136,8 +136,8 @@ mutation difelice-voidage core/drag/drag_law.cpp \
   'Di Felice in the Re form of Eq. 11 with eps^(-chi) instead of eps^(1 - chi) (1/eps too much drag)'
 
 mutation boundary-half-drag core/fpm/exchange.cpp \
-  '? 0.5 * (vel[d][g.face(d, i, j, k)] + vel[d][g.face(d, up[0], up[1], up[2])])' \
-  '? ((lo ? vel[d][g.face(d, i, j, k)] : 0.0) + (hi ? vel[d][g.face(d, up[0], up[1], up[2])] : 0.0)) / 2.0' \
+  'count > 0 ? 0.5 * (vel[d][f] + vel[d][f + fs[d]]) : 0.0;' \
+  'count > 0 ? ((lo ? vel[d][f] : 0.0) + (hi ? vel[d][f + fs[d]] : 0.0)) / 2.0 : 0.0;' \
   'the exchange: u~ of a boundary cell (inlet layer, wall cells) leaves out the unsolved face, so its solids lose that half of the drag (as before 2026-12-16)'
 
 mutation last-good-one-iterate core/step/coupled.cpp \
