@@ -180,7 +180,9 @@ void GasSolver::momentum(int d, const Field& beta, const SolidVelocityField* sol
   // The face's equation. Interior: every neighbour across d exists and the face is not an
   // outlet face, so the boundary tests drop out and a row of such faces vectorizes (the same
   // terms in the same order; with cv the constant 1, GCC fuses some multiply-adds otherwise).
-  // The arrays as raw pointers, so that the compiler sees them constant over a row.
+  // The arrays' base pointers are loaded once. The lambda captures by value: it must name only
+  // these pointers and scalars, never the vectors (a copy of u would turn Gauss–Seidel into
+  // Jacobi).
   const double *const flux_dp = flux_d.data(), *const eps_dp = eps_d.data(), *const u_p = u.data();
   const double *const p_p = p.data(), *const beta_p = beta.data(), *const uprev_p = uprev[d].data();
   const double* const us_p = solid ? solid->u[d].data() : nullptr;
@@ -282,22 +284,26 @@ void GasSolver::momentum(int d, const Field& beta, const SolidVelocityField* sol
       const bool final_sweep = (sweep + 1 == pp.momentum_sweeps);
       for (int colour = 0; colour < 2; ++colour) {
         for_planes_in(lo[2], hi[2] + 1, std::size_t(fd[0]) * fd[1], [&](int k) {
-          std::vector<FaceEquation> row_eq(std::size_t(std::max(i1 - i0 + 1, 0)));
+          std::vector<FaceEquation> row_eq(std::size_t(std::max(i1 - i0 + 2, 0) / 2));
           for (int j = lo[1]; j <= hi[1]; ++j) {
-            // whether this row's faces have their neighbours across d along y and z; the
-            // outlet plane never. Its interior faces' equations, both colours, in one loop
+            const int i_first = lo[0] + ((lo[0] + j + k + colour) & 1);  // this colour's first
+            // whether this row's faces have their neighbours across d along y and z (the outlet
+            // plane never); if so, this colour's interior faces ic, ic + 2, … ≤ i1 are formed
+            // first, in one loop (it reads only the other colour, which no task writes now)
             const bool row_inner = i1 >= i0 && (d == 1 || (j >= 1 && j + 2 <= fd[1])) &&
                                    (d == 2 ? k < nz : (k >= 1 && k + 2 <= fd[2]));
+            const int ic = i0 + ((i0 ^ i_first) & 1);
             if (row_inner) {
               FaceEquation* const out = row_eq.data();
+              const int nq = i1 >= ic ? (i1 - ic) / 2 + 1 : 0;
 #pragma GCC ivdep
-              for (int i = i0; i <= i1; ++i)
-                out[i - i0] = equation.template operator()<true, Solid, Transient>(i, j, k);
+              for (int q = 0; q < nq; ++q)
+                out[q] = equation.template operator()<true, Solid, Transient>(ic + 2 * q, j, k);
             }
-            for (int i = lo[0] + ((lo[0] + j + k + colour) & 1); i <= hi[0]; i += 2) {
+            for (int i = i_first; i <= hi[0]; i += 2) {
               const FaceEquation eq =
-                  row_inner && i >= i0 && i <= i1
-                      ? row_eq[std::size_t(i - i0)]
+                  row_inner && i >= ic && i <= i1
+                      ? row_eq[std::size_t(i - ic) / 2]
                       : equation.template operator()<false, Solid, Transient>(i, j, k);
               const std::size_t fi = i + fs[1] * j + fs[2] * k;
               u[fi] = eq.rhs / eq.ap;
