@@ -34,12 +34,15 @@ namespace {
 
 constexpr std::size_t kGrain = 4096;
 
-// Diagonal of A: Σ_f c_f over the cell's six faces.
-double diagonal(const PressureSystem& s, int i, int j, int k) {
+// Diagonal of A along row (j, k): out(i, Σ_f c_f over cell (i, j, k)'s six faces) for each i.
+template <class Out>
+void row_diagonal(const PressureSystem& s, int j, int k, Out&& out) {
   const Grid& g = s.grid;
-  return s.coef[0][g.face(0, i, j, k)] + s.coef[0][g.face(0, i + 1, j, k)] +
-         s.coef[1][g.face(1, i, j, k)] + s.coef[1][g.face(1, i, j + 1, k)] +
-         s.coef[2][g.face(2, i, j, k)] + s.coef[2][g.face(2, i, j, k + 1)];
+  const auto& [cx, cy, cz] = s.coef;
+  const double* xf = &cx[g.face(0, 0, j, k)];
+  const double *ym = &cy[g.face(1, 0, j, k)], *yp = &cy[g.face(1, 0, j + 1, k)];
+  const double *zm = &cz[g.face(2, 0, j, k)], *zp = &cz[g.face(2, 0, j, k + 1)];
+  for (int i = 0; i < g.n[0]; ++i) out(i, xf[i] + xf[i + 1] + ym[i] + yp[i] + zm[i] + zp[i]);
 }
 
 // One row (j, k) of the 7-point stencil: index bases of its cells, x-faces and y-faces
@@ -170,20 +173,13 @@ void gs_colour_from_zero(const Grid& g, const Field& inv_diag, const Field& b, F
   });
 }
 
-// 1 / diagonal() per cell, by rows (the same sum in the same order).
+// 1 / the diagonal per cell.
 void inverse_diagonal(const PressureSystem& sys, Field& inv_diag) {
   const Grid& g = sys.grid;
-  const auto& [cx, cy, cz] = sys.coef;
   for_planes(g, [&](int k) {
     for (int j = 0; j < g.n[1]; ++j) {
-      const double* xf = &cx[g.face(0, 0, j, k)];
-      const double *ym = &cy[g.face(1, 0, j, k)], *yp = &cy[g.face(1, 0, j + 1, k)];
-      const double *zm = &cz[g.face(2, 0, j, k)], *zp = &cz[g.face(2, 0, j, k + 1)];
       double* out = &inv_diag[g.cell(0, j, k)];
-      for (int i = 0; i < g.n[0]; ++i) {
-        const double dg = xf[i] + xf[i + 1] + ym[i] + yp[i] + zm[i] + zp[i];
-        out[i] = dg > 0.0 ? 1.0 / dg : 1.0;
-      }
+      row_diagonal(sys, j, k, [&](int i, double dg) { out[i] = dg > 0.0 ? 1.0 / dg : 1.0; });
     }
   });
 }
@@ -382,9 +378,9 @@ LinearSolveReport PressureSolver::solve(const PressureSystem& sys, const Field& 
     const int nx = g.n[0], ny = g.n[1], nz = g.n[2];
     for (int k = 0; k < nz; ++k)
       for (int j = 0; j < ny; ++j)
-        for (int i = 0; i < nx; ++i) {
+        row_diagonal(sys, j, k, [&](int i, double dg) {
           const int c = int(g.cell(i, j, k));
-          t.emplace_back(c, c, diagonal(sys, i, j, k));
+          t.emplace_back(c, c, dg);
           auto off = [&](bool has, int nb, double cf) {
             if (has && cf != 0.0) t.emplace_back(c, nb, -cf);
           };
@@ -394,7 +390,7 @@ LinearSolveReport PressureSolver::solve(const PressureSystem& sys, const Field& 
           off(j + 1 < ny, c + nx, sys.coef[1][g.face(1, i, j + 1, k)]);
           off(k > 0, c - nx * ny, sys.coef[2][g.face(2, i, j, k)]);
           off(k + 1 < nz, c + nx * ny, sys.coef[2][g.face(2, i, j, k + 1)]);
-        }
+        });
     SpMat a{Eigen::Index(n), Eigen::Index(n)};
     a.setFromTriplets(t.begin(), t.end());
     Eigen::ConjugateGradient<SpMat, Eigen::Lower | Eigen::Upper, Eigen::IncompleteCholesky<double>>
