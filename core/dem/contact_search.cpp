@@ -2,6 +2,10 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#define FICTIO_SEARCH_AVX512 1
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -29,6 +33,46 @@ constexpr std::array<Offset, 13> kForward = {{{1, 0, 0},
                                               {-1, 1, 1},
                                               {0, 1, 1},
                                               {1, 1, 1}}};
+
+#ifdef FICTIO_SEARCH_AVX512
+// Candidates [j0, j1) of a particle at xi (equal radii, no periodic direction), 8 at a time:
+// eight consecutive positions are three vector loads, sorted into x, y and z by permutes;
+// the indices of those closer than √cut2 are compressed into out[n...] (8 slots to spare).
+// The same arithmetic as the scalar loop (r² = fma(z, z, fma(x, x, y y)), the contraction
+// GCC makes of norm2 there), so the same list. Returns j1.
+std::size_t test_run_avx512(const V3* x, const V3& xi, double cut2, std::size_t j0, std::size_t j1,
+                            std::uint32_t* out, std::size_t& n) {
+  const __m512i ix_ab = _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0),
+                ix_c = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 10, 13),
+                iy_ab = _mm512_setr_epi64(1, 4, 7, 10, 13, 0, 0, 0),
+                iy_c = _mm512_setr_epi64(0, 1, 2, 3, 4, 8, 11, 14),
+                iz_ab = _mm512_setr_epi64(2, 5, 8, 11, 14, 0, 0, 0),
+                iz_c = _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15);
+  const __m512d xix = _mm512_set1_pd(xi.x), xiy = _mm512_set1_pd(xi.y), xiz = _mm512_set1_pd(xi.z),
+                c2 = _mm512_set1_pd(cut2);
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  for (std::size_t j = j0; j < j1; j += 8) {
+    // the last group of fewer than 8: masked loads (3 doubles a candidate) and a masked test
+    const unsigned left = unsigned(std::min<std::size_t>(8, j1 - j));
+    const std::uint32_t m = left == 8 ? 0xFFFFFFu : (1u << (3 * left)) - 1u;
+    const double* const q = &x[j].x;
+    const __m512d a = _mm512_maskz_loadu_pd(__mmask8(m), q),
+                  b = _mm512_maskz_loadu_pd(__mmask8(m >> 8), q + 8),
+                  c = _mm512_maskz_loadu_pd(__mmask8(m >> 16), q + 16);
+    const __m512d px = _mm512_permutex2var_pd(_mm512_permutex2var_pd(a, ix_ab, b), ix_c, c);
+    const __m512d py = _mm512_permutex2var_pd(_mm512_permutex2var_pd(a, iy_ab, b), iy_c, c);
+    const __m512d pz = _mm512_permutex2var_pd(_mm512_permutex2var_pd(a, iz_ab, b), iz_c, c);
+    const __m512d dx = _mm512_sub_pd(xix, px), dy = _mm512_sub_pd(xiy, py),
+                  dz = _mm512_sub_pd(xiz, pz);
+    const __m512d r2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy)));
+    const __mmask8 t = _mm512_mask_cmp_pd_mask(__mmask8((1u << left) - 1u), r2, c2, _CMP_LT_OQ);
+    const __m256i jv = _mm256_add_epi32(_mm256_set1_epi32(int(j)), lane);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + n), _mm256_maskz_compress_epi32(t, jv));
+    n += std::size_t(__builtin_popcount(unsigned(t)));
+  }
+  return j1;
+}
+#endif
 
 // Capacity for n elements plus 1/16: a list that grows by a few entries between rebuilds is
 // not reallocated each time, nor doubled (std::vector's growth) for a small excess.
@@ -89,9 +133,11 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
 
   // 2. the tangential springs of the old list as compact records (owner, entry, ξ), old numbering:
   //    only the entries with a history (the touching pairs, a third of the entries in a dense
-  //    bed), so that the list itself can be rebuilt in place
-  saved_.clear();
-  if (list.offset.size() == N + 1 && N > 0) {
+  //    bed), so that the list itself can be rebuilt in place. One pass: each block of owners
+  //    appends to its own buffer (kept between rebuilds).
+  const bool old_list = list.offset.size() == N + 1 && N > 0;
+  saved_.resize(old_list ? (N + kOwnersPerBlock - 1) / kOwnersPerBlock : 0);
+  if (old_list) {
     // a particle entry whose byte is 0 has no spring: its history is not read (two thirds of
     // them). (The kernel keeps the bytes of particle entries only; walls and spheres are read.)
     const std::uint8_t* const known =
@@ -103,24 +149,15 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
       const F3 h = list.history[m];
       return h.x != 0.f || h.y != 0.f || h.z != 0.f;
     };
-    std::vector<std::uint32_t>& count = new_of_;  // per owner, then offsets (reused below)
-    count.assign(N + 1, 0);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, N, 4096), [&](const auto& r) {
-      for (std::size_t i = r.begin(); i < r.end(); ++i) {
-        std::uint32_t n = 0;
-        for (std::uint32_t m = list.offset[i]; m < list.offset[i + 1]; ++m) n += has_spring(m);
-        count[i + 1] = n;
-      }
-    });
-    std::partial_sum(count.begin(), count.end(), count.begin());
-    reserve_with_headroom(saved_, count[N]);
-    saved_.resize(count[N]);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, N, 4096), [&](const auto& r) {
-      for (std::size_t i = r.begin(); i < r.end(); ++i) {
-        std::uint32_t at = count[i];
-        for (std::uint32_t m = list.offset[i]; m < list.offset[i + 1]; ++m)
-          if (has_spring(m))
-            saved_[at++] = SavedSpring{std::uint32_t(i), list.other[m], list.history[m]};
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, saved_.size(), 1), [&](const auto& r) {
+      for (std::size_t blk = r.begin(); blk < r.end(); ++blk) {
+        std::vector<SavedSpring>& out = saved_[blk];
+        out.clear();
+        for (std::size_t i = blk * kOwnersPerBlock; i < std::min(N, (blk + 1) * kOwnersPerBlock);
+             ++i)
+          for (std::uint32_t m = list.offset[i]; m < list.offset[i + 1]; ++m)
+            if (has_spring(m))
+              out.push_back(SavedSpring{std::uint32_t(i), list.other[m], list.history[m]});
       }
     });
   }
@@ -202,20 +239,45 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
     }
     return nf;
   };
+  // The particles of cell c and its forward cells as runs of consecutive indices, in the
+  // stencil's order: cells next to each other in the sort (x-neighbours in a row, unless
+  // wrapped) form one run, so a particle visits 5 runs instead of 14 cells in the interior of
+  // a non-periodic box (a loop ended per run, not per cell: the same candidates in the same
+  // order). Run 0 begins with cell c (its particle i starts after itself).
+  struct Run {
+    std::uint32_t lo, hi;
+  };
+  auto forward_runs = [&](std::size_t c, const std::array<std::uint32_t, 13>& fc, int nf,
+                          std::array<Run, 14>& runs) {
+    int nr = 0;
+    std::size_t first = c, last = c;
+    for (int k = 0; k <= nf; ++k) {
+      if (k < nf && fc[k] == last + 1) {
+        last = fc[k];
+        continue;
+      }
+      runs[nr++] = Run{cell_start_[first], cell_start_[last + 1]};
+      if (k < nf) first = last = fc[k];
+    }
+    return nr;
+  };
   // candidates of particle i written to out[n...] without a branch per candidate (out holds
   // room for every candidate of the cells visited); returns the new n. Particle pairs test
   // |x_i − x_j| < r_i + r_j + skin, plain differences unless a direction is periodic, one
   // cut-off when every radius is the same.
   auto visit = [&]<bool Periodic, bool Uniform>(std::size_t i, std::size_t c,
-                                                const std::array<std::uint32_t, 13>& fc, int nf,
+                                                const std::array<Run, 14>& runs, int nr,
                                                 std::uint32_t* out, std::size_t n) {
     const V3 xi = p.position[i];
     const double ri = p.radius[i], cut_u = 2.0 * ri + skin_, cut2_u = cut_u * cut_u;
     const V3* const x = p.position.data();
     const double* const rad = p.radius.data();
-    auto test_cell = [&](std::size_t cc, std::size_t first) {
-      const std::size_t j1 = cell_start_[cc + 1];
-      for (std::size_t j = std::max<std::size_t>(first, cell_start_[cc]); j < j1; ++j) {
+    auto test_run = [&](std::size_t j0, std::size_t j1) {
+      std::size_t j = j0;
+#ifdef FICTIO_SEARCH_AVX512
+      if constexpr (!Periodic && Uniform) j = test_run_avx512(x, xi, cut2_u, j0, j1, out, n);
+#endif
+      for (; j < j1; ++j) {
         const V3 d = Periodic ? domain_.separation(xi, x[j]) : xi - x[j];
         double cut2 = cut2_u;
         if constexpr (!Uniform) {
@@ -226,8 +288,8 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
         n += norm2(d) < cut2;
       }
     };
-    test_cell(c, i + 1);
-    for (int k = 0; k < nf; ++k) test_cell(fc[k], 0);
+    test_run(i + 1, runs[0].hi);
+    for (int k = 1; k < nr; ++k) test_run(runs[k].lo, runs[k].hi);
     for (std::uint32_t k = sphere_start_[c]; k < sphere_start_[c + 1]; ++k) {
       const SphereBody& s = spheres[sphere_ids_[k]];
       const double cut = ri + s.radius + skin_;
@@ -255,25 +317,25 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
   block_used_.assign(blocks, 0);
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
     std::array<std::uint32_t, 13> fc;
+    std::array<Run, 14> runs;
     for (std::size_t b = r.begin(); b < r.end(); ++b) {
       std::vector<std::uint32_t>& out = block_entries_[b];
       std::size_t n = 0;
       for (std::size_t c = b * kCellsPerBlock; c < std::min(ncell, (b + 1) * kCellsPerBlock); ++c) {
         if (cell_start_[c] == cell_start_[c + 1]) continue;
-        const int nf = forward_cells(c, fc);
+        const int nr = forward_runs(c, fc, forward_cells(c, fc), runs);
         // room for every candidate of a particle of this cell
-        std::size_t most = cell_start_[c + 1] - cell_start_[c] + kWalls +
-                           (sphere_start_[c + 1] - sphere_start_[c]);
-        for (int k = 0; k < nf; ++k) most += cell_start_[fc[k] + 1] - cell_start_[fc[k]];
+        std::size_t most = kWalls + (sphere_start_[c + 1] - sphere_start_[c]);
+        for (int k = 0; k < nr; ++k) most += runs[k].hi - runs[k].lo;
         for (std::size_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i) {
-          if (out.size() < n + most) out.resize(std::max(2 * out.size(), n + most));
+          if (out.size() < n + most + 8) out.resize(std::max(2 * out.size(), n + most + 8));
           const std::size_t n0 = n;
           if (periodic)
-            n = uniform ? visit.template operator()<true, true>(i, c, fc, nf, out.data(), n)
-                        : visit.template operator()<true, false>(i, c, fc, nf, out.data(), n);
+            n = uniform ? visit.template operator()<true, true>(i, c, runs, nr, out.data(), n)
+                        : visit.template operator()<true, false>(i, c, runs, nr, out.data(), n);
           else
-            n = uniform ? visit.template operator()<false, true>(i, c, fc, nf, out.data(), n)
-                        : visit.template operator()<false, false>(i, c, fc, nf, out.data(), n);
+            n = uniform ? visit.template operator()<false, true>(i, c, runs, nr, out.data(), n)
+                        : visit.template operator()<false, false>(i, c, runs, nr, out.data(), n);
           fresh.offset[i + 1] = std::uint32_t(n - n0);
         }
       }
@@ -319,18 +381,18 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
         if (list.other[k] == entry) return &list.history[k];
       return nullptr;
     };
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, saved_.size(), 4096), [&](const auto& r) {
-      for (std::size_t q = r.begin(); q < r.end(); ++q) {
-        const SavedSpring& sp = saved_[q];
-        const std::uint32_t ni = new_of[sp.owner];
-        const std::uint32_t key = is_particle(sp.entry) ? new_of[sp.entry] : sp.entry;
-        F3* at = find(ni, key);
-        if (at)
-          *at = sp.xi;
-        else if (is_particle(sp.entry))
-          if ((at = find(key, ni))) *at = F3{-sp.xi.x, -sp.xi.y, -sp.xi.z};
-        if (at && marks) marks[at - list.history.data()] = 1;
-      }
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, saved_.size(), 1), [&](const auto& r) {
+      for (std::size_t blk = r.begin(); blk < r.end(); ++blk)
+        for (const SavedSpring& sp : saved_[blk]) {
+          const std::uint32_t ni = new_of[sp.owner];
+          const std::uint32_t key = is_particle(sp.entry) ? new_of[sp.entry] : sp.entry;
+          F3* at = find(ni, key);
+          if (at)
+            *at = sp.xi;
+          else if (is_particle(sp.entry))
+            if ((at = find(key, ni))) *at = F3{-sp.xi.x, -sp.xi.y, -sp.xi.z};
+          if (at && marks) marks[at - list.history.data()] = 1;
+        }
     });
   }
 }

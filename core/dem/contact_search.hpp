@@ -80,11 +80,16 @@ class ContactSearch {
     b += block_used_.capacity() * sizeof(std::size_t);
     return b;
   }
+  std::size_t saved_bytes() const {
+    std::size_t b = saved_.capacity() * sizeof(std::vector<SavedSpring>);
+    for (const auto& v : saved_) b += v.capacity() * sizeof(SavedSpring);
+    return b;
+  }
   std::size_t bytes() const {
     return (cell_start_.capacity() + sphere_start_.capacity() + sphere_ids_.capacity() +
             cell_of_.capacity()) *
                4 +
-           saved_.capacity() * sizeof(SavedSpring) +
+           saved_bytes() +
            (perm_.capacity() + new_of_.capacity() + permute_scratch_.u32.capacity()) * 4 +
            permute_scratch_.v3.capacity() * sizeof(V3) + permute_scratch_.d.capacity() * 8 +
            permute_scratch_.u8.capacity() + block_bytes();
@@ -101,7 +106,9 @@ class ContactSearch {
     std::uint32_t owner, entry;
     F3 xi;
   };
-  std::vector<SavedSpring> saved_;
+  // per block of kOwnersPerBlock owners, its saved springs (kept between rebuilds)
+  static constexpr std::size_t kOwnersPerBlock = 4096;
+  std::vector<std::vector<SavedSpring>> saved_;
   std::vector<std::uint32_t> perm_, new_of_;  // rebuild work arrays, kept
   static constexpr std::size_t kCellsPerBlock = 64;
   std::vector<std::vector<std::uint32_t>> block_entries_;  // a rebuild's entries per cell block
