@@ -128,4 +128,8 @@ TEST_CASE("unit: pack cache: the key holds what shapes the bed, nothing else") {
       io::load_scene(kCases + "bubbling_bed_sphere_quick.toml", {"gas.superficial_velocity=2"});
   CHECK(io::pack_cache_path(heavier, 44226) != path);
   CHECK(io::pack_cache_path(faster, 44226) == path);
+  // the neighbour lists' skin moves the packed bed's last bits only: one cache for every skin
+  const io::Scene other_skin =
+      io::load_scene(kCases + "bubbling_bed_sphere_quick.toml", {"dem.skin=0.4"});
+  CHECK(io::pack_cache_path(other_skin, 44226) == path);
 }

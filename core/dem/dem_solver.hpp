@@ -34,7 +34,7 @@ struct DemParameters {
   ContactTable laws;            // particle–particle, particle–sphere, sphere–sphere
   V3 gravity{0.0, 0.0, -9.81};  // m/s²
   double dt_s = 7e-5;
-  double skin_m = 1.15e-3;  // neighbour skin (0.5 d for the §8.3 bed)
+  double skin_m = 1.15e-3;  // neighbour skin (0.5 d of the §8.3 bed, the scene default)
 };
 
 struct DemTimings {  // wall seconds per module

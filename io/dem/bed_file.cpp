@@ -295,7 +295,13 @@ std::string pack_cache_key_text(const Scene& scene) {
   std::string text;
   for (const KeyInfo& k : scene_keys())
     if (shapes_bed(k.key))
-      text += k.key + " = " + format_value(scene.entries.at(k.key).value) + "\n";
+      // dem.skin at its default whatever the scene's: the neighbour lists' skin changes the
+      // packed bed's last bits only, as the binary does, so one cache serves every skin (the
+      // line stays, so that the caches keep their names)
+      text +=
+          k.key + " = " +
+          (k.key == "dem.skin" ? k.default_value : format_value(scene.entries.at(k.key).value)) +
+          "\n";
   // sizes and species only when the scene has them (the name of a one-size, one-species bed's
   // cache is the one it had before these keys existed)
   for (const KeyInfo& k : resolved_keys(scene)) {

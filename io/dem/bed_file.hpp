@@ -79,8 +79,9 @@ BedFile load_scene_bed(const Scene& scene, const std::string& key, const std::st
 std::string pack_cache_path(const Scene& scene, std::size_t particles);
 // Every resolved key that shapes a rained and packed bed, "key = value" a line, in schema
 // order: grid.box, bed.* (but bed.kind, bed.file, bed.pack_cache, bed.particle_fraction and
-// bed.nominal_bulk_density), dem.* (but dem.steps, dem.output_every), every contact.* (the
-// per-wall ones too) and pack.*. Gas, sphere, phase and output keys are not in it. Nor is the
+// bed.nominal_bulk_density), dem.* (but dem.steps, dem.output_every; dem.skin at its default:
+// it moves the bed's last bits only), every contact.* (the per-wall ones too) and pack.*.
+// Gas, sphere, phase and output keys are not in it. Nor is the
 // program's commit: a bed is deterministic per binary, but a cache keyed by the commit would be
 // packed again after every commit (minutes to hours for the §8.3 bed); the file's header
 // records the commit that packed it instead.
