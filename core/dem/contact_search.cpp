@@ -144,20 +144,32 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
         spring_set && spring_set_valid && spring_set->size() == list.history.size()
             ? spring_set->data()
             : nullptr;
-    auto has_spring = [&](std::uint32_t m) {
-      if (known && !known[m] && is_particle(list.other[m])) return false;
-      const F3 h = list.history[m];
-      return h.x != 0.f || h.y != 0.f || h.z != 0.f;
-    };
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, saved_.size(), 1), [&](const auto& r) {
+      std::uint32_t set[64];  // a run of particle entries whose byte is 1
       for (std::size_t blk = r.begin(); blk < r.end(); ++blk) {
         std::vector<SavedSpring>& out = saved_[blk];
         out.clear();
+        auto keep = [&](std::uint32_t i, std::uint32_t m) {
+          const F3 h = list.history[m];
+          if (h.x != 0.f || h.y != 0.f || h.z != 0.f)
+            out.push_back(SavedSpring{i, list.other[m], h});
+        };
         for (std::size_t i = blk * kOwnersPerBlock; i < std::min(N, (blk + 1) * kOwnersPerBlock);
-             ++i)
-          for (std::uint32_t m = list.offset[i]; m < list.offset[i + 1]; ++m)
-            if (has_spring(m))
-              out.push_back(SavedSpring{std::uint32_t(i), list.other[m], list.history[m]});
+             ++i) {
+          const std::uint32_t o0 = list.offset[i], o1 = list.offset[i + 1];
+          std::uint32_t pe = o1;  // the particle entries come first, then walls and spheres
+          while (pe > o0 && !is_particle(list.other[pe - 1])) --pe;
+          if (!known)
+            for (std::uint32_t m = o0; m < pe; ++m) keep(std::uint32_t(i), m);
+          else  // the set bytes' entries gathered without a branch, then their histories
+            for (std::uint32_t m0 = o0; m0 < pe; m0 += 64) {
+              const std::uint32_t m1 = std::min(pe, m0 + 64);
+              int ns = 0;
+              for (std::uint32_t m = m0; m < m1; ++m) set[ns] = m, ns += known[m] != 0;
+              for (int q = 0; q < ns; ++q) keep(std::uint32_t(i), set[q]);
+            }
+          for (std::uint32_t m = pe; m < o1; ++m) keep(std::uint32_t(i), m);
+        }
       }
     });
   }
