@@ -273,6 +273,19 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
     }
     return nr;
   };
+  // A cell with all 13 forward cells inside the grid: its 5 runs from fixed offsets (what
+  // forward_runs makes of them: the cell and x + 1, then the rows (y + 1, z), (y − 1, z + 1),
+  // (y, z + 1), (y + 1, z + 1) from x − 1 to x + 1; where a grid 3 cells wide would merge two,
+  // they stay two runs, the same candidates in the same order), without the bounds tests.
+  auto interior_runs = [&](std::size_t c, std::array<Run, 14>& runs) {
+    const int ci = int(c % n_[0]), cj = int((c / n_[0]) % n_[1]), ck = int(c / nxy);
+    if (ci < 1 || ci + 1 >= n_[0] || cj < 1 || cj + 1 >= n_[1] || ck + 1 >= n_[2]) return false;
+    const std::size_t nx = std::size_t(n_[0]);
+    const std::size_t row[4] = {c + nx, c - nx + nxy, c + nxy, c + nx + nxy};
+    runs[0] = Run{cell_start_[c], cell_start_[c + 2]};
+    for (int q = 0; q < 4; ++q) runs[q + 1] = Run{cell_start_[row[q] - 1], cell_start_[row[q] + 2]};
+    return true;
+  };
   // candidates of particle i written to out[n...] without a branch per candidate (out holds
   // room for every candidate of the cells visited); returns the new n. Particle pairs test
   // |x_i − x_j| < r_i + r_j + skin, plain differences unless a direction is periodic, one
@@ -335,7 +348,7 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
       std::size_t n = 0;
       for (std::size_t c = b * kCellsPerBlock; c < std::min(ncell, (b + 1) * kCellsPerBlock); ++c) {
         if (cell_start_[c] == cell_start_[c + 1]) continue;
-        const int nr = forward_runs(c, fc, forward_cells(c, fc), runs);
+        const int nr = interior_runs(c, runs) ? 5 : forward_runs(c, fc, forward_cells(c, fc), runs);
         // room for every candidate of a particle of this cell
         std::size_t most = kWalls + (sphere_start_[c + 1] - sphere_start_[c]);
         for (int k = 0; k < nr; ++k) most += runs[k].hi - runs[k].lo;

@@ -54,7 +54,12 @@ void DemSolver::rebuild() {
   // x_ref_ is reset just below; the spring bytes come back set for the new list
   search_.rebuild(p_, spheres_, list_, &x_ref_, &spring_set_, !spring_set_stale_);
   spring_set_stale_ = false;
-  x_ref_ = p_.position;
+  x_ref_.resize(p_.size());  // x_ref_ = p_.position, in parallel (8 MB for the §8.3 bed)
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, p_.size(), 16384), [&](const auto& r) {
+    std::copy(p_.position.begin() + std::ptrdiff_t(r.begin()),
+              p_.position.begin() + std::ptrdiff_t(r.end()),
+              x_ref_.begin() + std::ptrdiff_t(r.begin()));
+  });
   sphere_x_ref_.resize(spheres_.size());
   for (std::size_t s = 0; s < spheres_.size(); ++s) sphere_x_ref_[s] = spheres_[s].position;
   need_rebuild_ = false;
@@ -65,16 +70,24 @@ void DemSolver::rebuild() {
 
 // > 0: every particle has this 1/m and the same radius (a monodisperse bed)
 void DemSolver::find_uniform_mass() {
-  uniform_inv_mass_ = p_.size() ? p_.inv_mass[0] : 0.0;
-  for (std::size_t i = 0; i < p_.size(); ++i)
-    if (p_.inv_mass[i] != uniform_inv_mass_ || p_.radius[i] != p_.radius[0]) {
-      uniform_inv_mass_ = 0.0;
-      break;
-    }
+  const std::size_t N = p_.size();
+  uniform_inv_mass_ = uniform_inv_inertia_ = 0.0;
+  if (N == 0) return;
+  const double im0 = p_.inv_mass[0], r0 = p_.radius[0], ii0 = p_.inv_inertia[0];
+  // in parallel: each range tells whether 1/m, r, and 1/I too, equal the first particle's
+  const int same = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, N, 16384), 3,
+      [&](const auto& r, int acc) {
+        for (std::size_t i = r.begin(); i < r.end() && acc > 0; ++i) {
+          if (p_.inv_mass[i] != im0 || p_.radius[i] != r0) return 0;
+          if (p_.inv_inertia[i] != ii0) acc = 1;
+        }
+        return acc;
+      },
+      [](int a, int b) { return std::min(a, b); });
+  if (same >= 1) uniform_inv_mass_ = im0;
   // the same 1/I too (the integration's constant; the kernels need 1/m and r only)
-  uniform_inv_inertia_ = uniform_inv_mass_ > 0.0 ? p_.inv_inertia[0] : 0.0;
-  for (std::size_t i = 0; i < p_.size() && uniform_inv_inertia_ > 0.0; ++i)
-    if (p_.inv_inertia[i] != uniform_inv_inertia_) uniform_inv_inertia_ = 0.0;
+  if (same == 3 && im0 > 0.0) uniform_inv_inertia_ = ii0;
 }
 
 // `kicks` half kicks with the current forces [Eqs. 23-24, 26-27], then (drift) the drift and the
