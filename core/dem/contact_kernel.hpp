@@ -227,7 +227,7 @@ struct ContactKernel {
     for (int o = 0; o < b.owners; ++o) {
       const std::uint32_t i = b.owner[o];
       add_pairs(int(b.owner_end[o]));
-      tail(i, b.tail0[o], b.tail1[o], open, acc);
+      tail<Uniform>(i, b.tail0[o], b.tail1[o], open, acc);
       f[i] += open.fi;
       tq[i] += open.ti;
       open = Open{};
@@ -238,10 +238,13 @@ struct ContactKernel {
   }
 
   // Owner i's sphere and wall entries [e0, e1) (the tail of its entry list).
+  // (Uniform: r and 1/m are the first particle's, in cache, where the owner's would miss: the
+  // uniform kernel reads neither array otherwise)
+  template <bool Uniform>
   void tail(std::uint32_t i, std::uint32_t e0, std::uint32_t e1, Open& open, V3* acc) const {
     if (e0 == e1) return;
     const V3 xi = x[i], vi = v[i], wi = w[i];
-    const double ri = rad[i], imi = im[i];
+    const double ri = rad[Uniform ? 0 : i], imi = im[Uniform ? 0 : i];
     for (std::uint32_t e = e0; e < e1; ++e) {
       const std::uint32_t j = other[e];
       F3& hist = history[e];
