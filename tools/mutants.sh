@@ -228,7 +228,7 @@ mutation kernel-open-owner core/dem/contact_kernel.hpp \
   'contact kernel: the pairs of an owner split across two batches gathered for the next particle'
 
 mutation kernel-tail-dropped core/dem/contact_kernel.hpp \
-  'tail(i, b.tail0[o], b.tail1[o], open, acc);' \
+  'tail<Uniform>(i, b.tail0[o], b.tail1[o], open, acc);' \
   '(void)acc;' \
   'contact kernel: the wall and sphere entries of each owner skipped'
 
@@ -275,9 +275,29 @@ mutation vcycle-prolongation-wrong-colour core/gas/pressure_solver.cpp \
   'multigrid: the coarse correction added to colour 1 (which the next half sweep overwrites)'
 
 mutation rebuild-bytes-walls-too core/dem/contact_search.cpp \
-  'if (known && !known[m] && is_particle(list.other[m])) return false;' \
-  'if (known && !known[m]) return false;' \
+  'while (pe > o0 && !is_particle(list.other[pe - 1])) --pe;' \
+  ';' \
   'rebuild: the kernel'"'"'s spring bytes trusted for wall and sphere entries too (their springs lost)'
+
+mutation search-run-without-x-plus-1 core/dem/contact_search.cpp \
+  'runs[0] = Run{cell_start_[c], cell_start_[c + 2]};' \
+  'runs[0] = Run{cell_start_[c], cell_start_[c + 1]};' \
+  'rebuild: an interior cell'"'"'s first run without its x + 1 neighbour cell (those pairs never listed)'
+
+mutation search-avx512-tail-mask-short core/dem/contact_search.cpp \
+  'left == 8 ? 0xFFFFFFu : (1u << (3 * left)) - 1u' \
+  'left == 8 ? 0xFFFFFFu : (1u << (2 * left)) - 1u' \
+  'rebuild: the vector candidate test'"'"'s last group loads 2 of 3 coordinates a candidate (pairs lost)'
+
+mutation tail-uniform-wrong-radius core/dem/contact_kernel.hpp \
+  'const double ri = rad[Uniform ? 0 : i], imi = im[Uniform ? 0 : i];' \
+  'const double ri = 0.5 * rad[Uniform ? 0 : i], imi = im[Uniform ? 0 : i];' \
+  'contact kernel: the tail (walls, spheres) of a uniform bed with half the radius'
+
+mutation deposit-bucket-chunk-order core/fractions/particle_deposit.hpp \
+  'work.order[fill[plane[i]]++] = std::uint32_t(i);' \
+  'work.order[fill[plane[i]]++] = std::uint32_t(i + (ch > 0 && i == ch * kChunk));' \
+  'deposit: the plane sort'"'"'s first particle of every chunk but the first replaced by the next'
 
 mutation rebuild-bytes-unmarked core/dem/contact_search.cpp \
   'marks = spring_set->data();' \

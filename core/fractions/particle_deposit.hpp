@@ -70,9 +70,10 @@ template <class Point>
 
 // Work arrays of the deterministic parallel scatter (kept between steps).
 struct DepositWork {
-  std::vector<std::uint32_t> order;        // particle indices bucketed by stencil plane
-  std::vector<std::uint32_t> plane_start;  // n_z + 1 offsets into order
-  std::vector<std::uint32_t> plane;        // each particle's bucket
+  std::vector<std::uint32_t> order;         // particle indices bucketed by stencil plane
+  std::vector<std::uint32_t> plane_start;   // n_z + 1 offsets into order
+  std::vector<std::uint32_t> plane;         // each particle's bucket
+  std::vector<std::uint32_t> chunk_offset;  // per chunk of particles × plane (the sort's)
   // per cell Σ w V and Σ w V u side by side (half a cache line per stencil corner, not four
   // lines), as one 4-lane vector: a corner's four sums are one multiply-add
   using Lanes4 = double __attribute__((vector_size(32)));
@@ -82,26 +83,43 @@ struct DepositWork {
   std::vector<Sums> sums;
 };
 
-// Buckets particles by the lower z-plane of their stencil (the planes in parallel, then a
-// stable counting sort).
+// Buckets particles by the lower z-plane of their stencil: a stable counting sort (by plane,
+// then index) in parallel over fixed chunks of particles, each counting and then filling its
+// own share of every plane (the same order as one pass would give, whatever the threads).
 template <class Position>
 void bucket_by_plane(const Grid& g, std::size_t count, Position position, DepositWork& work) {
   const int nz = g.n[2];
+  constexpr std::size_t kChunk = 16384;
+  const std::size_t chunks = (count + kChunk - 1) / kChunk, planes = std::size_t(nz);
   std::vector<std::uint32_t>& plane = work.plane;
+  std::vector<std::uint32_t>& at = work.chunk_offset;  // [chunk × plane]: count, then offset
   plane.resize(count);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 4096), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+  at.assign(chunks * planes, 0);
+  tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t ch) {
+    std::uint32_t* const n = &at[ch * planes];
+    for (std::size_t i = ch * kChunk; i < std::min(count, (ch + 1) * kChunk); ++i) {
       const double s = (position(i)[2] - g.origin_m[2]) / g.cell_size_m - 0.5;
       plane[i] = std::uint32_t(std::clamp(int(std::floor(s)), 0, std::max(nz - 2, 0)));
+      ++n[plane[i]];
     }
   });
-  work.plane_start.assign(std::size_t(nz) + 1, 0);
-  for (std::size_t i = 0; i < count; ++i) ++work.plane_start[std::size_t(plane[i]) + 1];
-  for (int k = 0; k < nz; ++k)
-    work.plane_start[std::size_t(k) + 1] += work.plane_start[std::size_t(k)];
+  work.plane_start.assign(planes + 1, 0);
+  std::uint32_t sum = 0;
+  for (std::size_t k = 0; k < planes; ++k) {
+    work.plane_start[k] = sum;
+    for (std::size_t ch = 0; ch < chunks; ++ch) {
+      const std::uint32_t n = at[ch * planes + k];
+      at[ch * planes + k] = sum;
+      sum += n;
+    }
+  }
+  work.plane_start[planes] = sum;
   work.order.resize(count);
-  std::vector<std::uint32_t> fill(work.plane_start.begin(), work.plane_start.end() - 1);
-  for (std::size_t i = 0; i < count; ++i) work.order[fill[plane[i]]++] = std::uint32_t(i);
+  tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t ch) {
+    std::uint32_t* const fill = &at[ch * planes];
+    for (std::size_t i = ch * kChunk; i < std::min(count, (ch + 1) * kChunk); ++i)
+      work.order[fill[plane[i]]++] = std::uint32_t(i);
+  });
 }
 
 // Scatters a value of every particle to cells: value(i) is taken once per particle (a copy, so
