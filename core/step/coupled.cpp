@@ -482,16 +482,25 @@ void CoupledSimulation::monitor() {
     trouble_ = "numerical trouble at gas step " + std::to_string(steps_) +
                " (t = " + std::to_string(time_s_) + " s): " + what.str();
   };
-  for (std::size_t i = 0; i < ps.size() && trouble_.empty(); ++i)
-    if (!(norm2(ps.velocity[i]) < vmax2)) {
-      std::ostringstream o;
-      o << "particle " << ps.id[i] << " at (" << ps.position[i].x << ", " << ps.position[i].y
-        << ", " << ps.position[i].z << ") m moves at " << norm(ps.velocity[i])
-        << " m/s, faster than guard.max_speed = " << vmax
-        << " m/s: probably too large a DEM time step for the contact stiffness (dem.dt) or too "
-           "many sub-steps per gas step (time.dem_substeps) for the gas force";
-      fail(o);
-    }
+  // the first particle (lowest index) past the limit, in parallel
+  const std::size_t too_fast = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, ps.size(), 16384), ps.size(),
+      [&](const auto& r, std::size_t first) {
+        for (std::size_t i = r.begin(); i < std::min(r.end(), first); ++i)
+          if (!(norm2(ps.velocity[i]) < vmax2)) return i;
+        return first;
+      },
+      [](std::size_t a, std::size_t b) { return std::min(a, b); });
+  if (trouble_.empty() && too_fast < ps.size()) {
+    const std::size_t i = too_fast;
+    std::ostringstream o;
+    o << "particle " << ps.id[i] << " at (" << ps.position[i].x << ", " << ps.position[i].y << ", "
+      << ps.position[i].z << ") m moves at " << norm(ps.velocity[i])
+      << " m/s, faster than guard.max_speed = " << vmax
+      << " m/s: probably too large a DEM time step for the contact stiffness (dem.dt) or too "
+         "many sub-steps per gas step (time.dem_substeps) for the gas force";
+    fail(o);
+  }
   for (std::size_t s = 0; s < spheres.size() && trouble_.empty(); ++s)
     if (!(norm2(spheres[s].velocity) < vmax2)) {
       std::ostringstream o;
