@@ -58,4 +58,17 @@ if fails: sys.exit("FAIL: " + "; ".join(fails))
 EOF
 # repeats differ by seed: run.seed 1 and 2
 grep -q "member_001,1,2," "$tmp/sw/sweep.csv" || { echo "FAIL: seeds"; cat "$tmp/sw/sweep.csv"; exit 1; }
+# the pack cache's beds are packed at dem.skin's default whatever the scene's (its name holds
+# the default): a scene at another skin fills a cache of the same name with the same particles
+"$FICTIO" run "$scene" --set bed.particle_count=3000 --set "bed.pack_cache=$tmp/cache2/bed.fbed" \
+  --set dem.skin=0.35 --set phases.fluidize=0.0006 --set phases.settle=0 --set output.interval=0 \
+  --threads 2 --quiet --out "$tmp/run2" 2> "$tmp/log2" || { cat "$tmp/log2"; echo "FAIL: run at skin 0.35"; exit 1; }
+a=$(ls "$tmp/cache"); b=$(ls "$tmp/cache2")
+[ "$a" = "$b" ] || { echo "FAIL: cache names differ with the skin: $a, $b"; exit 1; }
+/usr/bin/python3 - "$tmp/cache/$a" "$tmp/cache2/$b" <<'EOF'
+import sys
+d = [open(p, "rb").read() for p in sys.argv[1:3]]
+body = [x[x.index(b"\ndata\n"):] for x in d]
+if body[0] != body[1]: sys.exit("FAIL: the caches packed at skins 0.5 and 0.35 hold different beds")
+EOF
 echo "ok: coupled smoke run and sweep"

@@ -284,6 +284,17 @@ mutation search-run-without-x-plus-1 core/dem/contact_search.cpp \
   'runs[0] = Run{cell_start_[c], cell_start_[c + 1]};' \
   'rebuild: an interior cell'"'"'s first run without its x + 1 neighbour cell (those pairs never listed)'
 
+mutation search-runs-rows-swapped core/dem/contact_search.cpp \
+  'const std::size_t row[4] = {c + nx, c - nx + nxy, c + nxy, c + nx + nxy};' \
+  'const std::size_t row[4] = {c + nx, c + nxy, c - nx + nxy, c + nx + nxy};' \
+  'rebuild: two forward rows of an interior cell swapped (the same pairs in another order: another sum order)'
+
+mutation pack-cache-scene-skin io/scene_bed.cpp \
+  'pack_params.skin_m = pack_cache_skin(scene) * cs.dem.particle_diameter_m;' \
+  '(void)pack_cache_skin;' \
+  'pack cache: a bed packed at the scene'"'"'s skin under the name of the default skin'
+
+# (AVX-512F and VL builds only: elsewhere the vector test is not compiled and this survives)
 mutation search-avx512-tail-mask-short core/dem/contact_search.cpp \
   'left == 8 ? 0xFFFFFFu : (1u << (3 * left)) - 1u' \
   'left == 8 ? 0xFFFFFFu : (1u << (2 * left)) - 1u' \

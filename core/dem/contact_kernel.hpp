@@ -238,8 +238,8 @@ struct ContactKernel {
   }
 
   // Owner i's sphere and wall entries [e0, e1) (the tail of its entry list).
-  // (Uniform: r and 1/m are the first particle's, in cache, where the owner's would miss: the
-  // uniform kernel reads neither array otherwise)
+  // (Uniform: r and 1/m are the first particle's, in cache, where the owner's 1/m would miss:
+  // the uniform kernel reads no other 1/m)
   template <bool Uniform>
   void tail(std::uint32_t i, std::uint32_t e0, std::uint32_t e1, Open& open, V3* acc) const {
     if (e0 == e1) return;

@@ -35,11 +35,13 @@ constexpr std::array<Offset, 13> kForward = {{{1, 0, 0},
                                               {1, 1, 1}}};
 
 #ifdef FICTIO_SEARCH_AVX512
+static_assert(sizeof(V3) == 3 * sizeof(double), "the vector test loads V3s as packed doubles");
 // Candidates [j0, j1) of a particle at xi (equal radii, no periodic direction), 8 at a time:
 // eight consecutive positions are three vector loads, sorted into x, y and z by permutes;
 // the indices of those closer than √cut2 are compressed into out[n...] (8 slots to spare).
 // The same arithmetic as the scalar loop (r² = fma(z, z, fma(x, x, y y)), the contraction
-// GCC makes of norm2 there), so the same list. Returns j1.
+// GCC and Clang make of norm2 there by default), so the same list (a build with
+// -ffp-contract=off could differ for a pair at the cut-off to the last bit). Returns j1.
 std::size_t test_run_avx512(const V3* x, const V3& xi, double cut2, std::size_t j0, std::size_t j1,
                             std::uint32_t* out, std::size_t& n) {
   const __m512i ix_ab = _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0),

@@ -60,7 +60,10 @@ class ContactSearch {
   // h: cell edge (≥ 2 r_max + skin); throws when a periodic direction has < 3 cells.
   void configure(const Domain& domain, double skin_m, double r_max_m);
   // Wraps periodic positions, sorts `particles` by cell (perm: new i ← old perm[i]), builds the
-  // list with histories carried over from `list`, which it replaces.
+  // list with histories carried over from `list`, which it replaces. Each owner's entries: its
+  // particles (own cell, then the forward cells in the stencil's order, by index within a
+  // cell), then spheres, then walls; the order the kernel sums in, which the saved-springs pass
+  // relies on too (particles before the rest).
   // v3_scratch: an array of N vectors the caller overwrites after the rebuild anyway (the
   // solver's rebuild reference positions), used for the permutation instead of a kept one.
   // spring_set (the contact kernel's bytes, one per entry: for particle entries 0 guarantees

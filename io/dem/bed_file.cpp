@@ -295,9 +295,8 @@ std::string pack_cache_key_text(const Scene& scene) {
   std::string text;
   for (const KeyInfo& k : scene_keys())
     if (shapes_bed(k.key))
-      // dem.skin at its default whatever the scene's: the neighbour lists' skin changes the
-      // packed bed's last bits only, as the binary does, so one cache serves every skin (the
-      // line stays, so that the caches keep their names)
+      // dem.skin at its default whatever the scene's: the cache's beds are packed with it
+      // (pack_cache_skin), so one cache serves every skin and keeps its name
       text +=
           k.key + " = " +
           (k.key == "dem.skin" ? k.default_value : format_value(scene.entries.at(k.key).value)) +
@@ -311,6 +310,12 @@ std::string pack_cache_key_text(const Scene& scene) {
       text += k.key + " = " + format_value(scene.entries.at(k.key).value) + "\n";
   }
   return text;
+}
+
+double pack_cache_skin(const Scene&) {
+  for (const KeyInfo& k : scene_keys())
+    if (k.key == "dem.skin") return std::stod(k.default_value);
+  throw std::logic_error("the schema has no dem.skin");
 }
 
 std::string pack_cache_path(const Scene& scene, std::size_t particles) {

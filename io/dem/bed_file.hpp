@@ -79,13 +79,17 @@ BedFile load_scene_bed(const Scene& scene, const std::string& key, const std::st
 std::string pack_cache_path(const Scene& scene, std::size_t particles);
 // Every resolved key that shapes a rained and packed bed, "key = value" a line, in schema
 // order: grid.box, bed.* (but bed.kind, bed.file, bed.pack_cache, bed.particle_fraction and
-// bed.nominal_bulk_density), dem.* (but dem.steps, dem.output_every; dem.skin at its default:
-// it moves the bed's last bits only), every contact.* (the per-wall ones too) and pack.*.
+// bed.nominal_bulk_density), dem.* (but dem.steps, dem.output_every; dem.skin at its default,
+// which the cache's beds are packed with: pack_cache_skin), every contact.* (the per-wall ones
+// too) and pack.*.
 // Gas, sphere, phase and output keys are not in it. Nor is the
 // program's commit: a bed is deterministic per binary, but a cache keyed by the commit would be
 // packed again after every commit (minutes to hours for the §8.3 bed); the file's header
 // records the commit that packed it instead.
 std::string pack_cache_key_text(const Scene& scene);
+// The skin (× d_p) a bed for the pack cache is packed with: dem.skin's default whatever the
+// scene's, so that a cache's name (pack_cache_key_text) says what it holds for every skin.
+double pack_cache_skin(const Scene& scene);
 
 // Renames the particles of history records (core/dem/renumber.hpp).
 using dem::kRemoved;

@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "core/dem/dem_solver.hpp"
@@ -52,12 +53,54 @@ Config random_config(std::uint64_t seed, std::array<bool, 3> periodic, std::size
   return c;
 }
 
+// The order of each owner's entries, which fixes the order forces are summed in (so a rebuild
+// written another way must keep it to keep a run's bits): its particles first, by their cell's
+// place in the half stencil (its own cell, then the 13 forward cells of contact_search.cpp, in
+// that order) and by index within a cell; then the spheres and walls. Returns the owners out of
+// that order.
+std::size_t owners_out_of_order(const ParticleStore& p, const Domain& dm, const ContactSearch& s,
+                                const NeighbourList& list) {
+  static const int fwd[13][3] = {{1, 0, 0},  {-1, 1, 0}, {0, 1, 0},  {1, 1, 0}, {-1, -1, 1},
+                                 {0, -1, 1}, {1, -1, 1}, {-1, 0, 1}, {0, 0, 1}, {1, 0, 1},
+                                 {-1, 1, 1}, {0, 1, 1},  {1, 1, 1}};
+  const auto n = s.cells();
+  auto cell = [&](std::size_t i, int d) {
+    return std::clamp(int(std::floor(p.position[i][d] / s.cell_size(d))), 0, n[d] - 1);
+  };
+  std::size_t bad = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    long last = -1;
+    bool tail = false, ok = true;
+    for (std::uint32_t k = list.offset[i]; k < list.offset[i + 1] && ok; ++k) {
+      const std::uint32_t j = list.other[k];
+      if (!is_particle(j)) {
+        tail = true;
+        continue;
+      }
+      int rank = -1, dl[3];
+      for (int d = 0; d < 3; ++d) {
+        dl[d] = cell(j, d) - cell(i, d);
+        if (dm.periodic[d]) dl[d] = ((dl[d] + 1) % n[d] + n[d]) % n[d] - 1;  // into −1 … 1
+      }
+      if (dl[0] == 0 && dl[1] == 0 && dl[2] == 0) rank = 0;
+      for (int f = 0; f < 13 && rank < 0; ++f)
+        if (dl[0] == fwd[f][0] && dl[1] == fwd[f][1] && dl[2] == fwd[f][2]) rank = f + 1;
+      const long key = long(rank) * long(p.size()) + long(j);
+      ok = !tail && rank >= 0 && key > last;
+      last = key;
+    }
+    bad += !ok;
+  }
+  return bad;
+}
+
 void check_equal(Config c) {
   const double skin = 0.5 * kD;
   ContactSearch search;
   search.configure(c.domain, skin, 0.65 * kD);
   NeighbourList list;
   search.rebuild(c.p, c.spheres, list);
+  CHECK(owners_out_of_order(c.p, c.domain, search, list) == 0);
   // rebuild wraps periodic positions: brute force after it
   for (double gap : {0.0, 0.5 * skin, 0.999 * skin}) {
     CAPTURE(gap);
@@ -94,6 +137,16 @@ TEST_SUITE("dem_contact_search") {
   TEST_CASE("cell lists equal brute force: one particle size, walls and periodic") {
     check_equal(random_config(11, {false, false, false}, 3000, 2, false));
     check_equal(random_config(12, {true, false, true}, 3000, 1, false));
+  }
+  // a box 3 cells wide in x (where neighbouring runs of cells touch), periodic in x or not
+  TEST_CASE("cell lists equal brute force: a box three cells wide") {
+    for (const bool px : {false, true}) {
+      CAPTURE(px);
+      Config c = random_config(13, {px, false, false}, 600, 0, false);
+      c.domain.box.x = 3.3 * (1.3 * kD + 0.5 * kD);  // 3 cells of 2 r_max + skin
+      for (auto& x : c.p.position) x.x = std::fmod(std::abs(x.x), c.domain.box.x);
+      check_equal(c);
+    }
   }
   TEST_CASE("tangential history survives a rebuild, with its sign") {
     Config c = random_config(5, {true, false, false}, 3000, 1);
