@@ -34,7 +34,9 @@ TEST_CASE("physics: deposit conserves solids volume and momentum exactly, walls 
   Grid g;
   g.n = {6, 5, 9};
   g.cell_size_m = 0.005;
-  const Cloud c = random_cloud(g, 5000, 3);
+  // 40,000 particles: the plane sort's several chunks of 16,384 (a particle lost or counted
+  // twice where two chunks meet changes the total by 1/40,000)
+  const Cloud c = random_cloud(g, 40000, 3);
   Field eps_p(g.cell_count());
   std::array<Field, 3> up;
   for (auto& f : up) f.assign(g.cell_count(), 0.0);
