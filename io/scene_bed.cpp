@@ -43,7 +43,7 @@ dem::ParticleStore obtain(const Scene& scene, const CoupledScene& cs,
   // packed at the cache's skin (dem.skin's default), whatever the scene's: the bed the cache's
   // name promises; the run itself uses the scene's
   dem::DemParameters pack_params = cs.dem.params;
-  pack_params.skin_m = pack_cache_skin(scene) * cs.dem.particle_diameter_m;  // (as dem_scene)
+  pack_params.skin_m = pack_cache_skin() * cs.dem.particle_diameter_m;  // (as dem_scene)
   dem::DemSolver packer(pack_params, dem::rain(cs.dem.rain), {});
   say("packing " + std::to_string(packer.particles().size()) + " particles (seed " +
       std::to_string(cs.dem.rain.seed) + ")...");

@@ -290,7 +290,7 @@ mutation search-runs-rows-swapped core/dem/contact_search.cpp \
   'rebuild: two forward rows of an interior cell swapped (the same pairs in another order: another sum order)'
 
 mutation pack-cache-scene-skin io/scene_bed.cpp \
-  'pack_params.skin_m = pack_cache_skin(scene) * cs.dem.particle_diameter_m;' \
+  'pack_params.skin_m = pack_cache_skin() * cs.dem.particle_diameter_m;' \
   '(void)pack_cache_skin;' \
   'pack cache: a bed packed at the scene'"'"'s skin under the name of the default skin'
 

@@ -41,9 +41,9 @@ static_assert(sizeof(V3) == 3 * sizeof(double), "the vector test loads V3s as pa
 // the indices of those closer than √cut2 are compressed into out[n...] (8 slots to spare).
 // The same arithmetic as the scalar loop (r² = fma(z, z, fma(x, x, y y)), the contraction
 // GCC and Clang make of norm2 there by default), so the same list (a build with
-// -ffp-contract=off could differ for a pair at the cut-off to the last bit). Returns j1.
-std::size_t test_run_avx512(const V3* x, const V3& xi, double cut2, std::size_t j0, std::size_t j1,
-                            std::uint32_t* out, std::size_t& n) {
+// -ffp-contract=off could differ for a pair at the cut-off to the last bit).
+void test_run_avx512(const V3* x, const V3& xi, double cut2, std::size_t j0, std::size_t j1,
+                     std::uint32_t* out, std::size_t& n) {
   const __m512i ix_ab = _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0),
                 ix_c = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 10, 13),
                 iy_ab = _mm512_setr_epi64(1, 4, 7, 10, 13, 0, 0, 0),
@@ -72,7 +72,6 @@ std::size_t test_run_avx512(const V3* x, const V3& xi, double cut2, std::size_t 
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + n), _mm256_maskz_compress_epi32(t, jv));
     n += std::size_t(__builtin_popcount(unsigned(t)));
   }
-  return j1;
 }
 #endif
 
@@ -300,11 +299,10 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
     const V3* const x = p.position.data();
     const double* const rad = p.radius.data();
     auto test_run = [&](std::size_t j0, std::size_t j1) {
-      std::size_t j = j0;
 #ifdef FICTIO_SEARCH_AVX512
-      if constexpr (!Periodic && Uniform) j = test_run_avx512(x, xi, cut2_u, j0, j1, out, n);
+      if constexpr (!Periodic && Uniform) return test_run_avx512(x, xi, cut2_u, j0, j1, out, n);
 #endif
-      for (; j < j1; ++j) {
+      for (std::size_t j = j0; j < j1; ++j) {
         const V3 d = Periodic ? domain_.separation(xi, x[j]) : xi - x[j];
         double cut2 = cut2_u;
         if constexpr (!Uniform) {
@@ -397,7 +395,9 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
     spring_set->assign(fresh.history.size(), 0);
     marks = spring_set->data();
   }
-  if (!saved_.empty()) {
+  std::size_t saved = 0;
+  for (const auto& blk : saved_) saved += blk.size();
+  if (saved > 0) {
     std::vector<std::uint32_t>& new_of = new_of_;  // old index → new index
     new_of.resize(N);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, N, 4096), [&](const auto& r) {

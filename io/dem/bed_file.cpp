@@ -312,7 +312,7 @@ std::string pack_cache_key_text(const Scene& scene) {
   return text;
 }
 
-double pack_cache_skin(const Scene&) {
+double pack_cache_skin() {
   for (const KeyInfo& k : scene_keys())
     if (k.key == "dem.skin") return std::stod(k.default_value);
   throw std::logic_error("the schema has no dem.skin");

@@ -89,7 +89,7 @@ std::string pack_cache_path(const Scene& scene, std::size_t particles);
 std::string pack_cache_key_text(const Scene& scene);
 // The skin (× d_p) a bed for the pack cache is packed with: dem.skin's default whatever the
 // scene's, so that a cache's name (pack_cache_key_text) says what it holds for every skin.
-double pack_cache_skin(const Scene& scene);
+double pack_cache_skin();
 
 // Renames the particles of history records (core/dem/renumber.hpp).
 using dem::kRemoved;
