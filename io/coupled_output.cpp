@@ -282,9 +282,11 @@ std::string coupled_summary_json(const Scene& scene, const CoupledSimulation& si
   o << "  \"gas_steps\": " << sim.steps() << ",\n";
   o << "  \"dem_steps\": " << dt.steps << ",\n";
   o << "  \"dem_neighbour_rebuilds\": " << dt.rebuilds << ",\n";
-  // the contact kernel's partner prefetch, chosen by timing on the first passes (this process)
+  // the contact kernel's prefetches, chosen by timing on the first passes (this process)
   o << "  \"dem_contact_kernel_prefetch\": " << (sim.dem().kernel_prefetch() ? "true" : "false")
     << ",\n";
+  o << "  \"dem_contact_kernel_stream_prefetch\": "
+    << (sim.dem().kernel_stream_prefetch() ? "true" : "false") << ",\n";
   o << "  \"simulated_time_s\": " << json_number(simulated) << ",\n";
   o << "  \"final_phase\": " << json_string(sim.phase()) << ",\n";
   o << "  \"wall_time_s\": " << json_number(info.wall_time_s) << ",\n";

@@ -35,7 +35,8 @@ same_as_reference() {
 import json, sys
 skip = {"timings_s", "command", "date", "peak_memory_MiB", "peak_memory_bytes", "restarts",
         "wall_time_s", "wall_s_per_simulated_s",
-        "dem_contact_kernel_prefetch"}  # chosen by timing in each process, not a result
+        "dem_contact_kernel_prefetch",  # chosen by timing in each process, not a result
+        "dem_contact_kernel_stream_prefetch"}
 may_change = ("run.end_time", "checkpoint.")  # keys a restart may change
 def strip(x):
     if isinstance(x, dict):

@@ -128,6 +128,8 @@ check(cpl["timings_s"]["step"].get("dem", {}).get("contact_forces", -1) > 0, "co
 check(isinstance(dem.get("contact_kernel_prefetch"), bool), "dem contact_kernel_prefetch %r" % dem.get("contact_kernel_prefetch"))
 check(isinstance(cpl.get("dem_contact_kernel_prefetch"), bool),
       "coupled dem_contact_kernel_prefetch %r" % cpl.get("dem_contact_kernel_prefetch"))
+for key, d in (("contact_kernel_stream_prefetch", dem), ("dem_contact_kernel_stream_prefetch", cpl)):
+    check(isinstance(d.get(key), bool), "%s %r" % (key, d.get(key)))
 
 # run.end_time = 0.01 s stops the coupled run in its fluidization phase (phases.fluidize = 1 s)
 gas_dt = cpl["parameters"]["dem.dt"] * cpl["parameters"]["time.dem_substeps"]

@@ -56,7 +56,8 @@ done
 import json, sys
 skip = {"timings_s", "command", "date", "peak_memory_MiB", "peak_memory_bytes", "restarts",
         "wall_time_s", "wall_s_per_simulated_s",
-        "dem_contact_kernel_prefetch"}  # chosen by timing in each process, not a result
+        "dem_contact_kernel_prefetch",  # chosen by timing in each process, not a result
+        "dem_contact_kernel_stream_prefetch"}
 def strip(x):
     if isinstance(x, dict):
         return {k: strip(v) for k, v in x.items() if k not in skip}

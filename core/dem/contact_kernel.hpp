@@ -8,9 +8,11 @@
 //           cleared only when it did (contacts that open: rare), so the separated entries'
 //           histories (two thirds of them) are never read: 5.5 % of the kernel's time.
 //           Each touching pair's partner data (v, ω, F, T of j) is prefetched here when
-//           `prefetch` is set: the solver times the kernel with and without on its first
-//           passes and keeps the faster (the same bits either way; it is 1.2–1.3× on one CPU
-//           and 0.88–0.98× on another, docs/dem-engine.md).
+//           `prefetch` is set, and with `stream` the x, v, ω, F, T lines of the kStreamAhead
+//           particles past the partners' front (the highest partner so far: the sweep first
+//           touches a particle there, the bed's order putting the layer above ahead). The
+//           solver times the kernel with each on its first passes and keeps the fastest (hints
+//           only: the same bits in every case; docs/dem-engine.md says what each gains where).
 //   batch   up to kBatch touching pairs of consecutive owners, evaluated together when the
 //           batch is full: a gather loop (velocities, spins, histories; in cache by then), then
 //           the law in one loop without branches (sliding or sticking is a select), which the
@@ -54,6 +56,10 @@ struct ContactKernel {
   double overlap_bound;
   bool* too_deep;        // written through std::atomic_ref (tasks race to set it)
   bool prefetch = true;  // the touching partners' v, ω, F, T, a batch before their use
+  bool stream = false;   // the lines ahead of the partners' front (pass 1)
+  std::uint32_t n_particles = 0;
+
+  static constexpr std::uint32_t kStreamAhead = 256;  // 128 … 384 were equal (the §8.3 bed)
 
   static constexpr int kBatch = 128;
 
@@ -84,6 +90,16 @@ struct ContactKernel {
 
   template <bool Periodic, bool Uniform, bool Species = false>
   void run(std::uint32_t i0, std::uint32_t i1, V3* acc) const {
+    if (stream)
+      sweep<Periodic, Uniform, Species, true>(i0, i1, acc);
+    else
+      sweep<Periodic, Uniform, Species, false>(i0, i1, acc);
+  }
+
+ private:
+  // (Stream compiled in or out: without it this is the loop as it was before the stream)
+  template <bool Periodic, bool Uniform, bool Species, bool Stream>
+  void sweep(std::uint32_t i0, std::uint32_t i1, V3* acc) const {
     static_assert(!(Uniform && Species));
     Batch b;
     Open open;
@@ -93,7 +109,18 @@ struct ContactKernel {
     const std::uint32_t* const others = other;
     std::uint8_t* const springs = spring_set;
     F3* const histories = history;
+    std::uint32_t front = i0, streamed = i0;  // the partners' front; the first line not fetched
     for (std::uint32_t i = i0; i < i1; ++i) {
+      // the stream: the lines of the bed up to kStreamAhead past the front, 8 particles at a time
+      if constexpr (Stream) {
+        const std::uint32_t end = std::min(front + kStreamAhead, n_particles);
+        streamed = std::max(streamed, front);  // (a block's front jumps a layer: skip the gap)
+        for (; streamed + 8 <= end; streamed += 8)
+          for (const V3* a : {x, v, w, f, tq}) {
+            const char* c = reinterpret_cast<const char*>(a + streamed);
+            __builtin_prefetch(c), __builtin_prefetch(c + 64), __builtin_prefetch(c + 128);
+          }
+      }
       const V3 xi = x[i];
       const double r_i = rad[i];
       std::uint32_t e = offset[i];
@@ -127,6 +154,8 @@ struct ContactKernel {
           }
         b.n = nt;
       }
+      // the front: the last particle entry, the highest partner (the list's runs ascend)
+      if (Stream && e > offset[i]) front = std::max(front, others[e - 1]);
       const int o = b.owners++;
       b.owner[o] = i, b.owner_end[o] = std::uint32_t(b.n), b.tail0[o] = e, b.tail1[o] = e_end;
       if (b.owners == kBatch) flush<Uniform, Species>(b, open, acc, i);
@@ -134,7 +163,6 @@ struct ContactKernel {
     flush<Uniform, Species>(b, open, acc, i1);
   }
 
- private:
   // What pass 2 needs of pairs [q0, q1) of owner i, gathered into the batch's slots.
   template <bool Uniform, bool Species>
   void gather(Batch& b, int q0, int q1, std::uint32_t i) const {

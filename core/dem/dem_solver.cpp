@@ -268,9 +268,15 @@ void DemSolver::contact_forces() {
       overlap_bound_,
       &too_deep_};
   if (lpp.damping_factor == 0.0) kern.gamma_pp = 0.0;
-  // the partner prefetch: on and off by turns on the first passes, then the faster one
+  // the prefetches (bit 0: the touching partners; bit 1: the stream ahead of their front): the
+  // four settings by turns on the first passes, rotated so that each takes every place in a
+  // gas step of 1, 2 or 4 sub-steps once (the place moves a pass's time by up to 20 %), then
+  // the fastest by its three quickest passes (one may be cold or interrupted)
+  kern.n_particles = std::uint32_t(p_.size());
   const bool trial = kernel_passes_ < kPrefetchTrials;
-  kern.prefetch = trial ? kernel_passes_ % 2 == 0 : prefetch_;
+  const int setting = trial ? (kernel_passes_ + kernel_passes_ / 4) % 4 : prefetch_setting_;
+  kern.prefetch = (setting & 1) != 0;
+  kern.stream = (setting & 2) != 0;
   const auto t_kernel = trial ? Clock::now() : Clock::time_point{};
   const bool species = params_.laws.species_count() > 1;
   const bool uniform = uniform_inv_mass_ > 0.0 && !species;
@@ -344,9 +350,15 @@ void DemSolver::contact_forces() {
       }
   }
   if (trial) {
-    double& best = prefetch_best_s_[kern.prefetch ? 1 : 0];
-    best = std::min(best, since(t_kernel));
-    if (++kernel_passes_ == kPrefetchTrials) prefetch_ = prefetch_best_s_[1] <= prefetch_best_s_[0];
+    const double t = since(t_kernel);
+    prefetch_sum_s_[setting] += t;
+    prefetch_max_s_[setting] = std::max(prefetch_max_s_[setting], t);
+    if (++kernel_passes_ == kPrefetchTrials) {
+      double best = 1e300;
+      for (int k = 0; k < 4; ++k)
+        if (prefetch_sum_s_[k] - prefetch_max_s_[k] < best)
+          best = prefetch_sum_s_[k] - prefetch_max_s_[k], prefetch_setting_ = k;
+    }
   }
   for (int task = 0; task < tasks; ++task)
     for (std::size_t s = 0; s < S; ++s) {

@@ -123,8 +123,10 @@ class DemSolver {
   bool overlapped_beyond_bound() const { return too_deep_; }
   void clear_overlap_flag() { too_deep_ = false; }
   std::size_t bytes() const;  // heap bytes of particles, lists and cells
-  // Whether the contact kernel prefetches its partners (decided on the first passes).
-  bool kernel_prefetch() const { return prefetch_; }
+  // Whether the contact kernel prefetches its touching partners, and the lines ahead of the
+  // partners' front (each decided on the first passes).
+  bool kernel_prefetch() const { return (prefetch_setting_ & 1) != 0; }
+  bool kernel_stream_prefetch() const { return (prefetch_setting_ & 2) != 0; }
 
  private:
   void rebuild();
@@ -140,12 +142,13 @@ class DemSolver {
   // derived from the histories again after a restore or placed springs (stale)
   std::vector<std::uint8_t> spring_set_;
   bool spring_set_stale_ = true;
-  // The kernel's partner prefetch, chosen by timing: passes [0, kPrefetchTrials) alternate it
-  // on and off, then the faster (by each one's quickest pass) is kept.
-  static constexpr int kPrefetchTrials = 6;
+  // The kernel's prefetches, chosen by timing: passes [0, kPrefetchTrials) take the four
+  // settings (bit 0: the touching partners, bit 1: the stream ahead of their front) by turns,
+  // four passes each, then the fastest by the sum of its three quickest is kept.
+  static constexpr int kPrefetchTrials = 16;
   int kernel_passes_ = 0;
-  double prefetch_best_s_[2] = {1e300, 1e300};  // [off, on]
-  bool prefetch_ = true;
+  double prefetch_sum_s_[4] = {}, prefetch_max_s_[4] = {};
+  int prefetch_setting_ = 1;
   std::vector<V3> x_ref_, sphere_x_ref_;
   std::vector<V3> sphere_acc_;               // per layer × sphere: force, torque
   std::vector<F3> ss_history_, sw_history_;  // sphere–sphere (S×S), sphere–wall (S×6)

@@ -82,8 +82,10 @@ std::string dem_summary_json(const Scene& scene, const dem::DemSolver& solver,
   o << "  \"particle_steps_per_s\": "
     << jnum(info.wall_time_s > 0 ? n * double(info.steps) / info.wall_time_s : 0.0) << ",\n";
   o << "  \"neighbour_rebuilds\": " << t.rebuilds << ",\n";
-  // the contact kernel's partner prefetch, chosen by timing on the first passes
+  // the contact kernel's prefetches, chosen by timing on the first passes
   o << "  \"contact_kernel_prefetch\": " << (solver.kernel_prefetch() ? "true" : "false") << ",\n";
+  o << "  \"contact_kernel_stream_prefetch\": "
+    << (solver.kernel_stream_prefetch() ? "true" : "false") << ",\n";
   o << "  \"memory\": {\"solver_bytes_per_particle\": "
     << jnum(n > 0 ? double(solver.bytes()) / n : 0.0)
     << ", \"peak_rss_bytes\": " << peak_memory_bytes()
