@@ -10,7 +10,8 @@
 //           Each touching pair's partner data (v, ω, F, T of j) is prefetched here when
 //           `prefetch` is set, and with `stream` the x, v, ω, F, T lines of the kStreamAhead
 //           particles past the partners' front (the highest partner so far: the sweep first
-//           touches a particle there, the bed's order putting the layer above ahead). The
+//           touches a particle there, the bed's order putting the layer above ahead) and the
+//           springs of the next kHistoryAhead owners' entries. The
 //           solver times the kernel with each on its first passes and keeps the fastest (hints
 //           only: the same bits in every case; docs/dem-engine.md says what each gains where).
 //   batch   up to kBatch touching pairs of consecutive owners, evaluated together when the
@@ -60,6 +61,7 @@ struct ContactKernel {
   std::uint32_t n_particles = 0;
 
   static constexpr std::uint32_t kStreamAhead = 256;  // 128 … 384 were equal (the §8.3 bed)
+  static constexpr std::uint32_t kHistoryAhead = 32;  // owners (96 was equal)
 
   static constexpr int kBatch = 128;
 
@@ -110,6 +112,7 @@ struct ContactKernel {
     std::uint8_t* const springs = spring_set;
     F3* const histories = history;
     std::uint32_t front = i0, streamed = i0;  // the partners' front; the first line not fetched
+    std::uint32_t hist_streamed = offset[i0];
     for (std::uint32_t i = i0; i < i1; ++i) {
       // the stream: the lines of the bed up to kStreamAhead past the front, 8 particles at a time
       if constexpr (Stream) {
@@ -120,6 +123,13 @@ struct ContactKernel {
             const char* c = reinterpret_cast<const char*>(a + streamed);
             __builtin_prefetch(c), __builtin_prefetch(c + 64), __builtin_prefetch(c + 128);
           }
+        // and the springs of the entries up to kHistoryAhead owners on (read by the flush only,
+        // for the touching entries: sparse once the bed is fluidized)
+        const std::uint32_t entries_end = offset[std::min(i + kHistoryAhead, i1)];
+        for (; hist_streamed + 16 <= entries_end; hist_streamed += 16) {
+          const char* c = reinterpret_cast<const char*>(histories + hist_streamed);
+          __builtin_prefetch(c), __builtin_prefetch(c + 64), __builtin_prefetch(c + 128);
+        }
       }
       const V3 xi = x[i];
       const double r_i = rad[i];
