@@ -127,6 +127,11 @@ class DemSolver {
   // partners' front (each decided on the first passes).
   bool kernel_prefetch() const { return (prefetch_setting_ & 1) != 0; }
   bool kernel_stream_prefetch() const { return (prefetch_setting_ & 2) != 0; }
+  // Fixes both (the trial ends): for tests and benchmarks (hints only, the same bits).
+  void set_kernel_prefetch(bool partners, bool stream) {
+    prefetch_setting_ = (partners ? 1 : 0) | (stream ? 2 : 0);
+    kernel_passes_ = kPrefetchTrials;
+  }
 
  private:
   void rebuild();

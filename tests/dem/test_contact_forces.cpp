@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <string>
 
 #include "helpers.hpp"
@@ -184,6 +185,28 @@ TEST_SUITE("dem_contact_law") {
       s.restore(before);
       s.contact_forces();
       check(&s, "the solver restored from the state");
+      // the kernel's prefetches (of the touching partners, of the bed ahead of their front) are
+      // hints: every setting gives the first restored solver's pass to the bit
+      for (const bool partners : {false, true})
+        for (const bool stream : {false, true}) {
+          CAPTURE(partners);
+          CAPTURE(stream);
+          DemSolver t(prm, carved(p, spheres[0]), spheres);
+          t.restore(before);
+          t.set_kernel_prefetch(partners, stream);
+          t.contact_forces();
+          CHECK(t.kernel_prefetch() == partners);
+          CHECK(t.kernel_stream_prefetch() == stream);
+          const ParticleStore &a = t.particles(), &b = restarted.particles();
+          CHECK(std::equal(
+              a.force.begin(), a.force.end(), b.force.begin(), b.force.end(),
+              [](const V3& x, const V3& y) { return x.x == y.x && x.y == y.y && x.z == y.z; }));
+          CHECK(std::equal(
+              a.torque.begin(), a.torque.end(), b.torque.begin(), b.torque.end(),
+              [](const V3& x, const V3& y) { return x.x == y.x && x.y == y.y && x.z == y.z; }));
+          const auto &ha = t.neighbours().history, &hb = restarted.neighbours().history;
+          CHECK(std::memcmp(ha.data(), hb.data(), ha.size() * sizeof(ha[0])) == 0);
+        }
     }
   }
 
