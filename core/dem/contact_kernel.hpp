@@ -249,6 +249,10 @@ struct ContactKernel {
     if (q < b.n) gather<Uniform, Species>(b, q, b.n, open_owner);
     if (b.n > 0) evaluate<Uniform>(b);
     q = 0;
+    // the owner's sums in locals, handed to tail() in a copy only when it has wall or sphere
+    // entries: an object whose address escapes stays in memory, and there its 16-byte reloads
+    // of halves stored apart stalled store forwarding once per owner
+    V3 fi = open.fi, ti_sum = open.ti;
     auto add_pairs = [&](int q_end) {
       for (; q < q_end; ++q) {
         const std::uint32_t jj = other[b.e[q]];
@@ -256,8 +260,8 @@ struct ContactKernel {
           if (b.skip[q]) continue;
         const V3 F{b.Fx[q], b.Fy[q], b.Fz[q]}, ti{b.tix[q], b.tiy[q], b.tiz[q]};
         history[b.e[q]] = F3::of(V3{b.hx[q], b.hy[q], b.hz[q]});
-        open.fi += F;
-        open.ti -= ti;
+        fi += F;
+        ti_sum -= ti;
         f[jj] -= F;
         tq[jj] -= Uniform ? ti : V3{b.tjx[q], b.tjy[q], b.tjz[q]};
       }
@@ -265,12 +269,17 @@ struct ContactKernel {
     for (int o = 0; o < b.owners; ++o) {
       const std::uint32_t i = b.owner[o];
       add_pairs(int(b.owner_end[o]));
-      tail<Uniform>(i, b.tail0[o], b.tail1[o], open, acc);
-      f[i] += open.fi;
-      tq[i] += open.ti;
-      open = Open{};
+      if (b.tail0[o] != b.tail1[o]) {
+        Open sums{fi, ti_sum};
+        tail<Uniform>(i, b.tail0[o], b.tail1[o], sums, acc);
+        fi = sums.fi, ti_sum = sums.ti;
+      }
+      f[i] += fi;
+      tq[i] += ti_sum;
+      fi = V3{}, ti_sum = V3{};
     }
     add_pairs(b.n);
+    open = Open{fi, ti_sum};
     b.n = 0;
     b.owners = 0;
   }
