@@ -11,9 +11,9 @@
 //           `prefetch` is set, and with `stream` the x, v, ω, F, T lines of the kStreamAhead
 //           particles past the partners' front (the highest partner so far: the sweep first
 //           touches a particle there, the bed's order putting the layer above ahead) and the
-//           springs of the next kHistoryAhead owners' entries. The
-//           solver times the kernel with each on its first passes and keeps the fastest (hints
-//           only: the same bits in every case; docs/dem-engine.md says what each gains where).
+//           springs of the next kHistoryAhead owners' entries. The solver times the kernel with
+//           each on its first passes and keeps the fastest (hints only: the same bits in every
+//           case; docs/dem-engine.md says what each gains where).
 //   batch   up to kBatch touching pairs of consecutive owners, evaluated together when the
 //           batch is full: a gather loop (velocities, spins, histories; in cache by then), then
 //           the law in one loop without branches (sliding or sticking is a select), which the
@@ -111,8 +111,9 @@ struct ContactKernel {
     const std::uint32_t* const others = other;
     std::uint8_t* const springs = spring_set;
     F3* const histories = history;
-    std::uint32_t front = i0, streamed = i0;  // the partners' front; the first line not fetched
-    std::uint32_t hist_streamed = offset[i0];
+    // the stream's state: the partners' front, the first particle and the first entry whose
+    // lines are not fetched yet
+    std::uint32_t front = i0, streamed = i0, hist_streamed = offset[i0];
     for (std::uint32_t i = i0; i < i1; ++i) {
       // the stream: the lines of the bed up to kStreamAhead past the front, 8 particles at a time
       if constexpr (Stream) {
@@ -164,7 +165,8 @@ struct ContactKernel {
           }
         b.n = nt;
       }
-      // the front: the last particle entry, the highest partner (the list's runs ascend)
+      // the front: the last particle entry, the highest partner (the list's runs ascend; where a
+      // periodic stencil wraps, the last run is a low row and the front waits: a hint lost)
       if (Stream && e > offset[i]) front = std::max(front, others[e - 1]);
       const int o = b.owners++;
       b.owner[o] = i, b.owner_end[o] = std::uint32_t(b.n), b.tail0[o] = e, b.tail1[o] = e_end;

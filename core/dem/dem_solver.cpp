@@ -270,8 +270,9 @@ void DemSolver::contact_forces() {
   if (lpp.damping_factor == 0.0) kern.gamma_pp = 0.0;
   // the prefetches (bit 0: the touching partners; bit 1: the stream ahead of their front): the
   // four settings by turns on the first passes, rotated so that each takes every place in a
-  // gas step of 1, 2 or 4 sub-steps once (the place moves a pass's time by up to 20 %), then
-  // the fastest by its three quickest passes (one may be cold or interrupted)
+  // gas step of 1, 2 or 4 sub-steps equally often (the place moves a pass's time by up to 20 %;
+  // of 8 sub-steps, half the places), then the fastest by its three quickest passes (one may
+  // be cold or interrupted)
   kern.n_particles = std::uint32_t(p_.size());
   const bool trial = kernel_passes_ < kPrefetchTrials;
   const int setting = trial ? (kernel_passes_ + kernel_passes_ / 4) % 4 : prefetch_setting_;

@@ -205,7 +205,11 @@ TEST_SUITE("dem_contact_law") {
               a.torque.begin(), a.torque.end(), b.torque.begin(), b.torque.end(),
               [](const V3& x, const V3& y) { return x.x == y.x && x.y == y.y && x.z == y.z; }));
           const auto &ha = t.neighbours().history, &hb = restarted.neighbours().history;
+          REQUIRE(ha.size() == hb.size());
           CHECK(std::memcmp(ha.data(), hb.data(), ha.size() * sizeof(ha[0])) == 0);
+          const SphereBody &sa = t.spheres()[0], &sb = restarted.spheres()[0];
+          CHECK(std::memcmp(&sa.force, &sb.force, sizeof sa.force) == 0);
+          CHECK(std::memcmp(&sa.torque, &sb.torque, sizeof sa.torque) == 0);
         }
     }
   }
