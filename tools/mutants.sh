@@ -227,8 +227,18 @@ mutation kernel-open-owner core/dem/contact_kernel.hpp \
   'if (q < b.n) gather<Uniform, Species>(b, q, b.n, open_owner + 1);' \
   'contact kernel: the pairs of an owner split across two batches gathered for the next particle'
 
+mutation kernel-open-carry-lost core/dem/contact_kernel.hpp \
+  'open = Open{fi, ti_sum};' \
+  'open = Open{};' \
+  'contact kernel: the sums of an owner whose pairs span two batches not carried to the next'
+
+mutation kernel-stream-clears-springs core/dem/contact_kernel.hpp \
+  'for (; hist_streamed + 16 <= entries_end; hist_streamed += 16) {' \
+  'for (; hist_streamed + 16 <= entries_end; hist_streamed += 16, histories[hist_streamed] = F3{}) {' \
+  'contact kernel: the stream prefetch (a hint) made to change the springs it passes'
+
 mutation kernel-tail-dropped core/dem/contact_kernel.hpp \
-  'tail<Uniform>(i, b.tail0[o], b.tail1[o], open, acc);' \
+  'tail<Uniform>(i, b.tail0[o], b.tail1[o], sums, acc);' \
   '(void)acc;' \
   'contact kernel: the wall and sphere entries of each owner skipped'
 
