@@ -63,6 +63,7 @@ void DemSolver::rebuild() {
   sphere_x_ref_.resize(spheres_.size());
   for (std::size_t s = 0; s < spheres_.size(); ++s) sphere_x_ref_[s] = spheres_[s].position;
   need_rebuild_ = false;
+  last_writer_stale_ = true;
   max_disp2_ = 0.0;
   find_uniform_mass();
   ++timings_.rebuilds;
@@ -94,43 +95,56 @@ void DemSolver::find_uniform_mass() {
 // zeroing of F, T. kick() = (1, no drift), kick_drift() = (1, drift), kick_kick_drift() =
 // (2, drift): the second half kick of a step fused with the first of the next, the same
 // operations in the same order per body as the two passes, so bit for bit the same result.
+template <bool Uniform>
+double DemSolver::integrate_range(std::size_t i0, std::size_t i1, int kicks, bool drift,
+                                  double acc) {
+  const double h = 0.5 * params_.dt_s, dt = params_.dt_s;
+  const V3 g = params_.gravity;
+  const V3* const ext = p_.external_force.empty() ? nullptr : p_.external_force.data();
+  // a bed of one particle kind reads its 1/m and 1/I once, not per particle (this pass is
+  // bound by memory traffic)
+  const double uim = uniform_inv_mass_, uii = uniform_inv_inertia_;
+  for (std::size_t i = i0; i < i1; ++i) {
+    const double im = Uniform ? uim : p_.inv_mass[i];
+    if (!Uniform && im == 0.0) {
+      if (drift) p_.force[i] = {}, p_.torque[i] = {};
+      continue;
+    }
+    V3 v = p_.velocity[i], w = p_.omega[i];
+    const V3 f = ext ? p_.force[i] + ext[i] : p_.force[i];  // contacts + gas [Eq. 25]
+    const V3 dv = h * (im * f + g);                         // [Eq. 23]
+    const V3 dw = (h * (Uniform ? uii : p_.inv_inertia[i])) * p_.torque[i];  // [Eq. 24]
+    for (int k = 0; k < kicks; ++k) v += dv, w += dw;
+    p_.velocity[i] = v, p_.omega[i] = w;
+    if (!drift) continue;
+    p_.position[i] += dt * v;
+    p_.force[i] = {}, p_.torque[i] = {};
+    acc = std::max(acc, norm2(p_.position[i] - x_ref_[i]));
+  }
+  return acc;
+}
+
 void DemSolver::integrate(int kicks, bool drift) {
   const auto t0 = Clock::now();
   const double h = 0.5 * params_.dt_s, dt = params_.dt_s;
   const V3 g = params_.gravity;
   const std::size_t N = p_.size();
-  const V3* const ext = p_.external_force.empty() ? nullptr : p_.external_force.data();
-  // a bed of one particle kind reads its 1/m and 1/I once, not per particle (this pass is
-  // bound by memory traffic)
-  const double uim = uniform_inv_mass_, uii = uniform_inv_inertia_;
-  auto body = [&]<bool Uniform>(const auto& r, double acc) {
-    for (std::size_t i = r.begin(); i < r.end(); ++i) {
-      const double im = Uniform ? uim : p_.inv_mass[i];
-      if (!Uniform && im == 0.0) {
-        if (drift) p_.force[i] = {}, p_.torque[i] = {};
-        continue;
-      }
-      V3 v = p_.velocity[i], w = p_.omega[i];
-      const V3 f = ext ? p_.force[i] + ext[i] : p_.force[i];  // contacts + gas [Eq. 25]
-      const V3 dv = h * (im * f + g);                         // [Eq. 23]
-      const V3 dw = (h * (Uniform ? uii : p_.inv_inertia[i])) * p_.torque[i];  // [Eq. 24]
-      for (int k = 0; k < kicks; ++k) v += dv, w += dw;
-      p_.velocity[i] = v, p_.omega[i] = w;
-      if (!drift) continue;
-      p_.position[i] += dt * v;
-      p_.force[i] = {}, p_.torque[i] = {};
-      acc = std::max(acc, norm2(p_.position[i] - x_ref_[i]));
-    }
-    return acc;
-  };
-  const bool uniform = uii > 0.0;  // (set only when 1/m is uniform too)
-  double m2 = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, N, 4096), 0.0,
-      [&](const auto& r, double acc) {
-        return uniform ? body.template operator()<true>(r, acc)
-                       : body.template operator()<false>(r, acc);
-      },
-      [](double a, double b) { return std::max(a, b); });
+  const bool uniform = uniform_inv_inertia_ > 0.0;  // (set only when 1/m is uniform too)
+  double m2 = 0.0;
+  if (fused_kicks_ > 0) {  // the particles' part ran in the contact-force pass
+    if (fused_kicks_ != kicks || fused_drift_ != drift)
+      throw std::logic_error("DEM: the integration does not match the one the forces ran");
+    for (double d2 : fused_disp2_) m2 = std::max(m2, d2);
+    fused_kicks_ = 0;
+  } else {
+    m2 = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, N, 4096), 0.0,
+        [&](const auto& r, double acc) {
+          return uniform ? integrate_range<true>(r.begin(), r.end(), kicks, drift, acc)
+                         : integrate_range<false>(r.begin(), r.end(), kicks, drift, acc);
+        },
+        [](double a, double b) { return std::max(a, b); });
+  }
   for (std::size_t s = 0; s < spheres_.size(); ++s) {
     SphereBody& b = spheres_[s];
     if (!b.fixed) {
@@ -172,7 +186,7 @@ void DemSolver::search() {
 void DemSolver::step() {
   kick_drift();
   search();
-  contact_forces();
+  contact_forces(Then::kick);
   kick();
 }
 
@@ -180,16 +194,16 @@ void DemSolver::run(long steps) {
   if (steps <= 0) return;
   kick_drift();
   search();
-  contact_forces();
   for (long s = 1; s < steps; ++s) {
+    contact_forces(Then::kick_kick_drift);
     kick_kick_drift();
     search();
-    contact_forces();
   }
+  contact_forces(Then::kick);
   kick();
 }
 
-void DemSolver::contact_forces() {
+void DemSolver::contact_forces(Then then) {
   const auto t0 = Clock::now();
   const double dt = params_.dt_s;
   const Domain& dm = params_.domain;
@@ -310,6 +324,23 @@ void DemSolver::contact_forces() {
         tbb::simple_partitioner());
   };
 
+  // The integration that follows (then), in the blocks' phases: each cell row by the block
+  // that writes it last, right after it, while the block's lines are in cache; every particle
+  // once (the rows hold them all). The slabs' layers leave the caches before they are done
+  // (tried per layer and per row: no gain, docs/dem-engine.md), so they keep their own pass.
+  const int then_kicks = then == Then::nothing ? 0 : then == Then::kick ? 1 : 2;
+  const bool then_drift = then == Then::kick_kick_drift;
+  const bool fuse =
+      then_kicks > 0 && !use_slabs && layers > 0 && ls[0] == 0 && ls[layers] == p_.size();
+  fused_disp2_.assign(fuse ? std::size_t(tasks) : 0, 0.0);
+  const bool uniform_integration = uniform_inv_inertia_ > 0.0;
+  // (each task keeps its largest displacement in a local, stored once: no line shared)
+  auto integrate_in_task = [&](double& d2, std::uint32_t i0, std::uint32_t i1) {
+    if (i0 >= i1) return;
+    d2 = uniform_integration ? integrate_range<true>(i0, i1, then_kicks, then_drift, d2)
+                             : integrate_range<false>(i0, i1, then_kicks, then_drift, d2);
+  };
+
   if (use_slabs) {
     std::array<int, kSlabs + 1> cut{};  // slab s: layers [cut[s], cut[s+1])
     cut[0] = k0, cut[kSlabs] = k1;
@@ -333,6 +364,63 @@ void DemSolver::contact_forces() {
     };
     const bool odd_periodic = dm.periodic[2] && layers > 1 && layers % 2 == 1;
     const int zphases = odd_periodic ? 3 : 2;
+    const auto phase_of = [&](int blk) {  // the loops' order below
+      const int k = blk / strips, m = blk % strips;
+      const int zp = odd_periodic && k == layers - 1 ? 2 : k % 2;
+      return 2 * zp + (strips >= 2 ? m % 2 : 0);
+    };
+    // Fused: per row (layer L, cell row y), the block that writes it last. Its writers are
+    // the blocks of layers L − 1 and L whose strips hold row y − 1, y or y + 1: at most four,
+    // each in a phase of its own (adjacent layers and adjacent strips alternate), so the last
+    // is one block; after it no task reads the row (a block reads only rows it writes).
+    const bool wrap_y = dm.periodic[1];
+    auto row_index = [&](int L, int y) -> long {  // −1 outside the grid
+      if (dm.periodic[2] && layers > 1) L = (L + layers) % layers;
+      if (wrap_y) y = (y + ny) % ny;
+      return L < 0 || L >= layers || y < 0 || y >= ny ? -1 : long(L) * ny + y;
+    };
+    if (fuse && last_writer_stale_) {  // (the list's, found again after each rebuild)
+      strip_of_row_.resize(std::size_t(ny));
+      for (int m = 0; m < strips; ++m)
+        for (int y = strip_row(m); y < strip_row(m + 1); ++y) strip_of_row_[std::size_t(y)] = m;
+      last_writer_.assign(std::size_t(layers) * ny, -1);
+      for (int L = k0; L < k1; ++L)
+        for (int y = 0; y < ny; ++y) {
+          int best = -1;
+          for (int dl = -1; dl <= 0; ++dl)
+            for (int dy = -1; dy <= 1; ++dy) {
+              const long w = row_index(L + dl, y + dy);
+              if (w < 0) continue;
+              const int blk = int(w / ny) * strips + strip_of_row_[std::size_t(w % ny)];
+              const auto [i0, i1] = block_range(blk);
+              if (i0 != i1 && (best < 0 || phase_of(blk) > phase_of(best))) best = blk;
+            }
+          last_writer_[std::size_t(L) * ny + y] = best;
+        }
+      last_writer_stale_ = false;
+    }
+    auto integrate_block_rows = [&](int blk) {  // the rows this block writes last
+      const int k = blk / strips, m = blk % strips;
+      const int y0 = strips == 1 ? 0 : strip_row(m) - 1,
+                y1 = strips == 1 ? ny - 1 : strip_row(m + 1);
+      double d2 = 0.0;
+      for (int dl = 0; dl <= 1; ++dl) {
+        long first = -1, end = -1;  // a run of adjacent rows [first, end), one range
+        for (int y = y0; y <= y1 + 1; ++y) {
+          const long r = y <= y1 ? row_index(k + dl, y) : -1;
+          const bool mine = r >= 0 && last_writer_[std::size_t(r)] == blk;
+          if (mine && r == end) {
+            ++end;
+            continue;
+          }
+          if (first >= 0)
+            integrate_in_task(d2, list_.row_start[std::size_t(first)],
+                              list_.row_start[std::size_t(end)]);
+          first = mine ? r : -1, end = mine ? r + 1 : -1;
+        }
+      }
+      fused_disp2_[std::size_t(blk)] = d2;
+    };
     for (int zp = 0; zp < zphases; ++zp)
       for (int yp = 0; yp < std::min(strips, 2); ++yp) {
         std::vector<int> blocks;  // the non-empty blocks of this phase (a bed fills few layers)
@@ -347,9 +435,11 @@ void DemSolver::contact_forces() {
         run_tasks(blocks.size(), [&](std::size_t q) {
           const auto [i0, i1] = block_range(blocks[q]);
           range_task(blocks[q], i0, i1);
+          if (fuse) integrate_block_rows(blocks[q]);
         });
       }
   }
+  if (fuse) fused_kicks_ = then_kicks, fused_drift_ = then_drift;
   if (trial) {
     const double t = since(t_kernel);
     prefetch_sum_s_[setting] += t;

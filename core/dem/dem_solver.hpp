@@ -17,7 +17,9 @@
 // last layer first, then the last layers (which write into the next slab); shallow beds into
 // blocks of a layer × a strip of cell rows, in four phases (dem_solver.cpp). Within a phase no
 // two tasks write the same particle. Sphere forces from particle contacts go to per-task
-// accumulators, then are summed.
+// accumulators, then are summed. In the blocks' phases the next half kicks and drift of the
+// particles can ride along (contact_forces(Then)): each cell row is integrated by the block
+// that writes it last, right after it; no later block reads it.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -94,9 +96,15 @@ class DemSolver {
   // kick is fused with the next first half kick and drift: one pass over the particles, not two.
   void run(long steps);
   // The step's parts, in order (what the flow-graph nodes call):
-  void kick_drift();       // first half kick, drift, zero F/T; tracks the displacement
-  void search();           // rebuild the lists when the skin is used up
-  void contact_forces();   // F, T of every contact
+  void kick_drift();  // first half kick, drift, zero F/T; tracks the displacement
+  void search();      // rebuild the lists when the skin is used up
+  // F, T of every contact. With `then`, the particles' part of the integration call that
+  // follows (kick() or kick_kick_drift(), which must come next) runs inside the force tasks of
+  // a shallow bed (the blocks), on each cell row once no other task writes it, while its lines
+  // are still in cache; that call then integrates the spheres only. The same operations per
+  // body: the same bits.
+  enum class Then { nothing, kick, kick_kick_drift };
+  void contact_forces(Then then = Then::nothing);
   void kick();             // second half kick
   void kick_kick_drift();  // kick() then kick_drift() in one pass (bit for bit the same)
 
@@ -137,6 +145,10 @@ class DemSolver {
   void rebuild();
   void find_uniform_mass();
   void integrate(int kicks, bool drift);  // the three above
+  // particles [i0, i1): `kicks` half kicks, then (drift) drift, F, T ← 0; returns the largest
+  // of `acc` and their squared displacements since the rebuild
+  template <bool Uniform>
+  double integrate_range(std::size_t i0, std::size_t i1, int kicks, bool drift, double acc);
   DemParameters params_;
   ParticleStore p_;
   std::vector<SphereBody> spheres_;
@@ -161,6 +173,14 @@ class DemSolver {
   double overlap_bound_ = 1e300;
   bool too_deep_ = false;
   double max_disp2_ = 0.0;
+  // the particles' integration done inside the last contact-force pass (0 kicks: none yet),
+  // its largest squared displacement (per task, then the largest)
+  int fused_kicks_ = 0;
+  bool fused_drift_ = false;
+  std::vector<double> fused_disp2_;
+  // the blocks' fused integration: per cell row, the block that writes it last (per list)
+  std::vector<int> strip_of_row_, last_writer_;
+  bool last_writer_stale_ = true;
   double uniform_inv_mass_ = 0.0;     // > 0 when every particle has this 1/m (set at rebuild)
   double uniform_inv_inertia_ = 0.0;  // > 0 when, besides, every one has this 1/I
   double time_s_ = 0.0;

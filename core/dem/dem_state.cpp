@@ -128,6 +128,7 @@ void DemSolver::restore(DemState s) {
   p_ = std::move(s.particles);
   spheres_ = std::move(s.spheres);
   list_ = std::move(s.list);
+  last_writer_stale_ = true;
   spring_set_stale_ = true;
   x_ref_ = std::move(s.x_ref);
   sphere_x_ref_ = std::move(s.sphere_x_ref);

@@ -32,7 +32,7 @@ class DemSteps {
  private:
   dem::DemSolver& solver_;
   std::function<void()> after_forces_;
-  long substep_ = 0;
+  long substep_ = 0, steps_ = 0;
   std::unique_ptr<StepGraph> graph_;
 };
 

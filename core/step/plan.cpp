@@ -27,7 +27,8 @@ std::vector<Stage> dem_substep_stages() {
       {stage::integration, "half kick and drift (velocity Verlet, gravity) [Eq. 23]", {}},
       {stage::contact_search, "cell-linked lists, neighbour lists with skin", {stage::integration}},
       {stage::contact_forces,
-       "linear spring, dash-pot, Coulomb slider [Eqs. 24, 26]",
+       "linear spring, dash-pot, Coulomb slider [Eqs. 24, 26]; in a shallow bed the "
+       "particles' next integration rides along, row by row",
        {stage::contact_search}},
   };
 }

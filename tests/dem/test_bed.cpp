@@ -2,6 +2,10 @@
 #include <doctest/doctest.h>
 #include <tbb/global_control.h>
 
+#include <array>
+#include <cstring>
+#include <string>
+
 #include "core/dem/packing.hpp"
 #include "helpers.hpp"
 
@@ -124,6 +128,102 @@ TEST_SUITE("dem_bed") {
                                << a.energies().elastic_J << " J");
       CHECK(filled >= 32);  // the slab path ran
       CHECK(a.energies().elastic_J > 0.0);
+    }
+  }
+
+  // The force pass can run the next integration's particle part too, each cell row by the
+  // block that writes it last (dem_solver.hpp, contact_forces(Then)); DemSolver::run does so.
+  // Against the step's parts run one by one, with the integration a pass of its own, it must
+  // give the same bits: every particle integrated once, none before its last force, on 2
+  // threads. The cases: blocks in a walled box (one size, two sizes), blocks periodic in x and
+  // y with an odd number of layers periodic in z (the last layer a phase of its own); and the
+  // slabs, which keep the pass of their own, in a tall column with a sphere and periodic in x,
+  // y and z.
+  TEST_CASE("the integration inside the force pass: the same bits as its own pass") {
+    const ContactLaw law = ContactLaw::from(800, 200, 0.9, 0.5);
+    struct Bed {
+      std::string name;
+      V3 box;
+      std::array<bool, 3> periodic;
+      std::size_t count;
+      bool two_sizes, sphere, slabs;
+    };
+    const Bed beds[] = {
+        {"blocks, walls", {0.035, 0.035, 0.08}, {false, false, false}, 2500, false, false, false},
+        {"blocks, walls, two sizes",
+         {0.035, 0.035, 0.08},
+         {false, false, false},
+         2500,
+         true,
+         false,
+         false},
+        {"blocks, periodic x y z, odd layers",
+         {0.0175, 0.0175, 0.0315},
+         {true, true, true},
+         250,
+         false,
+         false,
+         false},
+        {"slabs, a sphere", {0.0105, 0.0105, 0.5}, {true, true, false}, 1400, false, true, true},
+        {"slabs, periodic x y z",
+         {0.0105, 0.0105, 0.25},
+         {true, true, true},
+         800,
+         false,
+         false,
+         true},
+    };
+    tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 2);
+    for (const Bed& bed : beds) {
+      CAPTURE(bed.name);
+      DemParameters prm = free_space(law, 7e-5, bed.box);
+      prm.domain.periodic = bed.periodic;
+      for (int d = 0; d < 3; ++d)
+        prm.domain.walls[2 * d] = prm.domain.walls[2 * d + 1] = !bed.periodic[d];
+      prm.domain.walls[5] = false;
+      prm.gravity = {0, 0, bed.periodic[2] ? 0.0 : -9.81};
+      ParticleStore p = rain_loose(prm.domain.box, bed.count, 7, bed.periodic[2] ? 0.5 : 0.05);
+      if (bed.two_sizes)
+        for (std::size_t i = 0; i < p.size(); i += 3) shrink(p, i);
+      std::vector<SphereBody> spheres;
+      if (bed.sphere) {
+        spheres.push_back(SphereBody::make({0.00525, 0.00525, 0.15}, 2 * kD, 1500, false));
+        p = carved(p, spheres[0]);
+      }
+      DemSolver fused(prm, p, spheres), apart(prm, p, spheres);
+      const long steps = 400;
+      fused.run(steps);
+      apart.kick_drift();
+      apart.search();
+      apart.contact_forces();
+      for (long s = 1; s < steps; ++s) {
+        apart.kick_kick_drift();
+        apart.search();
+        apart.contact_forces();
+      }
+      apart.kick();
+      const ParticleStore &a = fused.particles(), &b = apart.particles();
+      REQUIRE(a.size() == b.size());
+      auto same = [](const std::vector<V3>& x, const std::vector<V3>& y) {
+        return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(V3)) == 0;
+      };
+      CHECK(a.id == b.id);
+      CHECK(same(a.position, b.position));
+      CHECK(same(a.velocity, b.velocity));
+      CHECK(same(a.omega, b.omega));
+      CHECK(same(a.force, b.force));
+      CHECK(same(a.torque, b.torque));
+      if (bed.sphere) CHECK(norm(fused.spheres()[0].position - apart.spheres()[0].position) == 0.0);
+      CHECK(fused.time_s() == apart.time_s());
+      // the path meant: slabs from 32 filled layers; an odd layer count where z wraps
+      const auto& ls = fused.neighbours().layer_start;
+      int filled = 0;
+      for (std::size_t k = 0; k + 1 < ls.size(); ++k) filled += ls[k + 1] > ls[k];
+      MESSAGE(bed.name << ": " << filled << " filled layers of " << ls.size() - 1 << ", "
+                       << fused.timings().rebuilds << " rebuilds");
+      CHECK((filled >= 32) == bed.slabs);
+      if (bed.periodic[2] && !bed.slabs) CHECK((ls.size() - 1) % 2 == 1);
+      CHECK(fused.timings().rebuilds >= 2);  // the rows were cut again on the way
     }
   }
 
