@@ -247,6 +247,17 @@ mutation kernel-spring-never-cleared core/dem/contact_kernel.hpp \
   '(void)was;' \
   'contact kernel: a particle pair that separates keeps its tangential spring'
 
+mutation fused-rows-first-writer core/dem/dem_solver.cpp \
+  'phase_of(blk) > phase_of(best)' \
+  'phase_of(blk) < phase_of(best)' \
+  'DEM blocks: a cell row integrated by the block that writes it first, not last'
+
+mutation fused-rows-kept-across-rebuild core/dem/dem_solver.cpp \
+  '  need_rebuild_ = false;
+  last_writer_stale_ = true;' \
+  '  need_rebuild_ = false;' \
+  'DEM blocks: the rows'"'"' last writers kept from the neighbour list before the rebuild'
+
 mutation springs-stale-after-restore core/dem/dem_state.cpp \
   '  list_ = std::move(s.list);
   spring_set_stale_ = true;' \

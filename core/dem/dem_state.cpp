@@ -128,8 +128,8 @@ void DemSolver::restore(DemState s) {
   p_ = std::move(s.particles);
   spheres_ = std::move(s.spheres);
   list_ = std::move(s.list);
-  last_writer_stale_ = true;
   spring_set_stale_ = true;
+  last_writer_stale_ = true;
   x_ref_ = std::move(s.x_ref);
   sphere_x_ref_ = std::move(s.sphere_x_ref);
   ss_history_ = std::move(s.ss_history);
