@@ -132,10 +132,11 @@ void DemSolver::integrate(int kicks, bool drift) {
   const bool uniform = uniform_inv_inertia_ > 0.0;  // (set only when 1/m is uniform too)
   double m2 = 0.0;
   if (fused_kicks_ > 0) {  // the particles' part ran in the contact-force pass
-    if (fused_kicks_ != kicks || fused_drift_ != drift)
+    const bool match = fused_kicks_ == kicks && fused_drift_ == drift;
+    fused_kicks_ = 0;
+    if (!match)
       throw std::logic_error("DEM: the integration does not match the one the forces ran");
     for (double d2 : fused_disp2_) m2 = std::max(m2, d2);
-    fused_kicks_ = 0;
   } else {
     m2 = tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, N, 4096), 0.0,
@@ -204,6 +205,8 @@ void DemSolver::run(long steps) {
 }
 
 void DemSolver::contact_forces(Then then) {
+  if (fused_kicks_ > 0)  // the particles are a half step ahead until the integration call
+    throw std::logic_error("DEM: contact forces again before the integration they ran");
   const auto t0 = Clock::now();
   const double dt = params_.dt_s;
   const Domain& dm = params_.domain;
@@ -288,7 +291,8 @@ void DemSolver::contact_forces(Then then) {
   // of 8 sub-steps, half the places), then the fastest by its three quickest passes (one may
   // be cold or interrupted)
   kern.n_particles = std::uint32_t(p_.size());
-  const bool trial = kernel_passes_ < kPrefetchTrials;
+  // (the set-up's passes, unfused, do not count: the trial times the steps' passes alike)
+  const bool trial = then != Then::nothing && kernel_passes_ < kPrefetchTrials;
   const int setting = trial ? (kernel_passes_ + kernel_passes_ / 4) % 4 : prefetch_setting_;
   kern.prefetch = (setting & 1) != 0;
   kern.stream = (setting & 2) != 0;
@@ -334,7 +338,7 @@ void DemSolver::contact_forces(Then then) {
       then_kicks > 0 && !use_slabs && layers > 0 && ls[0] == 0 && ls[layers] == p_.size();
   fused_disp2_.assign(fuse ? std::size_t(tasks) : 0, 0.0);
   const bool uniform_integration = uniform_inv_inertia_ > 0.0;
-  // (each task keeps its largest displacement in a local, stored once: no line shared)
+  // (each task keeps its largest displacement in a local, stored once at its end)
   auto integrate_in_task = [&](double& d2, std::uint32_t i0, std::uint32_t i1) {
     if (i0 >= i1) return;
     d2 = uniform_integration ? integrate_range<true>(i0, i1, then_kicks, then_drift, d2)

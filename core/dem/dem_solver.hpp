@@ -159,7 +159,8 @@ class DemSolver {
   // derived from the histories again after a restore or placed springs (stale)
   std::vector<std::uint8_t> spring_set_;
   bool spring_set_stale_ = true;
-  // The kernel's prefetches, chosen by timing: passes [0, kPrefetchTrials) take the four
+  // The kernel's prefetches, chosen by timing: the steps' passes [0, kPrefetchTrials) (the
+  // set-up's, with no integration to follow, not counted) take the four
   // settings (bit 0: the touching partners, bit 1: the stream ahead of their front) by turns,
   // four passes each, then the fastest by the sum of its three quickest is kept.
   static constexpr int kPrefetchTrials = 16;

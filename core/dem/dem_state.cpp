@@ -130,6 +130,7 @@ void DemSolver::restore(DemState s) {
   list_ = std::move(s.list);
   spring_set_stale_ = true;
   last_writer_stale_ = true;
+  fused_kicks_ = 0;
   x_ref_ = std::move(s.x_ref);
   sphere_x_ref_ = std::move(s.sphere_x_ref);
   ss_history_ = std::move(s.ss_history);

@@ -2,7 +2,9 @@
 #include <doctest/doctest.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -135,10 +137,11 @@ TEST_SUITE("dem_bed") {
   // block that writes it last (dem_solver.hpp, contact_forces(Then)); DemSolver::run does so.
   // Against the step's parts run one by one, with the integration a pass of its own, it must
   // give the same bits: every particle integrated once, none before its last force, on 2
-  // threads. The cases: blocks in a walled box (one size, two sizes), blocks periodic in x and
-  // y with an odd number of layers periodic in z (the last layer a phase of its own); and the
-  // slabs, which keep the pass of their own, in a tall column with a sphere and periodic in x,
-  // y and z.
+  // threads. The cases: blocks in a walled box (one size, two sizes: 2 strips), in a wider one
+  // with 4 strips, a sphere and fixed particles, in a column of 3 cell rows (one strip), and
+  // periodic in x and y with an odd number of layers periodic in z (the last layer a phase of
+  // its own); and the slabs, which keep the pass of their own, in a tall column with a sphere
+  // and periodic in x, y and z.
   TEST_CASE("the integration inside the force pass: the same bits as its own pass") {
     const ContactLaw law = ContactLaw::from(800, 200, 0.9, 0.5);
     struct Bed {
@@ -147,32 +150,24 @@ TEST_SUITE("dem_bed") {
       std::array<bool, 3> periodic;
       std::size_t count;
       bool two_sizes, sphere, slabs;
+      int strips;  // the blocks' strips of cell rows (0: slabs)
     };
-    const Bed beds[] = {
-        {"blocks, walls", {0.035, 0.035, 0.08}, {false, false, false}, 2500, false, false, false},
-        {"blocks, walls, two sizes",
-         {0.035, 0.035, 0.08},
-         {false, false, false},
-         2500,
-         true,
-         false,
-         false},
-        {"blocks, periodic x y z, odd layers",
-         {0.0175, 0.0175, 0.0315},
-         {true, true, true},
-         250,
-         false,
-         false,
-         false},
-        {"slabs, a sphere", {0.0105, 0.0105, 0.5}, {true, true, false}, 1400, false, true, true},
-        {"slabs, periodic x y z",
-         {0.0105, 0.0105, 0.25},
-         {true, true, true},
-         800,
-         false,
-         false,
-         true},
+    // clang-format off
+    const Bed beds[] = {  // name, box, periodic, particles, two sizes, sphere, slabs, strips
+        {"blocks, walls", {0.035, 0.035, 0.08}, {false, false, false}, 2500, false, false, false, 2},
+        {"blocks, walls, two sizes", {0.035, 0.035, 0.08}, {false, false, false}, 2500, true, false,
+         false, 2},
+        {"blocks, 4 strips, a sphere, fixed particles", {0.07, 0.07, 0.06}, {false, false, false},
+         3000, false, true, false, 4},
+        {"blocks, one strip", {0.0105, 0.0105, 0.1}, {false, false, false}, 300, false, false,
+         false, 1},
+        {"blocks, periodic x y z, odd layers", {0.0175, 0.0175, 0.0315}, {true, true, true}, 250,
+         false, false, false, 2},
+        {"slabs, a sphere", {0.0105, 0.0105, 0.5}, {true, true, false}, 1400, false, true, true, 0},
+        {"slabs, periodic x y z", {0.0105, 0.0105, 0.25}, {true, true, true}, 800, false, false,
+         true, 0},
     };
+    // clang-format on
     tbb::global_control gc(tbb::global_control::max_allowed_parallelism, 2);
     for (const Bed& bed : beds) {
       CAPTURE(bed.name);
@@ -186,10 +181,13 @@ TEST_SUITE("dem_bed") {
       if (bed.two_sizes)
         for (std::size_t i = 0; i < p.size(); i += 3) shrink(p, i);
       std::vector<SphereBody> spheres;
-      if (bed.sphere) {
-        spheres.push_back(SphereBody::make({0.00525, 0.00525, 0.15}, 2 * kD, 1500, false));
+      if (bed.sphere) {  // 4 d, in the column's middle or in the wide box's bed, carved free
+        const V3 at = bed.slabs ? V3{0.00525, 0.00525, 0.15} : V3{0.035, 0.035, 0.008};
+        spheres.push_back(SphereBody::make(at, 2 * kD, 1500, false));
         p = carved(p, spheres[0]);
       }
+      if (bed.strips == 4)  // every 40th particle fixed (1/m = 0: the general integration)
+        for (std::size_t i = 0; i < p.size(); i += 40) p.inv_mass[i] = p.inv_inertia[i] = 0.0;
       DemSolver fused(prm, p, spheres), apart(prm, p, spheres);
       const long steps = 400;
       fused.run(steps);
@@ -213,7 +211,12 @@ TEST_SUITE("dem_bed") {
       CHECK(same(a.omega, b.omega));
       CHECK(same(a.force, b.force));
       CHECK(same(a.torque, b.torque));
-      if (bed.sphere) CHECK(norm(fused.spheres()[0].position - apart.spheres()[0].position) == 0.0);
+      if (bed.sphere) {
+        CHECK(norm(fused.spheres()[0].position - apart.spheres()[0].position) == 0.0);
+        // particles pushed on it: it does not fall freely
+        const double free_vz = prm.gravity[2] * fused.time_s();
+        CHECK(std::abs(fused.spheres()[0].velocity[2] - free_vz) > 1e-3);
+      }
       CHECK(fused.time_s() == apart.time_s());
       // the path meant: slabs from 32 filled layers; an odd layer count where z wraps
       const auto& ls = fused.neighbours().layer_start;
@@ -222,6 +225,9 @@ TEST_SUITE("dem_bed") {
       MESSAGE(bed.name << ": " << filled << " filled layers of " << ls.size() - 1 << ", "
                        << fused.timings().rebuilds << " rebuilds");
       CHECK((filled >= 32) == bed.slabs);
+      const int ny = fused.neighbours().rows_per_layer;  // the strips of dem_solver.cpp
+      if (!bed.slabs) CHECK((ny >= 4 ? std::clamp(ny / 5, 2, ny / 2) : 1) == bed.strips);
+      CHECK(fused.energies().elastic_J > 0.0);  // bodies touched: the forces had work to do
       if (bed.periodic[2] && !bed.slabs) CHECK((ls.size() - 1) % 2 == 1);
       CHECK(fused.timings().rebuilds >= 2);  // the rows were cut again on the way
     }
