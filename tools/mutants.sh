@@ -247,6 +247,11 @@ mutation kernel-spring-never-cleared core/dem/contact_kernel.hpp \
   '(void)was;' \
   'contact kernel: a particle pair that separates keeps its tangential spring'
 
+mutation tail-wall-gamma-of-pairs core/dem/contact_kernel.hpp \
+  'linear_contact_g(law, gamma_wall[wl], n, delta, vr, dt, hist)' \
+  'linear_contact_g(law, gamma_pp, n, delta, vr, dt, hist)' \
+  'contact kernel, one particle kind: the walls damped as a pair of particles is'
+
 mutation fused-rows-first-writer core/dem/dem_solver.cpp \
   'phase_of(blk) > phase_of(best)' \
   'phase_of(blk) < phase_of(best)' \

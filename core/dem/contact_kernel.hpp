@@ -59,6 +59,8 @@ struct ContactKernel {
   bool prefetch = true;  // the touching partners' v, ω, F, T, a batch before their use
   bool stream = false;   // the lines ahead of the partners' front (pass 1)
   std::uint32_t n_particles = 0;
+  // Uniform: each wall's particle damping γ at the one 1/m (as linear_contact finds it)
+  double gamma_wall[kWalls] = {};
 
   static constexpr std::uint32_t kStreamAhead = 256;  // 128 … 384 were equal (the §8.3 bed)
   static constexpr std::uint32_t kHistoryAhead = 32;  // owners (96 was equal)
@@ -309,8 +311,10 @@ struct ContactKernel {
         if (delta > overlap_bound * ri)
           std::atomic_ref<bool>(*too_deep).store(true, std::memory_order_relaxed);
         const V3 vr = vi - ai * cross(wi, n);
-        const ContactForce c =
-            linear_contact((*walls)[wl].particle_law, n, delta, vr, 1.0 / imi, dt, hist);
+        const ContactLaw& law = (*walls)[wl].particle_law;
+        const ContactForce c = Uniform
+                                   ? linear_contact_g(law, gamma_wall[wl], n, delta, vr, dt, hist)
+                                   : linear_contact(law, n, delta, vr, 1.0 / imi, dt, hist);
         open.fi += c.fn * n + c.ft;
         open.ti -= ai * cross(n, c.ft);
       } else {  // a large sphere: exact geometry on its own radius
