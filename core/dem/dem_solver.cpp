@@ -124,12 +124,18 @@ double DemSolver::integrate_range(std::size_t i0, std::size_t i1, int kicks, boo
   return acc;
 }
 
+double DemSolver::integrate_particles(std::size_t i0, std::size_t i1, int kicks, bool drift,
+                                      double acc) {
+  return uniform_inv_inertia_ > 0.0  // (set only when 1/m is uniform too)
+             ? integrate_range<true>(i0, i1, kicks, drift, acc)
+             : integrate_range<false>(i0, i1, kicks, drift, acc);
+}
+
 void DemSolver::integrate(int kicks, bool drift) {
   const auto t0 = Clock::now();
   const double h = 0.5 * params_.dt_s, dt = params_.dt_s;
   const V3 g = params_.gravity;
   const std::size_t N = p_.size();
-  const bool uniform = uniform_inv_inertia_ > 0.0;  // (set only when 1/m is uniform too)
   double m2 = 0.0;
   if (fused_kicks_ > 0) {  // the particles' part ran in the contact-force pass
     const bool match = fused_kicks_ == kicks && fused_drift_ == drift;
@@ -141,8 +147,7 @@ void DemSolver::integrate(int kicks, bool drift) {
     m2 = tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, N, 4096), 0.0,
         [&](const auto& r, double acc) {
-          return uniform ? integrate_range<true>(r.begin(), r.end(), kicks, drift, acc)
-                         : integrate_range<false>(r.begin(), r.end(), kicks, drift, acc);
+          return integrate_particles(r.begin(), r.end(), kicks, drift, acc);
         },
         [](double a, double b) { return std::max(a, b); });
   }
@@ -342,12 +347,9 @@ void DemSolver::contact_forces(Then then) {
   const bool fuse =
       then_kicks > 0 && !use_slabs && layers > 0 && ls[0] == 0 && ls[layers] == p_.size();
   fused_disp2_.assign(fuse ? std::size_t(tasks) : 0, 0.0);
-  const bool uniform_integration = uniform_inv_inertia_ > 0.0;
   // (each task keeps its largest displacement in a local, stored once at its end)
   auto integrate_in_task = [&](double& d2, std::uint32_t i0, std::uint32_t i1) {
-    if (i0 >= i1) return;
-    d2 = uniform_integration ? integrate_range<true>(i0, i1, then_kicks, then_drift, d2)
-                             : integrate_range<false>(i0, i1, then_kicks, then_drift, d2);
+    if (i0 < i1) d2 = integrate_particles(i0, i1, then_kicks, then_drift, d2);
   };
 
   if (use_slabs) {
@@ -373,7 +375,9 @@ void DemSolver::contact_forces(Then then) {
     };
     const bool odd_periodic = dm.periodic[2] && layers > 1 && layers % 2 == 1;
     const int zphases = odd_periodic ? 3 : 2;
-    const auto phase_of = [&](int blk) {  // the loops' order below
+    // the phases in order: the layer's parity (the last layer alone where z wraps an odd
+    // count), then the strip's; the blocks of one phase never write the same particle
+    const auto phase_of = [&](int blk) {
       const int k = blk / strips, m = blk % strips;
       const int zp = odd_periodic && k == layers - 1 ? 2 : k % 2;
       return 2 * zp + (strips >= 2 ? m % 2 : 0);
@@ -430,23 +434,18 @@ void DemSolver::contact_forces(Then then) {
       }
       fused_disp2_[std::size_t(blk)] = d2;
     };
-    for (int zp = 0; zp < zphases; ++zp)
-      for (int yp = 0; yp < std::min(strips, 2); ++yp) {
-        std::vector<int> blocks;  // the non-empty blocks of this phase (a bed fills few layers)
-        for (int k = 0; k < layers; ++k) {
-          const bool last_alone = odd_periodic && k == layers - 1;
-          if (!((zp == 2 && last_alone) || (zp < 2 && !last_alone && k % 2 == zp))) continue;
-          for (int m = yp; m < strips; m += 2) {
-            const auto [i0, i1] = block_range(k * strips + m);
-            if (i0 != i1) blocks.push_back(k * strips + m);
-          }
-        }
-        run_tasks(blocks.size(), [&](std::size_t q) {
-          const auto [i0, i1] = block_range(blocks[q]);
-          range_task(blocks[q], i0, i1);
-          if (fuse) integrate_block_rows(blocks[q]);
-        });
+    for (int phase = 0; phase < 2 * zphases; ++phase) {
+      std::vector<int> blocks;  // the non-empty blocks of this phase (a bed fills few layers)
+      for (int blk = k0 * strips; blk < k1 * strips; ++blk) {
+        const auto [i0, i1] = block_range(blk);
+        if (i0 != i1 && phase_of(blk) == phase) blocks.push_back(blk);
       }
+      run_tasks(blocks.size(), [&](std::size_t q) {
+        const auto [i0, i1] = block_range(blocks[q]);
+        range_task(blocks[q], i0, i1);
+        if (fuse) integrate_block_rows(blocks[q]);
+      });
+    }
   }
   if (fuse) fused_kicks_ = then_kicks, fused_drift_ = then_drift;
   if (trial) {

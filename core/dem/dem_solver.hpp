@@ -149,6 +149,8 @@ class DemSolver {
   // of `acc` and their squared displacements since the rebuild
   template <bool Uniform>
   double integrate_range(std::size_t i0, std::size_t i1, int kicks, bool drift, double acc);
+  // the same, with the constants of a bed of one particle kind where it is one
+  double integrate_particles(std::size_t i0, std::size_t i1, int kicks, bool drift, double acc);
   DemParameters params_;
   ParticleStore p_;
   std::vector<SphereBody> spheres_;

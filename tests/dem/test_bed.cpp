@@ -154,7 +154,8 @@ TEST_SUITE("dem_bed") {
     };
     // clang-format off
     const Bed beds[] = {  // name, box, periodic, particles, two sizes, sphere, slabs, strips
-        {"blocks, walls", {0.035, 0.035, 0.08}, {false, false, false}, 2500, false, false, false, 2},
+        {"blocks, walls", {0.035, 0.035, 0.08}, {false, false, false}, 2500, false, false,
+         false, 2},
         {"blocks, walls, two sizes", {0.035, 0.035, 0.08}, {false, false, false}, 2500, true, false,
          false, 2},
         {"blocks, 4 strips, a sphere, fixed particles", {0.07, 0.07, 0.06}, {false, false, false},
