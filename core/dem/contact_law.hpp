@@ -46,6 +46,10 @@ struct ContactLaw {
     return c;
   }
   double damping(double m_eff) const { return damping_factor * std::sqrt(kn * m_eff); }
+  // The γ a contact uses: 0 without damping (whatever m_eff, an infinite one included).
+  double contact_damping(double m_eff) const {
+    return damping_factor == 0.0 ? 0.0 : damping(m_eff);
+  }
   // Contact duration of a head-on collision of effective mass m_eff.
   double contact_time(double m_eff) const {
     const double g = damping(m_eff) / (2.0 * m_eff);
@@ -161,7 +165,7 @@ inline ContactForce linear_contact_g(const ContactLaw& p, double gamma, const V3
 // The law above; updates the history ξ in place. Valid for δ > 0, |n| = 1, m_eff > 0.
 inline ContactForce linear_contact(const ContactLaw& p, const V3& n, double overlap, const V3& vr,
                                    double m_eff, double dt, F3& history) {
-  const double gamma = p.damping_factor == 0.0 ? 0.0 : p.damping(m_eff);
+  const double gamma = p.contact_damping(m_eff);
   return linear_contact_g(p, gamma, n, overlap, vr, dt, history);
 }
 

@@ -297,10 +297,8 @@ void DemSolver::contact_forces(Then then) {
   // be cold or interrupted)
   kern.n_particles = std::uint32_t(p_.size());
   if (uniform_inv_mass_ > 0.0)
-    for (int wl = 0; wl < kWalls; ++wl) {
-      const ContactLaw& law = params_.walls[wl].particle_law;
-      kern.gamma_wall[wl] = law.damping_factor == 0.0 ? 0.0 : law.damping(1.0 / uniform_inv_mass_);
-    }
+    for (int wl = 0; wl < kWalls; ++wl)
+      kern.gamma_wall[wl] = params_.walls[wl].particle_law.contact_damping(1.0 / uniform_inv_mass_);
   // (the set-up's passes, unfused, do not count: the trial times the steps' passes alike)
   const bool trial = then != Then::nothing && kernel_passes_ < kPrefetchTrials;
   const int setting = trial ? (kernel_passes_ + kernel_passes_ / 4) % 4 : prefetch_setting_;
