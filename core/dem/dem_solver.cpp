@@ -1,8 +1,10 @@
 #include "core/dem/dem_solver.hpp"
 
 #include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <array>
@@ -432,12 +434,23 @@ void DemSolver::contact_forces(Then then) {
       }
       fused_disp2_[std::size_t(blk)] = d2;
     };
+    // A phase's blocks in the order TBB hands their halves to the threads (the order within a
+    // phase moves no sum: its blocks share no particle). Two threads share the particles at
+    // the border of their halves, whose lines then travel between the cores: by layers (the
+    // lower layers first) unless the bed is more than twice as wide in rows as it is tall in
+    // layers, where the border across the rows is the shorter (the strips of y < ny / 2 first)
+    const std::size_t threads =
+        std::min(std::size_t(tbb::this_task_arena::max_concurrency()),
+                 tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+    const bool split_rows = strips >= 4 && ny > 2 * (k1 - k0) && threads > 1;
+    const auto half_of = [&](int blk) { return split_rows ? 2 * (blk % strips) / strips : 0; };
     for (int phase = 0; phase < 2 * zphases; ++phase) {
       std::vector<int> blocks;  // the non-empty blocks of this phase (a bed fills few layers)
-      for (int blk = k0 * strips; blk < k1 * strips; ++blk) {
-        const auto [i0, i1] = block_range(blk);
-        if (i0 != i1 && phase_of(blk) == phase) blocks.push_back(blk);
-      }
+      for (int half = 0; half < 2; ++half)
+        for (int blk = k0 * strips; blk < k1 * strips; ++blk) {
+          const auto [i0, i1] = block_range(blk);
+          if (i0 != i1 && phase_of(blk) == phase && half_of(blk) == half) blocks.push_back(blk);
+        }
       run_tasks(blocks.size(), [&](std::size_t q) {
         const auto [i0, i1] = block_range(blocks[q]);
         range_task(blocks[q], i0, i1);

@@ -63,21 +63,31 @@ TEST_SUITE("dem_bed") {
     CHECK(q.position[1234].z == rain(rs).position[1234].z);
   }
 
-  // The contact forces run in race-free phases of blocks (z-layer × strip of cell rows; this
-  // shallow bed): a particle's force is summed in the same order whatever the thread count, so
+  // The contact forces run in race-free phases of blocks (z-layer × strip of cell rows; these
+  // shallow beds): a particle's force is summed in the same order whatever the thread count, so
   // 1 and 2 threads give the same bed bit for bit (a race would show as a difference). Equal
-  // particles (the hoisted-constant kernel) and two sizes (the general one).
+  // particles (the hoisted-constant kernel), two sizes (the general one), and a bed more than
+  // twice as wide in rows as it is tall in layers, whose phases hand the threads their halves
+  // across the rows on 2 threads (by layers on 1: the order within a phase moves no sum).
   TEST_CASE("contact forces: the same bed bit for bit on 1 and 2 threads") {
-    for (const bool two_sizes : {false, true}) {
-      CAPTURE(two_sizes);
+    struct Bed {
+      std::string name;
+      V3 box;
+      bool two_sizes, wide;
+    };
+    const Bed beds[] = {{"one size", {0.035, 0.035, 0.08}, false, false},
+                        {"two sizes", {0.035, 0.035, 0.08}, true, false},
+                        {"wide and shallow", {0.07, 0.07, 0.025}, false, true}};
+    for (const Bed& bed : beds) {
+      CAPTURE(bed.name);
       auto run = [&](int threads) {
         tbb::global_control gc(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
         const ContactLaw law = ContactLaw::from(800, 200, 0.9, 0.5);
-        DemParameters prm = free_space(law, 7e-5, {0.035, 0.035, 0.08});
+        DemParameters prm = free_space(law, 7e-5, bed.box);
         prm.gravity = {0, 0, -9.81};
         prm.domain.walls = {true, true, true, true, true, false};
         ParticleStore p = rain_loose(prm.domain.box, 2500, 7);
-        if (two_sizes)  // every third particle 0.8 d, same density
+        if (bed.two_sizes)  // every third particle 0.8 d, same density
           for (std::size_t i = 0; i < p.size(); i += 3) shrink(p, i);
         DemSolver s(prm, std::move(p));
         s.run(1500);
@@ -90,6 +100,13 @@ TEST_SUITE("dem_bed") {
       MESSAGE("elastic energy " << e.elastic_J << " J, KE " << e.kinetic_J << " J, rebuilds "
                                 << a.timings().rebuilds);
       CHECK(e.elastic_J > 0.0);  // the bed has formed: contacts were computed
+      // the split meant (dem_solver.cpp): ≥ 4 strips and rows > 2 × the layers' span
+      const auto& ls = b.neighbours().layer_start;
+      std::size_t k0 = 0, k1 = ls.size() - 1;
+      while (k0 < k1 && ls[k0 + 1] == ls[0]) ++k0;
+      while (k1 > k0 && ls[k1 - 1] == ls.back()) --k1;
+      const int ny = b.neighbours().rows_per_layer;
+      CHECK((ny >= 20 && ny > 2 * int(k1 - k0)) == bed.wide);
     }
   }
 
