@@ -312,9 +312,12 @@ struct ContactKernel {
           std::atomic_ref<bool>(*too_deep).store(true, std::memory_order_relaxed);
         const V3 vr = vi - ai * cross(wi, n);
         const ContactLaw& law = (*walls)[wl].particle_law;
-        const ContactForce c = Uniform
-                                   ? linear_contact_g(law, gamma_wall[wl], n, delta, vr, dt, hist)
-                                   : linear_contact(law, n, delta, vr, 1.0 / imi, dt, hist);
+        // a wall's normal never turns: its spring, once written, has no normal part, and the
+        // rotation returns it unchanged (r = ξ, |ξ|²/|r|² = 1), so it is skipped then
+        const V3 h = hist.v();
+        const V3 xi_rot = dot(h, n) == 0.0 ? h : rotate_history(h, n, 1.0);
+        const double gamma = Uniform ? gamma_wall[wl] : law.contact_damping(1.0 / imi);
+        const ContactForce c = linear_contact_rotated(law, gamma, n, delta, vr, dt, xi_rot, hist);
         open.fi += c.fn * n + c.ft;
         open.ti -= ai * cross(n, c.ft);
       } else {  // a large sphere: exact geometry on its own radius
