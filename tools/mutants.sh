@@ -263,6 +263,16 @@ mutation fused-rows-kept-across-rebuild core/dem/dem_solver.cpp \
   '  need_rebuild_ = false;' \
   'DEM blocks: the rows'"'"' last writers kept from the neighbour list before the rebuild'
 
+mutation blocks-rows-split-half-skipped core/dem/dem_solver.cpp \
+  'for (int half = 0; half < 2; ++half)' \
+  'for (int half = 0; half < 1; ++half)' \
+  'DEM blocks, a wide shallow bed on 2 threads: the phases'"'"' blocks of the upper rows never run'
+
+mutation wall-spring-never-rotated core/dem/contact_kernel.hpp \
+  'const V3 xi_rot = dot(h, n) == 0.0 ? h : rotate_history(h, n, 1.0);' \
+  'const V3 xi_rot = h;' \
+  'contact kernel: a wall spring with a normal part (a placed one) kept unrotated'
+
 mutation springs-stale-after-restore core/dem/dem_state.cpp \
   '  list_ = std::move(s.list);
   spring_set_stale_ = true;' \

@@ -232,4 +232,51 @@ TEST_SUITE("dem_contact_law") {
     CHECK(s.contact_histories().empty());
     for (const F3& h : s.neighbours().history) CHECK((h.x == 0.f && h.y == 0.f && h.z == 0.f));
   }
+
+  // A wall's normal never turns: its spring, once written, lies in the wall's plane, and the
+  // kernel skips the rotation, which would return it unchanged. A spring placed with a normal
+  // part (a bed file may hold one) is still rotated as the law says: the new spring equals
+  // linear_contact's on the floor to the bit, the force and torque to rounding (the
+  // hoisted-constant kernel and, with a second size far off, the general one).
+  TEST_CASE("a placed wall spring with a normal part is rotated into the wall's plane") {
+    for (const bool two_sizes : {false, true}) {
+      CAPTURE(two_sizes);
+      const ContactLaw law = ContactLaw::from(800, 200, 0.9, 0.5);
+      DemParameters prm = free_space(law, 7e-5, {0.02, 0.02, 0.02});
+      prm.domain.walls = {false, false, false, false, true, false};
+      ParticleStore p;
+      p.add({0.01, 0.01, 0.97 * kR}, kR, kRho);  // on the floor z0, overlapping by 0.03 r
+      p.velocity[0] = {0.02, -0.01, -0.003};
+      p.omega[0] = {1.0, 2.0, -0.5};
+      if (two_sizes) p.add({0.004, 0.004, 0.015}, 0.8 * kR, kRho);
+      DemSolver s(prm, std::move(p));
+      const F3 placed{3e-6f, -1e-6f, 2e-6f};  // 2e-6 m along the wall's normal
+      REQUIRE(s.set_contact_histories({{0, kWallTag + 4, placed}}) == 1);
+      s.kick_drift();
+      s.search();
+      const DemState before = s.state();
+      std::size_t i = 0;
+      while (before.particles.id[i] != 0) ++i;
+      std::size_t e = before.list.offset[i];
+      while (e < before.list.offset[i + 1] && before.list.other[e] != kWallTag + 4) ++e;
+      REQUIRE(e < before.list.offset[i + 1]);
+      CHECK(before.list.history[e].z == placed.z);  // still as placed before the pass
+      s.contact_forces();
+      // the law on the floor: n = e_z, overlap r − z, the contact point's relative velocity
+      const ParticleStore& q = before.particles;
+      const V3 n{0, 0, 1};
+      const double delta = q.radius[i] - q.position[i].z, ai = q.radius[i] - 0.5 * delta;
+      const V3 vr = q.velocity[i] - ai * cross(q.omega[i], n);
+      F3 spring = before.list.history[e];
+      const ContactForce c = linear_contact(law, n, delta, vr, 1.0 / q.inv_mass[i], 7e-5, spring);
+      const F3 got = s.neighbours().history[e];
+      CHECK(spring.z == 0.f);  // rotated into the wall's plane
+      CHECK((got.x == spring.x && got.y == spring.y && got.z == spring.z));
+      // (the force and torque to rounding: the compiler may fuse their products differently)
+      const V3 F = c.fn * n + c.ft, T = -(ai * cross(n, c.ft));
+      CHECK(norm(s.particles().force[i] - F) <= 1e-12 * norm(F));
+      CHECK(norm(s.particles().torque[i] - T) <= 1e-12 * norm(T));
+      CHECK(std::abs(c.ft.z) < 1e-12 * norm(c.ft));  // the spring's force in the wall's plane
+    }
+  }
 }
