@@ -248,8 +248,8 @@ mutation kernel-spring-never-cleared core/dem/contact_kernel.hpp \
   'contact kernel: a particle pair that separates keeps its tangential spring'
 
 mutation tail-wall-gamma-of-pairs core/dem/contact_kernel.hpp \
-  'linear_contact_g(law, gamma_wall[wl], n, delta, vr, dt, hist)' \
-  'linear_contact_g(law, gamma_pp, n, delta, vr, dt, hist)' \
+  'const double gamma = Uniform ? gamma_wall[wl] : law.contact_damping(1.0 / imi);' \
+  'const double gamma = Uniform ? gamma_pp : law.contact_damping(1.0 / imi);' \
   'contact kernel, one particle kind: the walls damped as a pair of particles is'
 
 mutation fused-rows-first-writer core/dem/dem_solver.cpp \
