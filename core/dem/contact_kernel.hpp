@@ -313,7 +313,8 @@ struct ContactKernel {
         const V3 vr = vi - ai * cross(wi, n);
         const ContactLaw& law = (*walls)[wl].particle_law;
         // a wall's normal never turns: its spring, once written, has no normal part, and the
-        // rotation returns it unchanged (r = ξ, |ξ|²/|r|² = 1), so it is skipped then
+        // rotation returns it unchanged (r = ξ, |ξ|²/|r|² = 1; at most a zero component's sign
+        // may differ), so it is skipped then
         const V3 h = hist.v();
         const V3 xi_rot = dot(h, n) == 0.0 ? h : rotate_history(h, n, 1.0);
         const double gamma = Uniform ? gamma_wall[wl] : law.contact_damping(1.0 / imi);

@@ -438,11 +438,15 @@ void DemSolver::contact_forces(Then then) {
     // phase moves no sum: its blocks share no particle). Two threads share the particles at
     // the border of their halves, whose lines then travel between the cores: by layers (the
     // lower layers first) unless the bed is more than twice as wide in rows as it is tall in
-    // layers, where the border across the rows is the shorter (the strips of y < ny / 2 first)
+    // layers, where the border across the rows is the shorter (the lower half of the strips
+    // first; a border between layers is one layer deep, one across the rows two rows, and a
+    // second where y wraps). The halves split evenly when each strip parity holds an even
+    // number of strips (the 50,000 bed's 8)
     const std::size_t threads =
         std::min(std::size_t(tbb::this_task_arena::max_concurrency()),
                  tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
     const bool split_rows = strips >= 4 && ny > 2 * (k1 - k0) && threads > 1;
+    if (split_rows) ++timings_.row_split_passes;
     const auto half_of = [&](int blk) { return split_rows ? 2 * (blk % strips) / strips : 0; };
     for (int phase = 0; phase < 2 * zphases; ++phase) {
       std::vector<int> blocks;  // the non-empty blocks of this phase (a bed fills few layers)

@@ -42,6 +42,7 @@ struct DemParameters {
 struct DemTimings {  // wall seconds per module
   double contact_search = 0.0, contact_forces = 0.0, integration = 0.0;
   long rebuilds = 0, steps = 0;
+  long row_split_passes = 0;  // force passes whose blocks went to the threads by rows' halves
 };
 
 // The deepest overlap of any particle contact, as a share of the particle's radius (of the

@@ -1,6 +1,7 @@
 // A settled small bed: rained, packed; KE below the threshold, random packing, nobody lost.
 #include <doctest/doctest.h>
 #include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <array>
@@ -100,13 +101,19 @@ TEST_SUITE("dem_bed") {
       MESSAGE("elastic energy " << e.elastic_J << " J, KE " << e.kinetic_J << " J, rebuilds "
                                 << a.timings().rebuilds);
       CHECK(e.elastic_J > 0.0);  // the bed has formed: contacts were computed
-      // the split meant (dem_solver.cpp): ≥ 4 strips and rows > 2 × the layers' span
+      // the split meant (dem_solver.cpp): ≥ 4 strips and rows > 2 × the layers' span, on more
+      // than one thread (the wide bed's passes by rows' halves on 2 threads, none on 1)
       const auto& ls = b.neighbours().layer_start;
       std::size_t k0 = 0, k1 = ls.size() - 1;
       while (k0 < k1 && ls[k0 + 1] == ls[0]) ++k0;
       while (k1 > k0 && ls[k1 - 1] == ls.back()) --k1;
       const int ny = b.neighbours().rows_per_layer;
       CHECK((ny >= 20 && ny > 2 * int(k1 - k0)) == bed.wide);
+      CHECK(a.timings().row_split_passes == 0);
+      if (tbb::this_task_arena::max_concurrency() >= 2)
+        CHECK((b.timings().row_split_passes > 0) == bed.wide);
+      else
+        MESSAGE("one CPU: the 2-thread run cannot split by rows");
     }
   }
 

@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -235,8 +236,8 @@ TEST_SUITE("dem_contact_law") {
 
   // A wall's normal never turns: its spring, once written, lies in the wall's plane, and the
   // kernel skips the rotation, which would return it unchanged. A spring placed with a normal
-  // part (a bed file may hold one) is still rotated as the law says: the new spring equals
-  // linear_contact's on the floor to the bit, the force and torque to rounding (the
+  // part (a bed file may hold one) is still rotated as the law says: the new spring, force and
+  // torque equal linear_contact's on the floor to rounding, the spring's normal part is 0 (the
   // hoisted-constant kernel and, with a second size far off, the general one).
   TEST_CASE("a placed wall spring with a normal part is rotated into the wall's plane") {
     for (const bool two_sizes : {false, true}) {
@@ -269,9 +270,13 @@ TEST_SUITE("dem_contact_law") {
       const V3 vr = q.velocity[i] - ai * cross(q.omega[i], n);
       F3 spring = before.list.history[e];
       const ContactForce c = linear_contact(law, n, delta, vr, 1.0 / q.inv_mass[i], 7e-5, spring);
+      // rotated into the wall's plane (exactly: r_z = ξ_z − ξ_z), the rest as the law's to a
+      // float's rounding (the compiler may fuse the products differently in the two places)
       const F3 got = s.neighbours().history[e];
-      CHECK(spring.z == 0.f);  // rotated into the wall's plane
-      CHECK((got.x == spring.x && got.y == spring.y && got.z == spring.z));
+      CHECK(spring.z == 0.f);
+      CHECK(got.z == 0.f);
+      CHECK(std::abs(got.x - spring.x) <= 1e-6f * std::abs(spring.x));
+      CHECK(std::abs(got.y - spring.y) <= 1e-6f * std::abs(spring.y));
       // (the force and torque to rounding: the compiler may fuse their products differently)
       const V3 F = c.fn * n + c.ft, T = -(ai * cross(n, c.ft));
       CHECK(norm(s.particles().force[i] - F) <= 1e-12 * norm(F));
