@@ -40,13 +40,14 @@ add_executable(fictio_dem_tests
   ${FICTIO_ROOT}/tests/dem/test_contact_search.cpp
   ${FICTIO_ROOT}/tests/dem/test_energy.cpp
   ${FICTIO_ROOT}/tests/dem/test_bed.cpp
+  ${FICTIO_ROOT}/tests/dem/test_block_graph.cpp
   ${FICTIO_ROOT}/tests/dem/test_dem_io.cpp
 )
 target_link_libraries(fictio_dem_tests PRIVATE fictio_dem_io doctest::doctest)
 target_compile_definitions(fictio_dem_tests PRIVATE FICTIO_SOURCE_DIR="${FICTIO_ROOT}")
 
 # one ctest entry per doctest test suite, labelled
-foreach(suite IN ITEMS contact_law contact_search io)
+foreach(suite IN ITEMS contact_law contact_search block_graph io)
   add_test(NAME dem_${suite} COMMAND fictio_dem_tests --test-suite=dem_${suite})
   set_tests_properties(dem_${suite} PROPERTIES LABELS unit)
 endforeach()

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "core/dem/block_graph.hpp"
 #include "core/dem/contact_kernel.hpp"
 
 namespace fictio::dem {
@@ -65,7 +66,7 @@ void DemSolver::rebuild() {
   sphere_x_ref_.resize(spheres_.size());
   for (std::size_t s = 0; s < spheres_.size(); ++s) sphere_x_ref_[s] = spheres_[s].position;
   need_rebuild_ = false;
-  last_writer_stale_ = true;
+  last_writer_stale_ = block_graph_stale_ = true;
   max_disp2_ = 0.0;
   find_uniform_mass();
   ++timings_.rebuilds;
@@ -434,33 +435,39 @@ void DemSolver::contact_forces(Then then) {
       }
       fused_disp2_[std::size_t(blk)] = d2;
     };
-    // A phase's blocks in the order TBB hands their halves to the threads (the order within a
-    // phase moves no sum: its blocks share no particle). Two threads share the particles at
-    // the border of their halves, whose lines then travel between the cores: by layers (the
-    // lower layers first) unless the bed is more than twice as wide in rows as it is tall in
-    // layers, where the border across the rows is the shorter (the lower half of the strips
-    // first; a border between layers is one layer deep, one across the rows two rows, and a
-    // second where y wraps). The halves split evenly when each strip parity holds an even
-    // number of strips (the 50,000 bed's 8)
+    // The blocks as a graph in lanes, one per thread (block_graph.hpp), each phase's list cut
+    // into the lanes' shares. Two threads share the particles at the border of their shares,
+    // whose lines then travel between the cores: by layers (the lower layers first) unless the
+    // bed is more than twice as wide in rows as it is tall in layers, where the border across
+    // the rows is the shorter (the lower half of the strips first; a border between layers is
+    // one layer deep, one across the rows two rows, and a second where y wraps). The halves
+    // split evenly when each strip parity holds an even number of strips (the 50,000 bed's 8).
+    // The order within a phase moves no sum (its blocks share no particle).
     const std::size_t threads =
         std::min(std::size_t(tbb::this_task_arena::max_concurrency()),
                  tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
     const bool split_rows = strips >= 4 && ny > 2 * (k1 - k0) && threads > 1;
     if (split_rows) ++timings_.row_split_passes;
-    const auto half_of = [&](int blk) { return split_rows ? 2 * (blk % strips) / strips : 0; };
-    for (int phase = 0; phase < 2 * zphases; ++phase) {
-      std::vector<int> blocks;  // the non-empty blocks of this phase (a bed fills few layers)
-      for (int half = 0; half < 2; ++half)
-        for (int blk = k0 * strips; blk < k1 * strips; ++blk) {
-          const auto [i0, i1] = block_range(blk);
-          if (i0 != i1 && phase_of(blk) == phase && half_of(blk) == half) blocks.push_back(blk);
-        }
-      run_tasks(blocks.size(), [&](std::size_t q) {
-        const auto [i0, i1] = block_range(blocks[q]);
-        range_task(blocks[q], i0, i1);
-        if (fuse) integrate_block_rows(blocks[q]);
-      });
+    if (block_graph_stale_ || block_graph_.lanes != int(threads)) {  // (per list and lanes)
+      const auto half_of = [&](int blk) { return split_rows ? 2 * (blk % strips) / strips : 0; };
+      std::vector<int> blocks, phases;  // the non-empty blocks (a bed fills few layers)
+      for (int phase = 0; phase < 2 * zphases; ++phase)
+        for (int half = 0; half < 2; ++half)
+          for (int blk = k0 * strips; blk < k1 * strips; ++blk) {
+            const auto [i0, i1] = block_range(blk);
+            if (i0 != i1 && phase_of(blk) == phase && half_of(blk) == half)
+              blocks.push_back(blk), phases.push_back(phase);
+          }
+      block_graph_ = detail::make_block_graph(blocks, phases, layers, strips,
+                                              dm.periodic[2] && layers > 1, wrap_y, int(threads));
+      block_graph_stale_ = false;
     }
+    detail::run_block_graph(block_graph_, [&](std::size_t q) {
+      const int blk = block_graph_.block[q];
+      const auto [i0, i1] = block_range(blk);
+      range_task(blk, i0, i1);
+      if (fuse) integrate_block_rows(blk);
+    });
   }
   if (fuse) fused_kicks_ = then_kicks, fused_drift_ = then_drift;
   if (trial) {

@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/dem/block_graph.hpp"
 #include "core/dem/bodies.hpp"
 #include "core/dem/contact_law.hpp"
 #include "core/dem/contact_search.hpp"
@@ -185,6 +186,9 @@ class DemSolver {
   // the blocks' fused integration: per cell row, the block that writes it last (per list)
   std::vector<int> strip_of_row_, last_writer_;
   bool last_writer_stale_ = true;
+  // the blocks' graph (per list and lane count)
+  detail::BlockGraph block_graph_;
+  bool block_graph_stale_ = true;
   double uniform_inv_mass_ = 0.0;     // > 0 when every particle has this 1/m (set at rebuild)
   double uniform_inv_inertia_ = 0.0;  // > 0 when, besides, every one has this 1/I
   double time_s_ = 0.0;
