@@ -273,6 +273,27 @@ mutation wall-spring-never-rotated core/dem/contact_kernel.hpp \
   'const V3 xi_rot = h;' \
   'contact kernel: a wall spring with a normal part (a placed one) kept unrotated'
 
+mutation block-graph-kept-across-rebuild core/dem/dem_solver.cpp \
+  '  last_writer_stale_ = true;
+  block_graph_stale_ = true;' \
+  '  last_writer_stale_ = true;' \
+  'DEM blocks: the graph of the non-empty blocks kept from the neighbour list before the rebuild'
+
+mutation block-graph-claims-unready core/dem/block_graph.hpp \
+  'left[q].load(std::memory_order_acquire) != 0)' \
+  'false)' \
+  'DEM block graph: a lane takes a block before the blocks it must follow are done'
+
+mutation block-graph-diagonal-edges-dropped core/dem/block_graph.hpp \
+  'if (kb < 0 || kb >= layers || mb < 0 || mb >= strips) continue;' \
+  'if (kb < 0 || kb >= layers || mb < 0 || mb >= strips || (dk != 0 && dm != 0)) continue;' \
+  'DEM block graph: no edge between blocks a layer and a strip apart'
+
+mutation block-graph-z-wrap-ignored core/dem/block_graph.hpp \
+  'if (wrap_z) kb = (kb + layers) % layers;' \
+  '' \
+  'DEM block graph: no edge between the top and the bottom layer where z wraps'
+
 mutation springs-stale-after-restore core/dem/dem_state.cpp \
   '  list_ = std::move(s.list);
   spring_set_stale_ = true;' \

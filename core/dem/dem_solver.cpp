@@ -66,7 +66,8 @@ void DemSolver::rebuild() {
   sphere_x_ref_.resize(spheres_.size());
   for (std::size_t s = 0; s < spheres_.size(); ++s) sphere_x_ref_[s] = spheres_[s].position;
   need_rebuild_ = false;
-  last_writer_stale_ = block_graph_stale_ = true;
+  last_writer_stale_ = true;
+  block_graph_stale_ = true;
   max_disp2_ = 0.0;
   find_uniform_mass();
   ++timings_.rebuilds;

@@ -129,7 +129,8 @@ void DemSolver::restore(DemState s) {
   spheres_ = std::move(s.spheres);
   list_ = std::move(s.list);
   spring_set_stale_ = true;
-  last_writer_stale_ = block_graph_stale_ = true;
+  last_writer_stale_ = true;
+  block_graph_stale_ = true;
   fused_kicks_ = 0;
   x_ref_ = std::move(s.x_ref);
   sphere_x_ref_ = std::move(s.sphere_x_ref);
