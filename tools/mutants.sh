@@ -279,7 +279,7 @@ mutation block-graph-kept-across-rebuild core/dem/dem_solver.cpp \
   '  last_writer_stale_ = true;' \
   'DEM blocks: the graph of the non-empty blocks kept from the neighbour list before the rebuild'
 
-mutation block-graph-claims-unready core/dem/block_graph.hpp \
+mutation block-graph-claims-unready core/dem/block_lanes.hpp \
   'left[q].load(std::memory_order_acquire) != 0)' \
   'false)' \
   'DEM block graph: a lane takes a block before the blocks it must follow are done'

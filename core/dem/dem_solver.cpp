@@ -12,7 +12,7 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "core/dem/block_graph.hpp"
+#include "core/dem/block_lanes.hpp"
 #include "core/dem/contact_kernel.hpp"
 
 namespace fictio::dem {

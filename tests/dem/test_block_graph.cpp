@@ -7,10 +7,11 @@
 #include <atomic>
 #include <chrono>
 #include <set>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
-#include "core/dem/block_graph.hpp"
+#include "core/dem/block_lanes.hpp"
 
 using namespace fictio::dem::detail;
 
@@ -42,11 +43,16 @@ struct Layout {
       }
     return rows;
   }
-  // every block, phase by phase (the solver lists the non-empty ones in this order)
-  void blocks(std::vector<int>& out, std::vector<int>& phases) const {
+  // the blocks phase by phase, as the solver lists the non-empty ones: in each phase by layers,
+  // or (halves) the lower half of the strips first; `dropped` ones left out (empty blocks)
+  void blocks(std::vector<int>& out, std::vector<int>& phases, bool halves = false,
+              bool (*dropped)(int) = nullptr) const {
     for (int p = 0; p < 6; ++p)
-      for (int blk = 0; blk < layers * strips; ++blk)
-        if (phase(blk) == p) out.push_back(blk), phases.push_back(p);
+      for (int h = 0; h < 2; ++h)
+        for (int blk = 0; blk < layers * strips; ++blk)
+          if (phase(blk) == p && (halves ? 2 * (blk % strips) / strips : 0) == h &&
+              !(dropped && dropped(blk)))
+            out.push_back(blk), phases.push_back(p);
   }
 };
 
@@ -60,9 +66,48 @@ const Layout kLayouts[] = {
     {7, 43, 8, false, false},   // the 50,000 bed
     {25, 22, 4, false, false},  // the quick scene
     {5, 10, 2, true, true},     // z wraps an odd count, y an even one
-    {2, 12, 4, true, true},     // two layers and a wrap: one neighbour on both sides
+    {2, 20, 4, true, true},     // two layers and a wrap: one neighbour on both sides
+    {4, 20, 4, true, false},    // z wraps an even count
     {6, 3, 1, false, false},    // fewer than 4 rows: whole layers
 };
+
+// The graph of `blocks`: edges forward in phase only, each once, the predecessors counted, an
+// edge for every two blocks that write a cell row in common (of different phases: the
+// colouring), each phase's list in contiguous shares, one per lane, within one of each other.
+void check_graph(const Layout& lo, const std::vector<int>& blocks, const std::vector<int>& phases) {
+  const BlockGraph g =
+      make_block_graph(blocks, phases, lo.layers, lo.strips, lo.wrap_z, lo.wrap_y, 3);
+  REQUIRE(g.size() == blocks.size());
+  std::set<std::pair<std::size_t, std::size_t>> edges;
+  for (std::size_t a = 0; a < g.size(); ++a)
+    for (std::uint32_t s = g.succ_at[a]; s < g.succ_at[a + 1]; ++s) {
+      CHECK(phases[g.succ[s]] > phases[a]);        // forward only: no cycle
+      CHECK(edges.insert({a, g.succ[s]}).second);  // no edge twice
+    }
+  std::vector<std::uint32_t> preds(g.size(), 0);
+  for (const auto& e : edges) ++preds[e.second];
+  CHECK(preds == g.preds);
+  for (std::size_t a = 0; a < g.size(); ++a)
+    for (std::size_t b = a + 1; b < g.size(); ++b) {
+      if (!share(lo.writes(blocks[a]), lo.writes(blocks[b]))) continue;
+      CAPTURE(blocks[a]);
+      CAPTURE(blocks[b]);
+      CHECK(phases[a] != phases[b]);  // the phases' colouring
+      CHECK(edges.count({a, b}) == 1);
+    }
+  // each phase's list in contiguous shares, one per lane, of sizes within one of another
+  for (std::size_t a = 0; a < g.size();) {
+    std::size_t b = a;
+    std::vector<int> count(3, 0);
+    while (b < g.size() && phases[b] == phases[a]) {
+      if (b > a) CHECK(g.lane[b] >= g.lane[b - 1]);
+      ++count[std::size_t(g.lane[b++])];
+    }
+    const auto [lo_c, hi_c] = std::minmax_element(count.begin(), count.end());
+    CHECK(*hi_c - *lo_c <= 1);
+    a = b;
+  }
+}
 }  // namespace
 
 TEST_SUITE("dem_block_graph") {
@@ -73,71 +118,70 @@ TEST_SUITE("dem_block_graph") {
       CAPTURE(lo.strips);
       std::vector<int> blocks, phases;
       lo.blocks(blocks, phases);
-      const BlockGraph g =
-          make_block_graph(blocks, phases, lo.layers, lo.strips, lo.wrap_z, lo.wrap_y, 3);
-      REQUIRE(g.size() == blocks.size());
-      std::set<std::pair<std::size_t, std::size_t>> edges;
-      for (std::size_t a = 0; a < g.size(); ++a)
-        for (std::uint32_t s = g.succ_at[a]; s < g.succ_at[a + 1]; ++s) {
-          CHECK(phases[g.succ[s]] > phases[a]);        // forward only: no cycle
-          CHECK(edges.insert({a, g.succ[s]}).second);  // no edge twice
-        }
-      std::vector<std::uint32_t> preds(g.size(), 0);
-      for (const auto& e : edges) ++preds[e.second];
-      CHECK(preds == g.preds);
-      for (std::size_t a = 0; a < g.size(); ++a)
-        for (std::size_t b = a + 1; b < g.size(); ++b) {
-          if (!share(lo.writes(blocks[a]), lo.writes(blocks[b]))) continue;
-          CAPTURE(blocks[a]);
-          CAPTURE(blocks[b]);
-          CHECK(phases[a] != phases[b]);  // the phases' colouring
-          CHECK(edges.count({a, b}) == 1);
-        }
-      // each phase's list in contiguous shares, one per lane, of sizes within one of another
-      for (std::size_t a = 0; a < g.size();) {
-        std::size_t b = a;
-        std::vector<int> count(3, 0);
-        while (b < g.size() && phases[b] == phases[a]) {
-          if (b > a) CHECK(g.lane[b] >= g.lane[b - 1]);
-          ++count[std::size_t(g.lane[b++])];
-        }
-        const auto [lo_c, hi_c] = std::minmax_element(count.begin(), count.end());
-        CHECK(*hi_c - *lo_c <= 1);
-        a = b;
-      }
+      check_graph(lo, blocks, phases);
     }
   }
 
+  TEST_CASE("the block graph of a bed with empty blocks, listed by the rows' halves") {
+    // the lowest layer and every third block empty (no node), each phase's lower strips first
+    const Layout lo = kLayouts[0];
+    std::vector<int> blocks, phases;
+    lo.blocks(blocks, phases, true, [](int blk) { return blk < 8 || blk % 3 == 0; });
+    REQUIRE(blocks.size() < std::size_t(lo.layers * lo.strips) * 2 / 3);
+    check_graph(lo, blocks, phases);
+  }
+
   TEST_CASE("the block graph's runner: every block once, after the blocks it follows") {
+    for (const Layout& lo : {kLayouts[0], kLayouts[2]}) {
+      std::vector<int> blocks, phases;
+      lo.blocks(blocks, phases);
+      for (int lanes : {2, 4})
+        for (int threads : {1, 2, 4}) {
+          CAPTURE(lanes);
+          CAPTURE(threads);
+          const BlockGraph g =
+              make_block_graph(blocks, phases, lo.layers, lo.strips, lo.wrap_z, lo.wrap_y, lanes);
+          std::vector<std::vector<std::uint32_t>> before(g.size());
+          for (std::size_t a = 0; a < g.size(); ++a)
+            for (std::uint32_t s = g.succ_at[a]; s < g.succ_at[a + 1]; ++s)
+              before[g.succ[s]].push_back(std::uint32_t(a));
+          std::vector<std::atomic<int>> runs(g.size());
+          std::atomic<int> early{0};
+          tbb::task_arena arena(threads);
+          for (int pass = 0; pass < 20; ++pass) {
+            for (auto& r : runs) r.store(0);
+            arena.execute([&] {
+              run_block_graph(g, [&](std::size_t q) {
+                for (std::uint32_t p : before[q])
+                  if (runs[p].load() == 0) early.fetch_add(1);
+                if (q % 7 == 0) std::this_thread::sleep_for(std::chrono::microseconds(50));
+                runs[q].fetch_add(1);
+              });
+            });
+            for (std::size_t q = 0; q < g.size(); ++q) CHECK(runs[q].load() == 1);
+          }
+          CHECK(early.load() == 0);
+        }
+    }
+  }
+
+  TEST_CASE(
+      "the block graph's runner: a block that throws stops the pass, and its error comes out") {
     const Layout lo = kLayouts[0];
     std::vector<int> blocks, phases;
     lo.blocks(blocks, phases);
-    for (int lanes : {2, 4})
-      for (int threads : {1, 2, 4}) {
-        CAPTURE(lanes);
-        CAPTURE(threads);
-        const BlockGraph g =
-            make_block_graph(blocks, phases, lo.layers, lo.strips, lo.wrap_z, lo.wrap_y, lanes);
-        std::vector<std::vector<std::uint32_t>> before(g.size());
-        for (std::size_t a = 0; a < g.size(); ++a)
-          for (std::uint32_t s = g.succ_at[a]; s < g.succ_at[a + 1]; ++s)
-            before[g.succ[s]].push_back(std::uint32_t(a));
-        std::vector<std::atomic<int>> runs(g.size());
-        std::atomic<int> early{0};
-        tbb::task_arena arena(threads);
-        for (int pass = 0; pass < 20; ++pass) {
-          for (auto& r : runs) r.store(0);
-          arena.execute([&] {
-            run_block_graph(g, [&](std::size_t q) {
-              for (std::uint32_t p : before[q])
-                if (runs[p].load() == 0) early.fetch_add(1);
-              if (q % 7 == 0) std::this_thread::sleep_for(std::chrono::microseconds(50));
-              runs[q].fetch_add(1);
-            });
-          });
-          for (std::size_t q = 0; q < g.size(); ++q) CHECK(runs[q].load() == 1);
-        }
-        CHECK(early.load() == 0);
-      }
+    const BlockGraph g =
+        make_block_graph(blocks, phases, lo.layers, lo.strips, lo.wrap_z, lo.wrap_y, 2);
+    tbb::task_arena arena(2);
+    std::atomic<int> ran{0};
+    arena.execute([&] {
+      CHECK_THROWS_AS(run_block_graph(g,
+                                      [&](std::size_t q) {
+                                        ran.fetch_add(1);
+                                        if (q == g.size() / 2) throw std::runtime_error("block");
+                                      }),
+                      std::runtime_error);
+    });
+    CHECK(ran.load() < int(g.size()));  // its successors never ran
   }
 }
