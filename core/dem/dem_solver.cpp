@@ -239,8 +239,9 @@ void DemSolver::contact_forces(Then then) {
   //   Blocks (shallow beds): z-layer k × a strip of rows [y0, y1); block (k, m) writes layers
   //     k, k+1 and rows [y0 − 1, y1]. With strips ≥ 2 rows wide, blocks of equal (k mod 2,
   //     m mod 2) never write the same particle: four phases (z periodic with an odd layer
-  //     count: the last layer runs alone; y periodic: an even number of strips). Each phase
-  //     passes over the whole bed, which costs memory traffic once the bed leaves the caches.
+  //     count: the last layer runs alone; y periodic: an even number of strips), run as a
+  //     graph (block_graph.hpp). Each phase passes over the whole bed, which costs memory
+  //     traffic once the bed leaves the caches.
   constexpr int kSlabs = 16;
   const bool wraps = dm.periodic[2] && layers > 1;
   int k0 = 0, k1 = std::max(layers, 0);  // the layers holding particles (all when z wraps)
