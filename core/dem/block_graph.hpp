@@ -19,11 +19,11 @@ namespace fictio::dem::detail {
 struct BlockGraph {
   int lanes = 1;
   std::vector<int> block;              // per node: its block, k · strips + m
-  std::vector<int> lane;               // per node: the lane that runs it unless another helps
   std::vector<std::uint32_t> preds;    // per node: how many nodes must run before it
   std::vector<std::uint32_t> succ_at;  // per node: its successors succ[succ_at[n], succ_at[n+1])
   std::vector<std::uint32_t> succ;
-  std::vector<std::vector<std::uint32_t>> lane_nodes;  // per lane: its nodes, in order
+  // per lane: the nodes it runs unless another lane helps, in order
+  std::vector<std::vector<std::uint32_t>> lane_nodes;
 
   std::size_t size() const { return block.size(); }
 };
@@ -37,11 +37,12 @@ inline BlockGraph make_block_graph(const std::vector<int>& blocks, const std::ve
   g.lanes = std::max(lanes, 1);
   const std::size_t n = blocks.size();
   g.block = blocks;
-  g.lane.resize(n);
+  g.lane_nodes.assign(std::size_t(g.lanes), {});
   for (std::size_t a = 0; a < n;) {  // per phase: its shares, in order
     std::size_t b = a;
     while (b < n && phase[b] == phase[a]) ++b;
-    for (std::size_t q = a; q < b; ++q) g.lane[q] = int((q - a) * std::size_t(g.lanes) / (b - a));
+    for (std::size_t q = a; q < b; ++q)
+      g.lane_nodes[(q - a) * std::size_t(g.lanes) / (b - a)].push_back(std::uint32_t(q));
     a = b;
   }
   std::vector<int> node_of(std::size_t(layers) * std::size_t(strips), -1);
@@ -67,9 +68,6 @@ inline BlockGraph make_block_graph(const std::vector<int>& blocks, const std::ve
     for (std::uint32_t b : next) g.succ.push_back(b), ++g.preds[b];
   }
   g.succ_at[n] = std::uint32_t(g.succ.size());
-  g.lane_nodes.assign(std::size_t(g.lanes), {});
-  for (std::size_t q = 0; q < n; ++q)
-    g.lane_nodes[std::size_t(g.lane[q])].push_back(std::uint32_t(q));
   return g;
 }
 

@@ -96,12 +96,19 @@ void check_graph(const Layout& lo, const std::vector<int>& blocks, const std::ve
       CHECK(edges.count({a, b}) == 1);
     }
   // each phase's list in contiguous shares, one per lane, of sizes within one of another
+  std::vector<int> lane_of(g.size(), -1);
+  for (std::size_t ln = 0; ln < g.lane_nodes.size(); ++ln)
+    for (std::uint32_t q : g.lane_nodes[ln]) {
+      CHECK(lane_of[q] == -1);  // one lane each
+      lane_of[q] = int(ln);
+    }
   for (std::size_t a = 0; a < g.size();) {
     std::size_t b = a;
     std::vector<int> count(3, 0);
     while (b < g.size() && phases[b] == phases[a]) {
-      if (b > a) CHECK(g.lane[b] >= g.lane[b - 1]);
-      ++count[std::size_t(g.lane[b++])];
+      REQUIRE(lane_of[b] >= 0);
+      if (b > a) CHECK(lane_of[b] >= lane_of[b - 1]);
+      ++count[std::size_t(lane_of[b++])];
     }
     const auto [lo_c, hi_c] = std::minmax_element(count.begin(), count.end());
     CHECK(*hi_c - *lo_c <= 1);
