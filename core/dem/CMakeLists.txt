@@ -8,6 +8,7 @@ add_library(fictio_dem STATIC
   dem_solver.cpp
   dem_state.cpp
   dem_energies.cpp
+  integration.cpp
   packing.cpp
 )
 target_link_libraries(fictio_dem PUBLIC fictio_core TBB::tbb)
@@ -41,13 +42,14 @@ add_executable(fictio_dem_tests
   ${FICTIO_ROOT}/tests/dem/test_energy.cpp
   ${FICTIO_ROOT}/tests/dem/test_bed.cpp
   ${FICTIO_ROOT}/tests/dem/test_block_graph.cpp
+  ${FICTIO_ROOT}/tests/dem/test_integration.cpp
   ${FICTIO_ROOT}/tests/dem/test_dem_io.cpp
 )
 target_link_libraries(fictio_dem_tests PRIVATE fictio_dem_io doctest::doctest)
 target_compile_definitions(fictio_dem_tests PRIVATE FICTIO_SOURCE_DIR="${FICTIO_ROOT}")
 
 # one ctest entry per doctest test suite, labelled
-foreach(suite IN ITEMS contact_law contact_search block_graph io)
+foreach(suite IN ITEMS contact_law contact_search block_graph integration io)
   add_test(NAME dem_${suite} COMMAND fictio_dem_tests --test-suite=dem_${suite})
   set_tests_properties(dem_${suite} PROPERTIES LABELS unit)
 endforeach()

@@ -14,6 +14,7 @@
 
 #include "core/dem/block_lanes.hpp"
 #include "core/dem/contact_kernel.hpp"
+#include "core/dem/integration.hpp"
 
 namespace fictio::dem {
 
@@ -96,36 +97,20 @@ void DemSolver::find_uniform_mass() {
 }
 
 // `kicks` half kicks with the current forces [Eqs. 23-24, 26-27], then (drift) the drift and the
-// zeroing of F, T. kick() = (1, no drift), kick_drift() = (1, drift), kick_kick_drift() =
-// (2, drift): the second half kick of a step fused with the first of the next, the same
-// operations in the same order per body as the two passes, so bit for bit the same result.
+// zeroing of F, T (integration.hpp for the particles; the same operations in the same order per
+// body as separate passes, so bit for bit the same result).
 template <bool Uniform>
 double DemSolver::integrate_range(std::size_t i0, std::size_t i1, int kicks, bool drift,
                                   double acc) {
-  const double h = 0.5 * params_.dt_s, dt = params_.dt_s;
-  const V3 g = params_.gravity;
-  const V3* const ext = p_.external_force.empty() ? nullptr : p_.external_force.data();
-  // a bed of one particle kind reads its 1/m and 1/I once, not per particle (this pass is
-  // bound by memory traffic)
-  const double uim = uniform_inv_mass_, uii = uniform_inv_inertia_;
-  for (std::size_t i = i0; i < i1; ++i) {
-    const double im = Uniform ? uim : p_.inv_mass[i];
-    if (!Uniform && im == 0.0) {
-      if (drift) p_.force[i] = {}, p_.torque[i] = {};
-      continue;
-    }
-    V3 v = p_.velocity[i], w = p_.omega[i];
-    const V3 f = ext ? p_.force[i] + ext[i] : p_.force[i];  // contacts + gas [Eq. 25]
-    const V3 dv = h * (im * f + g);                         // [Eq. 23]
-    const V3 dw = (h * (Uniform ? uii : p_.inv_inertia[i])) * p_.torque[i];  // [Eq. 24]
-    for (int k = 0; k < kicks; ++k) v += dv, w += dw;
-    p_.velocity[i] = v, p_.omega[i] = w;
-    if (!drift) continue;
-    p_.position[i] += dt * v;
-    p_.force[i] = {}, p_.torque[i] = {};
-    acc = std::max(acc, norm2(p_.position[i] - x_ref_[i]));
-  }
-  return acc;
+  const detail::ParticleMotion motion{
+      p_.position.data(),   p_.velocity.data(),
+      p_.omega.data(),      p_.force.data(),
+      p_.torque.data(),     p_.external_force.empty() ? nullptr : p_.external_force.data(),
+      x_ref_.data(),        p_.inv_mass.data(),
+      p_.inv_inertia.data()};
+  const detail::KickDrift step{0.5 * params_.dt_s, params_.dt_s, params_.gravity, kicks, drift};
+  return detail::integrate<Uniform>(motion, i0, i1, uniform_inv_mass_, uniform_inv_inertia_, step,
+                                    acc);
 }
 
 double DemSolver::integrate_particles(std::size_t i0, std::size_t i1, int kicks, bool drift,

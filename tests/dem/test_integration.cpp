@@ -1,0 +1,115 @@
+// The particles' integration (core/dem/integration.hpp): the reference loop against the
+// velocity-Verlet formulas [Eqs. 23–24], and the AVX-512 loop of a bed of one particle kind
+// against the reference loop, bit for bit.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "core/dem/integration.hpp"
+
+using namespace fictio::dem;
+using namespace fictio::dem::detail;
+
+namespace {
+// n particles' arrays filled with values of several magnitudes, as a bed's are
+struct Arrays {
+  std::vector<V3> x, v, w, f, t, ext, x_ref;
+  explicit Arrays(std::size_t n, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    auto fill = [&](std::vector<V3>& a, double scale) {
+      a.resize(n);
+      for (V3& e : a) e = V3{scale * u(rng), scale * u(rng), scale * u(rng)};
+    };
+    fill(x, 0.1), fill(v, 0.5), fill(w, 30.0), fill(f, 1e-3), fill(t, 1e-7), fill(ext, 1e-4);
+    x_ref = x;
+    for (V3& e : x_ref) e += V3{1e-4 * u(rng), 1e-4 * u(rng), 1e-4 * u(rng)};
+  }
+  ParticleMotion motion(bool with_ext) {
+    return {x.data(),     v.data(), w.data(), f.data(), t.data(), with_ext ? ext.data() : nullptr,
+            x_ref.data(), nullptr,  nullptr};
+  }
+  bool same_bits(const Arrays& o) const {
+    auto eq = [](const std::vector<V3>& a, const std::vector<V3>& b) {
+      return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(V3)) == 0;
+    };
+    return eq(x, o.x) && eq(v, o.v) && eq(w, o.w) && eq(f, o.f) && eq(t, o.t);
+  }
+};
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+}  // namespace
+
+TEST_SUITE("dem_integration") {
+  TEST_CASE("the reference loop: half kicks, drift and the skin's displacement [Eqs. 23-24]") {
+    // one particle of 1/m = 2, 1/I = 5: two half kicks with F and T, a drift of Δt, F and T
+    // zeroed, and |x − x_ref|² returned where it exceeds acc
+    const double im = 2.0, ii = 5.0, dt = 1e-4, h = 0.5 * dt;
+    const V3 g{0.0, 0.0, -9.81};
+    std::vector<V3> x{{0.1, 0.2, 0.3}}, v{{1.0, -1.0, 0.5}}, w{{10.0, 0.0, -10.0}},
+        f{{0.3, 0.2, 0.1}}, t{{1e-3, 2e-3, 3e-3}}, x_ref{{0.1, 0.2, 0.3}};
+    const double inv_mass = im, inv_inertia = ii;
+    const ParticleMotion p{x.data(), v.data(),     w.data(),  f.data(),    t.data(),
+                           nullptr,  x_ref.data(), &inv_mass, &inv_inertia};
+    const double acc =
+        integrate_scalar<false>(p, 0, 1, 0.0, 0.0, KickDrift{h, dt, g, 2, true}, 0.0);
+    const V3 v1{1.0 + dt * (im * 0.3), -1.0 + dt * (im * 0.2), 0.5 + dt * (im * 0.1 - 9.81)};
+    const V3 w1{10.0 + dt * ii * 1e-3, dt * ii * 2e-3, -10.0 + dt * ii * 3e-3};
+    for (int d = 0; d < 3; ++d) {
+      CHECK(v[0][d] == doctest::Approx(v1[d]).epsilon(1e-14));
+      CHECK(w[0][d] == doctest::Approx(w1[d]).epsilon(1e-14));
+      CHECK(x[0][d] == doctest::Approx(x_ref[0][d] + dt * v1[d]).epsilon(1e-14));
+      CHECK(f[0][d] == 0.0);
+      CHECK(t[0][d] == 0.0);
+    }
+    CHECK(acc == doctest::Approx(dt * dt * norm2(v1)).epsilon(1e-12));
+    // a fixed particle (1/m = 0) keeps its velocity and position; its F and T are zeroed
+    const double fixed = 0.0;
+    const ParticleMotion q{x.data(), v.data(),     w.data(), f.data(),    t.data(),
+                           nullptr,  x_ref.data(), &fixed,   &inv_inertia};
+    const V3 x0 = x[0], v0 = v[0];
+    f[0] = V3{1.0, 1.0, 1.0};
+    CHECK(integrate_scalar<false>(q, 0, 1, 0.0, 0.0, KickDrift{h, dt, g, 1, true}, 0.25) == 0.25);
+    for (int d = 0; d < 3; ++d) {
+      CHECK(x[0][d] == x0[d]);
+      CHECK(v[0][d] == v0[d]);
+      CHECK(f[0][d] == 0.0);
+    }
+  }
+
+  TEST_CASE("the AVX-512 loop: the reference loop's bits") {
+    if (!kIntegrationAvx512) {
+      MESSAGE("built without AVX-512: the reference loop is the only one");
+      return;
+    }
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+    const double im = 1.0 / 1.6e-5, ii = 1.0 / 8.5e-12, dt = 7e-5;
+    const KickDrift base{0.5 * dt, dt, V3{0.3, -0.2, -9.81}, 1, true};
+    int cases = 0;
+    // ranges that start off a vector's alignment and end in a partial group of every length
+    for (std::size_t i0 : {0u, 1u, 5u})
+      for (std::size_t n : {0u, 1u, 2u, 7u, 8u, 9u, 15u, 16u, 23u, 24u, 25u, 166u})
+        for (int kicks : {1, 2})
+          for (bool drift : {false, true})
+            for (bool ext : {false, true}) {
+              Arrays a(i0 + n + 9, 1000 * i0 + n), b = a;
+              if (n > 3) a.f[i0 + 2].y = b.f[i0 + 2].y = std::numeric_limits<double>::quiet_NaN();
+              KickDrift k = base;
+              k.kicks = kicks, k.drift = drift;
+              const double acc0 = 1e-12;
+              const double ra = integrate_scalar<true>(a.motion(ext), i0, i0 + n, im, ii, k, acc0);
+              const double rb =
+                  integrate_uniform_avx512(b.motion(ext), i0, i0 + n, im, ii, k, acc0);
+              INFO("i0 " << i0 << ", n " << n << ", kicks " << kicks << ", drift " << drift
+                         << ", ext " << ext);
+              CHECK(a.same_bits(b));  // the particles outside the range untouched in both
+              CHECK(same_bits(ra, rb));
+              ++cases;
+            }
+    CHECK(cases == 3 * 12 * 8);
+#endif
+  }
+}
