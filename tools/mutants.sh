@@ -372,6 +372,16 @@ mutation rebuild-bytes-unmarked core/dem/contact_search.cpp \
   'marks = nullptr;' \
   'rebuild: the new list'"'"'s spring bytes all 0 (a carried spring that opens is never cleared)'
 
+mutation integration-avx512-gravity-rotation core/dem/integration.cpp \
+  'G1 = _mm512_setr_pd(g.z, g.x, g.y, g.z, g.x, g.y, g.z, g.x),' \
+  'G1 = _mm512_setr_pd(g.y, g.z, g.x, g.y, g.z, g.x, g.y, g.z),' \
+  'integration: the vector loop'"'"'s gravity for particles 3-5 one component off (z-gravity on y)'
+
+mutation integration-avx512-last-group-displacement core/dem/integration.cpp \
+  'ACC = _mm512_mask_max_pd(ACC, __mmask8((1u << left) - 1u), d2, ACC);' \
+  'ACC = _mm512_mask_max_pd(ACC, __mmask8(((1u << left) - 1u) >> 1), d2, ACC);' \
+  'integration: the skin test ignores the last particle of each group of eight (a move unseen)'
+
 
 # ---------------------------------------------------------------------------------------------
 
