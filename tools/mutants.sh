@@ -375,12 +375,22 @@ mutation rebuild-bytes-unmarked core/dem/contact_search.cpp \
 mutation integration-avx512-gravity-rotation core/dem/integration.cpp \
   'G1 = _mm512_setr_pd(g.z, g.x, g.y, g.z, g.x, g.y, g.z, g.x),' \
   'G1 = _mm512_setr_pd(g.y, g.z, g.x, g.y, g.z, g.x, g.y, g.z),' \
-  'integration: the vector loop'"'"'s gravity for particles 3-5 one component off (z-gravity on y)'
+  'integration: the vector loop'"'"'s gravity in lanes 8-15 (z of particle 2 to x of particle 5) one component off (z-gravity on x)'
 
 mutation integration-avx512-last-group-displacement core/dem/integration.cpp \
   'ACC = _mm512_mask_max_pd(ACC, __mmask8((1u << left) - 1u), d2, ACC);' \
   'ACC = _mm512_mask_max_pd(ACC, __mmask8(((1u << left) - 1u) >> 1), d2, ACC);' \
   'integration: the skin test ignores the last particle of each group of eight (a move unseen)'
+
+mutation integration-avx512-max-lets-nan core/dem/integration.cpp \
+  'ACC = _mm512_mask_max_pd(ACC, __mmask8((1u << left) - 1u), d2, ACC);' \
+  'ACC = _mm512_mask_max_pd(ACC, __mmask8((1u << left) - 1u), ACC, d2);' \
+  'integration: the skin test'"'"'s max with its operands swapped (a NaN displacement replaces the largest)'
+
+mutation integration-avx512-max-unmasked core/dem/integration.cpp \
+  'ACC = _mm512_mask_max_pd(ACC, __mmask8((1u << left) - 1u), d2, ACC);' \
+  'ACC = _mm512_max_pd(d2, ACC);' \
+  'integration: the skin test counts the zero-filled lanes past a range'"'"'s end (they fall under gravity)'
 
 
 # ---------------------------------------------------------------------------------------------

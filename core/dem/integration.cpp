@@ -3,12 +3,15 @@
 #if defined(__AVX512F__) && defined(__AVX512VL__)
 #include <immintrin.h>
 
+#include <algorithm>
 #include <cstdint>
 
 namespace fictio::dem::detail {
 
 // Eight particles at a time: their x, y, z components are 24 consecutive doubles, loaded as
-// three vectors (masked for the last group). The kicks and the drift act on components alike
+// three vectors (masked only for the last group: masked loads and stores of whole groups made the
+// tall beds' pass of its own 1.7 times slower, 0.37 against 0.21 s for 300 steps of the 333,775
+// bed on 2 threads). The kicks and the drift act on components alike
 // (the gravity pattern x, y, z repeats every 3 lanes, so each of the three vectors has its own),
 // and only the displacement needs the components apart: sorted into x, y and z by permutes, as
 // in the rebuild's candidate test (contact_search.cpp). The arithmetic is integrate_scalar's as
@@ -36,13 +39,20 @@ double integrate_uniform_avx512(const ParticleMotion& p, std::size_t i0, std::si
     const __mmask8 m0 = __mmask8(m), m1 = __mmask8(m >> 8), m2 = __mmask8(m >> 16);
     double *const x = &p.x[i].x, *const v = &p.v[i].x, *const w = &p.w[i].x, *const f = &p.f[i].x,
                   *const t = &p.t[i].x;
+    const bool full = left == 8;
     const auto load3 = [&](const double* a, __m512d& a0, __m512d& a1, __m512d& a2) {
-      a0 = _mm512_maskz_loadu_pd(m0, a), a1 = _mm512_maskz_loadu_pd(m1, a + 8),
-      a2 = _mm512_maskz_loadu_pd(m2, a + 16);
+      if (full)
+        a0 = _mm512_loadu_pd(a), a1 = _mm512_loadu_pd(a + 8), a2 = _mm512_loadu_pd(a + 16);
+      else
+        a0 = _mm512_maskz_loadu_pd(m0, a), a1 = _mm512_maskz_loadu_pd(m1, a + 8),
+        a2 = _mm512_maskz_loadu_pd(m2, a + 16);
     };
     const auto store3 = [&](double* a, __m512d a0, __m512d a1, __m512d a2) {
-      _mm512_mask_storeu_pd(a, m0, a0), _mm512_mask_storeu_pd(a + 8, m1, a1),
-          _mm512_mask_storeu_pd(a + 16, m2, a2);
+      if (full)
+        _mm512_storeu_pd(a, a0), _mm512_storeu_pd(a + 8, a1), _mm512_storeu_pd(a + 16, a2);
+      else
+        _mm512_mask_storeu_pd(a, m0, a0), _mm512_mask_storeu_pd(a + 8, m1, a1),
+            _mm512_mask_storeu_pd(a + 16, m2, a2);
     };
     __m512d F0, F1, F2, T0, T1, T2, V0, V1, V2, W0, W1, W2;
     load3(f, F0, F1, F2);
@@ -51,12 +61,14 @@ double integrate_uniform_avx512(const ParticleMotion& p, std::size_t i0, std::si
       load3(&p.ext[i].x, E0, E1, E2);
       F0 = _mm512_add_pd(F0, E0), F1 = _mm512_add_pd(F1, E1), F2 = _mm512_add_pd(F2, E2);
     }
-    const __m512d DV0 = _mm512_mul_pd(H, _mm512_fmadd_pd(F0, IM, G0)),  // [Eq. 23]
-        DV1 = _mm512_mul_pd(H, _mm512_fmadd_pd(F1, IM, G1)),
+    // [Eq. 23]
+    const __m512d DV0 = _mm512_mul_pd(H, _mm512_fmadd_pd(F0, IM, G0)),
+                  DV1 = _mm512_mul_pd(H, _mm512_fmadd_pd(F1, IM, G1)),
                   DV2 = _mm512_mul_pd(H, _mm512_fmadd_pd(F2, IM, G2));
+    // [Eq. 24]
     load3(t, T0, T1, T2);
-    const __m512d DW0 = _mm512_mul_pd(HI, T0), DW1 = _mm512_mul_pd(HI, T1),  // [Eq. 24]
-        DW2 = _mm512_mul_pd(HI, T2);
+    const __m512d DW0 = _mm512_mul_pd(HI, T0), DW1 = _mm512_mul_pd(HI, T1),
+                  DW2 = _mm512_mul_pd(HI, T2);
     load3(v, V0, V1, V2);
     load3(w, W0, W1, W2);
     for (int n = 0; n < k.kicks; ++n) {

@@ -6,9 +6,11 @@
 // next, the same operations in the same order per particle as the two passes, so bit for bit the
 // same result.
 //
-// A bed of one particle kind on a CPU with AVX-512 takes integrate_uniform_avx512: eight
-// particles (24 doubles, three vectors) at a time, the scalar loop's operations on the same
-// values in the same order, so the same bits (tests/dem/test_integration.cpp compares them).
+// A bed of one particle kind (one 1/m > 0, one 1/I: no fixed particle) in a build with AVX-512
+// (-march=native on such a CPU) takes integrate_uniform_avx512: eight particles (24 doubles,
+// three vectors) at a time, the scalar loop's operations on the same values in the same order,
+// so the same bits as GCC's optimized build of the scalar loop (tests/dem/test_integration.cpp
+// compares them, and the vector loop with the formulas written out with std::fma).
 #pragma once
 #include <algorithm>
 #include <cstddef>
@@ -71,9 +73,11 @@ template <bool Uniform>
 double integrate(const ParticleMotion& p, std::size_t i0, std::size_t i1, double uim, double uii,
                  const KickDrift& k, double acc) {
 #if defined(__AVX512F__) && defined(__AVX512VL__)
-  if constexpr (Uniform) return integrate_uniform_avx512(p, i0, i1, uim, uii, k, acc);
+  if constexpr (Uniform)
+    return integrate_uniform_avx512(p, i0, i1, uim, uii, k, acc);
+  else
 #endif
-  return integrate_scalar<Uniform>(p, i0, i1, uim, uii, k, acc);
+    return integrate_scalar<Uniform>(p, i0, i1, uim, uii, k, acc);
 }
 
 }  // namespace fictio::dem::detail

@@ -1,9 +1,12 @@
 // The particles' integration (core/dem/integration.hpp): the reference loop against the
 // velocity-Verlet formulas [Eqs. 23–24], and the AVX-512 loop of a bed of one particle kind
+// against the same formulas written out operation by operation and, in GCC's optimized build,
 // against the reference loop, bit for bit.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <random>
@@ -41,6 +44,33 @@ struct Arrays {
   }
 };
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// A product the compiler cannot fuse with the sum it feeds (out of line): the model below
+// rounds each operation where the vector loop does, whatever the compiler's contraction.
+[[gnu::noinline]] double mul(double a, double b) { return a * b; }
+
+// The vector loop's arithmetic, particle by particle: dv = h fma(f, 1/m, g), dw = (h/I) T,
+// v + dv per kick, x = fma(Δt, v, x), |x − x_ref|² = fma(z, z, fma(x, x, y y)), the larger kept.
+double model(const ParticleMotion& p, std::size_t i0, std::size_t i1, double uim, double uii,
+             const KickDrift& k, double acc) {
+  const double hi = mul(k.h, uii);
+  for (std::size_t i = i0; i < i1; ++i) {
+    double d[3];
+    for (int c = 0; c < 3; ++c) {
+      const double f = p.ext ? p.f[i][c] + p.ext[i][c] : p.f[i][c];
+      const double dv = mul(k.h, std::fma(f, uim, k.g[c])), dw = mul(hi, p.t[i][c]);
+      double v = p.v[i][c], w = p.w[i][c];
+      for (int n = 0; n < k.kicks; ++n) v = v + dv, w = w + dw;
+      p.v[i][c] = v, p.w[i][c] = w;
+      if (!k.drift) continue;
+      p.x[i][c] = std::fma(k.dt, v, p.x[i][c]);
+      p.f[i][c] = 0.0, p.t[i][c] = 0.0;
+      d[c] = p.x[i][c] - p.x_ref[i][c];
+    }
+    if (k.drift) acc = std::max(acc, std::fma(d[2], d[2], std::fma(d[0], d[0], mul(d[1], d[1]))));
+  }
+  return acc;
+}
 }  // namespace
 
 TEST_SUITE("dem_integration") {
@@ -70,46 +100,77 @@ TEST_SUITE("dem_integration") {
     const double fixed = 0.0;
     const ParticleMotion q{x.data(), v.data(),     w.data(), f.data(),    t.data(),
                            nullptr,  x_ref.data(), &fixed,   &inv_inertia};
-    const V3 x0 = x[0], v0 = v[0];
-    f[0] = V3{1.0, 1.0, 1.0};
+    const V3 x0 = x[0], v0 = v[0], w0 = w[0];
+    f[0] = V3{1.0, 1.0, 1.0}, t[0] = V3{1.0, 1.0, 1.0};
     CHECK(integrate_scalar<false>(q, 0, 1, 0.0, 0.0, KickDrift{h, dt, g, 1, true}, 0.25) == 0.25);
     for (int d = 0; d < 3; ++d) {
       CHECK(x[0][d] == x0[d]);
       CHECK(v[0][d] == v0[d]);
+      CHECK(w[0][d] == w0[d]);
       CHECK(f[0][d] == 0.0);
+      CHECK(t[0][d] == 0.0);
     }
   }
 
-  TEST_CASE("the AVX-512 loop: the reference loop's bits") {
-    if (!kIntegrationAvx512) {
-      MESSAGE("built without AVX-512: the reference loop is the only one");
-      return;
-    }
+  TEST_CASE("the AVX-512 loop: the formulas' and the reference loop's bits" *
+            doctest::skip(!kIntegrationAvx512)) {
 #if defined(__AVX512F__) && defined(__AVX512VL__)
     const double im = 1.0 / 1.6e-5, ii = 1.0 / 8.5e-12, dt = 7e-5;
     const KickDrift base{0.5 * dt, dt, V3{0.3, -0.2, -9.81}, 1, true};
-    int cases = 0;
-    // ranges that start off a vector's alignment and end in a partial group of every length
+    // every length of a last group (0 to 7 particles past the full groups) from three offsets
+    std::vector<std::size_t> lengths;
+    for (std::size_t n = 0; n <= 17; ++n) lengths.push_back(n);
+    for (std::size_t n : {23u, 24u, 25u, 166u}) lengths.push_back(n);
     for (std::size_t i0 : {0u, 1u, 5u})
-      for (std::size_t n : {0u, 1u, 2u, 7u, 8u, 9u, 15u, 16u, 23u, 24u, 25u, 166u})
+      for (std::size_t n : lengths)
         for (int kicks : {1, 2})
           for (bool drift : {false, true})
             for (bool ext : {false, true}) {
-              Arrays a(i0 + n + 9, 1000 * i0 + n), b = a;
-              if (n > 3) a.f[i0 + 2].y = b.f[i0 + 2].y = std::numeric_limits<double>::quiet_NaN();
+              Arrays a(i0 + n + 9, 1000 * i0 + n), b = a, c = a;
+              // a NaN force in the second group (its displacement ignored, as std::max does)
+              // and the largest displacement in the first: a max that let the NaN through or
+              // lost the first group would differ
+              if (n > 11) {
+                for (Arrays* q : {&a, &b, &c})
+                  q->f[i0 + 10].y = std::numeric_limits<double>::quiet_NaN();
+                for (Arrays* q : {&a, &b, &c}) q->x_ref[i0 + 2].x += 1e-2;
+              }
               KickDrift k = base;
               k.kicks = kicks, k.drift = drift;
               const double acc0 = 1e-12;
-              const double ra = integrate_scalar<true>(a.motion(ext), i0, i0 + n, im, ii, k, acc0);
-              const double rb =
-                  integrate_uniform_avx512(b.motion(ext), i0, i0 + n, im, ii, k, acc0);
+              const double rv =
+                  integrate_uniform_avx512(a.motion(ext), i0, i0 + n, im, ii, k, acc0);
+              const double rm = model(b.motion(ext), i0, i0 + n, im, ii, k, acc0);
               INFO("i0 " << i0 << ", n " << n << ", kicks " << kicks << ", drift " << drift
                          << ", ext " << ext);
               CHECK(a.same_bits(b));  // the particles outside the range untouched in both
-              CHECK(same_bits(ra, rb));
-              ++cases;
+              CHECK(same_bits(rv, rm));
+#if defined(__GNUC__) && !defined(__clang__) && defined(__OPTIMIZE__)
+              // GCC's optimized reference loop, through the dispatch and without it
+              const double rs = integrate_scalar<true>(c.motion(ext), i0, i0 + n, im, ii, k, acc0);
+              CHECK(c.same_bits(a));
+              CHECK(same_bits(rs, rv));
+              Arrays d = Arrays(i0 + n + 9, 1000 * i0 + n);
+              if (n > 11) {
+                d.f[i0 + 10].y = std::numeric_limits<double>::quiet_NaN();
+                d.x_ref[i0 + 2].x += 1e-2;
+              }
+              CHECK(same_bits(integrate<true>(d.motion(ext), i0, i0 + n, im, ii, k, acc0), rv));
+              CHECK(d.same_bits(a));
+#endif
             }
-    CHECK(cases == 3 * 12 * 8);
+    // the lanes past a range's end do not count: zero-filled, they would move under gravity
+    // alone (|Δx|² ≈ (Δt² g)²), while the range's particles are held (F = −m g) and do not
+    for (std::size_t n : {1u, 3u, 9u}) {
+      Arrays a(n, 7), b = a;
+      const KickDrift k{0.5 * dt, dt, V3{0.0, 0.0, -1e4}, 2, true};
+      for (Arrays* q : {&a, &b})
+        for (std::size_t i = 0; i < n; ++i)
+          q->f[i] = V3{0.0, 0.0, 1e4 / im}, q->v[i] = V3{}, q->x_ref[i] = q->x[i];
+      const double rv = integrate_uniform_avx512(a.motion(false), 0, n, im, ii, k, 0.0);
+      CHECK(rv < 1e-20);
+      CHECK(same_bits(rv, model(b.motion(false), 0, n, im, ii, k, 0.0)));
+    }
 #endif
   }
 }
