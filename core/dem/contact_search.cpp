@@ -3,7 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #if defined(__AVX512F__) && defined(__AVX512VL__)
-#include <immintrin.h>
+#include "core/dem/avx512_xyz.hpp"
 #define FICTIO_SEARCH_AVX512 1
 #endif
 
@@ -44,12 +44,6 @@ static_assert(sizeof(V3) == 3 * sizeof(double), "the vector test loads V3s as pa
 // -ffp-contract=off could differ for a pair at the cut-off to the last bit).
 void test_run_avx512(const V3* x, const V3& xi, double cut2, std::size_t j0, std::size_t j1,
                      std::uint32_t* out, std::size_t& n) {
-  const __m512i ix_ab = _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0),
-                ix_c = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 10, 13),
-                iy_ab = _mm512_setr_epi64(1, 4, 7, 10, 13, 0, 0, 0),
-                iy_c = _mm512_setr_epi64(0, 1, 2, 3, 4, 8, 11, 14),
-                iz_ab = _mm512_setr_epi64(2, 5, 8, 11, 14, 0, 0, 0),
-                iz_c = _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15);
   const __m512d xix = _mm512_set1_pd(xi.x), xiy = _mm512_set1_pd(xi.y), xiz = _mm512_set1_pd(xi.z),
                 c2 = _mm512_set1_pd(cut2);
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
@@ -61,11 +55,9 @@ void test_run_avx512(const V3* x, const V3& xi, double cut2, std::size_t j0, std
     const __m512d a = _mm512_maskz_loadu_pd(__mmask8(m), q),
                   b = _mm512_maskz_loadu_pd(__mmask8(m >> 8), q + 8),
                   c = _mm512_maskz_loadu_pd(__mmask8(m >> 16), q + 16);
-    const __m512d px = _mm512_permutex2var_pd(_mm512_permutex2var_pd(a, ix_ab, b), ix_c, c);
-    const __m512d py = _mm512_permutex2var_pd(_mm512_permutex2var_pd(a, iy_ab, b), iy_c, c);
-    const __m512d pz = _mm512_permutex2var_pd(_mm512_permutex2var_pd(a, iz_ab, b), iz_c, c);
-    const __m512d dx = _mm512_sub_pd(xix, px), dy = _mm512_sub_pd(xiy, py),
-                  dz = _mm512_sub_pd(xiz, pz);
+    const detail::Xyz8 p = detail::split_xyz(a, b, c);
+    const __m512d dx = _mm512_sub_pd(xix, p.x), dy = _mm512_sub_pd(xiy, p.y),
+                  dz = _mm512_sub_pd(xiz, p.z);
     const __m512d r2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy)));
     const __mmask8 t = _mm512_mask_cmp_pd_mask(__mmask8((1u << left) - 1u), r2, c2, _CMP_LT_OQ);
     const __m256i jv = _mm256_add_epi32(_mm256_set1_epi32(int(j)), lane);

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "core/dem/avx512_xyz.hpp"
+
 namespace fictio::dem::detail {
 
 // Eight particles at a time: their x, y, z components are 24 consecutive doubles, loaded as
@@ -13,8 +15,8 @@ namespace fictio::dem::detail {
 // tall beds' pass of its own 1.7 times slower, 0.37 against 0.21 s for 300 steps of the 333,775
 // bed on 2 threads). The kicks and the drift act on components alike
 // (the gravity pattern x, y, z repeats every 3 lanes, so each of the three vectors has its own),
-// and only the displacement needs the components apart: sorted into x, y and z by permutes, as
-// in the rebuild's candidate test (contact_search.cpp). The arithmetic is integrate_scalar's as
+// and only the displacement needs the components apart: sorted into x, y and z by the permutes
+// of the rebuild's candidate test (avx512_xyz.hpp). The arithmetic is integrate_scalar's as
 // GCC compiles it (dv = h fma(f, 1/m, g), dw = (h/I) T, v + dv per kick, x = fma(Δt, v, x),
 // |x − x_ref|² = fma(z, z, fma(x, x, y y)); max keeps the larger, a NaN ignored as std::max
 // does), so the same bits.
@@ -26,12 +28,6 @@ double integrate_uniform_avx512(const ParticleMotion& p, std::size_t i0, std::si
                 G2 = _mm512_setr_pd(g.y, g.z, g.x, g.y, g.z, g.x, g.y, g.z);
   const __m512d IM = _mm512_set1_pd(uim), H = _mm512_set1_pd(k.h), HI = _mm512_set1_pd(k.h * uii),
                 DT = _mm512_set1_pd(k.dt), ZERO = _mm512_setzero_pd();
-  const __m512i ix_ab = _mm512_setr_epi64(0, 3, 6, 9, 12, 15, 0, 0),
-                ix_c = _mm512_setr_epi64(0, 1, 2, 3, 4, 5, 10, 13),
-                iy_ab = _mm512_setr_epi64(1, 4, 7, 10, 13, 0, 0, 0),
-                iy_c = _mm512_setr_epi64(0, 1, 2, 3, 4, 8, 11, 14),
-                iz_ab = _mm512_setr_epi64(2, 5, 8, 11, 14, 0, 0, 0),
-                iz_c = _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15);
   __m512d ACC = _mm512_set1_pd(acc);
   for (std::size_t i = i0; i < i1; i += 8) {
     const unsigned left = unsigned(std::min<std::size_t>(8, i1 - i));
@@ -88,10 +84,9 @@ double integrate_uniform_avx512(const ParticleMotion& p, std::size_t i0, std::si
     load3(&p.x_ref[i].x, R0, R1, R2);
     const __m512d D0 = _mm512_sub_pd(X0, R0), D1 = _mm512_sub_pd(X1, R1),
                   D2 = _mm512_sub_pd(X2, R2);
-    const __m512d dx = _mm512_permutex2var_pd(_mm512_permutex2var_pd(D0, ix_ab, D1), ix_c, D2),
-                  dy = _mm512_permutex2var_pd(_mm512_permutex2var_pd(D0, iy_ab, D1), iy_c, D2),
-                  dz = _mm512_permutex2var_pd(_mm512_permutex2var_pd(D0, iz_ab, D1), iz_c, D2);
-    const __m512d d2 = _mm512_fmadd_pd(dz, dz, _mm512_fmadd_pd(dx, dx, _mm512_mul_pd(dy, dy)));
+    const Xyz8 d = split_xyz(D0, D1, D2);
+    const __m512d d2 =
+        _mm512_fmadd_pd(d.z, d.z, _mm512_fmadd_pd(d.x, d.x, _mm512_mul_pd(d.y, d.y)));
     ACC = _mm512_mask_max_pd(ACC, __mmask8((1u << left) - 1u), d2, ACC);
   }
   alignas(64) double lanes[8];
