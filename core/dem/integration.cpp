@@ -11,13 +11,13 @@
 namespace fictio::dem::detail {
 
 // Eight particles at a time: their x, y, z components are 24 consecutive doubles, loaded as
-// three vectors (masked only for the last group: masked loads and stores of whole groups made the
-// tall beds' pass of its own 1.7 times slower, 0.37 against 0.21 s for 300 steps of the 333,775
-// bed on 2 threads). The kicks and the drift act on components alike
-// (the gravity pattern x, y, z repeats every 3 lanes, so each of the three vectors has its own),
-// and only the displacement needs the components apart: sorted into x, y and z by the permutes
-// of the rebuild's candidate test (avx512_xyz.hpp). The arithmetic is integrate_scalar's as
-// GCC compiles it (dv = h fma(f, 1/m, g), dw = (h/I) T, v + dv per kick, x = fma(Δt, v, x),
+// three vectors (masked only for the last group: masked loads and stores of whole groups made
+// the tall beds' pass of its own 1.7 times slower, 0.37 against 0.21 s for 300 steps of the
+// 333,775 bed on 2 threads). The kicks and the drift act on components alike (the gravity
+// pattern x, y, z repeats every 3 lanes, so each of the three vectors has its own), and only the
+// displacement needs the components apart: sorted into x, y and z by the permutes of the
+// rebuild's candidate test (avx512_xyz.hpp). The arithmetic is integrate_scalar's as GCC
+// compiles it (dv = h fma(f, 1/m, g), dw = (h/I) T, v + dv per kick, x = fma(Δt, v, x),
 // |x − x_ref|² = fma(z, z, fma(x, x, y y)); max keeps the larger, a NaN ignored as std::max
 // does), so the same bits.
 double integrate_uniform_avx512(const ParticleMotion& p, std::size_t i0, std::size_t i1, double uim,
