@@ -392,6 +392,11 @@ mutation integration-avx512-max-unmasked core/dem/integration.cpp \
   'ACC = _mm512_max_pd(d2, ACC);' \
   'integration: the skin test counts the zero-filled lanes past a range'"'"'s end (they fall under gravity)'
 
+mutation avx512-xyz-split-z-lane core/dem/avx512_xyz.hpp \
+  'iz_c = _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15);' \
+  'iz_c = _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 14);' \
+  'the x, y, z split of eight V3: the last one'"'"'s z taken from its y (candidate test, skin test)'
+
 
 # ---------------------------------------------------------------------------------------------
 

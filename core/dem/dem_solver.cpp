@@ -99,9 +99,8 @@ void DemSolver::find_uniform_mass() {
 // `kicks` half kicks with the current forces [Eqs. 23-24, 26-27], then (drift) the drift and the
 // zeroing of F, T (integration.hpp for the particles; the same operations in the same order per
 // body as separate passes, so bit for bit the same result).
-template <bool Uniform>
-double DemSolver::integrate_range(std::size_t i0, std::size_t i1, int kicks, bool drift,
-                                  double acc) {
+double DemSolver::integrate_particles(std::size_t i0, std::size_t i1, int kicks, bool drift,
+                                      double acc) {
   const detail::ParticleMotion motion{
       p_.position.data(),   p_.velocity.data(),
       p_.omega.data(),      p_.force.data(),
@@ -109,15 +108,10 @@ double DemSolver::integrate_range(std::size_t i0, std::size_t i1, int kicks, boo
       x_ref_.data(),        p_.inv_mass.data(),
       p_.inv_inertia.data()};
   const detail::KickDrift step{0.5 * params_.dt_s, params_.dt_s, params_.gravity, kicks, drift};
-  return detail::integrate<Uniform>(motion, i0, i1, uniform_inv_mass_, uniform_inv_inertia_, step,
-                                    acc);
-}
-
-double DemSolver::integrate_particles(std::size_t i0, std::size_t i1, int kicks, bool drift,
-                                      double acc) {
-  return uniform_inv_inertia_ > 0.0  // (set only when 1/m is uniform too)
-             ? integrate_range<true>(i0, i1, kicks, drift, acc)
-             : integrate_range<false>(i0, i1, kicks, drift, acc);
+  const double uim = uniform_inv_mass_, uii = uniform_inv_inertia_;
+  return uii > 0.0  // (set only when 1/m is uniform too)
+             ? detail::integrate<true>(motion, i0, i1, uim, uii, step, acc)
+             : detail::integrate<false>(motion, i0, i1, uim, uii, step, acc);
 }
 
 void DemSolver::integrate(int kicks, bool drift) {

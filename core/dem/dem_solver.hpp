@@ -147,11 +147,9 @@ class DemSolver {
   void rebuild();
   void find_uniform_mass();
   void integrate(int kicks, bool drift);  // the three above
-  // particles [i0, i1): `kicks` half kicks, then (drift) drift, F, T ← 0; returns the largest
-  // of `acc` and their squared displacements since the rebuild
-  template <bool Uniform>
-  double integrate_range(std::size_t i0, std::size_t i1, int kicks, bool drift, double acc);
-  // the same, with the constants of a bed of one particle kind where it is one
+  // particles [i0, i1): `kicks` half kicks, then (drift) drift, F, T ← 0, with the constants of
+  // a bed of one particle kind where it is one; returns the largest of `acc` and their squared
+  // displacements since the rebuild
   double integrate_particles(std::size_t i0, std::size_t i1, int kicks, bool drift, double acc);
   DemParameters params_;
   ParticleStore p_;

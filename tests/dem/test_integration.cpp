@@ -50,7 +50,8 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 [[gnu::noinline]] double mul(double a, double b) { return a * b; }
 
 // The vector loop's arithmetic, particle by particle: dv = h fma(f, 1/m, g), dw = (h/I) T,
-// v + dv per kick, x = fma(Δt, v, x), |x − x_ref|² = fma(z, z, fma(x, x, y y)), the larger kept.
+// v + dv per kick, x = fma(Δt, v, x), |x − x_ref|² = fma(z, z, fma(x, x, y y)), the larger
+// kept.
 double model(const ParticleMotion& p, std::size_t i0, std::size_t i1, double uim, double uii,
              const KickDrift& k, double acc) {
   const double hi = mul(k.h, uii);
@@ -126,14 +127,14 @@ TEST_SUITE("dem_integration") {
         for (int kicks : {1, 2})
           for (bool drift : {false, true})
             for (bool ext : {false, true}) {
-              Arrays a(i0 + n + 9, 1000 * i0 + n), b = a, c = a;
+              Arrays a(i0 + n + 9, 1000 * i0 + n), b = a, c = a, d = a;
               // a NaN force in the second group (its displacement ignored, as std::max does)
               // and the largest displacement in the first: a max that let the NaN through or
               // lost the first group would differ
               if (n > 11) {
-                for (Arrays* q : {&a, &b, &c})
+                for (Arrays* q : {&a, &b, &c, &d})
                   q->f[i0 + 10].y = std::numeric_limits<double>::quiet_NaN();
-                for (Arrays* q : {&a, &b, &c}) q->x_ref[i0 + 2].x += 1e-2;
+                for (Arrays* q : {&a, &b, &c, &d}) q->x_ref[i0 + 2].x += 1e-2;
               }
               KickDrift k = base;
               k.kicks = kicks, k.drift = drift;
@@ -150,11 +151,6 @@ TEST_SUITE("dem_integration") {
               const double rs = integrate_scalar<true>(c.motion(ext), i0, i0 + n, im, ii, k, acc0);
               CHECK(c.same_bits(a));
               CHECK(same_bits(rs, rv));
-              Arrays d = Arrays(i0 + n + 9, 1000 * i0 + n);
-              if (n > 11) {
-                d.f[i0 + 10].y = std::numeric_limits<double>::quiet_NaN();
-                d.x_ref[i0 + 2].x += 1e-2;
-              }
               CHECK(same_bits(integrate<true>(d.motion(ext), i0, i0 + n, im, ii, k, acc0), rv));
               CHECK(d.same_bits(a));
 #endif
