@@ -66,12 +66,15 @@ struct ContactKernel {
   static constexpr std::uint32_t kHistoryAhead = 32;  // owners (96 was equal)
 
   static constexpr int kBatch = 128;
+  static constexpr int kOwnerRun = 16;
 
   // One batch of touching particle pairs, as scalar slots (a V3 stored as 8-byte halves and
   // reloaded as one 16-byte copy stalls store forwarding).
   struct Batch {
-    int n = 0;                                  // pairs held
-    std::uint32_t e[kBatch];                    // entry (the partner is other[e])
+    int n = 0;                // pairs held
+    std::uint32_t e[kBatch];  // entry (the partner is other[e])
+    // each pair's owner, written kOwnerRun at a time (a later owner's run overwrites the rest)
+    std::uint32_t own[kBatch + kOwnerRun];
     double sx[kBatch], sy[kBatch], sz[kBatch];  // separation x_i − x_j
     double r2[kBatch];
     // gathered: v_i − v_j, spins (Uniform: ω_i + ω_j in wa), history, per-pair constants
@@ -140,7 +143,7 @@ struct ContactKernel {
       const std::uint32_t e_end = offset[i + 1];
       bool particles_left = true;
       while (particles_left && e < e_end) {
-        if (b.n == kBatch) flush<Uniform, Species>(b, open, acc, i);
+        if (b.n == kBatch) flush<Uniform, Species>(b, open, acc);
         const std::uint32_t e_stop = std::min<std::uint32_t>(e_end, e + (kBatch - b.n));
         int nt = b.n;
         for (; e < e_stop; ++e) {  // pass 1: branch-free compaction (particles come first)
@@ -165,6 +168,10 @@ struct ContactKernel {
             __builtin_prefetch(&v[jj]), __builtin_prefetch(&w[jj]);
             __builtin_prefetch(&f[jj], 1), __builtin_prefetch(&tq[jj], 1);
           }
+        // the owner of the new pairs, kOwnerRun at a time (without a test: most owners have
+        // fewer pairs, some none)
+        std::fill_n(b.own + b.n, kOwnerRun, i);
+        for (int q = b.n + kOwnerRun; q < nt; q += kOwnerRun) std::fill_n(b.own + q, kOwnerRun, i);
         b.n = nt;
       }
       // the front: the last particle entry, the highest partner (the list's runs ascend; where a
@@ -172,30 +179,29 @@ struct ContactKernel {
       if (Stream && e > offset[i]) front = std::max(front, others[e - 1]);
       const int o = b.owners++;
       b.owner[o] = i, b.owner_end[o] = std::uint32_t(b.n), b.tail0[o] = e, b.tail1[o] = e_end;
-      if (b.owners == kBatch) flush<Uniform, Species>(b, open, acc, i);
+      if (b.owners == kBatch) flush<Uniform, Species>(b, open, acc);
     }
-    flush<Uniform, Species>(b, open, acc, i1);
+    flush<Uniform, Species>(b, open, acc);
   }
 
-  // What pass 2 needs of pairs [q0, q1) of owner i, gathered into the batch's slots.
+  // What pass 2 needs of pairs [0, n), gathered into the batch's slots in one loop, each pair's
+  // owner by b.own (a loop per owner mispredicted its exit once per owner).
   template <bool Uniform, bool Species>
-  void gather(Batch& b, int q0, int q1, std::uint32_t i) const {
-    const V3 vi = v[i], wi = w[i];
-    const double r_i = rad[i], imi = im[i];
-    const ContactLaw* row = Species ? species_laws + type[i] * kMaxSpecies : nullptr;
-    for (int q = q0; q < q1; ++q) {
-      const std::uint32_t jj = other[b.e[q]];
-      const V3 dv = vi - v[jj], wj = w[jj], h = history[b.e[q]].v();
+  void gather(Batch& b) const {
+    for (int q = 0; q < b.n; ++q) {
+      const std::uint32_t i = b.own[q], jj = other[b.e[q]];
+      const V3 dv = v[i] - v[jj], wi = w[i], wj = w[jj], h = history[b.e[q]].v();
       b.dvx[q] = dv.x, b.dvy[q] = dv.y, b.dvz[q] = dv.z;
       b.hx[q] = h.x, b.hy[q] = h.y, b.hz[q] = h.z;
       if constexpr (Uniform) {
         const V3 ws = wi + wj;
         b.wax[q] = ws.x, b.way[q] = ws.y, b.waz[q] = ws.z;
       } else {
-        const ContactLaw& lw = Species ? row[type[jj]] : *lpp;
+        const double imi = im[i];
+        const ContactLaw& lw = Species ? species_laws[type[i] * kMaxSpecies + type[jj]] : *lpp;
         b.wax[q] = wi.x, b.way[q] = wi.y, b.waz[q] = wi.z;
         b.wbx[q] = wj.x, b.wby[q] = wj.y, b.wbz[q] = wj.z;
-        b.ri[q] = r_i, b.rj[q] = rad[jj];
+        b.ri[q] = rad[i], b.rj[q] = rad[jj];
         const double inv_m = imi + im[jj];
         b.skip[q] = inv_m == 0.0;
         b.gamma[q] = lw.damping_factor == 0.0 || inv_m == 0.0 ? 0.0 : lw.damping(1.0 / inv_m);
@@ -242,17 +248,12 @@ struct ContactKernel {
 
   // Gathers and evaluates the batch, and adds its forces in the one-at-a-time order; owners
   // complete in it get their tails and their totals. Pairs after the last complete owner belong
-  // to open_owner (the particle pass 1 is on), whose sums carry over to the next batch.
+  // to the particle pass 1 is on, whose sums carry over to the next batch.
   template <bool Uniform, bool Species>
-  void flush(Batch& b, Open& open, V3* acc, std::uint32_t open_owner) const {
-    int q = 0;
-    for (int o = 0; o < b.owners; ++o) {
-      gather<Uniform, Species>(b, q, int(b.owner_end[o]), b.owner[o]);
-      q = int(b.owner_end[o]);
-    }
-    if (q < b.n) gather<Uniform, Species>(b, q, b.n, open_owner);
+  void flush(Batch& b, Open& open, V3* acc) const {
+    gather<Uniform, Species>(b);
     if (b.n > 0) evaluate<Uniform>(b);
-    q = 0;
+    int q = 0;
     // the owner's sums in locals, handed to tail() in a copy only when it has wall or sphere
     // entries: an object whose address escapes stays in memory, and there its 16-byte reloads
     // of halves stored apart stalled store forwarding once per owner

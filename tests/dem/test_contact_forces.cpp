@@ -215,6 +215,80 @@ TEST_SUITE("dem_contact_law") {
     }
   }
 
+  // A particle whose entries fill more than a batch of touching pairs (a large one among small
+  // ones): the kernel takes such an owner alone and carries its sums over from batch to batch,
+  // where every other owner goes in whole. 300 small particles on a shell around one of 10
+  // radii, each overlapping it by 3 % of a small radius, the small ones moving and the large one
+  // spinning (so that every pair has a tangential part): the forces, torques and springs as the
+  // law gives each pair, as in the beds above.
+  TEST_CASE("an owner with more touching pairs than a batch holds: the law applied pair by pair") {
+    const ContactLaw law = ContactLaw::from(800, 200, 0.9, 0.5);
+    DemParameters prm = free_space(law, 7e-5, {0.06, 0.06, 0.06});
+    // (in the middle of one of the 2 × 2 × 2 cells, which holds the whole shell: the large
+    // particle, first in it, owns every pair)
+    const V3 c{0.015, 0.015, 0.015};
+    const double R = 10 * kR;
+    ParticleStore p;
+    p.add(c, R, kRho);
+    p.omega[0] = {3.0, -2.0, 1.0};
+    const int n = 300;
+    for (int k = 0; k < n; ++k) {  // a Fibonacci lattice on the sphere of radius R + 0.97 r
+      const double z = 1.0 - (2.0 * k + 1.0) / n, rho = std::sqrt(1.0 - z * z);
+      const double phi = k * 2.399963229728653;  // the golden angle
+      const V3 u{rho * std::cos(phi), rho * std::sin(phi), z};
+      const std::size_t i = p.add(c + (R + 0.97 * kR) * u, kR, kRho);
+      p.velocity[i] = {0.01 * std::cos(3.0 * k), 0.01 * std::sin(5.0 * k), -0.02 * u.z};
+    }
+    DemSolver s(prm, std::move(p));
+    s.kick_drift();
+    s.search();
+    const DemState before = s.state();
+    // the large particle's entries and its touching pairs: more than a batch (128) holds
+    std::size_t most_entries = 0, most_touching = 0;
+    for (std::size_t i = 0; i < before.particles.size(); ++i) {
+      std::size_t touching = 0;
+      for (std::uint32_t e = before.list.offset[i]; e < before.list.offset[i + 1]; ++e) {
+        const std::uint32_t j = before.list.other[e];
+        touching +=
+            is_particle(j) && norm(before.particles.position[i] - before.particles.position[j]) <
+                                  before.particles.radius[i] + before.particles.radius[j];
+      }
+      most_entries =
+          std::max<std::size_t>(most_entries, before.list.offset[i + 1] - before.list.offset[i]);
+      most_touching = std::max(most_touching, touching);
+    }
+    MESSAGE("an owner's most entries " << most_entries << ", most touching " << most_touching);
+    REQUIRE(most_touching > 128);
+    const Reference ref = pair_by_pair(before, s.parameters());
+    for (const bool partners : {false, true})
+      for (const bool stream : {false, true}) {
+        CAPTURE(partners);
+        CAPTURE(stream);
+        DemSolver t(prm, before.particles);
+        t.restore(before);
+        t.set_kernel_prefetch(partners, stream);
+        t.contact_forces();
+        const ParticleStore& got = t.particles();
+        const double f_max = largest(ref.force), t_max = largest(ref.torque);
+        double df = 0.0, dt = 0.0, dh = 0.0, h_max = 0.0;
+        for (std::size_t i = 0; i < got.size(); ++i) {
+          df = std::max(df, norm(got.force[i] - ref.force[i]));
+          dt = std::max(dt, norm(got.torque[i] - ref.torque[i]));
+        }
+        const auto& hist = t.neighbours().history;
+        REQUIRE(hist.size() == ref.history.size());
+        for (std::size_t e = 0; e < hist.size(); ++e) {
+          dh = std::max(dh, norm(hist[e].v() - ref.history[e].v()));
+          h_max = std::max(h_max, norm(ref.history[e].v()));
+        }
+        CHECK(f_max > 0.0);
+        CHECK(t_max > 0.0);
+        CHECK(df <= 1e-10 * f_max);
+        CHECK(dt <= 1e-10 * t_max);
+        CHECK(dh <= 1e-6 * h_max);  // the springs are stored in single precision
+      }
+  }
+
   // A spring placed on a listed pair that does not touch (a bed file may hold one) is cleared by
   // the next force pass, as on any pair that separates; the kernel's per-entry "spring set"
   // bytes must know of it (they are derived again after springs are placed).
