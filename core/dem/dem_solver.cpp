@@ -10,6 +10,7 @@
 #include <array>
 #include <chrono>
 #include <cstring>
+#include <numeric>
 #include <stdexcept>
 
 #include "core/dem/block_lanes.hpp"
@@ -277,15 +278,17 @@ void DemSolver::contact_forces(Then then) {
   // the prefetches (bit 0: the touching partners; bit 1: the stream ahead of their front): the
   // four settings by turns on the first passes, rotated so that each takes every place in a
   // gas step of 1, 2 or 4 sub-steps equally often (the place moves a pass's time by up to 20 %;
-  // of 8 sub-steps, half the places), then the fastest by its three quickest passes (one may
-  // be cold or interrupted)
+  // of 8 sub-steps, half the places), the first ones untimed, then the fastest by its quickest
+  // three quarters (dem_solver.hpp)
   kern.n_particles = std::uint32_t(p_.size());
   if (uniform_inv_mass_ > 0.0)
     for (int wl = 0; wl < kWalls; ++wl)
       kern.gamma_wall[wl] = params_.walls[wl].particle_law.contact_damping(1.0 / uniform_inv_mass_);
   // (the set-up's passes, unfused, do not count: the trial times the steps' passes alike)
-  const bool trial = then != Then::nothing && kernel_passes_ < kPrefetchTrials;
-  const int setting = trial ? (kernel_passes_ + kernel_passes_ / 4) % 4 : prefetch_setting_;
+  const bool timed = then != Then::nothing && !prefetch_fixed_;
+  const int window_pass = int(kernel_passes_ % kPrefetchPeriod);
+  const bool trial = timed && window_pass < kPrefetchTrials;
+  const int setting = trial ? (window_pass + window_pass / 4) % 4 : prefetch_setting_;
   kern.prefetch = (setting & 1) != 0;
   kern.stream = (setting & 2) != 0;
   const auto t_kernel = trial ? Clock::now() : Clock::time_point{};
@@ -452,16 +455,20 @@ void DemSolver::contact_forces(Then then) {
   }
   if (fuse) fused_kicks_ = then_kicks, fused_drift_ = then_drift;
   if (trial) {
-    const double t = since(t_kernel);
-    prefetch_sum_s_[setting] += t;
-    prefetch_max_s_[setting] = std::max(prefetch_max_s_[setting], t);
-    if (++kernel_passes_ == kPrefetchTrials) {
+    // (each group of four passes takes every setting once)
+    if (window_pass >= kPrefetchWarmup)
+      prefetch_times_s_[setting][(window_pass - kPrefetchWarmup) / 4] = since(t_kernel);
+    if (window_pass + 1 == kPrefetchTrials) {
       double best = 1e300;
-      for (int k = 0; k < 4; ++k)
-        if (prefetch_sum_s_[k] - prefetch_max_s_[k] < best)
-          best = prefetch_sum_s_[k] - prefetch_max_s_[k], prefetch_setting_ = k;
+      for (int k = 0; k < 4; ++k) {
+        double* const t = prefetch_times_s_[k];
+        std::sort(t, t + kTrialsPerSetting);
+        prefetch_quickest_s_[k] += std::accumulate(t, t + kTrialsPerSetting * 3 / 4, 0.0);
+        if (prefetch_quickest_s_[k] < best) best = prefetch_quickest_s_[k], prefetch_setting_ = k;
+      }
     }
   }
+  if (timed) ++kernel_passes_;
   for (int task = 0; task < tasks; ++task)
     for (std::size_t s = 0; s < S; ++s) {
       spheres_[s].force += sphere_acc_[(std::size_t(task) * S + s) * 2];

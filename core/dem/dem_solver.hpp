@@ -134,13 +134,13 @@ class DemSolver {
   void clear_overlap_flag() { too_deep_ = false; }
   std::size_t bytes() const;  // heap bytes of particles, lists and cells
   // Whether the contact kernel prefetches its touching partners, and the lines ahead of the
-  // partners' front (each decided on the first passes).
+  // partners' front (each decided by timing, below).
   bool kernel_prefetch() const { return (prefetch_setting_ & 1) != 0; }
   bool kernel_stream_prefetch() const { return (prefetch_setting_ & 2) != 0; }
-  // Fixes both (the trial ends): for tests and benchmarks (hints only, the same bits).
+  // Fixes both (no more trials): for tests and benchmarks (hints only, the same bits).
   void set_kernel_prefetch(bool partners, bool stream) {
     prefetch_setting_ = (partners ? 1 : 0) | (stream ? 2 : 0);
-    kernel_passes_ = kPrefetchTrials;
+    prefetch_fixed_ = true;
   }
 
  private:
@@ -161,13 +161,21 @@ class DemSolver {
   // derived from the histories again after a restore or placed springs (stale)
   std::vector<std::uint8_t> spring_set_;
   bool spring_set_stale_ = true;
-  // The kernel's prefetches, chosen by timing: the steps' passes [0, kPrefetchTrials) (the
-  // set-up's, with no integration to follow, not counted) take the four
-  // settings (bit 0: the touching partners, bit 1: the stream ahead of their front) by turns,
-  // four passes each, then the fastest by the sum of its three quickest is kept.
-  static constexpr int kPrefetchTrials = 16;
-  int kernel_passes_ = 0;
-  double prefetch_sum_s_[4] = {}, prefetch_max_s_[4] = {};
+  // The kernel's prefetches, chosen by timing: the steps' passes (the set-up's, with no
+  // integration to follow, not counted) take the four settings (bit 0: the touching partners,
+  // bit 1: the stream ahead of their front) by turns in a window of kPrefetchTrials passes every
+  // kPrefetchPeriod. A window's first kPrefetchWarmup passes are not timed (a run's first ones,
+  // its caches and threads warming, spread by 2×); of the rest, 12 each, the 9 quickest are
+  // added to the setting's sum over the windows so far, and the smallest sum is kept. (One
+  // window at the start left the choice to chance on a noisy host, and a bed changes as it
+  // fluidizes; the windows cost a few tenths of a per cent of the passes.)
+  static constexpr std::uint64_t kPrefetchPeriod = 1024;
+  static constexpr int kPrefetchWarmup = 16, kPrefetchTrials = 64;
+  static constexpr int kTrialsPerSetting = (kPrefetchTrials - kPrefetchWarmup) / 4;
+  std::uint64_t kernel_passes_ = 0;  // the steps' passes
+  bool prefetch_fixed_ = false;
+  double prefetch_times_s_[4][kTrialsPerSetting] = {};
+  double prefetch_quickest_s_[4] = {};
   int prefetch_setting_ = 1;
   std::vector<V3> x_ref_, sphere_x_ref_;
   std::vector<V3> sphere_acc_;               // per layer × sphere: force, torque
