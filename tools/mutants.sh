@@ -222,10 +222,15 @@ mutation bubble-at-level core/fractions/bed_measures.hpp \
   'bubble_cells += void_fraction[c] >= bubble_level;' \
   'bed measures: a cell at ε = 0.8 counted as a bubble'
 
-mutation kernel-open-owner core/dem/contact_kernel.hpp \
-  'if (q < b.n) gather<Uniform, Species>(b, q, b.n, open_owner);' \
-  'if (q < b.n) gather<Uniform, Species>(b, q, b.n, open_owner + 1);' \
-  'contact kernel: the pairs of an owner split across two batches gathered for the next particle'
+mutation kernel-owner-runs-short core/dem/contact_kernel.hpp \
+  'for (int q = b.n + kOwnerRun; q < nt; q += kOwnerRun) std::fill_n(b.own + q, kOwnerRun, i);' \
+  'for (int q = b.n + kOwnerRun; q < nt && q < 0; q += kOwnerRun) std::fill_n(b.own + q, kOwnerRun, i);' \
+  'contact kernel: an owner'"'"'s pairs past its 16th in one pass-1 run keep an earlier owner'
+
+mutation kernel-gather-owner core/dem/contact_kernel.hpp \
+  'const std::uint32_t i = b.own[q], jj = other[b.e[q]];' \
+  'const std::uint32_t i = b.own[q > 0 ? q - 1 : 0], jj = other[b.e[q]];' \
+  'contact kernel: the gather takes each pair'"'"'s owner from the pair before (wrong at an owner'"'"'s first pair)'
 
 mutation kernel-open-carry-lost core/dem/contact_kernel.hpp \
   'open = Open{fi, ti_sum};' \
