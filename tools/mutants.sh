@@ -224,8 +224,8 @@ mutation bubble-at-level core/fractions/bed_measures.hpp \
 
 mutation kernel-owner-runs-short core/dem/contact_kernel.hpp \
   'for (int q = b.n + kOwnerRun; q < nt; q += kOwnerRun) std::fill_n(b.own + q, kOwnerRun, i);' \
-  'for (int q = b.n + kOwnerRun; q < nt && q < 0; q += kOwnerRun) std::fill_n(b.own + q, kOwnerRun, i);' \
-  'contact kernel: an owner'"'"'s pairs past its 16th in one pass-1 run keep an earlier owner'
+  'for (int q = b.n + kOwnerRun; q < nt; q += kOwnerRun) std::fill_n(b.own + q, kOwnerRun, i + 1);' \
+  'contact kernel: an owner'"'"'s pairs past its 16th in one go of pass 1 given the next particle as owner'
 
 mutation kernel-gather-owner core/dem/contact_kernel.hpp \
   'const std::uint32_t i = b.own[q], jj = other[b.e[q]];' \

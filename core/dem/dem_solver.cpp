@@ -276,10 +276,10 @@ void DemSolver::contact_forces(Then then) {
       &too_deep_};
   if (lpp.damping_factor == 0.0) kern.gamma_pp = 0.0;
   // the prefetches (bit 0: the touching partners; bit 1: the stream ahead of their front): the
-  // four settings by turns on the first passes, rotated so that each takes every place in a
-  // gas step of 1, 2 or 4 sub-steps equally often (the place moves a pass's time by up to 20 %;
-  // of 8 sub-steps, half the places), the first ones untimed, then the fastest by its quickest
-  // three quarters (dem_solver.hpp)
+  // four settings by turns in a window of 64 passes every 1024, rotated so that each takes every
+  // place in a gas step of 1, 2 or 4 sub-steps equally often (the place moves a pass's time by up
+  // to 20 %; of 8 sub-steps, half the places), the first ones untimed, then the fastest by its
+  // quickest three quarters (dem_solver.hpp)
   kern.n_particles = std::uint32_t(p_.size());
   if (uniform_inv_mass_ > 0.0)
     for (int wl = 0; wl < kWalls; ++wl)

@@ -166,9 +166,10 @@ class DemSolver {
   // bit 1: the stream ahead of their front) by turns in a window of kPrefetchTrials passes every
   // kPrefetchPeriod. A window's first kPrefetchWarmup passes are not timed (a run's first ones,
   // its caches and threads warming, spread by 2×); of the rest, 12 each, the 9 quickest are
-  // added to the setting's sum over the windows so far, and the smallest sum is kept. (One
-  // window at the start left the choice to chance on a noisy host, and a bed changes as it
-  // fluidizes; the windows cost a few tenths of a per cent of the passes.)
+  // added to the setting's sum over the windows so far, and the smallest sum is kept: the fastest
+  // over the run so far (the sums are not decayed, so a change of the bed moves the choice
+  // slowly). One window at the start left the choice to chance on a noisy host; the windows cost
+  // about half a per cent of the passes' time where a setting is 10 % slower.
   static constexpr std::uint64_t kPrefetchPeriod = 1024;
   static constexpr int kPrefetchWarmup = 16, kPrefetchTrials = 64;
   static constexpr int kTrialsPerSetting = (kPrefetchTrials - kPrefetchWarmup) / 4;

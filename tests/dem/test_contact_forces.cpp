@@ -215,9 +215,10 @@ TEST_SUITE("dem_contact_law") {
     }
   }
 
-  // A particle whose entries fill more than a batch of touching pairs (a large one among small
-  // ones): the kernel takes such an owner alone and carries its sums over from batch to batch,
-  // where every other owner goes in whole. 300 small particles on a shell around one of 10
+  // A particle with more touching pairs than a whole batch holds (a large one among small ones):
+  // a flush with no owner complete, the owner's sums carried over twice, and more than 16 of its
+  // pairs appended in one go of pass 1 (their owner written in several runs). 300 small
+  // particles on a shell around one of 10
   // radii, each overlapping it by 3 % of a small radius, the small ones moving and the large one
   // spinning (so that every pair has a tangential part): the forces, torques and springs as the
   // law gives each pair, as in the beds above.
@@ -260,6 +261,7 @@ TEST_SUITE("dem_contact_law") {
     MESSAGE("an owner's most entries " << most_entries << ", most touching " << most_touching);
     REQUIRE(most_touching > 128);
     const Reference ref = pair_by_pair(before, s.parameters());
+    std::vector<V3> first_force;  // the first setting's (the prefetches are hints: the same bits)
     for (const bool partners : {false, true})
       for (const bool stream : {false, true}) {
         CAPTURE(partners);
@@ -269,6 +271,8 @@ TEST_SUITE("dem_contact_law") {
         t.set_kernel_prefetch(partners, stream);
         t.contact_forces();
         const ParticleStore& got = t.particles();
+        if (first_force.empty()) first_force = got.force;
+        CHECK(std::memcmp(first_force.data(), got.force.data(), got.size() * sizeof(V3)) == 0);
         const double f_max = largest(ref.force), t_max = largest(ref.torque);
         double df = 0.0, dt = 0.0, dh = 0.0, h_max = 0.0;
         for (std::size_t i = 0; i < got.size(); ++i) {
