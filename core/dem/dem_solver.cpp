@@ -276,7 +276,7 @@ void DemSolver::contact_forces(Then then) {
       &too_deep_};
   if (lpp.damping_factor == 0.0) kern.gamma_pp = 0.0;
   // the prefetches (bit 0: the touching partners; bit 1: the stream ahead of their front): the
-  // four settings by turns in a window of 64 passes every 1024, rotated so that each takes every
+  // four settings by turns in a window of 48 passes every 1024, rotated so that each takes every
   // place in a gas step of 1, 2 or 4 sub-steps equally often (the place moves a pass's time by up
   // to 20 %; of 8 sub-steps, half the places), the first ones untimed, then the fastest by its
   // quickest three quarters (dem_solver.hpp)
@@ -287,7 +287,8 @@ void DemSolver::contact_forces(Then then) {
   // (the set-up's passes, unfused, do not count: the trial times the steps' passes alike)
   const bool timed = then != Then::nothing && !prefetch_fixed_;
   const int window_pass = int(kernel_passes_ % kPrefetchPeriod);
-  const bool trial = timed && window_pass < kPrefetchTrials;
+  const int warmup = kernel_passes_ < kPrefetchPeriod ? kPrefetchWarmup : 0;
+  const bool trial = timed && window_pass < warmup + kTimedTrials;
   const int setting = trial ? (window_pass + window_pass / 4) % 4 : prefetch_setting_;
   kern.prefetch = (setting & 1) != 0;
   kern.stream = (setting & 2) != 0;
@@ -456,14 +457,15 @@ void DemSolver::contact_forces(Then then) {
   if (fuse) fused_kicks_ = then_kicks, fused_drift_ = then_drift;
   if (trial) {
     // (each group of four passes takes every setting once)
-    if (window_pass >= kPrefetchWarmup)
-      prefetch_times_s_[setting][(window_pass - kPrefetchWarmup) / 4] = since(t_kernel);
-    if (window_pass + 1 == kPrefetchTrials) {
+    if (window_pass >= warmup)
+      prefetch_times_s_[setting][(window_pass - warmup) / 4] = since(t_kernel);
+    if (window_pass + 1 == warmup + kTimedTrials) {
       double best = 1e300;
       for (int k = 0; k < 4; ++k) {
         double* const t = prefetch_times_s_[k];
         std::sort(t, t + kTrialsPerSetting);
-        prefetch_quickest_s_[k] += std::accumulate(t, t + kTrialsPerSetting * 3 / 4, 0.0);
+        prefetch_quickest_s_[k] =
+            0.5 * prefetch_quickest_s_[k] + std::accumulate(t, t + kTrialsPerSetting * 3 / 4, 0.0);
         if (prefetch_quickest_s_[k] < best) best = prefetch_quickest_s_[k], prefetch_setting_ = k;
       }
     }

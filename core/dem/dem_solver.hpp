@@ -163,16 +163,18 @@ class DemSolver {
   bool spring_set_stale_ = true;
   // The kernel's prefetches, chosen by timing: the steps' passes (the set-up's, with no
   // integration to follow, not counted) take the four settings (bit 0: the touching partners,
-  // bit 1: the stream ahead of their front) by turns in a window of kPrefetchTrials passes every
-  // kPrefetchPeriod. A window's first kPrefetchWarmup passes are not timed (a run's first ones,
-  // its caches and threads warming, spread by 2×); of the rest, 12 each, the 9 quickest are
-  // added to the setting's sum over the windows so far, and the smallest sum is kept: the fastest
-  // over the run so far (the sums are not decayed, so a change of the bed moves the choice
-  // slowly). One window at the start left the choice to chance on a noisy host; the windows cost
-  // about half a per cent of the passes' time where a setting is 10 % slower.
+  // bit 1: the stream ahead of their front) by turns in a window every kPrefetchPeriod passes:
+  // kTimedTrials passes, 12 per setting, after kPrefetchWarmup untimed ones in the run's first
+  // window (a run's first passes, its caches and threads warming, spread by 2× in the quick
+  // scene, and the dense 50,000 bed's first 45 took 1.7× the later ones whatever the setting).
+  // Each setting's 9 quickest are added to half its sum of the windows before, and the smallest
+  // sum is kept: the choice follows the bed and the host (on one VM the dense 50,000 bed ran
+  // fastest without prefetches while the host was fast, and 1.3× faster with both while it was
+  // slow). One window at the start left the choice to chance on a noisy host; the windows cost
+  // about a third of a per cent of the passes' time where a setting is 10 % slower.
   static constexpr std::uint64_t kPrefetchPeriod = 1024;
-  static constexpr int kPrefetchWarmup = 16, kPrefetchTrials = 64;
-  static constexpr int kTrialsPerSetting = (kPrefetchTrials - kPrefetchWarmup) / 4;
+  static constexpr int kPrefetchWarmup = 64, kTimedTrials = 48;
+  static constexpr int kTrialsPerSetting = kTimedTrials / 4;
   std::uint64_t kernel_passes_ = 0;  // the steps' passes
   bool prefetch_fixed_ = false;
   double prefetch_times_s_[4][kTrialsPerSetting] = {};
