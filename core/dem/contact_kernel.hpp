@@ -12,10 +12,11 @@
 //           particles past the partners' front (the highest partner so far: the sweep first
 //           touches a particle there, the bed's order putting the layer above ahead) and the
 //           springs of the next kHistoryAhead owners' entries. The solver times the kernel with
-//           each on its first passes and keeps the fastest (hints only: the same bits in every
-//           case; docs/dem-engine.md says what each gains where).
+//           each in windows through the run and keeps the fastest (hints only: the same bits in
+//           every case; docs/dem-engine.md says what each gains where).
 //   batch   up to kBatch touching pairs of consecutive owners, evaluated together when the
-//           batch is full: a gather loop (velocities, spins, histories; in cache by then), then
+//           batch is full: one gather loop over all its pairs (velocities, spins, histories; in
+//           cache by then; each pair's owner written into the batch by pass 1), then
 //           the law in one loop without branches (sliding or sticking is a select), which the
 //           compiler vectorizes.
 //   scatter in the order of the one-contact-at-a-time loop: per owner, its pairs (F on i,

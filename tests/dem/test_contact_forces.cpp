@@ -95,6 +95,31 @@ double largest(const std::vector<V3>& a) {
   for (const V3& v : a) m = std::max(m, norm(v));
   return m;
 }
+
+// A solver's pass against the reference: the largest differences of force, torque and spring,
+// the reference's largest of each, and its springs set (touching entries).
+struct Differences {
+  double df = 0.0, dt = 0.0, dh = 0.0, f_max = 0.0, t_max = 0.0, h_max = 0.0;
+  std::size_t touching = 0;
+};
+Differences against(const DemSolver& solver, const Reference& ref) {
+  const ParticleStore& got = solver.particles();
+  Differences d;
+  d.f_max = largest(ref.force), d.t_max = largest(ref.torque);
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    d.df = std::max(d.df, norm(got.force[i] - ref.force[i]));
+    d.dt = std::max(d.dt, norm(got.torque[i] - ref.torque[i]));
+  }
+  const auto& hist = solver.neighbours().history;
+  REQUIRE(hist.size() == ref.history.size());
+  for (std::size_t e = 0; e < hist.size(); ++e) {
+    const V3 a = hist[e].v(), b = ref.history[e].v();
+    d.dh = std::max(d.dh, norm(a - b));
+    d.h_max = std::max(d.h_max, norm(b));
+    d.touching += norm(b) > 0.0;
+  }
+  return d;
+}
 }  // namespace
 
 TEST_SUITE("dem_contact_law") {
@@ -151,21 +176,7 @@ TEST_SUITE("dem_contact_law") {
       auto check = [&](const DemSolver* solver, const std::string& which) {
         CAPTURE(which);
         const ParticleStore& got = solver->particles();
-        const double f_max = largest(ref.force), t_max = largest(ref.torque);
-        double df = 0.0, dt = 0.0, dh = 0.0, h_max = 0.0;
-        std::size_t touching = 0;
-        for (std::size_t i = 0; i < got.size(); ++i) {
-          df = std::max(df, norm(got.force[i] - ref.force[i]));
-          dt = std::max(dt, norm(got.torque[i] - ref.torque[i]));
-        }
-        const auto& hist = solver->neighbours().history;
-        REQUIRE(hist.size() == ref.history.size());
-        for (std::size_t e = 0; e < hist.size(); ++e) {
-          const V3 a = hist[e].v(), b = ref.history[e].v();
-          dh = std::max(dh, norm(a - b));
-          h_max = std::max(h_max, norm(b));
-          touching += norm(b) > 0.0;
-        }
+        const auto [df, dt, dh, f_max, t_max, h_max, touching] = against(*solver, ref);
         const V3 fs = solver->spheres()[0].force;
         MESSAGE("largest force " << f_max << " N, difference " << df << " N; torque " << t_max
                                  << " N m, difference " << dt << "; springs " << touching << " ("
@@ -273,18 +284,8 @@ TEST_SUITE("dem_contact_law") {
         const ParticleStore& got = t.particles();
         if (first_force.empty()) first_force = got.force;
         CHECK(std::memcmp(first_force.data(), got.force.data(), got.size() * sizeof(V3)) == 0);
-        const double f_max = largest(ref.force), t_max = largest(ref.torque);
-        double df = 0.0, dt = 0.0, dh = 0.0, h_max = 0.0;
-        for (std::size_t i = 0; i < got.size(); ++i) {
-          df = std::max(df, norm(got.force[i] - ref.force[i]));
-          dt = std::max(dt, norm(got.torque[i] - ref.torque[i]));
-        }
-        const auto& hist = t.neighbours().history;
-        REQUIRE(hist.size() == ref.history.size());
-        for (std::size_t e = 0; e < hist.size(); ++e) {
-          dh = std::max(dh, norm(hist[e].v() - ref.history[e].v()));
-          h_max = std::max(h_max, norm(ref.history[e].v()));
-        }
+        const auto [df, dt, dh, f_max, t_max, h_max, touching] = against(t, ref);
+        (void)touching;
         CHECK(f_max > 0.0);
         CHECK(t_max > 0.0);
         CHECK(df <= 1e-10 * f_max);
