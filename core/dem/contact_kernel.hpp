@@ -205,7 +205,7 @@ struct ContactKernel {
         b.ri[q] = rad[i], b.rj[q] = rad[jj];
         const double inv_m = imi + im[jj];
         b.skip[q] = inv_m == 0.0;
-        b.gamma[q] = lw.damping_factor == 0.0 || inv_m == 0.0 ? 0.0 : lw.damping(1.0 / inv_m);
+        b.gamma[q] = inv_m == 0.0 ? 0.0 : lw.contact_damping(1.0 / inv_m);  // (0: skipped)
         b.kn[q] = lw.kn, b.kt[q] = lw.kt, b.mu[q] = lw.friction;
       }
     }
