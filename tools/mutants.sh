@@ -257,6 +257,11 @@ mutation tail-wall-gamma-of-pairs core/dem/contact_kernel.hpp \
   'const double gamma = Uniform ? gamma_pp : law.contact_damping(1.0 / imi);' \
   'contact kernel, one particle kind: the walls damped as a pair of particles is'
 
+mutation gather-gamma-owner-mass core/dem/contact_kernel.hpp \
+  'b.gamma[q] = inv_m == 0.0 ? 0.0 : lw.contact_damping(1.0 / inv_m);' \
+  'b.gamma[q] = inv_m == 0.0 ? 0.0 : lw.contact_damping(1.0 / imi);' \
+  'contact kernel, several sizes or species: a pair damped with the owner'"'"'s mass, not m_eff'
+
 mutation fused-rows-first-writer core/dem/dem_solver.cpp \
   'phase_of(blk) > phase_of(best)' \
   'phase_of(blk) < phase_of(best)' \
