@@ -225,12 +225,12 @@ mutation bubble-at-level core/fractions/bed_measures.hpp \
 mutation kernel-owner-runs-short core/dem/contact_kernel.hpp \
   'for (int q = b.n + kOwnerRun; q < nt; q += kOwnerRun) std::fill_n(b.own + q, kOwnerRun, i);' \
   'for (int q = b.n + kOwnerRun; q < nt; q += kOwnerRun) std::fill_n(b.own + q, kOwnerRun, i + 1);' \
-  'contact kernel: an owner'"'"'s pairs past its 16th in one go of pass 1 given the next particle as owner'
+  'contact kernel: pass 1 gives an owner'"'"'s pairs past its 16th the next particle as owner'
 
 mutation kernel-gather-owner core/dem/contact_kernel.hpp \
   'const std::uint32_t i = b.own[q], jj = other[b.e[q]];' \
   'const std::uint32_t i = b.own[q > 0 ? q - 1 : 0], jj = other[b.e[q]];' \
-  'contact kernel: the gather takes each pair'"'"'s owner from the pair before (wrong at an owner'"'"'s first pair)'
+  'contact kernel: the gather takes each pair'"'"'s owner from the pair before it'
 
 mutation kernel-open-carry-lost core/dem/contact_kernel.hpp \
   'open = Open{fi, ti_sum};' \

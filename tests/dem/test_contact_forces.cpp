@@ -229,10 +229,9 @@ TEST_SUITE("dem_contact_law") {
   // A particle with more touching pairs than a whole batch holds (a large one among small ones):
   // a flush with no owner complete, the owner's sums carried over twice, and more than 16 of its
   // pairs appended in one go of pass 1 (their owner written in several runs). 300 small
-  // particles on a shell around one of 10
-  // radii, each overlapping it by 3 % of a small radius, the small ones moving and the large one
-  // spinning (so that every pair has a tangential part): the forces, torques and springs as the
-  // law gives each pair, as in the beds above.
+  // particles on a shell around one of 10 radii, each overlapping it by 3 % of a small radius,
+  // the small ones moving and the large one spinning (so that every pair has a tangential
+  // part): the forces, torques and springs as the law gives each pair, as in the beds above.
   TEST_CASE("an owner with more touching pairs than a batch holds: the law applied pair by pair") {
     const ContactLaw law = ContactLaw::from(800, 200, 0.9, 0.5);
     DemParameters prm = free_space(law, 7e-5, {0.06, 0.06, 0.06});
