@@ -108,6 +108,12 @@ add_subdirectory(core/dem)
 add_library(fictio_coupled STATIC core/step/coupled.cpp core/step/dem_steps.cpp
   core/step/start_state.cpp)
 target_link_libraries(fictio_coupled PUBLIC fictio_dem fictio_core)
+# as the DEM library's (core/dem/CMakeLists.txt): the deposit's and the particle forces' loop of
+# stencils (particle_deposit.hpp) vectorizes only with conversions that may not trap; the same
+# values
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(fictio_coupled PRIVATE -fno-math-errno -fno-trapping-math)
+endif()
 add_library(fictio_coupled_io STATIC io/coupled_scene.cpp io/coupled_output.cpp io/checkpoint.cpp
   io/coupled_run_folder.cpp
   io/scene_bed.cpp)

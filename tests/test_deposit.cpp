@@ -1,9 +1,11 @@
 // Particle deposit (cloud-in-cell): conservation, smoothness, and the zero-sum momentum exchange.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <random>
+#include <vector>
 
 #include "core/fractions/particle_deposit.hpp"
 #include "tests/relative.hpp"
@@ -126,4 +128,91 @@ TEST_CASE("unit: the parallel scatter is deterministic") {
   };
   const Field a = run(), b = run();
   CHECK(a == b);
+}
+
+TEST_CASE(
+    "unit: stencils found a chunk at a time are cic_stencil's, and cic_stencil's weights are the "
+    "trilinear ones, at the walls and above the outlet too") {
+  Grid g;
+  g.n = {5, 1, 7};  // y: a one-cell direction (no upper side: weight 0, step 0)
+  g.cell_size_m = 0.01;
+  g.origin_m = {0.1, -0.2, 0.05};
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> U(-0.2, 1.2);  // beyond the box on every side
+  std::vector<Vec3> points;
+  for (int i = 0; i < 150; ++i)  // chunks of 64, 64 and 22
+    points.push_back({g.origin_m[0] + U(rng) * 0.05, g.origin_m[1] + U(rng) * 0.01,
+                      g.origin_m[2] + U(rng) * 0.07});
+  const double top = g.origin_m[2] + g.n[2] * g.cell_size_m;
+  points[5] = {0.125, -0.195, top};                        // the outlet's face: still in the grid
+  points[70] = {0.125, -0.195, std::nextafter(top, 1.0)};  // just above it: no cells
+  points[149] = g.cell_centre(4, 0, 6);                    // the last centre
+  const CicGrid cg(g);
+  for (int size : {1, 22, 63, CicChunk::kSize}) {  // chunks of several lengths
+    CicChunk chunk;
+    for (std::size_t p0 = 0; p0 < points.size(); p0 += std::size_t(size)) {
+      const int n = int(std::min<std::size_t>(std::size_t(size), points.size() - p0));
+      chunk.find(cg, n, [&](int q) { return points[p0 + std::size_t(q)]; });
+      for (int q = 0; q < n; ++q) {
+        const CicStencil a = chunk.stencil(cg, q), b = cic_stencil(g, points[p0 + std::size_t(q)]);
+        CHECK(a.cell == b.cell);
+        CHECK(a.weight == b.weight);  // bit for bit
+      }
+    }
+  }
+  // each cell's weight, summed over the stencil's corners (a one-cell direction lists a cell
+  // twice with weight 0 once), against Π_d (1 − |x_d − c_d| / h) with the point clamped to the
+  // centres' range per direction, and nothing above the outlet
+  for (const Vec3& x : points) {
+    const CicStencil st = cic_stencil(g, x);
+    std::vector<double> w(g.cell_count(), 0.0);
+    for (int m = 0; m < 8; ++m) w[st.cell[m]] += st.weight[m];
+    const bool above = x[2] > top;
+    for (int k = 0; k < g.n[2]; ++k)
+      for (int j = 0; j < g.n[1]; ++j)
+        for (int i = 0; i < g.n[0]; ++i) {
+          const Vec3 c = g.cell_centre(i, j, k);
+          double expected = above ? 0.0 : 1.0;
+          for (int d = 0; d < 3; ++d) {
+            const double lo = g.origin_m[d] + 0.5 * g.cell_size_m,
+                         hi = g.origin_m[d] + (g.n[d] - 0.5) * g.cell_size_m;
+            const double xd = std::clamp(x[d], lo, hi);
+            expected *= std::max(0.0, 1.0 - std::abs(xd - c[d]) / g.cell_size_m);
+          }
+          CHECK(w[g.cell(i, j, k)] == doctest::Approx(expected).epsilon(1e-12));
+        }
+  }
+}
+
+TEST_CASE(
+    "unit: the deposit per cell is the sum of each particle's own stencil, and U_p its mean") {
+  // the scatter visits the particles by plane, 64 stencils at a time: each particle must keep
+  // its own stencil and volume (totals alone would not notice two particles swapping places)
+  Grid g;
+  g.n = {6, 5, 4};
+  g.cell_size_m = 0.005;
+  const Cloud c = random_cloud(g, 3000, 23);  // about 750 a plane: chunks of 64 and a rest
+  Field eps_p(g.cell_count());
+  std::array<Field, 3> up;
+  for (auto& f : up) f.assign(g.cell_count(), 0.0);
+  DepositWork work;
+  deposit_particles(
+      g, c.x.size(), [&](std::size_t i) { return c.x[i]; },
+      [&](std::size_t i) { return c.volume[i]; }, [&](std::size_t i) { return c.u[i]; }, work,
+      eps_p, &up);
+  std::vector<double> volume(g.cell_count(), 0.0);
+  std::array<std::vector<double>, 3> momentum;
+  for (auto& m : momentum) m.assign(g.cell_count(), 0.0);
+  for (std::size_t i = 0; i < c.x.size(); ++i) {
+    const CicStencil st = cic_stencil(g, c.x[i]);
+    for (int m = 0; m < 8; ++m) {
+      volume[st.cell[m]] += st.weight[m] * c.volume[i];
+      for (int d = 0; d < 3; ++d) momentum[d][st.cell[m]] += st.weight[m] * c.volume[i] * c.u[i][d];
+    }
+  }
+  for (std::size_t cell = 0; cell < g.cell_count(); ++cell) {
+    CHECK(eps_p[cell] == relative(volume[cell] / g.cell_volume(), 1e-12));
+    for (int d = 0; d < 3; ++d)
+      CHECK(up[d][cell] == doctest::Approx(momentum[d][cell] / volume[cell]).epsilon(1e-10));
+  }
 }

@@ -110,9 +110,9 @@ mutation pressure-force-dropped core/step/coupled.cpp \
   'particles [Eq. 25]: the - V_p grad p(x_i) term dropped'
 
 mutation deposit-weights core/fractions/particle_deposit.hpp \
-  'side[d][0] = 1.0 - f, side[d][1] = f;' \
-  'side[d][0] = 1.0 - 0.9 * f, side[d][1] = f;' \
-  'cloud-in-cell weights: the lower factor 1 - 0.9 t instead of 1 - t (weights sum to 1 + 0.1 t per axis)'
+  '{{1.0 - fx, fx}' \
+  '{{1.0 - 0.9 * fx, fx}' \
+  'cloud-in-cell weights: the lower factor 1 - 0.9 t along x, not 1 - t (they sum to 1 + 0.1 t)'
 
 mutation tangential-not-rotated core/dem/contact_law.hpp \
   'return std::sqrt(r2 > 0.0 ? ratio : 1.0) * r;' \
@@ -376,6 +376,21 @@ mutation deposit-bucket-chunk-order core/fractions/particle_deposit.hpp \
   'work.order[fill[plane[i]]++] = std::uint32_t(i);' \
   'work.order[fill[plane[i]]++] = std::uint32_t(i + (ch > 0 && i == ch * kChunk));' \
   'deposit: the plane sort'"'"'s first particle of every chunk but the first replaced by the next'
+
+mutation cic-chunk-shifted core/fractions/particle_deposit.hpp \
+  'return position(order[m0 + std::uint32_t(q)]);' \
+  'return position(order[m0 + std::uint32_t(q > 0 ? q - 1 : 0)]);' \
+  'deposit: each particle of a chunk but its first scattered with the stencil of the one before'
+
+mutation cic-chunk-outlet-kept core/fractions/particle_deposit.hpp \
+  'return above[q] ? CicStencil{} : cg.corners(base[q], f[0][q], f[1][q], f[2][q]);' \
+  'return cg.corners(base[q], f[0][q], f[1][q], f[2][q]);' \
+  'stencils found by chunks: a point above the outlet keeps the top layer'"'"'s cells'
+
+mutation particle-forces-chunk-stale core/step/coupled.cpp \
+  'if (k == 0)' \
+  'if (q == r.begin())' \
+  'particle forces: only the first chunk of stencils of a range found (the later ones reuse it)'
 
 mutation rebuild-bytes-unmarked core/dem/contact_search.cpp \
   'marks = spring_set->data();' \

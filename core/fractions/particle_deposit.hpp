@@ -36,37 +36,94 @@ struct CicStencil {
   std::array<double, 8> weight{};
 };
 
+// The cloud-in-cell geometry of a grid, taken out of the loops over particles.
+struct CicGrid {
+  explicit CicGrid(const Grid& g) : h(g.cell_size_m), top(g.origin_m[2] + g.n[2] * g.cell_size_m) {
+    std::uint32_t cells = 1;
+    for (int d = 0; d < 3; ++d) {
+      origin[d] = g.origin_m[d];
+      last[d] = g.n[d] - 1;
+      upper[d] = std::max(g.n[d] - 2, 0);
+      f_upper[d] = g.n[d] > 1 ? 1.0 : 0.0;
+      layer[d] = cells;
+      step[d] = g.n[d] > 1 ? cells : 0;
+      cells *= std::uint32_t(g.n[d]);
+    }
+  }
+  double origin[3], h;
+  double top;         // the outlet: points above it have no cells
+  int last[3];        // the last centre's index, n − 1
+  int upper[3];       // the lower index of the last pair of centres, max(n − 2, 0)
+  double f_upper[3];  // the upper side's weight past the last centre (0 in a one-cell direction)
+  std::uint32_t layer[3];  // the cell index's factor per direction: 1, n_x, n_x n_y
+  std::uint32_t step[3];   // from the lower corner to the upper one (0 in a one-cell direction)
+
+  // Along d: the index of the centre at or below x_d (clamped to the grid) and the upper side's
+  // weight f. Selects, not branches, so that a loop over points vectorizes.
+  [[gnu::always_inline]] int lower(int d, double xd, double& f) const {
+    const double s = (xd - origin[d]) / h - 0.5;
+    int i0 = int(std::floor(s));
+    f = s - i0;
+    const bool below = i0 < 0;  // below the first centre
+    i0 = below ? 0 : i0, f = below ? 0.0 : f;
+    const bool beyond = i0 >= last[d];  // above the last
+    i0 = beyond ? upper[d] : i0, f = beyond ? f_upper[d] : f;
+    return i0;
+  }
+  // The 8 cells and weights from the lower corner's cell and the upper sides' weights.
+  [[gnu::always_inline]] CicStencil corners(std::uint32_t base, double fx, double fy,
+                                            double fz) const {
+    const double side[3][2] = {{1.0 - fx, fx}, {1.0 - fy, fy}, {1.0 - fz, fz}};
+    CicStencil st;
+    for (int corner = 0; corner < 8; ++corner) {  // corner bit d: the upper side along d
+      const int ux = corner & 1, uy = (corner >> 1) & 1, uz = (corner >> 2) & 1;
+      st.cell[corner] = base + ux * step[0] + uy * step[1] + uz * step[2];
+      st.weight[corner] = side[0][ux] * side[1][uy] * side[2][uz];
+    }
+    return st;
+  }
+};
+
 // Cloud-in-cell stencil of a point (clamped at the walls); weights sum to 1, or are all 0 for a
 // point above the outlet (z beyond the last cell's top face): outside the gas grid, a particle
 // thrown out of an open-topped bed has no cells to share its volume with or take a force from.
-// (Always inlined: the scatter and the force loop keep the stencil in registers.)
 template <class Point>
-[[gnu::always_inline]] inline CicStencil cic_stencil(const Grid& g, const Point& x) {
-  if (x[2] > g.origin_m[2] + g.n[2] * g.cell_size_m) return CicStencil{};
-  // the lower corner's cell, the index step to the upper one (0 in a one-cell direction) and
-  // the weights of the lower and upper side per direction
-  std::size_t base = 0, step[3], layer = 1;
-  double side[3][2];
-  for (int d = 0; d < 3; ++d) {
-    const double s = (x[d] - g.origin_m[d]) / g.cell_size_m - 0.5;
-    int i0 = int(std::floor(s));
-    double f = s - i0;
-    if (i0 < 0) i0 = 0, f = 0.0;  // below the first centre
-    if (i0 >= g.n[d] - 1)
-      i0 = std::max(g.n[d] - 2, 0), f = (g.n[d] > 1 ? 1.0 : 0.0);  // above the last
-    base += std::size_t(i0) * layer;
-    step[d] = g.n[d] > 1 ? layer : 0;
-    layer *= std::size_t(g.n[d]);
-    side[d][0] = 1.0 - f, side[d][1] = f;
-  }
-  CicStencil st;
-  for (int corner = 0; corner < 8; ++corner) {  // corner bit d: the upper side along d
-    const int ux = corner & 1, uy = (corner >> 1) & 1, uz = (corner >> 2) & 1;
-    st.cell[corner] = std::uint32_t(base + ux * step[0] + uy * step[1] + uz * step[2]);
-    st.weight[corner] = side[0][ux] * side[1][uy] * side[2][uz];
-  }
-  return st;
+CicStencil cic_stencil(const Grid& g, const Point& x) {
+  const CicGrid cg(g);
+  if (x[2] > cg.top) return CicStencil{};
+  double f[3];
+  std::uint32_t base = 0;
+  for (int d = 0; d < 3; ++d) base += std::uint32_t(cg.lower(d, x[d], f[d])) * cg.layer[d];
+  return cg.corners(base, f[0], f[1], f[2]);
 }
+
+// The stencils of up to kSize points at once, in two loops: the lower corners and the weights'
+// sides of all the points (one loop without branches, which the compiler vectorizes: the
+// divisions and floors were 40 % of the particle-force loop), then each point's corners
+// (stencil()). The same arithmetic as cic_stencil, so the same bits.
+struct CicChunk {
+  static constexpr int kSize = 64;
+  std::uint32_t base[kSize];
+  double f[3][kSize];  // the upper sides' weights per direction
+  bool above[kSize];   // above the outlet: no cells
+
+  // point(0) … point(n − 1), n ≤ kSize
+  template <class PointAt>
+  [[gnu::always_inline]] void find(const CicGrid& grid, int n, PointAt point) {
+    const CicGrid cg = grid;  // (a local copy: the loop's stores cannot alias it)
+#pragma GCC ivdep
+    for (int q = 0; q < n; ++q) {
+      const auto& x = point(q);
+      base[q] = std::uint32_t(cg.lower(0, x[0], f[0][q])) +
+                std::uint32_t(cg.lower(1, x[1], f[1][q])) * cg.layer[1] +
+                std::uint32_t(cg.lower(2, x[2], f[2][q])) * cg.layer[2];
+      above[q] = x[2] > cg.top;
+    }
+  }
+  [[gnu::always_inline]] CicStencil stencil(const CicGrid& cg, int q) const {
+    return above[q] ? CicStencil{} : cg.corners(base[q], f[0][q], f[1][q], f[2][q]);
+  }
+};
 
 // Work arrays of the deterministic parallel scatter (kept between steps).
 struct DepositWork {
@@ -97,11 +154,15 @@ void bucket_by_plane(const Grid& g, std::size_t count, Position position, Deposi
   at.assign(chunks * planes, 0);
   tbb::parallel_for(std::size_t(0), chunks, [&](std::size_t ch) {
     std::uint32_t* const n = &at[ch * planes];
-    for (std::size_t i = ch * kChunk; i < std::min(count, (ch + 1) * kChunk); ++i) {
-      const double s = (position(i)[2] - g.origin_m[2]) / g.cell_size_m - 0.5;
-      plane[i] = std::uint32_t(std::clamp(int(std::floor(s)), 0, std::max(nz - 2, 0)));
-      ++n[plane[i]];
+    std::uint32_t* const of = plane.data();
+    const CicGrid cg(g);  // (per task, a local: the loop's stores cannot alias it)
+    const std::size_t i0 = ch * kChunk, i1 = std::min(count, (ch + 1) * kChunk);
+#pragma GCC ivdep
+    for (std::size_t i = i0; i < i1; ++i) {  // (vectorized), then counted
+      double f;
+      of[i] = std::uint32_t(cg.lower(2, position(i)[2], f));
     }
+    for (std::size_t i = i0; i < i1; ++i) ++n[of[i]];
   });
   work.plane_start.assign(planes + 1, 0);
   std::uint32_t sum = 0;
@@ -130,17 +191,24 @@ void scatter_values(const Grid& g, std::size_t count, Position position, Deposit
                     Value value, Add add) {
   bucket_by_plane(g, count, position, work);
   const int nz = g.n[2];
+  const CicGrid cg(g);
+  const std::uint32_t* const order = work.order.data();
   for (int parity = 0; parity < 2; ++parity) {
     tbb::parallel_for(0, (nz + 1 - parity) / 2, [&](int b) {
       const int k = 2 * b + parity;
       if (k >= nz) return;
-      for (std::uint32_t m = work.plane_start[std::size_t(k)];
-           m < work.plane_start[std::size_t(k) + 1]; ++m) {
-        const std::uint32_t i = work.order[m];
-        const CicStencil st = cic_stencil(g, position(i));
-        const auto v = value(i);
-        for (int c = 0; c < 8; ++c)
-          if (st.weight[c] != 0.0) add(st.cell[c], st.weight[c], v);
+      CicChunk chunk;
+      const std::uint32_t m1 = work.plane_start[std::size_t(k) + 1];
+      for (std::uint32_t m0 = work.plane_start[std::size_t(k)]; m0 < m1; m0 += CicChunk::kSize) {
+        const int n = int(std::min<std::uint32_t>(CicChunk::kSize, m1 - m0));
+        chunk.find(cg, n, [&](int q) { return position(order[m0 + std::uint32_t(q)]); });
+        for (int q = 0; q < n; ++q) {
+          const std::uint32_t i = order[m0 + std::uint32_t(q)];
+          const CicStencil st = chunk.stencil(cg, q);
+          const auto v = value(i);
+          for (int c = 0; c < 8; ++c)
+            if (st.weight[c] != 0.0) add(st.cell[c], st.weight[c], v);
+        }
       }
     });
   }

@@ -361,14 +361,20 @@ void CoupledSimulation::particle_forces() {
   });
   const std::array<bool, 3> active = ex.active;
   const ForceCell* const cells = force_cells_.data();
+  const CicGrid cg(g);
   particle_drag_ = tbb::parallel_deterministic_reduce(
       tbb::blocked_range<std::size_t>(0, N, 2048), dem::V3{},
       [&](const auto& r, dem::V3 acc) {
+        CicChunk chunk;  // the stencils, CicChunk::kSize particles at a time
         for (std::size_t q = r.begin(); q < r.end(); ++q) {
+          const int k = int((q - r.begin()) % CicChunk::kSize);
+          if (k == 0)
+            chunk.find(cg, int(std::min<std::size_t>(CicChunk::kSize, r.end() - q)),
+                       [&](int m) -> const dem::V3& { return pos[q + std::size_t(m)]; });
           const std::size_t i = lagged ? index_of_id_[snap_id_[q]] : q;  // where it is now
           const double ri = ps.radius[i], vp = 4.0 / 3.0 * kPi * ri * ri * ri;
           const dem::V3 up = pvel[q];  // copies: the loop below reads no store's target
-          const CicStencil st = cic_stencil(g, pos[q]);
+          const CicStencil st = chunk.stencil(cg, k);
           const Lanes8 up_lanes{up[0], up[1], up[2], 0.0, 0.0, 0.0, 0.0, 0.0};
           Lanes8 sum{};  // drag (3), pressure force (3) [Eq. 25]
           for (int m = 0; m < 8; ++m) {
