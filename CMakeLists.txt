@@ -108,9 +108,9 @@ add_subdirectory(core/dem)
 add_library(fictio_coupled STATIC core/step/coupled.cpp core/step/dem_steps.cpp
   core/step/start_state.cpp)
 target_link_libraries(fictio_coupled PUBLIC fictio_dem fictio_core)
-# as the DEM library's (core/dem/CMakeLists.txt): the deposit's and the particle forces' loop of
-# stencils (particle_deposit.hpp) vectorizes only with conversions that may not trap; the same
-# values
+# as the DEM library's (core/dem/CMakeLists.txt): GCC vectorizes the deposit's and the particle
+# forces' loop of stencils (particle_deposit.hpp) only where float-to-int conversions may not trap
+# (seen with -fopt-info-vec); no value changes
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(fictio_coupled PRIVATE -fno-math-errno -fno-trapping-math)
 endif()

@@ -27,6 +27,11 @@ add_executable(fictio_tests
 )
 target_link_libraries(fictio_tests PRIVATE fictio_io fictio_dem_io fictio_coupled_io doctest::doctest)
 target_compile_definitions(fictio_tests PRIVATE FICTIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# the stencils' loop as the coupled library compiles it (vectorized: CMakeLists.txt)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(test_deposit.cpp PROPERTIES COMPILE_OPTIONS
+                              "-fno-math-errno;-fno-trapping-math")
+endif()
 
 # one ctest entry per doctest test-case prefix, labelled as STYLE.md suggests
 foreach(label unit physics stability regression)

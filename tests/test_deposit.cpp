@@ -211,6 +211,7 @@ TEST_CASE(
     }
   }
   for (std::size_t cell = 0; cell < g.cell_count(); ++cell) {
+    REQUIRE(volume[cell] > 0.0);  // (3000 particles in 120 cells: every cell reached)
     CHECK(eps_p[cell] == relative(volume[cell] / g.cell_volume(), 1e-12));
     for (int d = 0; d < 3; ++d)
       CHECK(up[d][cell] == doctest::Approx(momentum[d][cell] / volume[cell]).epsilon(1e-10));

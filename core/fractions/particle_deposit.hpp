@@ -98,9 +98,9 @@ CicStencil cic_stencil(const Grid& g, const Point& x) {
 }
 
 // The stencils of up to kSize points at once, in two loops: the lower corners and the weights'
-// sides of all the points (one loop without branches, which the compiler vectorizes: the
-// divisions and floors were 40 % of the particle-force loop), then each point's corners
-// (stencil()). The same arithmetic as cic_stencil, so the same bits.
+// sides of all the points (one loop without branches, which the compiler vectorizes; timed
+// alone, the stencils were 44 % of the quick scene's particle-force loop), then each point's
+// corners (stencil()). The same arithmetic as cic_stencil, so the same bits.
 struct CicChunk {
   static constexpr int kSize = 64;
   std::uint32_t base[kSize];
