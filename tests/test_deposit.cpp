@@ -30,6 +30,22 @@ Cloud random_cloud(const Grid& g, int n, unsigned seed) {
   }
   return c;
 }
+// ε_p and U_p of a cloud's particles.
+struct Deposited {
+  Field eps_p;
+  std::array<Field, 3> up;
+};
+Deposited deposit_cloud(const Grid& g, const Cloud& c) {
+  Deposited d;
+  d.eps_p.assign(g.cell_count(), 0.0);
+  for (auto& f : d.up) f.assign(g.cell_count(), 0.0);
+  DepositWork work;
+  deposit_particles(
+      g, c.x.size(), [&](std::size_t i) { return c.x[i]; },
+      [&](std::size_t i) { return c.volume[i]; }, [&](std::size_t i) { return c.u[i]; }, work,
+      d.eps_p, &d.up);
+  return d;
+}
 }  // namespace
 
 TEST_CASE("physics: deposit conserves solids volume and momentum exactly, walls included") {
@@ -39,14 +55,7 @@ TEST_CASE("physics: deposit conserves solids volume and momentum exactly, walls 
   // 40,000 particles: the plane sort's several chunks of 16,384 (a particle lost or counted
   // twice where two chunks meet changes the total by 1/40,000)
   const Cloud c = random_cloud(g, 40000, 3);
-  Field eps_p(g.cell_count());
-  std::array<Field, 3> up;
-  for (auto& f : up) f.assign(g.cell_count(), 0.0);
-  DepositWork work;
-  deposit_particles(
-      g, c.x.size(), [&](std::size_t i) { return c.x[i]; },
-      [&](std::size_t i) { return c.volume[i]; }, [&](std::size_t i) { return c.u[i]; }, work,
-      eps_p, &up);
+  const auto [eps_p, up] = deposit_cloud(g, c);
   const double total = std::accumulate(c.volume.begin(), c.volume.end(), 0.0);
   double deposited = 0.0;
   Vec3 momentum_cells{0, 0, 0}, momentum_particles{0, 0, 0};
@@ -192,14 +201,7 @@ TEST_CASE(
   g.n = {6, 5, 4};
   g.cell_size_m = 0.005;
   const Cloud c = random_cloud(g, 3000, 23);  // about 750 a plane: chunks of 64 and a rest
-  Field eps_p(g.cell_count());
-  std::array<Field, 3> up;
-  for (auto& f : up) f.assign(g.cell_count(), 0.0);
-  DepositWork work;
-  deposit_particles(
-      g, c.x.size(), [&](std::size_t i) { return c.x[i]; },
-      [&](std::size_t i) { return c.volume[i]; }, [&](std::size_t i) { return c.u[i]; }, work,
-      eps_p, &up);
+  const auto [eps_p, up] = deposit_cloud(g, c);
   std::vector<double> volume(g.cell_count(), 0.0);
   std::array<std::vector<double>, 3> momentum;
   for (auto& m : momentum) m.assign(g.cell_count(), 0.0);
