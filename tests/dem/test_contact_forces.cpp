@@ -283,13 +283,12 @@ TEST_SUITE("dem_contact_law") {
         const ParticleStore& got = t.particles();
         if (first_force.empty()) first_force = got.force;
         CHECK(std::memcmp(first_force.data(), got.force.data(), got.size() * sizeof(V3)) == 0);
-        const auto [df, dt, dh, f_max, t_max, h_max, touching] = against(t, ref);
-        (void)touching;
-        CHECK(f_max > 0.0);
-        CHECK(t_max > 0.0);
-        CHECK(df <= 1e-10 * f_max);
-        CHECK(dt <= 1e-10 * t_max);
-        CHECK(dh <= 1e-6 * h_max);  // the springs are stored in single precision
+        const Differences d = against(t, ref);
+        CHECK(d.f_max > 0.0);
+        CHECK(d.t_max > 0.0);
+        CHECK(d.df <= 1e-10 * d.f_max);
+        CHECK(d.dt <= 1e-10 * d.t_max);
+        CHECK(d.dh <= 1e-6 * d.h_max);  // the springs are stored in single precision
       }
   }
 
