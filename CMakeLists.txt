@@ -105,7 +105,8 @@ add_subdirectory(tests)
 add_subdirectory(core/dem)
 
 # the coupled DEM–CFD–FPM step, its scene reader and output, and `fictio run` of coupled scenes
-add_library(fictio_coupled STATIC core/step/coupled.cpp core/step/dem_steps.cpp
+add_library(fictio_coupled STATIC core/step/coupled.cpp core/step/coupled_monitor.cpp
+  core/step/dem_steps.cpp
   core/step/start_state.cpp)
 target_link_libraries(fictio_coupled PUBLIC fictio_dem fictio_core)
 # as the DEM library's (core/dem/CMakeLists.txt): GCC vectorizes the deposit's and the particle

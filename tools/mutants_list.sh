@@ -117,7 +117,7 @@ mutation alpha-uncapped core/step/coupled.cpp \
   'const double alpha = sphere_fraction_[c];' \
   'coupled fractions: alpha_s = sum of the spheres fractions not capped at 1 where spheres share cells'
 
-mutation guard-void-floor-ignored core/step/coupled.cpp \
+mutation guard-void-floor-ignored core/step/coupled_monitor.cpp \
   'if (e >= eps_min && e > 0.0 && e <= 1.0 + 1e-12) continue;  // (NaN fails)' \
   'if (e > 0.0 && e <= 1.0 + 1e-12) continue;  // (NaN fails)' \
   'the guard: a void fraction below guard.min_void_fraction passes (only eps > 0 is checked)'

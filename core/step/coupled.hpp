@@ -209,7 +209,8 @@ class CoupledSimulation final : public Stepper {
   void particle_forces();
   void sphere_forces();
   void dem_substeps();
-  void monitor();
+  void monitor();  // (coupled_monitor.cpp, with the guard)
+  void guard();
   double inflow_now() const;
   double boundary_share(int d) const;
 
