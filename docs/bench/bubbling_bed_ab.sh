@@ -12,12 +12,23 @@
 # THREADS (default 2) sets the threads, SETS more scene keys for every run (e.g. SETS="--set
 # output.interval=0.01 --set output.particles=true": output on). coupling = the step's stages
 # but the DEM and the gas (deposit, subdivision, fractions, exchange, forces, monitor).
-set -eu
+# ORDER=abba runs the even rounds in reverse order (A B, B A, A B, …), so that a host whose
+# speed drifts within a round favours neither build. The last lines sum up: each label's
+# median, and against the first label the ratio of the medians and the rounds' own ratios
+# (each round's pair ran minutes apart at most: the steadier figure on a drifting host).
+set -euo pipefail
 BED=$1; SIM=$2; ROUNDS=$3; shift 3
 WORK=${WORKDIR:-/tmp/fictio_ab_bench}
 mkdir -p "$WORK"
+ROWS="$WORK/rows.txt"
+: >"$ROWS"
 for r in $(seq "$ROUNDS"); do
-  for spec in "$@"; do
+  specs=("$@")
+  if [ "${ORDER:-}" = abba ] && [ $((r % 2)) -eq 0 ]; then
+    specs=()
+    for ((a = $#; a >= 1; a--)); do specs+=("${!a}"); done
+  fi
+  for spec in "${specs[@]}"; do
     label=${spec%%=*}; bin=${spec#*=}
     out="$WORK/$label"
     rm -rf "$out"  # (builds before the runner have no --overwrite)
@@ -43,4 +54,23 @@ print(f'{sys.argv[2]} round={sys.argv[3]} wall_s_per_simulated_s={d["wall_s_per_
       f'peak_memory_MB={d["peak_memory_bytes"] / 1e6:.0f}')
 PY
   done
-done
+done | tee "$ROWS"
+/usr/bin/python3 - "$ROWS" "${1%%=*}" <<'PY'
+import math, re, statistics, sys
+runs = {}  # label -> {round: wall s per simulated s}
+for line in open(sys.argv[1]):
+    m = re.match(r"(\S+) round=(\d+) wall_s_per_simulated_s=([0-9.]+)", line)
+    if m:
+        runs.setdefault(m[1], {})[int(m[2])] = float(m[3])
+base = sys.argv[2]
+for label, by_round in runs.items():
+    med = statistics.median(by_round.values())
+    text = f"summary {label}: median {med:.1f} s per simulated s over {len(by_round)} rounds"
+    if label != base and base in runs:
+        pairs = [runs[base][r] / t for r, t in sorted(by_round.items()) if r in runs[base]]
+        geo = math.exp(statistics.fmean(math.log(x) for x in pairs))
+        text += (f"; {base} / {label}: {statistics.median(runs[base].values()) / med:.2f} by the"
+                 f" medians, per round {', '.join(f'{x:.2f}' for x in pairs)}"
+                 f" (median {statistics.median(pairs):.2f}, geometric mean {geo:.2f})")
+    print(text)
+PY
