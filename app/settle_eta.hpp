@@ -1,6 +1,7 @@
 // The likely end of a coupled run, for the progress line's ETA. The settle phase ends at the
 // first gas step past phases.settle_min with KE/N below phases.settle_kinetic_energy, or at its
-// cap phases.settle (core/step/coupled.cpp). The estimate of its end:
+// cap phases.settle (the rule: core/step/coupled_monitor.cpp; the cap:
+// CoupledSimulation::phase(), core/step/coupled.cpp). The estimate of its end:
 //   - before settling: fluidize (+ ramp_down) + settle_min (the quick bed's runs settled after
 //     0.100 to 0.117 s, docs/density-series/2026-12-15-five-beds/sweep.csv);
 //   - settling, KE/N above the threshold and falling: the later of start + settle_min and the

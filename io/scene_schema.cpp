@@ -370,7 +370,7 @@ const std::vector<KeySpec>& schema() {
       {"output.particle_forces", Type::Bool, false, "",
        "coupled runs: particles.vtp also holds each body's fluid_force [Eq. 25] and "
        "contact_force (of the last DEM sub-step), float32 [N]"},
-      // the numerical guard of coupled runs, checked every gas step (core/step/coupled.cpp)
+      // the numerical guard of coupled runs, checked every gas step (core/step/coupled_monitor.cpp)
       {"guard.max_speed", Type::Number, 50.0, "m/s",
        "coupled runs: numerical trouble (exit 3) when the gas on any face, a particle or a sphere "
        "moves faster than this",

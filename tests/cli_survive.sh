@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Runs that survive (issue 11, app/signals.hpp, app/out_dir.hpp, the guard of
-# core/step/coupled.cpp), on the bed of cli_pack (argument 3, ctest fixture dem_bed) with the
-# quick scene's physics in the pack's box and a 20 mm sphere:
+# Runs that survive (issue 11, app/signals.hpp, app/out_dir.hpp, the guard in
+# core/step/coupled_monitor.cpp), on the bed of cli_pack (argument 3, ctest fixture dem_bed)
+# with the quick scene's physics in the pack's box and a 20 mm sphere:
 #  - SIGTERM mid-run (sent once history.csv has rows and a snapshot past the first is written):
 #    exit 143, summary.json status "interrupted" (stopped_by SIGTERM), history.csv and
 #    trajectory_sphere0.csv with one whole row per gas step up to the stop (= summary gas_steps,

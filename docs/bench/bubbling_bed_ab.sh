@@ -18,10 +18,11 @@
 # (each round's pair ran minutes apart at most: the steadier figure on a drifting host).
 set -euo pipefail
 BED=$1; SIM=$2; ROUNDS=$3; shift 3
+[ $# -ge 1 ] ||
+  { echo "usage: $0 BED.fbed SIM ROUNDS label=BINARY [label=BINARY ...]" >&2; exit 2; }
 WORK=${WORKDIR:-/tmp/fictio_ab_bench}
 mkdir -p "$WORK"
 ROWS="$WORK/rows.txt"
-: >"$ROWS"
 for r in $(seq "$ROUNDS"); do
   specs=("$@")
   if [ "${ORDER:-}" = abba ] && [ $((r % 2)) -eq 0 ]; then
@@ -54,7 +55,7 @@ print(f'{sys.argv[2]} round={sys.argv[3]} wall_s_per_simulated_s={d["wall_s_per_
       f'peak_memory_MB={d["peak_memory_bytes"] / 1e6:.0f}')
 PY
   done
-done | tee "$ROWS"
+done | tee "$ROWS" || status=$?  # (a run that failed: the summary of the rounds before it)
 /usr/bin/python3 - "$ROWS" "${1%%=*}" <<'PY'
 import math, re, statistics, sys
 runs = {}  # label -> {round: wall s per simulated s}
@@ -74,3 +75,4 @@ for label, by_round in runs.items():
                  f" (median {statistics.median(pairs):.2f}, geometric mean {geo:.2f})")
     print(text)
 PY
+exit "${status:-0}"
