@@ -356,3 +356,13 @@ mutation avx512-xyz-split-z-lane core/dem/avx512_xyz.hpp \
   'iz_c = _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 15);' \
   'iz_c = _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 14);' \
   'the x, y, z split of eight V3: the last one'"'"'s z taken from its y (candidate test, skin test)'
+
+mutation sphere-cells-last-x-stale core/fractions/sphere_fraction.cpp \
+  'for (int a = 0; a < n; ++a) xs[a] =' \
+  'for (int a = 0; a + 1 < n; ++a) xs[a] =' \
+  'sphere subdivision: the last sub-cell centre along x kept from the cell before'
+
+mutation sphere-cells-count-kept core/fractions/sphere_fraction.cpp \
+  'std::fill(count.begin(), count.end(), 0);' \
+  '(void)0;' \
+  'sphere subdivision: the per-x counts not reset between cut cells'

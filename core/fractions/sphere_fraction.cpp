@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
+#include <vector>
 
 namespace fictio {
 
@@ -18,6 +20,13 @@ SphereCells sphere_cells(const Grid& grid, const SphereShape& sphere, int subdiv
   SphereCells out;
   const int n = subdivisions;
   const double sub = h / n, inv_n3 = 1.0 / (double(n) * n * n);
+  // a cut cell's sub-cell centres along x (the same for each of its rows) and a count per x,
+  // padded to a multiple of 8 (+∞: never inside; nor are those counts summed): each row's tests
+  // then run as whole vectors, the counts summed once per cell (the same tests as one point at a
+  // time, so the same counts)
+  const int nx = (n + 7) / 8 * 8;
+  std::vector<double> xs(static_cast<std::size_t>(nx), std::numeric_limits<double>::infinity());
+  std::vector<int> count(static_cast<std::size_t>(nx));
   for (int k = lo[2]; k <= hi[2]; ++k)
     for (int j = lo[1]; j <= hi[1]; ++j)
       for (int i = lo[0]; i <= hi[0]; ++i) {
@@ -34,18 +43,20 @@ SphereCells sphere_cells(const Grid& grid, const SphereShape& sphere, int subdiv
         if (near2 >= r2) continue;  // box does not meet the sphere
         double fraction = 1.0;      // all 8 corners inside
         if (far2 > r2) {
-          int inside = 0;
+          for (int a = 0; a < n; ++a) xs[a] = c0[0] + (a + 0.5) * sub - sphere.centre_m[0];
+          std::fill(count.begin(), count.end(), 0);
+          double* const xv = xs.data();
+          int* const cv = count.data();
           for (int c = 0; c < n; ++c) {
             const double z = c0[2] + (c + 0.5) * sub - sphere.centre_m[2];
             for (int b = 0; b < n; ++b) {
               const double y = c0[1] + (b + 0.5) * sub - sphere.centre_m[1];
               const double yz2 = y * y + z * z;
-              for (int a = 0; a < n; ++a) {
-                const double x = c0[0] + (a + 0.5) * sub - sphere.centre_m[0];
-                inside += (x * x + yz2 < r2);
-              }
+              for (int a = 0; a < nx; ++a) cv[a] += (xv[a] * xv[a] + yz2 < r2);
             }
           }
+          int inside = 0;
+          for (int a = 0; a < n; ++a) inside += cv[a];
           fraction = inside * inv_n3;
         }
         if (fraction > 0.0) {
