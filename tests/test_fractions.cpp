@@ -52,8 +52,8 @@ TEST_CASE("physics: sum of eps_sj V_cell matches pi d^3/6 and the error falls wi
 TEST_CASE("unit: a cut cell's eps_sj is its sub-cell centres inside, counted one by one") {
   // sphere_cells tests the centres of a cell's rows as vectors padded past n; the fraction must
   // be the count of the centres (x, y, z) with x² + y² + z² < r², the same test point by point,
-  // for n a multiple of 8 and not, spheres centred anywhere, on cell corners and on the
-  // sub-cells' planes
+  // for n a multiple of 8 and not, spheres centred anywhere in the grid (some cut by its faces),
+  // on cell corners and on the sub-cells' planes
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const Grid g = cube_grid(24, 0.005);
@@ -61,7 +61,7 @@ TEST_CASE("unit: a cut cell's eps_sj is its sub-cell centres inside, counted one
   int cut = 0;
   for (int n : {1, 3, 7, 8, 10, 13, 16, 17}) {
     for (int t = 0; t < 12; ++t) {
-      Vec3 c{0.04 + 0.04 * u(rng), 0.04 + 0.04 * u(rng), 0.04 + 0.04 * u(rng)};
+      Vec3 c{0.12 * u(rng), 0.12 * u(rng), 0.12 * u(rng)};
       const double step = t % 3 == 0 ? h : (t % 3 == 1 ? h / n : 0.0);
       if (step > 0.0)
         for (int d = 0; d < 3; ++d) c[d] = step * std::round(c[d] / step);
@@ -69,10 +69,15 @@ TEST_CASE("unit: a cut cell's eps_sj is its sub-cell centres inside, counted one
       const SphereCells sc = sphere_cells(g, s, n);
       const double r2 = s.radius_m * s.radius_m, sub = h / n;
       for (std::size_t m = 0; m < sc.size(); ++m) {
-        if (sc.fraction[m] == 1.0) continue;  // (all corners inside: not counted)
         const std::size_t cell = sc.cell[m];
         const Vec3 c0{h * double(cell % 24), h * double((cell / 24) % 24), h * double(cell / 576)};
-        int inside = 0;  // (the sums in sphere_cells' order: x² + (y² + z²))
+        double far2 = 0.0;  // the farthest corner, as sphere_cells finds it
+        for (int d = 0; d < 3; ++d) {
+          const double a = c0[d] - c[d], b = a + h;
+          far2 += std::max(std::abs(a), std::abs(b)) * std::max(std::abs(a), std::abs(b));
+        }
+        if (far2 <= r2) continue;  // all corners inside: exactly 1, not counted
+        int inside = 0;            // (the sums in sphere_cells' order: x² + (y² + z²))
         for (int kz = 0; kz < n; ++kz)
           for (int jy = 0; jy < n; ++jy) {
             const double y = c0[1] + (jy + 0.5) * sub - c[1], z = c0[2] + (kz + 0.5) * sub - c[2];

@@ -357,10 +357,10 @@ mutation avx512-xyz-split-z-lane core/dem/avx512_xyz.hpp \
   'iz_c = _mm512_setr_epi64(0, 1, 2, 3, 4, 9, 12, 14);' \
   'the x, y, z split of eight V3: the last one'"'"'s z taken from its y (candidate test, skin test)'
 
-mutation sphere-cells-last-x-stale core/fractions/sphere_fraction.cpp \
+mutation sphere-cells-last-x-dropped core/fractions/sphere_fraction.cpp \
   'for (int a = 0; a < n; ++a) xs[a] =' \
   'for (int a = 0; a + 1 < n; ++a) xs[a] =' \
-  'sphere subdivision: the last sub-cell centre along x kept from the cell before'
+  'sphere subdivision: the last sub-cell centre along x never set (its padding: never inside)'
 
 mutation sphere-cells-count-kept core/fractions/sphere_fraction.cpp \
   'std::fill(count.begin(), count.end(), 0);' \
