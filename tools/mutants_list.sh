@@ -358,8 +358,8 @@ mutation avx512-xyz-split-z-lane core/dem/avx512_xyz.hpp \
   'the x, y, z split of eight V3: the last one'"'"'s z taken from its y (candidate test, skin test)'
 
 mutation sphere-cells-last-x-dropped core/fractions/sphere_fraction.cpp \
-  'for (int a = 0; a < n; ++a) xs[a] =' \
-  'for (int a = 0; a + 1 < n; ++a) xs[a] =' \
+  'for (int a = 0; a < n; ++a) xv[a] =' \
+  'for (int a = 0; a + 1 < n; ++a) xv[a] =' \
   'sphere subdivision: the last sub-cell centre along x never set (its padding: never inside)'
 
 mutation sphere-cells-count-kept core/fractions/sphere_fraction.cpp \

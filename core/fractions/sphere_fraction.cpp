@@ -27,6 +27,8 @@ SphereCells sphere_cells(const Grid& grid, const SphereShape& sphere, int subdiv
   const int nx = (n + 7) / 8 * 8;
   std::vector<double> xs(static_cast<std::size_t>(nx), std::numeric_limits<double>::infinity());
   std::vector<int> count(static_cast<std::size_t>(nx));
+  double* const xv = xs.data();
+  int* const cv = count.data();
   for (int k = lo[2]; k <= hi[2]; ++k)
     for (int j = lo[1]; j <= hi[1]; ++j)
       for (int i = lo[0]; i <= hi[0]; ++i) {
@@ -43,10 +45,8 @@ SphereCells sphere_cells(const Grid& grid, const SphereShape& sphere, int subdiv
         if (near2 >= r2) continue;  // box does not meet the sphere
         double fraction = 1.0;      // all 8 corners inside
         if (far2 > r2) {
-          for (int a = 0; a < n; ++a) xs[a] = c0[0] + (a + 0.5) * sub - sphere.centre_m[0];
+          for (int a = 0; a < n; ++a) xv[a] = c0[0] + (a + 0.5) * sub - sphere.centre_m[0];
           std::fill(count.begin(), count.end(), 0);
-          double* const xv = xs.data();
-          int* const cv = count.data();
           for (int c = 0; c < n; ++c) {
             const double z = c0[2] + (c + 0.5) * sub - sphere.centre_m[2];
             for (int b = 0; b < n; ++b) {

@@ -55,7 +55,7 @@ void CoupledSimulation::monitor() {
 }
 
 // The numerical guard (scene keys guard.*): the first check that fails stops the run, with
-// where it failed and its likely cause.
+// where it failed and its likely cause. (monitor() calls it only while there is no trouble.)
 void CoupledSimulation::guard() {
   const Grid& g = grid();
   const auto& spheres = dem_->spheres();
@@ -74,7 +74,7 @@ void CoupledSimulation::guard() {
         return first;
       },
       [](std::size_t a, std::size_t b) { return std::min(a, b); });
-  if (trouble_.empty() && too_fast < ps.size()) {
+  if (too_fast < ps.size()) {
     const std::size_t i = too_fast;
     std::ostringstream o;
     o << "particle " << ps.id[i] << " at (" << ps.position[i].x << ", " << ps.position[i].y << ", "
