@@ -366,3 +366,18 @@ mutation sphere-cells-count-kept core/fractions/sphere_fraction.cpp \
   'std::fill(count.begin(), count.end(), 0);' \
   '(void)0;' \
   'sphere subdivision: the per-x counts not reset between cut cells'
+
+mutation rebuild-right-moves-ascending core/dem/contact_search.cpp \
+  'for (std::size_t b = blocks; b-- > 0;)' \
+  'for (std::size_t b = 0; b < blocks; ++b)' \
+  'rebuild: the regions moving right moved in ascending order (one overwrites the next before it moves)'
+
+mutation rebuild-spill-at-region-place core/dem/contact_search.cpp \
+  'std::copy(spill.begin(), spill.end(), entries + place(b) + block_in_region_[b]);' \
+  'std::copy(spill.begin(), spill.end(), entries + place(b));' \
+  'rebuild: a block'"'"'s spilled entries copied over its region'"'"'s instead of behind them'
+
+mutation rebuild-spill-not-kept-up core/dem/contact_search.cpp \
+  'spilling = spilling || n + k > room;' \
+  'spilling = n + k > room;' \
+  'rebuild: after a block spills, a later particle that fits goes back into its region (out of order)'

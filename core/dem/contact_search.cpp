@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -88,6 +89,7 @@ void ContactSearch::configure(const Domain& domain, double skin_m, double r_max_
     if (domain_.periodic[d]) domain_.walls[2 * d] = domain_.walls[2 * d + 1] = false;
   skin_ = skin_m;
   r_max_ = r_max_m;
+  block_used_.clear();  // the next rebuild counts its blocks' entries afresh
   const double h_min = 2.0 * r_max_m + skin_m;
   for (int d = 0; d < 3; ++d) {
     n_[d] = std::max(1, int(std::floor(domain_.box[d] / h_min)));
@@ -322,56 +324,117 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
   for (std::size_t i = 1; i < N && uniform; ++i) uniform = p.radius[i] == p.radius[0];
   const bool periodic = domain_.any_periodic();
 
-  // 6. one pass over the candidates, in place: each block of cells writes its particles'
-  //    entries into its own buffer (kept between rebuilds) and their counts; a scan; then each
-  //    buffer is copied to its place. The list's storage is reused too, as fresh allocations of
-  //    the ~40 MB of a 333,775-particle list cost more in page faults (~100 ms in a VM) than
-  //    building it. (Counting first and filling after tested every candidate twice.)
+  // 6. one pass over the candidates, straight into the list: each block of cells writes its
+  //    particles' entries into its own region of `other`, sized from the block's count at the
+  //    last rebuild and 1/16 more (at the first, or after configure(), a pass that only
+  //    counts); a block that outgrows its region writes the rest of its entries into its own
+  //    spill buffer (kept empty otherwise). A scan; then each region's entries move to their
+  //    place. The list's storage is reused, as fresh allocations of the ~35 MB of a
+  //    333,775-particle list cost more in page faults (~100 ms in a VM) than building it.
+  //    (Counting first and filling after tested every candidate twice; buffers per block that
+  //    were copied into the list held ~12 MB more.)
   NeighbourList& fresh = list;
   fresh.offset.assign(N + 1, 0);
   const std::size_t blocks = (ncell + kCellsPerBlock - 1) / kCellsPerBlock;
-  block_entries_.resize(blocks);
-  block_used_.assign(blocks, 0);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
+  auto candidates = [&](std::size_t i, std::size_t c, const std::array<Run, 14>& runs, int nr,
+                        std::uint32_t* out, std::size_t n) {
+    if (periodic)
+      return uniform ? visit.template operator()<true, true>(i, c, runs, nr, out, n)
+                     : visit.template operator()<true, false>(i, c, runs, nr, out, n);
+    return uniform ? visit.template operator()<false, true>(i, c, runs, nr, out, n)
+                   : visit.template operator()<false, false>(i, c, runs, nr, out, n);
+  };
+  // calls f(i, c, runs, nr, most) for each particle i of block b, in order (most: room for
+  // every candidate of a particle of cell c, and 8 to spare for the vector test's stores)
+  auto each_particle = [&](std::size_t b, auto&& f) {
     std::array<std::uint32_t, 13> fc;
     std::array<Run, 14> runs;
+    for (std::size_t c = b * kCellsPerBlock; c < std::min(ncell, (b + 1) * kCellsPerBlock); ++c) {
+      if (cell_start_[c] == cell_start_[c + 1]) continue;
+      const int nr = interior_runs(c, runs) ? 5 : forward_runs(c, fc, forward_cells(c, fc), runs);
+      std::size_t most = kWalls + (sphere_start_[c + 1] - sphere_start_[c]) + 8;
+      for (int k = 0; k < nr; ++k) most += runs[k].hi - runs[k].lo;
+      for (std::size_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i) f(i, c, runs, nr, most);
+    }
+  };
+  block_moves_ = BlockMoves{};
+  if (block_used_.size() != blocks) {  // no counts to size the regions from: count
+    block_moves_.counted = true;
+    block_used_.assign(blocks, 0);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
+      std::vector<std::uint32_t> scratch;
+      for (std::size_t b = r.begin(); b < r.end(); ++b)
+        each_particle(
+            b, [&](std::size_t i, std::size_t c, const auto& runs, int nr, std::size_t most) {
+              if (scratch.size() < most) scratch.resize(most);
+              block_used_[b] += candidates(i, c, runs, nr, scratch.data(), 0);
+            });
+    });
+  }
+  std::vector<std::size_t>& region = block_region_;  // block b's region: [region[b], region[b+1])
+  region.resize(blocks + 1);
+  region[0] = 0;
+  for (std::size_t b = 0; b < blocks; ++b)
+    region[b + 1] = region[b] + block_used_[b] + block_used_[b] / 16 + 16;
+  reserve_with_headroom(fresh.other, region[blocks]);
+  fresh.other.resize(region[blocks]);
+  block_spill_.resize(blocks);
+  block_in_region_.resize(blocks);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
+    std::vector<std::uint32_t> scratch;  // a particle's entries near its region's end
     for (std::size_t b = r.begin(); b < r.end(); ++b) {
-      std::vector<std::uint32_t>& out = block_entries_[b];
-      std::size_t n = 0;
-      for (std::size_t c = b * kCellsPerBlock; c < std::min(ncell, (b + 1) * kCellsPerBlock); ++c) {
-        if (cell_start_[c] == cell_start_[c + 1]) continue;
-        const int nr = interior_runs(c, runs) ? 5 : forward_runs(c, fc, forward_cells(c, fc), runs);
-        // room for every candidate of a particle of this cell
-        std::size_t most = kWalls + (sphere_start_[c + 1] - sphere_start_[c]);
-        for (int k = 0; k < nr; ++k) most += runs[k].hi - runs[k].lo;
-        for (std::size_t i = cell_start_[c]; i < cell_start_[c + 1]; ++i) {
-          if (out.size() < n + most + 8) out.resize(std::max(2 * out.size(), n + most + 8));
-          const std::size_t n0 = n;
-          if (periodic)
-            n = uniform ? visit.template operator()<true, true>(i, c, runs, nr, out.data(), n)
-                        : visit.template operator()<true, false>(i, c, runs, nr, out.data(), n);
-          else
-            n = uniform ? visit.template operator()<false, true>(i, c, runs, nr, out.data(), n)
-                        : visit.template operator()<false, false>(i, c, runs, nr, out.data(), n);
-          fresh.offset[i + 1] = std::uint32_t(n - n0);
-        }
-      }
-      block_used_[b] = n;
+      std::uint32_t* const out = fresh.other.data() + region[b];
+      const std::size_t room = region[b + 1] - region[b];
+      std::vector<std::uint32_t>& spill = block_spill_[b];
+      std::size_t n = 0;  // entries in the region
+      bool spilling = false;
+      each_particle(
+          b, [&](std::size_t i, std::size_t c, const auto& runs, int nr, std::size_t most) {
+            if (!spilling && n + most <= room) {  // room for every candidate: written in place
+              const std::size_t n0 = n;
+              n = candidates(i, c, runs, nr, out, n);
+              fresh.offset[i + 1] = std::uint32_t(n - n0);
+              return;
+            }
+            if (scratch.size() < most) scratch.resize(most);
+            const std::size_t k = candidates(i, c, runs, nr, scratch.data(), 0);
+            spilling = spilling || n + k > room;  // from here on, this block's entries spill
+            if (spilling)
+              spill.insert(spill.end(), scratch.begin(), scratch.begin() + std::ptrdiff_t(k));
+            else
+              std::copy(scratch.begin(), scratch.begin() + std::ptrdiff_t(k), out + n), n += k;
+            fresh.offset[i + 1] = std::uint32_t(k);
+          });
+      block_in_region_[b] = n;
+      block_used_[b] = n + spill.size();
     }
   });
   std::partial_sum(fresh.offset.begin(), fresh.offset.end(), fresh.offset.begin());
-  reserve_with_headroom(fresh.other, fresh.offset[N]);
-  reserve_with_headroom(fresh.history, fresh.offset[N]);
+  // each region's entries to their place: those moving left in ascending order, then those
+  // moving right in descending order (no move overwrites a region not yet moved: the regions
+  // and the places keep the blocks' order); then the spills behind them
+  if (fresh.offset[N] > fresh.other.size()) fresh.other.resize(fresh.offset[N]);
+  std::uint32_t* const entries = fresh.other.data();
+  auto place = [&](std::size_t b) {
+    return std::size_t(fresh.offset[cell_start_[std::min(ncell, b * kCellsPerBlock)]]);
+  };
+  auto move = [&](std::size_t b) {
+    std::memmove(entries + place(b), entries + region[b], block_in_region_[b] * 4);
+  };
+  for (std::size_t b = 0; b < blocks; ++b)
+    if (place(b) <= region[b]) move(b);
+  for (std::size_t b = blocks; b-- > 0;)
+    if (place(b) > region[b]) move(b), block_moves_.moved_right += block_in_region_[b] > 0;
+  for (std::size_t b = 0; b < blocks; ++b) {
+    std::vector<std::uint32_t>& spill = block_spill_[b];
+    if (spill.empty()) continue;
+    ++block_moves_.spilled;
+    std::copy(spill.begin(), spill.end(), entries + place(b) + block_in_region_[b]);
+    std::vector<std::uint32_t>().swap(spill);  // (rare: the next regions are sized for it)
+  }
   fresh.other.resize(fresh.offset[N]);
+  reserve_with_headroom(fresh.history, fresh.offset[N]);
   fresh.history.assign(fresh.offset[N], F3{});
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const auto& r) {
-    for (std::size_t b = r.begin(); b < r.end(); ++b) {
-      const std::vector<std::uint32_t>& in = block_entries_[b];
-      const std::size_t first = cell_start_[std::min(ncell, b * kCellsPerBlock)];
-      std::copy(in.begin(), in.begin() + std::ptrdiff_t(block_used_[b]),
-                fresh.other.begin() + fresh.offset[first]);
-    }
-  });
   fresh.layer_start.resize(n_[2] + 1);
   for (int k = 0; k <= n_[2]; ++k) fresh.layer_start[k] = cell_start_[std::size_t(k) * nxy];
   fresh.rows_per_layer = n_[1];

@@ -74,13 +74,22 @@ class ContactSearch {
   void rebuild(ParticleStore& particles, const std::vector<SphereBody>& spheres,
                NeighbourList& list, std::vector<V3>* v3_scratch = nullptr,
                std::vector<std::uint8_t>* spring_set = nullptr, bool spring_set_valid = false);
+  // the last rebuild's blocks of cells: whether their entries were counted first (no counts
+  // of an earlier rebuild to size their regions in the list from), how many outgrew their
+  // region, how many regions moved right (behind blocks that outgrew theirs)
+  struct BlockMoves {
+    bool counted = false;
+    std::size_t spilled = 0, moved_right = 0;
+  };
+  BlockMoves last_block_moves() const { return block_moves_; }
   std::array<int, 3> cells() const { return n_; }
   double cell_size(int d) const { return h_[d]; }
   double skin() const { return skin_; }
   std::size_t block_bytes() const {
-    std::size_t b = block_entries_.capacity() * sizeof(std::vector<std::uint32_t>);
-    for (const auto& v : block_entries_) b += v.capacity() * 4;
-    b += block_used_.capacity() * sizeof(std::size_t);
+    std::size_t b = block_spill_.capacity() * sizeof(std::vector<std::uint32_t>);
+    for (const auto& v : block_spill_) b += v.capacity() * 4;
+    b += (block_used_.capacity() + block_in_region_.capacity() + block_region_.capacity()) *
+         sizeof(std::size_t);
     return b;
   }
   std::size_t saved_bytes() const {
@@ -114,9 +123,12 @@ class ContactSearch {
   std::vector<std::vector<SavedSpring>> saved_;
   std::vector<std::uint32_t> perm_, new_of_;  // rebuild work arrays, kept
   static constexpr std::size_t kCellsPerBlock = 64;
-  std::vector<std::vector<std::uint32_t>> block_entries_;  // a rebuild's entries per cell block
-  std::vector<std::size_t> block_used_;                    // ... how many of them are in use
-  ParticleStore::PermuteScratch permute_scratch_;          // (fresh buffers cost page faults)
+  // per block of cells: its entries at the last rebuild (what its region in the list is sized
+  // from), how many of them are in its region, where its region starts, what spilled over
+  std::vector<std::size_t> block_used_, block_in_region_, block_region_;
+  std::vector<std::vector<std::uint32_t>> block_spill_;
+  BlockMoves block_moves_;
+  ParticleStore::PermuteScratch permute_scratch_;  // (fresh buffers cost page faults)
 };
 
 // Brute force (tests): every pair of bodies closer than r_a + r_b + gap, as (id_a, entry) with
