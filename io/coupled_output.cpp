@@ -128,7 +128,7 @@ std::array<Field, 3> drag_force_density(const CoupledSimulation& sim) {
     const Field& u_solid = sim.solid_velocity().u[d];
     f[d].assign(nc, 0.0);
     for (std::size_t c = 0; c < nc; ++c)
-      if (beta[c] != 0.0) f[d][c] = beta[c] * (u_solid[c] - ex.gas_velocity[d][c]);  // [Eq. 9]
+      if (beta[c] != 0.0) f[d][c] = beta[c] * (u_solid[c] - ex.gas_velocity(d, c));  // [Eq. 9]
   }
   return f;
 }

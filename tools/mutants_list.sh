@@ -10,8 +10,8 @@ mutation difelice-exponent core/drag/drag_law.cpp \
   'Di Felice exponent chi = 3.7 - 0.65 exp(..) becomes 2.7 - 0.65 exp(..)'
 
 mutation half-drag-bottom core/fpm/exchange.cpp \
-  'out.kappa[c] = solids > 0.0 ? beta[c] / solids : 0.0;' \
-  'out.kappa[c] = (k == 0 ? 0.5 : 1.0) * (solids > 0.0 ? beta[c] / solids : 0.0);' \
+  'cell.kappa = solids > 0.0 ? beta[c] / solids : 0.0;' \
+  'cell.kappa = (k == 0 ? 0.5 : 1.0) * (solids > 0.0 ? beta[c] / solids : 0.0);' \
   'the exchange: the drag coefficient kappa of the solids halved in the bottom cell layer (k == 0)'
 
 mutation half-beta-bottom core/fpm/fpm.cpp \
@@ -381,3 +381,8 @@ mutation rebuild-spill-not-kept-up core/dem/contact_search.cpp \
   'spilling = spilling || n + k > room;' \
   'spilling = n + k > room;' \
   'rebuild: after a block spills, a later particle that fits goes back into its region (out of order)'
+
+mutation exchange-share-one core/fpm/exchange.cpp \
+  'cell.particle_share = particle_share ? (*particle_share)[c] : 0.0;' \
+  'cell.particle_share = particle_share ? 1.0 : 0.0;' \
+  'the exchange: every cell'"'"'s particle share r_c read as 1 (the particles take the drag of cells they share with a sphere, or clipped)'

@@ -5,17 +5,14 @@
 namespace fictio {
 
 void cell_exchange(const GasSolver& gas_solver, const Field& void_fraction, const Field& beta,
-                   CellExchange& out) {
+                   CellExchange& out, const Field* particle_share) {
   const Grid& g = gas_solver.grid();
   const std::size_t nc = g.cell_count();
   const double h = g.cell_size_m;
   const auto& vel = gas_solver.state().velocity;
   const Field& p = gas_solver.state().pressure_Pa;
-  out.kappa.resize(nc);
-  for (int d = 0; d < 3; ++d) {
-    out.gas_velocity[d].resize(nc), out.pressure_gradient[d].resize(nc);
-    out.active[d] = g.n[d] >= 2 || d == 2;
-  }
+  out.cells.resize(nc);
+  for (int d = 0; d < 3; ++d) out.active[d] = g.n[d] >= 2 || d == 2;
   // strides of cells and of each direction's faces along that direction
   const std::size_t cs[3] = {1, std::size_t(g.n[0]), std::size_t(g.n[0]) * g.n[1]};
   std::size_t fs[3];
@@ -29,8 +26,10 @@ void cell_exchange(const GasSolver& gas_solver, const Field& void_fraction, cons
       const std::size_t f0[3] = {g.face(0, 0, j, k), g.face(1, 0, j, k), g.face(2, 0, j, k)};
       for (int i = 0; i < g.n[0]; ++i) {
         const std::size_t c = c0 + i;
+        ExchangeCell& cell = out.cells[c];
         const double solids = 1.0 - void_fraction[c];
-        out.kappa[c] = solids > 0.0 ? beta[c] / solids : 0.0;
+        cell.kappa = solids > 0.0 ? beta[c] / solids : 0.0;
+        cell.particle_share = particle_share ? (*particle_share)[c] : 0.0;
         const int ijk[3] = {i, j, k};
         for (int d = 0; d < 3; ++d) {
           // solved faces along d: the low one (i ≥ 1), the high one (inside, or the outlet)
@@ -41,9 +40,9 @@ void cell_exchange(const GasSolver& gas_solver, const Field& void_fraction, cons
             gradient +=
                 d == 2 && k == g.n[2] - 1 ? (0.0 - p[c]) / (0.5 * h) : (p[c + cs[d]] - p[c]) / h;
           const int count = int(lo) + int(hi);
-          out.pressure_gradient[d][c] = count > 0 ? gradient / count : 0.0;
+          cell.minus_pressure_gradient[d] = -(count > 0 ? gradient / count : 0.0);
           const std::size_t f = f0[d] + i;  // face (i, j, k) of direction d, and f + fs[d]
-          out.gas_velocity[d][c] = count > 0 ? 0.5 * (vel[d][f] + vel[d][f + fs[d]]) : 0.0;
+          cell.gas_velocity[d] = count > 0 ? 0.5 * (vel[d][f] + vel[d][f + fs[d]]) : 0.0;
         }
       }
     }
@@ -70,9 +69,9 @@ FluidLoad sphere_load(const Grid& g, const CellExchange& ex, const SphereCells& 
     Vec3 f;
     for (int d = 0; d < 3; ++d) {
       const double drag =
-          ex.active[d] ? volume * ex.kappa[c] * (ex.gas_velocity[d][c] - us[d]) : 0.0;
+          ex.active[d] ? volume * ex.kappa(c) * (ex.gas_velocity(d, c) - us[d]) : 0.0;
       drag_total[d] += drag;
-      f[d] = drag - volume * ex.pressure_gradient[d][c];
+      f[d] = drag - volume * ex.pressure_gradient(d, c);
       load.force_N[d] += f[d];
     }
     load.torque_Nm[0] += r[1] * f[2] - r[2] * f[1];

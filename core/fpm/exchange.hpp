@@ -12,6 +12,7 @@
 // outlet plane, half a cell above the top layer).
 #pragma once
 #include <array>
+#include <vector>
 
 #include "core/fpm/fpm.hpp"
 #include "core/fractions/sphere_fraction.hpp"
@@ -20,17 +21,30 @@
 
 namespace fictio {
 
+// What the solids' forces read of a cell, in one 64-byte line (a particle's [Eq. 25] loads it
+// as one 8-lane vector): ũ_c, −∇p_c, the particles' share r_c of the cell's solids, κ_c.
+struct alignas(64) ExchangeCell {
+  double gas_velocity[3];             // ũ_c
+  double minus_pressure_gradient[3];  // −∇p_c
+  double particle_share;              // r_c [Eq. 25], as the caller gives it (else 0)
+  double kappa;                       // κ_c = β_c / (1 − ε_c) (0 where there are no solids)
+};
+static_assert(sizeof(ExchangeCell) == 64, "one cache line, eight doubles");
+
 struct CellExchange {
-  Field kappa;                        // κ_c = β_c / (1 − ε_c) (0 where there are no solids)
-  std::array<Field, 3> gas_velocity;  // ũ_c
-  std::array<Field, 3> pressure_gradient;  // ∇p_c
+  std::vector<ExchangeCell> cells;
   // directions with solved faces (not a single cell between two walls): only these carry drag
   std::array<bool, 3> active{true, true, true};
+  double kappa(std::size_t c) const { return cells[c].kappa; }
+  double gas_velocity(int d, std::size_t c) const { return cells[c].gas_velocity[d]; }
+  double pressure_gradient(int d, std::size_t c) const {
+    return -cells[c].minus_pressure_gradient[d];
+  }
 };
 
-// κ, ũ and ∇p of every cell from the gas state, ε and β.
+// κ, ũ and ∇p of every cell from the gas state, ε and β; r_c from `particle_share` when given.
 void cell_exchange(const GasSolver& gas_solver, const Field& void_fraction, const Field& beta,
-                   CellExchange& out);
+                   CellExchange& out, const Field* particle_share = nullptr);
 
 // The load of one sphere moving rigidly [Eqs. 27, 28]; `drag_N`, when given, receives the drag
 // part of the force alone (the momentum the gas hands over; the pressure term is excluded).

@@ -5,6 +5,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 
 #include "core/dem/packing.hpp"
@@ -312,7 +313,7 @@ void CoupledSimulation::gas_step() {
 // ½V β_c (U_c − u_f) went to the inlet and the walls and the rest to the gas equations.
 void CoupledSimulation::cell_exchange_stage() {
   if (!trouble_.empty()) return;
-  cell_exchange(*gas_, void_fraction_, beta_, cell_exchange_);
+  cell_exchange(*gas_, void_fraction_, beta_, cell_exchange_, &deposit_share_);
   const std::size_t nc = grid().cell_count();
   const double V = grid().cell_volume();
   dem::V3 gas_gain, boundary_gain;
@@ -320,7 +321,7 @@ void CoupledSimulation::cell_exchange_stage() {
     double s = 0.0;
     for (std::size_t c = 0; c < nc; ++c) {
       if (beta_[c] == 0.0) continue;
-      s += beta_[c] * V * (solid_.u[d][c] - cell_exchange_.gas_velocity[d][c]);
+      s += beta_[c] * V * (solid_.u[d][c] - cell_exchange_.gas_velocity(d, c));
     }
     boundary_gain[d] = boundary_share(d);
     gas_gain[d] = s - boundary_gain[d];
@@ -344,18 +345,11 @@ void CoupledSimulation::particle_forces() {
     index_of_id_.resize(N);
     for (std::size_t i = 0; i < N; ++i) index_of_id_[ps.id[i]] = std::uint32_t(i);
   }
-  // per cell, one 64-byte line: ũ (3), −∇p (3), r_c, κ_c; a corner's drag and pressure terms
-  // are then one 8-lane multiply-add (the same products and sums, in the same order, as three
-  // scalar ones each)
-  force_cells_.resize(g.cell_count());
-  tbb::parallel_for(std::size_t(0), g.cell_count(), [&](std::size_t c) {
-    force_cells_[c] =
-        ForceCell{Lanes8{ex.gas_velocity[0][c], ex.gas_velocity[1][c], ex.gas_velocity[2][c],
-                         -ex.pressure_gradient[0][c], -ex.pressure_gradient[1][c],
-                         -ex.pressure_gradient[2][c], deposit_share_[c], ex.kappa[c]}};
-  });
+  // per cell, one 64-byte line: ũ (3), −∇p (3), r_c, κ_c [core/fpm/exchange.hpp]; a corner's
+  // drag and pressure terms are then one 8-lane multiply-add (the same products and sums, in
+  // the same order, as three scalar ones each)
   const std::array<bool, 3> active = ex.active;
-  const ForceCell* const cells = force_cells_.data();
+  const ExchangeCell* const cells = ex.cells.data();
   const CicGrid cg(g);
   particle_drag_ = tbb::parallel_deterministic_reduce(
       tbb::blocked_range<std::size_t>(0, N, 2048), dem::V3{},
@@ -374,7 +368,8 @@ void CoupledSimulation::particle_forces() {
           Lanes8 sum{};  // drag (3), pressure force (3) [Eq. 25]
           for (int m = 0; m < 8; ++m) {
             const double w = st.weight[m];
-            const Lanes8 cell = cells[st.cell[m]].v;
+            Lanes8 cell;
+            std::memcpy(&cell, &cells[st.cell[m]], sizeof cell);      // (one aligned vector load)
             const double a = w * cell[6] * vp * cell[7], b = w * vp;  // w r_c V_p κ_c, w V_p
             const Lanes8 coef{a, a, a, b, b, b, 0.0, 0.0};
             // (a (ũ − u_p), b (−∇p)); 0 where w = 0 (the cells' data are finite)

@@ -227,14 +227,8 @@ class CoupledSimulation final : public Stepper {
       void_fraction_, beta_;
   std::array<Field, 3> particle_velocity_;
   CellExchange cell_exchange_;
-  // what [Eq. 25] reads of a cell, in one cache line and one 8-lane vector (GCC's vector
-  // extension; two registers on AVX2): ũ_c (3), −∇p_c (3), r_c, κ_c
-  using Lanes8 = double __attribute__((vector_size(64)));
-  struct alignas(64) ForceCell {  // (GCC aligns the vector type to 64 bytes on AVX-512 only)
-    Lanes8 v;
-  };
-  std::vector<ForceCell> force_cells_;
-  dem::V3 particle_drag_, sphere_drag_;  // the solids' gains of this step
+  using Lanes8 = double __attribute__((vector_size(64)));  // (GCC's vector extension)
+  dem::V3 particle_drag_, sphere_drag_;                    // the solids' gains of this step
   SolidVelocityField solid_;
   std::vector<SphereCells> sphere_cells_;
   DepositWork deposit_work_;
