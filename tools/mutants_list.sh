@@ -386,3 +386,8 @@ mutation exchange-share-one core/fpm/exchange.cpp \
   'cell.particle_share = particle_share ? (*particle_share)[c] : 0.0;' \
   'cell.particle_share = particle_share ? 1.0 : 0.0;' \
   'the exchange: every cell'"'"'s particle share r_c read as 1 (the particles take the drag of cells they share with a sphere, or clipped)'
+
+mutation permute-scalars-crossed core/dem/bodies.cpp \
+  'radius[i] = v.x, inv_mass[i] = v.y, inv_inertia[i] = v.z;' \
+  'radius[i] = v.x, inv_mass[i] = v.z, inv_inertia[i] = v.y;' \
+  'rebuild'"'"'s sort: each particle'"'"'s inverse mass and inverse inertia swapped'

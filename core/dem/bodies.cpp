@@ -60,10 +60,32 @@ void ParticleStore::permute(const std::vector<std::uint32_t>& perm, PermuteScrat
       apply(omega, perm, scratch.v3);
   apply(force, perm, scratch.v3), apply(torque, perm, scratch.v3);
   if (!external_force.empty()) apply(external_force, perm, scratch.v3);
-  apply(radius, perm, scratch.d), apply(inv_mass, perm, scratch.d),
-      apply(inv_inertia, perm, scratch.d);
-  apply(type, perm, scratch.u8);
-  apply(id, perm, scratch.u32);
+  // the scalars, three at a time, through one V3 each of the spent vector buffer and back (no
+  // scratch arrays of their own: 4.3 MB in the §8.3 bed); a double holds an id or a species
+  // exactly
+  std::vector<V3>& tmp = scratch.v3;
+  tmp.resize(perm.size());
+  auto gather_back = [&](auto&& get, auto&& put) {  // (every value gathered before any is put)
+    const tbb::blocked_range<std::size_t> all(0, perm.size(), 8192);
+    tbb::parallel_for(all, [&](const auto& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i) tmp[i] = get(perm[i]);
+    });
+    tbb::parallel_for(all, [&](const auto& r) {
+      for (std::size_t i = r.begin(); i < r.end(); ++i) put(i, tmp[i]);
+    });
+  };
+  gather_back(
+      [&](std::size_t j) {
+        return V3{radius[j], inv_mass[j], inv_inertia[j]};
+      },
+      [&](std::size_t i, const V3& v) {
+        radius[i] = v.x, inv_mass[i] = v.y, inv_inertia[i] = v.z;
+      });
+  gather_back(
+      [&](std::size_t j) {
+        return V3{double(id[j]), double(type[j]), 0.0};
+      },
+      [&](std::size_t i, const V3& v) { id[i] = std::uint32_t(v.x), type[i] = std::uint8_t(v.y); });
 }
 
 std::size_t ParticleStore::bytes() const {

@@ -35,9 +35,6 @@ struct ParticleStore {
   // arrays' storage for the next call (no page faults on fresh buffers at every rebuild).
   struct PermuteScratch {
     std::vector<V3> v3;
-    std::vector<double> d;
-    std::vector<std::uint8_t> u8;
-    std::vector<std::uint32_t> u32;
   };
   void permute(const std::vector<std::uint32_t>& perm, PermuteScratch& scratch);
   void permute(const std::vector<std::uint32_t>& perm) {

@@ -101,10 +101,8 @@ class ContactSearch {
     return (cell_start_.capacity() + sphere_start_.capacity() + sphere_ids_.capacity() +
             cell_of_.capacity()) *
                4 +
-           saved_bytes() +
-           (perm_.capacity() + new_of_.capacity() + permute_scratch_.u32.capacity()) * 4 +
-           permute_scratch_.v3.capacity() * sizeof(V3) + permute_scratch_.d.capacity() * 8 +
-           permute_scratch_.u8.capacity() + block_bytes();
+           saved_bytes() + (perm_.capacity() + new_of_.capacity()) * 4 +
+           permute_scratch_.v3.capacity() * sizeof(V3) + block_bytes();
   }
 
  private:
