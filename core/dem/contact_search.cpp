@@ -326,7 +326,7 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
 
   // 6. one pass over the candidates, straight into the list: each block of cells writes its
   //    particles' entries into its own region of `other`, sized from the block's count at the
-  //    last rebuild and 1/16 more (at the first, or after configure(), a pass that only
+  //    last rebuild, 1/16 and 16 more (at the first, or after configure(), a pass that only
   //    counts); a block that outgrows its region writes the rest of its entries into its own
   //    spill buffer (kept empty otherwise). A scan; then each region's entries move to their
   //    place. The list's storage is reused, as fresh allocations of the ~35 MB of a
@@ -412,17 +412,30 @@ void ContactSearch::rebuild(ParticleStore& p, const std::vector<SphereBody>& sph
   std::partial_sum(fresh.offset.begin(), fresh.offset.end(), fresh.offset.begin());
   // each region's entries to their place: those moving left in ascending order, then those
   // moving right in descending order (no move overwrites a region not yet moved: the regions
-  // and the places keep the blocks' order); then the spills behind them
-  if (fresh.offset[N] > fresh.other.size()) fresh.other.resize(fresh.offset[N]);
+  // and the places keep the blocks' order, and each region's entries fit both its region and
+  // its place); then the spills behind them
+  if (fresh.offset[N] > fresh.other.size()) {  // (spills beyond the regions: not doubled)
+    reserve_with_headroom(fresh.other, fresh.offset[N]);
+    fresh.other.resize(fresh.offset[N]);
+  }
   std::uint32_t* const entries = fresh.other.data();
   auto place = [&](std::size_t b) {
     return std::size_t(fresh.offset[cell_start_[std::min(ncell, b * kCellsPerBlock)]]);
   };
   auto move = [&](std::size_t b) {
-    std::memmove(entries + place(b), entries + region[b], block_in_region_[b] * 4);
+    std::memmove(entries + place(b), entries + region[b],
+                 block_in_region_[b] * sizeof(std::uint32_t));
   };
-  for (std::size_t b = 0; b < blocks; ++b)
-    if (place(b) <= region[b]) move(b);
+  bool right_before = false;  // a region before this one moves right
+  for (std::size_t b = 0; b < blocks; ++b) {
+    if (place(b) > region[b]) {
+      right_before = true;
+      continue;
+    }
+    move(b);
+    block_moves_.left_behind_right +=
+        right_before && place(b) < region[b] && block_in_region_[b] > 0;
+  }
   for (std::size_t b = blocks; b-- > 0;)
     if (place(b) > region[b]) move(b), block_moves_.moved_right += block_in_region_[b] > 0;
   for (std::size_t b = 0; b < blocks; ++b) {

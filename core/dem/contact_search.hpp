@@ -76,10 +76,11 @@ class ContactSearch {
                std::vector<std::uint8_t>* spring_set = nullptr, bool spring_set_valid = false);
   // the last rebuild's blocks of cells: whether their entries were counted first (no counts
   // of an earlier rebuild to size their regions in the list from), how many outgrew their
-  // region, how many regions moved right (behind blocks that outgrew theirs)
+  // region, how many regions moved right (behind blocks that outgrew theirs), how many moved
+  // left behind a region that moved right
   struct BlockMoves {
     bool counted = false;
-    std::size_t spilled = 0, moved_right = 0;
+    std::size_t spilled = 0, moved_right = 0, left_behind_right = 0;
   };
   BlockMoves last_block_moves() const { return block_moves_; }
   std::array<int, 3> cells() const { return n_; }

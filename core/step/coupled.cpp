@@ -368,8 +368,8 @@ void CoupledSimulation::particle_forces() {
           Lanes8 sum{};  // drag (3), pressure force (3) [Eq. 25]
           for (int m = 0; m < 8; ++m) {
             const double w = st.weight[m];
-            Lanes8 cell;
-            std::memcpy(&cell, &cells[st.cell[m]], sizeof cell);      // (one aligned vector load)
+            Lanes8 cell;  // (one aligned vector load)
+            std::memcpy(&cell, &cells[st.cell[m]], sizeof cell);
             const double a = w * cell[6] * vp * cell[7], b = w * vp;  // w r_c V_p κ_c, w V_p
             const Lanes8 coef{a, a, a, b, b, b, 0.0, 0.0};
             // (a (ũ − u_p), b (−∇p)); 0 where w = 0 (the cells' data are finite)

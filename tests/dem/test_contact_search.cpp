@@ -149,37 +149,51 @@ TEST_SUITE("dem_contact_search") {
     }
   }
   // The rebuild writes each block of cells' entries into a region of the list sized from its
-  // count at the last rebuild. Here the bed changes under one search between rebuilds: from
-  // sparse to a dense layer at the floor (the floor's blocks outgrow their regions and spill;
-  // the blocks above move right behind them) and back (every region moves left), twice.
+  // count at the last rebuild. Here the bed changes under one search between rebuilds, twice:
+  // from sparse to one with a dense layer at 8–10 d (its blocks outgrow their regions and spill,
+  // the blocks above move right behind them) and no particles at 10–20 d (so that the blocks
+  // higher up move left again, behind regions that moved right); then back (the emptied blocks
+  // spill). Beds of several sizes and of one (the vector candidate test).
   TEST_CASE("cell lists equal brute force when the blocks of cells grow and shrink") {
-    const Config sparse = random_config(21, {false, false, false}, 2000, 1);
-    Config dense = sparse;
-    std::mt19937_64 rng(22);
-    std::uniform_real_distribution<double> u(0.0, 1.0);
-    for (int m = 0; m < 6000; ++m)
-      dense.p.add(V3{u(rng) * dense.domain.box.x, u(rng) * dense.domain.box.y, u(rng) * 4 * kD},
-                  kR * (0.7 + 0.6 * u(rng)), kRho);
-    ContactSearch search;
-    search.configure(sparse.domain, 0.5 * kD, 0.65 * kD);
-    NeighbourList list;
-    for (int round = 0; round < 4; ++round) {
-      CAPTURE(round);
-      Config c = round % 2 == 1 ? dense : sparse;
-      search.rebuild(c.p, c.spheres, list);
-      const ContactSearch::BlockMoves moves = search.last_block_moves();
-      CHECK(moves.counted == (round == 0));
-      if (round % 2 == 1) {  // dense after sparse
-        CHECK(moves.spilled > 0);
-        CHECK(moves.moved_right > 0);
-      } else {
-        CHECK(moves.spilled == 0);
-        CHECK(moves.moved_right == 0);
+    for (const bool polydisperse : {true, false}) {
+      CAPTURE(polydisperse);
+      const Config sparse = random_config(21, {false, false, false}, 2000, 1, polydisperse);
+      Config dense;
+      dense.domain = sparse.domain, dense.spheres = sparse.spheres;
+      for (std::size_t i = 0; i < sparse.p.size(); ++i) {
+        const V3 x = sparse.p.position[i];
+        if (x.z < 10 * kD || x.z > 20 * kD) dense.p.add(x, sparse.p.radius[i], kRho);
       }
-      CHECK(owners_out_of_order(c.p, c.domain, search, list) == 0);
-      CHECK(list.other.size() == list.offset[c.p.size()]);
-      CHECK(brute_force_pairs(c.p, c.spheres, c.domain, 0.999 * 0.5 * kD) ==
-            list_pairs(c.p, c.spheres, c.domain, list, 0.999 * 0.5 * kD));
+      std::mt19937_64 rng(22);
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      for (int m = 0; m < 300; ++m) {
+        const V3 x{u(rng) * dense.domain.box.x, u(rng) * dense.domain.box.y, (8 + 2 * u(rng)) * kD};
+        dense.p.add(x, polydisperse ? kR * (0.7 + 0.6 * u(rng)) : kR, kRho);
+      }
+      ContactSearch search;
+      search.configure(sparse.domain, 0.5 * kD, 0.65 * kD);
+      NeighbourList list;
+      for (int round = 0; round < 4; ++round) {
+        CAPTURE(round);
+        Config c = round % 2 == 1 ? dense : sparse;
+        search.rebuild(c.p, c.spheres, list);
+        const ContactSearch::BlockMoves moves = search.last_block_moves();
+        CHECK(moves.counted == (round == 0));
+        if (round == 0) {
+          CHECK(moves.spilled == 0);
+          CHECK(moves.moved_right == 0);
+        } else {
+          CHECK(moves.spilled > 0);
+        }
+        if (round % 2 == 1) {  // dense after sparse
+          CHECK(moves.moved_right > 0);
+          CHECK(moves.left_behind_right > 0);
+        }
+        CHECK(owners_out_of_order(c.p, c.domain, search, list) == 0);
+        CHECK(list.other.size() == list.offset[c.p.size()]);
+        CHECK(brute_force_pairs(c.p, c.spheres, c.domain, 0.999 * 0.5 * kD) ==
+              list_pairs(c.p, c.spheres, c.domain, list, 0.999 * 0.5 * kD));
+      }
     }
   }
   TEST_CASE("tangential history survives a rebuild, with its sign") {
