@@ -124,6 +124,9 @@ secs() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.0f", b - a }'; }
 
 # --- the copy: sync by content (unchanged files keep their stamps; changed ones get new ones) ---
 log "syncing $ROOT -> $SRC"
+# what the report names: the commit and the time of the copy (not of the report's end)
+COPIED_HEAD=$(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo '?')
+COPIED_AT=$(date '+%Y-%m-%d %H:%M')
 python3 - "$ROOT" "$SRC" <<'PY'
 import os, shutil, subprocess, sys
 root, dst = sys.argv[1], sys.argv[2]
@@ -289,7 +292,7 @@ open(p, "w", encoding="utf-8").write(s.replace(os.environ["BEFORE_TEXT"], os.env
 done
 
 {
-  echo "Mutation check of $(git -C "$ROOT" rev-parse --short HEAD 2>/dev/null || echo '?') (working tree as copied $(date '+%Y-%m-%d %H:%M')); baseline suite ${baseline_s} s, per-test timeout ${TIMEOUT} s, ctest -LE validation"
+  echo "Mutation check of $COPIED_HEAD (working tree as copied $COPIED_AT); baseline suite ${baseline_s} s, per-test timeout ${TIMEOUT} s, ctest -LE validation"
   echo
   echo "| mutation | file | caught by (tests) | time (s) |"
   echo "|---|---|---|---|"
