@@ -3,9 +3,9 @@
 // The gas face f receives, from each cell c it borders, ½ V β_c (U_FPM,c − u_f) [Eq. 9],
 // implicit in u_f. The solids of c get the opposite of the whole, β_c V (U_FPM,c − ũ_c), shared
 // per unit solids volume with κ_c = β_c / (1 − ε_c):
-//   particle i:  f_i = Σ_c w_ic V_p r_c κ_c (ũ_c − U_i) − V_p ∇p(x_i)               [Eq. 25]
-//   sphere j:    F_j = Σ_c ε_sj,c ε_fic V κ_c (ũ_c − U_sj,c) − ε_fic ε_sj,c V ∇p_c  [Eq. 28]
-//                T_j = Σ_c (x_c − x_j) × (the cell's part of F_j)                    [Eq. 27]
+//   particle i [Eq. 25]: f_i = Σ_c w_ic V_p r_c κ_c (ũ_c − U_i) − V_p ∇p(x_i)
+//   sphere j   [Eq. 28]: F_j = Σ_c ε_sj,c ε_fic V (κ_c (ũ_c − U_sj,c) − ∇p_c)
+//              [Eq. 27]: T_j = Σ_c (x_c − x_j) × (the cell's part of F_j)
 // ũ_c: the mean gas velocity over the cell's two faces along each direction (a boundary face,
 // the inlet's or a wall's, counts too, so a boundary cell's solids feel the whole cell's drag);
 // ∇p_c: the mean of the one-sided gradients over the faces the gas equations solve (p = 0 on the
@@ -42,7 +42,7 @@ struct CellExchange {
   }
 };
 
-// κ, ũ and ∇p of every cell from the gas state, ε and β; r_c from `particle_share` when given.
+// κ, ũ and ∇p of every cell from the gas state, ε and β; r_c from `particle_share` if given.
 void cell_exchange(const GasSolver& gas_solver, const Field& void_fraction, const Field& beta,
                    CellExchange& out, const Field* particle_share = nullptr);
 

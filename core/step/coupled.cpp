@@ -316,15 +316,17 @@ void CoupledSimulation::cell_exchange_stage() {
   cell_exchange(*gas_, void_fraction_, beta_, cell_exchange_, &deposit_share_);
   const std::size_t nc = grid().cell_count();
   const double V = grid().cell_volume();
+  // one pass over the cells' lines, a sum per direction (each in the cells' order)
+  double s[3] = {0.0, 0.0, 0.0};
+  for (std::size_t c = 0; c < nc; ++c) {
+    if (beta_[c] == 0.0) continue;
+    for (int d = 0; d < 3; ++d)
+      s[d] += beta_[c] * V * (solid_.u[d][c] - cell_exchange_.gas_velocity(d, c));
+  }
   dem::V3 gas_gain, boundary_gain;
   for (int d = 0; d < 3; ++d) {
-    double s = 0.0;
-    for (std::size_t c = 0; c < nc; ++c) {
-      if (beta_[c] == 0.0) continue;
-      s += beta_[c] * V * (solid_.u[d][c] - cell_exchange_.gas_velocity(d, c));
-    }
     boundary_gain[d] = boundary_share(d);
-    gas_gain[d] = s - boundary_gain[d];
+    gas_gain[d] = s[d] - boundary_gain[d];
   }
   exchange_.gas_gain = gas_gain;
   exchange_.boundary_gain = boundary_gain;
