@@ -56,23 +56,10 @@ print(f'{sys.argv[2]} round={sys.argv[3]} wall_s_per_simulated_s={d["wall_s_per_
 PY
   done
 done | tee "$ROWS" || status=$?  # (a run that failed: the summary of the rounds before it)
-/usr/bin/python3 - "$ROWS" "${1%%=*}" <<'PY'
-import math, re, statistics, sys
-runs = {}  # label -> {round: wall s per simulated s}
-for line in open(sys.argv[1]):
-    m = re.match(r"(\S+) round=(\d+) wall_s_per_simulated_s=([0-9.]+)", line)
-    if m:
-        runs.setdefault(m[1], {})[int(m[2])] = float(m[3])
-base = sys.argv[2]
-for label, by_round in runs.items():
-    med = statistics.median(by_round.values())
-    text = f"summary {label}: median {med:.1f} s per simulated s over {len(by_round)} rounds"
-    if label != base and base in runs:
-        pairs = [runs[base][r] / t for r, t in sorted(by_round.items()) if r in runs[base]]
-        geo = math.exp(statistics.fmean(math.log(x) for x in pairs))
-        text += (f"; {base} / {label}: {statistics.median(runs[base].values()) / med:.2f} by the"
-                 f" medians, per round {', '.join(f'{x:.2f}' for x in pairs)}"
-                 f" (median {statistics.median(pairs):.2f}, geometric mean {geo:.2f})")
-    print(text)
-PY
+# each label against the first (docs/bench/ab_pool.py)
+base=${1%%=*}
+for spec in "${@:2}"; do
+  /usr/bin/python3 "$(dirname "$0")/ab_pool.py" --base "$base" --label "${spec%%=*}" "$ROWS" ||
+    status=${status:-$?}
+done
 exit "${status:-0}"
