@@ -13,9 +13,10 @@
 # output.interval=0.01 --set output.particles=true": output on). coupling = the step's stages
 # but the DEM and the gas (deposit, subdivision, fractions, exchange, forces, monitor).
 # ORDER=abba runs the even rounds in reverse order (A B, B A, A B, …), so that a host whose
-# speed drifts within a round favours neither build. The last lines sum up: each label's
-# median, and against the first label the ratio of the medians and the rounds' own ratios
-# (each round's pair ran minutes apart at most: the steadier figure on a drifting host).
+# speed drifts within a round favours neither build. The last lines (docs/bench/ab_pool.py) sum
+# up: each label's median and rounds, and against the first label the ratio of the medians and
+# the rounds' own ratios with their geometric mean and its 95 % interval (each round's pair ran
+# minutes apart at most: the steadier figure on a drifting host).
 set -euo pipefail
 BED=$1; SIM=$2; ROUNDS=$3; shift 3
 [ $# -ge 1 ] ||
@@ -56,10 +57,7 @@ print(f'{sys.argv[2]} round={sys.argv[3]} wall_s_per_simulated_s={d["wall_s_per_
 PY
   done
 done | tee "$ROWS" || status=$?  # (a run that failed: the summary of the rounds before it)
-# each label against the first (docs/bench/ab_pool.py)
-base=${1%%=*}
-for spec in "${@:2}"; do
-  /usr/bin/python3 "$(dirname "$0")/ab_pool.py" --base "$base" --label "${spec%%=*}" "$ROWS" ||
-    status=${status:-$?}
-done
+# each label's median and rounds, and every other label against the first (ab_pool.py)
+/usr/bin/python3 "$(dirname "${BASH_SOURCE[0]}")/ab_pool.py" --base "${1%%=*}" "$ROWS" ||
+  status=${status:-$?}
 exit "${status:-0}"
