@@ -391,3 +391,8 @@ mutation permute-scalars-crossed core/dem/bodies.cpp \
   'radius[i] = v.x, inv_mass[i] = v.y, inv_inertia[i] = v.z;' \
   'radius[i] = v.x, inv_mass[i] = v.z, inv_inertia[i] = v.y;' \
   'rebuild'"'"'s sort: each particle'"'"'s inverse mass and inverse inertia swapped'
+
+mutation gas-gain-one-direction core/step/coupled.cpp \
+  's[d] += beta_[c] * V * (solid_.u[d][c] - cell_exchange_.gas_velocity(d, c));' \
+  's[0] += beta_[c] * V * (solid_.u[d][c] - cell_exchange_.gas_velocity(d, c));' \
+  'the exchange stage: what the gas gains over whole cells summed into x for every direction (the one-pass sum of 043ebed)'
