@@ -37,6 +37,7 @@ CoupledScene coupled_scene(const Scene& s) {
   c.dem = cs.dem.params;
   c.dem_substeps = int(integer(s, "time.dem_substeps"));
   c.overlap_dem_with_gas = flag(s, "time.overlap");
+  c.overlap_correction = flag(s, "time.overlap_correction");
   c.outer_iterations = sc.run.outer_iterations;
   c.tolerance = sc.run.tolerance;
   c.max_particle_fraction = num(s, "bed.max_particle_fraction");

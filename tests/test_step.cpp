@@ -47,6 +47,9 @@ Plan plan_of(const std::string& file, const std::vector<std::string>& sets = {})
 
 const Ids kCoupledSphere{"deposit",         "subdivision",   "fractions", "gas",     "exchange",
                          "particle_forces", "sphere_forces", "dem",       "monitor", "output"};
+const Ids kCoupledSphereExplicit{"deposit", "subdivision", "fractions",       "gas",
+                                 "dem",     "exchange",    "particle_forces", "sphere_forces",
+                                 "monitor", "output"};
 const Ids kSubstep{"integration", "contact_search", "contact_forces"};
 
 }  // namespace
@@ -55,6 +58,7 @@ TEST_CASE("unit: every scene in cases/ builds exactly the plan expected of it") 
   struct Expected {
     std::string kind;
     Ids setup, step;
+    Ids first_step = {};  // explicit coupling: the first step's own (sequential) stages
   };
   const std::map<std::string, Expected> expected{
       {"fixed_sphere_ideal.toml",
@@ -84,18 +88,29 @@ TEST_CASE("unit: every scene in cases/ builds exactly the plan expected of it") 
     CHECK(p.kind == e.kind);
     CHECK(ids(p.setup) == e.setup);
     CHECK(ids(p.step) == e.step);
-    CHECK(p.first_step.empty());
+    CHECK(ids(p.first_step) == e.first_step);
     CHECK(ids(p.substep) == (e.kind == "coupled" ? kSubstep : Ids{}));
     CHECK(p.dot().find("digraph plan") == 0);
   }
   SUBCASE("explicit coupling: a sequential first step, then the DEM beside the gas") {
     const Plan p = plan_of("bubbling_bed_sphere_quick.toml", {"time.overlap=true"});
     CHECK(ids(p.first_step) == kCoupledSphere);
-    CHECK(ids(p.step) == Ids{"deposit", "subdivision", "fractions", "gas", "dem", "exchange",
-                             "particle_forces", "sphere_forces", "monitor", "output"});
+    CHECK(ids(p.step) == kCoupledSphereExplicit);
     const auto& dem = p.step[4];
     CHECK(dem.after == Ids{"fractions"});         // beside the gas
     CHECK(p.step[5].after == Ids{"gas", "dem"});  // new forces once the DEM used the old ones
+    // corrected (the default with it): the forces' stages say so, not the sequential first
+    // step's, nor the plain lag's
+    const auto corrects = [](const Stage& s) {
+      return s.label.find("beyond the lagged ones") != std::string::npos;
+    };
+    CHECK(corrects(p.step[6]));
+    CHECK(corrects(p.step[7]));
+    CHECK_FALSE(corrects(p.first_step[5]));
+    const Plan plain = plan_of("bubbling_bed_sphere_quick.toml",
+                               {"time.overlap=true", "time.overlap_correction=false"});
+    CHECK_FALSE(corrects(plain.step[6]));
+    CHECK(ids(plain.step) == ids(p.step));
   }
   SUBCASE("a fixed sphere in the coupled bed is subdivided once, at set-up") {
     const Plan p = plan_of("bubbling_bed_sphere_quick.toml", {"sphere.fixed=true"});
@@ -246,6 +261,78 @@ TEST_CASE("stability: explicit coupling starts sequentially and follows the sequ
     MESSAGE("fastest sphere speed: " << fastest << " m/s");
     CHECK(fastest < 1.0);  // it started at 0.11 m/s; a runaway would exceed this at once
   }
+}
+
+namespace {
+// A dilute cloud in a 6 × 6 × 14-cell bed: particles 3 d_p apart, at rest, and a free sphere
+// 12 mm above them, so that nothing touches for the first gas steps.
+CoupledSimulation dilute_cloud(bool overlap, bool correction) {
+  const double h = 5.56e-3, dp = 2.3e-3;
+  CoupledConfig c = test::base_config({6, 6, 14}, h, 1.4);
+  c.fpm.particle_diameter_m = dp;
+  c.fpm.fictitious_diameter_m = dp / 2;
+  c.fpm.beta_inside = beta_inside_from_factor(1000.0, dp, 1.4, c.gas.gas);
+  c.dem.dt_s = 7e-5;
+  c.dem.skin_m = 0.5 * dp;
+  c.dem_substeps = 4;
+  c.overlap_dem_with_gas = overlap;
+  c.overlap_correction = correction;
+  dem::ParticleStore p;
+  const dem::V3 box = c.dem.domain.box;
+  for (double z = 3 * dp; z < 0.03; z += 3 * dp)
+    for (double y = 2 * dp; y < box.y - 2 * dp; y += 3 * dp)
+      for (double x = 2 * dp; x < box.x - 2 * dp; x += 3 * dp) p.add({x, y, z}, dp / 2, 2500.0);
+  std::vector<dem::SphereBody> spheres{
+      dem::SphereBody::make({box.x / 2, box.y / 2, 0.05}, 0.008, 1530.0, false)};
+  spheres[0].omega = {0.0, 3.0, 1.0};
+  return CoupledSimulation(c, std::move(p), spheres);
+}
+
+// Largest distance between the particles of two runs (by id: rebuilds reorder the store) and
+// between their spheres, of positions and of velocities.
+std::array<double, 2> solids_apart(const CoupledSimulation& a, const CoupledSimulation& b) {
+  const dem::ParticleStore &pa = a.dem().particles(), &pb = b.dem().particles();
+  REQUIRE(pa.size() == pb.size());
+  std::vector<std::size_t> at(pb.size());
+  for (std::size_t i = 0; i < pb.size(); ++i) at[pb.id[i]] = i;
+  std::array<double, 2> worst{0.0, 0.0};
+  for (std::size_t i = 0; i < pa.size(); ++i) {
+    const std::size_t j = at[pa.id[i]];
+    worst[0] = std::max(worst[0], dem::norm(pa.position[i] - pb.position[j]));
+    worst[1] = std::max(worst[1], dem::norm(pa.velocity[i] - pb.velocity[j]));
+  }
+  const dem::SphereBody &sa = a.dem().spheres()[0], &sb = b.dem().spheres()[0];
+  worst[0] = std::max(worst[0], dem::norm(sa.position - sb.position));
+  worst[1] =
+      std::max({worst[1], dem::norm(sa.velocity - sb.velocity), dem::norm(sa.omega - sb.omega)});
+  return worst;
+}
+}  // namespace
+
+// Without contacts the sub-steps feel only gravity and the held gas force, so the velocity
+// and position a force adds over a gas step are exactly Δt_gas F/m and ½ Δt_gas² F/m
+// (velocity Verlet is exact for a constant acceleration): the corrected explicit scheme must
+// then be the sequential one to round-off, while the plain lag is a step late.
+TEST_CASE("physics: corrected explicit coupling is the sequential scheme where nothing touches") {
+  CoupledSimulation sequential = dilute_cloud(false, false);
+  CoupledSimulation corrected = dilute_cloud(true, true), lagged = dilute_cloud(true, false);
+  std::array<double, 2> corr{0.0, 0.0}, lag{0.0, 0.0};
+  for (int s = 0; s < 12; ++s) {
+    sequential.step(), corrected.step(), lagged.step();
+    REQUIRE(sequential.trouble().empty());
+    REQUIRE(corrected.trouble().empty());
+    const auto c = solids_apart(sequential, corrected), l = solids_apart(sequential, lagged);
+    for (int q = 0; q < 2; ++q) corr[q] = std::max(corr[q], c[q]), lag[q] = std::max(lag[q], l[q]);
+  }
+  MESSAGE(
+      "over 12 gas steps, largest position / velocity difference to the sequential scheme: "
+      "corrected "
+      << corr[0] << " m, " << corr[1] << " m/s; plain lag " << lag[0] << " m, " << lag[1]
+      << " m/s");
+  CHECK(sequential.dem().particles().size() > 50);
+  CHECK(lag[1] > 1e-5);    // the lag is there to correct: the check below can fail
+  CHECK(corr[0] < 1e-12);  // positions of order 0.01–0.05 m: round-off
+  CHECK(corr[1] < 1e-10);
 }
 
 TEST_CASE("unit: stop rules: the end time and steady convergence") {

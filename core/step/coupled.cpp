@@ -70,8 +70,9 @@ PlanScene plan_scene(const CoupledConfig& c, const std::vector<dem::SphereBody>&
   PlanScene s;
   s.solids = PlanScene::Solids::Dem;
   s.gas = PlanScene::Gas::Transient;
-  s.coupling =
-      c.overlap_dem_with_gas ? PlanScene::Coupling::Explicit : PlanScene::Coupling::Sequential;
+  s.coupling = !c.overlap_dem_with_gas ? PlanScene::Coupling::Sequential
+               : c.overlap_correction  ? PlanScene::Coupling::ExplicitCorrected
+                                       : PlanScene::Coupling::Explicit;
   for (const auto& b : spheres) ++(b.fixed ? s.fixed_spheres : s.moving_spheres);
   s.ideal_bed_too = c.ideal_bed_fraction > 0.0;
   s.output = output;
@@ -353,6 +354,10 @@ void CoupledSimulation::particle_forces() {
   const std::array<bool, 3> active = ex.active;
   const ExchangeCell* const cells = ex.cells.data();
   const CicGrid cg(g);
+  // explicit, corrected: what this step's forces add beyond the lagged ones the sub-steps held
+  const bool correct = lagged_step_ && config_.overlap_correction;
+  const double span = config_.dem_substeps * config_.dem.dt_s;  // Δt_gas
+  const double corr_v = span, corr_x = 0.5 * span * span;
   particle_drag_ = tbb::parallel_deterministic_reduce(
       tbb::blocked_range<std::size_t>(0, N, 2048), dem::V3{},
       [&](const auto& r, dem::V3 acc) {
@@ -380,7 +385,13 @@ void CoupledSimulation::particle_forces() {
           dem::V3 drag{sum[0], sum[1], sum[2]};
           for (int d = 0; d < 3; ++d)
             if (!active[d]) drag[d] = 0.0;  // a direction the gas does not solve
-          ps.external_force[i] = drag + dem::V3{sum[3], sum[4], sum[5]};
+          const dem::V3 f_new = drag + dem::V3{sum[3], sum[4], sum[5]};
+          if (correct) {
+            const dem::V3 a = (f_new - ps.external_force[i]) * ps.inv_mass[i];
+            ps.velocity[i] += a * corr_v;
+            ps.position[i] += a * corr_x;
+          }
+          ps.external_force[i] = f_new;
           acc += drag;
         }
         return acc;
@@ -407,6 +418,13 @@ void CoupledSimulation::sphere_forces() {
                                        config_.fpm.fictitious_fraction, &drag);
     record_.spheres[s].fluid_force = dem::V3(load.force_N);
     record_.spheres[s].fluid_torque = dem::V3(load.torque_Nm);
+    if (lagged_step_ && config_.overlap_correction && !live.fixed) {  // as the particles'
+      const double span = config_.dem_substeps * config_.dem.dt_s;
+      const dem::V3 a = (dem::V3(load.force_N) - live.external_force) * live.inv_mass();
+      live.velocity += a * span;
+      live.position += a * (0.5 * span * span);
+      live.omega += (dem::V3(load.torque_Nm) - live.external_torque) * (live.inv_inertia() * span);
+    }
     live.external_force = b.fixed ? dem::V3{} : dem::V3(load.force_N);
     live.external_torque = b.fixed ? dem::V3{} : dem::V3(load.torque_Nm);
     sphere_drag_ += dem::V3(drag);

@@ -9,9 +9,12 @@
 // Sequential coupling: the DEM sub-steps of step n use the forces of step n's gas. Explicit
 // coupling (time.overlap): they run beside step n's gas with the forces of step n − 1, as
 // CFD–DEM codes such as CFDEMcoupling do; the first step is sequential, so that no DEM step
-// uses the forces of the guessed start field. The forces are held over the sub-steps (the
-// particle relaxation time m_p (1 − ε) / (β V_p) ≈ 0.6 s in the §8.3 bed is far longer than
-// Δt_gas).
+// uses the forces of the guessed start field. Corrected (time.overlap_correction, the default
+// with it): once step n's forces are known, the velocities and positions get what they would
+// have added over the sub-steps beyond those of step n − 1, so only the contact forces of the
+// sub-steps differ from the sequential scheme's (by ½ ΔF/m Δt_gas² in the positions). The forces
+// are held over the sub-steps (the particle relaxation time m_p (1 − ε) / (β V_p) ≈ 0.6 s in the
+// §8.3 bed is far longer than Δt_gas).
 #pragma once
 #include <functional>
 #include <memory>
@@ -74,6 +77,11 @@ struct CoupledConfig {
   // the gas forces of the step before (the exchange stays exact, one step late); the first step
   // is sequential
   bool overlap_dem_with_gas = false;
+  // with it: after the gas step, each particle and free sphere gets what the step's own forces
+  // add over the sub-steps beyond the lagged ones they held, as under a constant acceleration
+  // ΔF/m: Δv = ΔF Δt_gas / m, Δx = ΔF Δt_gas² / 2m (Δω from the torque likewise); the contact
+  // forces of the sub-steps keep the lagged path
+  bool overlap_correction = true;
   Schedule schedule = Schedule::Graph;
 };
 

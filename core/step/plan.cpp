@@ -39,6 +39,11 @@ void add(std::vector<Stage>& v, Stage s) { v.push_back(std::move(s)); }
 
 std::vector<Stage> coupled_step(const PlanScene& s, bool explicit_dem) {
   std::vector<Stage> v;
+  const std::string correction =
+      explicit_dem && s.coupling == S::Coupling::ExplicitCorrected
+          ? "; then the lag corrected: velocities and positions get what these forces add over the "
+            "sub-steps beyond the lagged ones"
+          : "";
   add(v, {stage::deposit, "ε_p, U_p by cloud-in-cell [§9]", {}});
   std::vector<std::string> before_fractions{stage::deposit};
   if (s.moving_spheres > 0) {
@@ -63,11 +68,13 @@ std::vector<Stage> coupled_step(const PlanScene& s, bool explicit_dem) {
   if (explicit_dem) before_exchange.push_back(stage::dem);
   add(v, {stage::exchange, "per cell κ = β/(1 − ε), ũ, ∇p, the boundary share [Eq. 9]",
           before_exchange});
-  add(v, {stage::particle_forces, "drag and pressure gradient [Eq. 25]", {stage::exchange}});
+  add(v, {stage::particle_forces,
+          "drag and pressure gradient [Eq. 25]" + correction,
+          {stage::exchange}});
   std::vector<std::string> before_dem{stage::particle_forces};
   if (s.fixed_spheres + s.moving_spheres > 0) {
     add(v, {stage::sphere_forces,
-            "sphere forces and torques [Eqs. 27, 28], beside the particles'",
+            "sphere forces and torques [Eqs. 27, 28], beside the particles'" + correction,
             {stage::exchange}});
     before_dem.push_back(stage::sphere_forces);
   }
@@ -134,7 +141,7 @@ Plan make_plan(const PlanScene& s) {
           {stage::subdivision,
            "ε_sj of the " + std::to_string(s.fixed_spheres) + " fixed sphere(s), once [Eq. 18]",
            {}});
-    const bool explicit_dem = s.coupling == S::Coupling::Explicit;
+    const bool explicit_dem = s.coupling != S::Coupling::Sequential;
     p.step = coupled_step(s, explicit_dem);
     if (explicit_dem) p.first_step = coupled_step(s, false);
     p.substep = dem_substep_stages();

@@ -15,8 +15,9 @@ struct PlanScene {
   enum class Solids { None, Ideal, Frozen, Dem };
   enum class Gas { None, Steady, Transient };
   // coupled bed: sequential (the DEM sub-steps after this step's gas forces) or explicit (the
-  // DEM of step n with the forces of step n − 1, beside the gas of step n)
-  enum class Coupling { Sequential, Explicit };
+  // DEM of step n with the forces of step n − 1, beside the gas of step n), corrected (the
+  // solids then given what step n's forces add beyond those of step n − 1) or not
+  enum class Coupling { Sequential, Explicit, ExplicitCorrected };
   Solids solids = Solids::Ideal;
   Gas gas = Gas::Steady;
   Coupling coupling = Coupling::Sequential;
