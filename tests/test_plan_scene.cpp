@@ -49,18 +49,20 @@ TEST_CASE("unit: plan scene: each case's plan") {
     CHECK(p.step[1].label.find("transient") != std::string::npos);
   }
   SUBCASE("the quick bubbling bed: coupled, one moving sphere, sequential") {
-    const Plan p = plan_of("bubbling_bed_sphere_quick.toml");
+    const Plan p = plan_of("bubbling_bed_sphere_quick.toml", {"time.overlap=false"});
     CHECK(p.kind == "coupled");
     CHECK(p.setup.empty());
     CHECK(p.first_step.empty());
     CHECK(ids(p.step) == Ids{"deposit", "subdivision", "fractions", "gas", "exchange",
                              "particle_forces", "sphere_forces", "dem", "monitor", "output"});
   }
-  SUBCASE("overlapped: the explicit scheme starts with a sequential step") {
-    const Plan p = plan_of("bubbling_bed_sphere_quick.toml", {"time.overlap=true"});
+  SUBCASE("overlapped (the quick scene's own): the explicit scheme starts with a sequential step") {
+    const Plan p = plan_of("bubbling_bed_sphere_quick.toml");
     CHECK(!p.first_step.empty());
     CHECK(ids(p.first_step) == Ids{"deposit", "subdivision", "fractions", "gas", "exchange",
                                    "particle_forces", "sphere_forces", "dem", "monitor", "output"});
+    CHECK(ids(p.step) == Ids{"deposit", "subdivision", "fractions", "gas", "dem", "exchange",
+                             "particle_forces", "sphere_forces", "monitor", "output"});
   }
   SUBCASE("a fixed sphere in the coupled bed is subdivided once") {
     const Plan p = plan_of("bubbling_bed_sphere_quick.toml", {"sphere.fixed=true"});

@@ -66,7 +66,8 @@ TEST_CASE("unit: every scene in cases/ builds exactly the plan expected of it") 
         {"subdivision", "solids", "fractions"},
         {"beta", "gas", "exchange", "sphere_forces", "monitor", "output"}}},
       {"bubbling_bed_sphere.toml", {"coupled", {}, kCoupledSphere}},
-      {"bubbling_bed_sphere_quick.toml", {"coupled", {}, kCoupledSphere}},
+      {"bubbling_bed_sphere_quick.toml",  // time.overlap = true
+       {"coupled", {}, kCoupledSphereExplicit, kCoupledSphere}},
       {"two_spheres_quick.toml", {"coupled", {}, kCoupledSphere}},  // two free spheres
       {"binary_bed_quick.toml", {"coupled", {}, kCoupledSphere}},   // sizes and species
       {"min_fluidization.toml",

@@ -22,7 +22,7 @@ import matplotlib.pyplot as plt
 T0 = 0.2  # s: the bed's start-up is left out of the time means
 
 ORDER = ["default", "tolerance 1e-4", "tolerance 1e-3", "tolerance 3e-3", "tolerance 1e-2",
-         "explicit coupling", "tolerance 1e-5",
+         "explicit coupling", "corrected explicit coupling", "tolerance 1e-5",
          "substeps 1",
          "substeps 2", "substeps 7", "subdivisions 4", "subdivisions 16", "cell 2.78 mm"]
 

@@ -12,8 +12,9 @@
 # then:  /usr/bin/python3 tools/plot_coupled_accuracy.py OUTDIR
 # Settings (the Courant check, gas Δt ≤ cell / 10 m/s, refuses 8 sub-steps at 5.56 mm cells and
 # 4 at 2.78 mm, so the half cell runs with 2). Every run starts from the study's baseline, the
-# scene with run.tolerance 1e-4 (its default until the study chose 1e-3), so that "default" stays
-# the setting the study compares against:
+# scene with run.tolerance 1e-4 and the sequential coupling (its defaults until the study chose
+# 1e-3 and the corrected explicit coupling), so that "default" stays the setting the study
+# compares against:
 set -eu
 OUT=$1; IFS=, read -r -a BEDS <<< "$2"; JOBS=${3:-1}
 THREADS=${THREADS:-2}; FICTIO=${FICTIO:-build/bin/fictio}
@@ -24,7 +25,8 @@ settings=(
   "tolerance 3e-3|--set run.tolerance=3e-3"
   "tolerance 1e-2|--set run.tolerance=1e-2"
   "tolerance 1e-5|--set run.tolerance=1e-5"
-  "explicit coupling|--set run.tolerance=1e-3 --set time.overlap=true"
+  "explicit coupling|--set run.tolerance=1e-3 --set time.overlap=true --set time.overlap_correction=false"
+  "corrected explicit coupling|--set run.tolerance=1e-3 --set time.overlap=true"
   "substeps 1|--set time.dem_substeps=1"
   "substeps 2|--set time.dem_substeps=2"
   "substeps 7|--set time.dem_substeps=7"
@@ -44,7 +46,7 @@ run_one() {  # NAME SETS SEED
   local dir="$OUT/$(echo "$1" | tr ' .' '__')_bed$3"
   if [ -f "$dir/summary.json" ] && grep -q '"status": "done"' "$dir/summary.json"; then return; fi
   # shellcheck disable=SC2086
-  "$FICTIO" run "$SCENE" --set run.tolerance=1e-4 $2 --set bed.seed="$3" --set output.interval=0 \
+  "$FICTIO" run "$SCENE" --set run.tolerance=1e-4 --set time.overlap=false $2 --set bed.seed="$3" --set output.interval=0 \
     --set output.particles=false --quiet --threads "$per" --overwrite --out "$dir" >"$dir.log" 2>&1 \
     || echo "failed: $dir (see $dir.log)"
   echo "$(date -u +%H:%M:%S) done: $1, bed $3"
