@@ -104,6 +104,8 @@ std::string idle_reason(const Scene& s, const std::string& key, const std::strin
       return "fixed-sphere gas runs only (the coupled run reports forces per step)";
     if (key == "bed.particle_fraction") return "the ideal bed only";
     if (key == "dem.steps" || key == "dem.output_every") return "DEM runs without gas only";
+    if (key == "time.overlap_correction" && !std::get<bool>(s.entries.at("time.overlap").value))
+      return "explicit coupling only (time.overlap = true)";
     if (bed_file && (starts(key, "pack.") || key == "bed.pack_cache" || key == "bed.seed" ||
                      key == "bed.particle_count" || key == "bed.height"))
       return "packing only (the bed comes from bed.file)";

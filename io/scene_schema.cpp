@@ -328,8 +328,8 @@ const std::vector<KeySpec>& schema() {
        "step)"},
       {"time.overlap_correction", Type::Bool, true, "",
        "with time.overlap: after each gas step, add to each particle's and free sphere's velocity "
-       "and position what that step's gas forces give over its sub-steps beyond the lagged ones "
-       "(false: the plain lag, as CFDEMcoupling)"},
+       "and position (and a sphere's spin) what that step's gas forces give over its sub-steps "
+       "beyond the lagged ones (false: the plain lag, as CFDEMcoupling)"},
       {"phases.fluidize", Type::Number, 3.0, "s", "fluidization time at gas.superficial_velocity",
        non_negative()},
       {"phases.ramp_to", Type::Number, 0.0, "m/s",

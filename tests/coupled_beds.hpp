@@ -39,7 +39,8 @@ inline CoupledConfig ramp_column(double dp) {
 // A small fluidized bed: particles on a jittered lattice moving at random, and a free sphere.
 inline CoupledSimulation small_bed(double beta_factor, std::size_t& count, bool overlap = false,
                                    double rs = 0.008, std::array<int, 3> cells = {6, 6, 14},
-                                   bool fixed_sphere = false, Schedule schedule = Schedule::Graph) {
+                                   bool fixed_sphere = false, Schedule schedule = Schedule::Graph,
+                                   bool overlap_correction = true) {
   const double h = 5.56e-3, dp = 2.3e-3;
   CoupledConfig c = base_config(cells, h, 1.4);
   c.fpm.particle_diameter_m = dp;
@@ -49,6 +50,7 @@ inline CoupledSimulation small_bed(double beta_factor, std::size_t& count, bool 
   c.dem.skin_m = 0.5 * dp;
   c.dem_substeps = 4;
   c.overlap_dem_with_gas = overlap;
+  c.overlap_correction = overlap_correction;
   c.schedule = schedule;
   // particles on a jittered lattice in the lower half, moving at random, and a free sphere
   dem::ParticleStore p;

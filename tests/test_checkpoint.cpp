@@ -67,10 +67,14 @@ void require_same(const CoupledSimulation& a, const CoupledSimulation& b) {
 }  // namespace
 
 TEST_CASE("regression: a run checkpointed, read back and continued equals the run that went on") {
-  for (const bool explicit_coupling : {false, true}) {
+  // sequential, explicit (the plain lag), explicit corrected
+  for (const auto& [explicit_coupling, correction] :
+       {std::pair{false, false}, {true, false}, {true, true}}) {
     CAPTURE(explicit_coupling);
+    CAPTURE(correction);
     std::size_t n = 0;
-    CoupledSimulation run = test::small_bed(1.0, n, explicit_coupling);
+    CoupledSimulation run = test::small_bed(1.0, n, explicit_coupling, 0.008, {6, 6, 14}, false,
+                                            Schedule::Graph, correction);
     for (int s = 0; s < 5; ++s) run.step();
     REQUIRE(run.trouble().empty());
     const std::string path = temp_file("continue.fchk");

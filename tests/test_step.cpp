@@ -167,12 +167,14 @@ TEST_CASE("unit: a plan's graph runs each stage once per step, after every stage
 namespace {
 
 // The state of a coupled bed after some steps, as bytes: particles, sphere, gas, the records.
-std::vector<double> coupled_bytes(bool overlap, Schedule schedule, int threads, int steps) {
+std::vector<double> coupled_bytes(bool overlap, Schedule schedule, int threads, int steps,
+                                  bool correction = true) {
   std::vector<double> out;
   tbb::task_arena arena(threads);
   arena.execute([&] {
     std::size_t n = 0;
-    CoupledSimulation sim = small_bed(1000.0, n, overlap, 0.008, {6, 6, 14}, false, schedule);
+    CoupledSimulation sim =
+        small_bed(1000.0, n, overlap, 0.008, {6, 6, 14}, false, schedule, correction);
     for (int s = 0; s < steps; ++s) {
       const StepRecord r = sim.step();
       REQUIRE(sim.trouble().empty());
@@ -203,13 +205,15 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
 }  // namespace
 
 TEST_CASE("regression: serial and graph schedules, 1 and 2 threads give the same bits") {
-  for (const bool overlap : {false, true}) {
+  // sequential, explicit (the plain lag) and explicit corrected
+  for (const auto& [overlap, correction] : {std::pair{false, false}, {true, false}, {true, true}}) {
     CAPTURE(overlap);
-    const auto reference = coupled_bytes(overlap, Schedule::Serial, 1, 30);
+    CAPTURE(correction);
+    const auto reference = coupled_bytes(overlap, Schedule::Serial, 1, 30, correction);
     REQUIRE(reference.size() > 1000);
-    CHECK(same_bits(reference, coupled_bytes(overlap, Schedule::Graph, 1, 30)));
-    CHECK(same_bits(reference, coupled_bytes(overlap, Schedule::Serial, 2, 30)));
-    CHECK(same_bits(reference, coupled_bytes(overlap, Schedule::Graph, 2, 30)));
+    CHECK(same_bits(reference, coupled_bytes(overlap, Schedule::Graph, 1, 30, correction)));
+    CHECK(same_bits(reference, coupled_bytes(overlap, Schedule::Serial, 2, 30, correction)));
+    CHECK(same_bits(reference, coupled_bytes(overlap, Schedule::Graph, 2, 30, correction)));
   }
   SUBCASE("a gas run with a fixed sphere") {
     auto run = [](Schedule schedule, int threads) {
@@ -232,27 +236,31 @@ TEST_CASE("regression: serial and graph schedules, 1 and 2 threads give the same
 }
 
 TEST_CASE("stability: explicit coupling starts sequentially and follows the sequential scheme") {
-  std::size_t n = 0;
-  CoupledSimulation sequential = small_bed(1000.0, n, false);
-  CoupledSimulation lagged = small_bed(1000.0, n, true);
-  // the first step is the sequential one: its DEM used the forces of a solved gas field
-  const StepRecord s1 = sequential.step(), l1 = lagged.step();
-  for (int d = 0; d < 3; ++d) {
-    CHECK(s1.spheres[0].velocity[d] == l1.spheres[0].velocity[d]);
-    CHECK(s1.spheres[0].position[d] == l1.spheres[0].position[d]);
-  }
-  // over 0.1 s the trajectories agree within 1 mm
-  double worst = 0.0;
-  while (sequential.time_s() < 0.1 - 1e-9) {
-    const StepRecord s = sequential.step(), l = lagged.step();
-    REQUIRE(sequential.trouble().empty());
-    REQUIRE(lagged.trouble().empty());
-    worst = std::max(worst, dem::norm(s.spheres[0].position - l.spheres[0].position));
-  }
-  MESSAGE("largest sphere distance sequential - explicit over 0.1 s: " << worst << " m");
-  CHECK(worst < 1e-3);
-  SUBCASE("a free sphere at a beta factor of 1e5 stays stable") {
-    CoupledSimulation stiff = small_bed(1e5, n, true);
+  for (const bool correction : {false, true}) {  // the plain lag, corrected
+    CAPTURE(correction);
+    std::size_t n = 0;
+    CoupledSimulation sequential = small_bed(1000.0, n, false);
+    CoupledSimulation lagged =
+        small_bed(1000.0, n, true, 0.008, {6, 6, 14}, false, Schedule::Graph, correction);
+    // the first step is the sequential one: its DEM used the forces of a solved gas field
+    const StepRecord s1 = sequential.step(), l1 = lagged.step();
+    for (int d = 0; d < 3; ++d) {
+      CHECK(s1.spheres[0].velocity[d] == l1.spheres[0].velocity[d]);
+      CHECK(s1.spheres[0].position[d] == l1.spheres[0].position[d]);
+    }
+    // over 0.1 s the trajectories agree within 1 mm
+    double worst = 0.0;
+    while (sequential.time_s() < 0.1 - 1e-9) {
+      const StepRecord s = sequential.step(), l = lagged.step();
+      REQUIRE(sequential.trouble().empty());
+      REQUIRE(lagged.trouble().empty());
+      worst = std::max(worst, dem::norm(s.spheres[0].position - l.spheres[0].position));
+    }
+    MESSAGE("largest sphere distance sequential - explicit over 0.1 s: " << worst << " m");
+    CHECK(worst < 1e-3);
+    // a free sphere at a beta factor of 1e5 stays stable
+    CoupledSimulation stiff =
+        small_bed(1e5, n, true, 0.008, {6, 6, 14}, false, Schedule::Graph, correction);
     double fastest = 0.0;
     for (int s = 0; s < 200; ++s) {
       const StepRecord r = stiff.step();
@@ -265,8 +273,10 @@ TEST_CASE("stability: explicit coupling starts sequentially and follows the sequ
 }
 
 namespace {
-// A dilute cloud in a 6 × 6 × 14-cell bed: particles 3 d_p apart, at rest, and a free sphere
-// 12 mm above them, so that nothing touches for the first gas steps.
+// A dilute cloud in a 6 × 6 × 14-cell bed: particles 3 d_p apart, every second column of them
+// moving at +0.5 m/s along y and the others at −0.5 m/s (so that some cross cells and the
+// rebuilds reorder the store), and a free sphere 12 mm above them: nothing touches for the
+// first gas steps.
 CoupledSimulation dilute_cloud(bool overlap, bool correction) {
   const double h = 5.56e-3, dp = 2.3e-3;
   CoupledConfig c = test::base_config({6, 6, 14}, h, 1.4);
@@ -282,7 +292,9 @@ CoupledSimulation dilute_cloud(bool overlap, bool correction) {
   const dem::V3 box = c.dem.domain.box;
   for (double z = 3 * dp; z < 0.03; z += 3 * dp)
     for (double y = 2 * dp; y < box.y - 2 * dp; y += 3 * dp)
-      for (double x = 2 * dp; x < box.x - 2 * dp; x += 3 * dp) p.add({x, y, z}, dp / 2, 2500.0);
+      for (int column = 0; 2 * dp + 3 * dp * column < box.x - 2 * dp; ++column)
+        p.add({2 * dp + 3 * dp * column, y, z}, dp / 2, 2500.0,
+              {0.0, column % 2 ? 0.5 : -0.5, 0.0});
   std::vector<dem::SphereBody> spheres{
       dem::SphereBody::make({box.x / 2, box.y / 2, 0.05}, 0.008, 1530.0, false)};
   spheres[0].omega = {0.0, 3.0, 1.0};
@@ -331,6 +343,12 @@ TEST_CASE("physics: corrected explicit coupling is the sequential scheme where n
       << corr[0] << " m, " << corr[1] << " m/s; plain lag " << lag[0] << " m, " << lag[1]
       << " m/s");
   CHECK(sequential.dem().particles().size() > 50);
+  // the rebuilds moved particles in the store (ids were the indices at the start)
+  const dem::ParticleStore& moved = corrected.dem().particles();
+  std::size_t out_of_place = 0;
+  for (std::size_t i = 0; i < moved.size(); ++i) out_of_place += moved.id[i] != i;
+  MESSAGE(out_of_place << " of " << moved.size() << " particles moved in the store");
+  CHECK(out_of_place > 0);
   CHECK(lag[1] > 1e-5);    // the lag is there to correct: the check below can fail
   CHECK(corr[0] < 1e-12);  // positions of order 0.01–0.05 m: round-off
   CHECK(corr[1] < 1e-10);

@@ -406,3 +406,8 @@ mutation correction-sphere-dropped core/step/coupled.cpp \
   'if (lagged_step_ && config_.overlap_correction && !live.fixed) {' \
   'if (false && lagged_step_ && config_.overlap_correction && !live.fixed) {' \
   'corrected explicit coupling: the free spheres keep the plain lag (only the particles corrected)'
+
+mutation correction-snapshot-index core/step/coupled.cpp \
+  'const dem::V3 a = (f_new - ps.external_force[i]) * ps.inv_mass[i];' \
+  'const dem::V3 a = (f_new - ps.external_force[q]) * ps.inv_mass[i];' \
+  'corrected explicit coupling: the held force read at the snapshot'"'"'s index, not where the particle is now'

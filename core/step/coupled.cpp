@@ -5,6 +5,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cstring>
 #include <stdexcept>
 
@@ -356,6 +357,7 @@ void CoupledSimulation::particle_forces() {
   const CicGrid cg(g);
   // explicit, corrected: what this step's forces add beyond the lagged ones the sub-steps held
   const bool correct = lagged_step_ && config_.overlap_correction;
+  assert(!correct || lagged);  // the stencils read the snapshot, not the positions corrected
   const double span = config_.dem_substeps * config_.dem.dt_s;  // Δt_gas
   const double corr_v = span, corr_x = 0.5 * span * span;
   particle_drag_ = tbb::parallel_deterministic_reduce(
@@ -386,7 +388,7 @@ void CoupledSimulation::particle_forces() {
           for (int d = 0; d < 3; ++d)
             if (!active[d]) drag[d] = 0.0;  // a direction the gas does not solve
           const dem::V3 f_new = drag + dem::V3{sum[3], sum[4], sum[5]};
-          if (correct) {
+          if (correct && ps.inv_mass[i] > 0.0) {  // (a fixed particle stays where it is)
             const dem::V3 a = (f_new - ps.external_force[i]) * ps.inv_mass[i];
             ps.velocity[i] += a * corr_v;
             ps.position[i] += a * corr_x;

@@ -12,7 +12,8 @@
 // uses the forces of the guessed start field. Corrected (time.overlap_correction, the default
 // with it): once step n's forces are known, the velocities and positions get what they would
 // have added over the sub-steps beyond those of step n − 1, so only the contact forces of the
-// sub-steps differ from the sequential scheme's (by ½ ΔF/m Δt_gas² in the positions). The forces
+// sub-steps differ from the sequential scheme's (computed from positions that lag by up to
+// ½ ΔF/m Δt_gas² and velocities by ΔF/m Δt_gas; the tangential springs do not see it). The forces
 // are held over the sub-steps (the particle relaxation time m_p (1 − ε) / (β V_p) ≈ 0.6 s in the
 // §8.3 bed is far longer than Δt_gas).
 #pragma once

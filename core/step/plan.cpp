@@ -74,7 +74,8 @@ std::vector<Stage> coupled_step(const PlanScene& s, bool explicit_dem) {
   std::vector<std::string> before_dem{stage::particle_forces};
   if (s.fixed_spheres + s.moving_spheres > 0) {
     add(v, {stage::sphere_forces,
-            "sphere forces and torques [Eqs. 27, 28], beside the particles'" + correction,
+            "sphere forces and torques [Eqs. 27, 28], beside the particles'" +
+                (s.moving_spheres > 0 ? correction : std::string()),
             {stage::exchange}});
     before_dem.push_back(stage::sphere_forces);
   }

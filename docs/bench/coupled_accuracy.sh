@@ -19,13 +19,14 @@ set -eu
 OUT=$1; IFS=, read -r -a BEDS <<< "$2"; JOBS=${3:-1}
 THREADS=${THREADS:-2}; FICTIO=${FICTIO:-build/bin/fictio}
 SCENE=cases/bubbling_bed_sphere_quick.toml
+PLAIN_LAG="--set time.overlap_correction=false"
 settings=(
   "default|"
   "tolerance 1e-3|--set run.tolerance=1e-3"
   "tolerance 3e-3|--set run.tolerance=3e-3"
   "tolerance 1e-2|--set run.tolerance=1e-2"
   "tolerance 1e-5|--set run.tolerance=1e-5"
-  "explicit coupling|--set run.tolerance=1e-3 --set time.overlap=true --set time.overlap_correction=false"
+  "explicit coupling|--set run.tolerance=1e-3 --set time.overlap=true $PLAIN_LAG"
   "corrected explicit coupling|--set run.tolerance=1e-3 --set time.overlap=true"
   "substeps 1|--set time.dem_substeps=1"
   "substeps 2|--set time.dem_substeps=2"
@@ -46,8 +47,9 @@ run_one() {  # NAME SETS SEED
   local dir="$OUT/$(echo "$1" | tr ' .' '__')_bed$3"
   if [ -f "$dir/summary.json" ] && grep -q '"status": "done"' "$dir/summary.json"; then return; fi
   # shellcheck disable=SC2086
-  "$FICTIO" run "$SCENE" --set run.tolerance=1e-4 --set time.overlap=false $2 --set bed.seed="$3" --set output.interval=0 \
-    --set output.particles=false --quiet --threads "$per" --overwrite --out "$dir" >"$dir.log" 2>&1 \
+  "$FICTIO" run "$SCENE" --set run.tolerance=1e-4 --set time.overlap=false $2 --set bed.seed="$3" \
+    --set output.interval=0 --set output.particles=false --quiet --threads "$per" --overwrite \
+    --out "$dir" >"$dir.log" 2>&1 \
     || echo "failed: $dir (see $dir.log)"
   echo "$(date -u +%H:%M:%S) done: $1, bed $3"
 }

@@ -16,8 +16,10 @@ for r in $(seq "$ROUNDS"); do
     label=${spec%%=*}; bin=${spec#*=}
     nice "$bin" run docs/bench/gas_full_grid.toml --set run.outer_iterations=5 \
       --set run.tolerance=1e-30 --threads 2 --quiet --overwrite --out "$WORK/full_$label"
+    # (time.overlap=false: the sequential coupling its recorded figures ran with)
     nice "$bin" run cases/bubbling_bed_sphere_quick.toml --set run.end_time=0.1 \
-      --set output.fields=false --set output.particles=false --set output.interval=0 \
+      --set time.overlap=false --set output.fields=false --set output.particles=false \
+      --set output.interval=0 \
       --threads 2 --quiet --overwrite --out "$WORK/quick_$label"
     /usr/bin/python3 - "$WORK" "$label" "$r" <<'PY'
 import csv, json, sys

@@ -10,8 +10,9 @@ REF=$1; NEW=$2
 WORK=${WORKDIR:-/tmp/fictio_gas_spread}
 mkdir -p "$WORK"
 run() {  # label binary tolerance
+  # (time.overlap=false: the sequential coupling its recorded figures ran with)
   nice "$2" run cases/bubbling_bed_sphere_quick.toml --set run.end_time=0.2 \
-    --set run.tolerance="$3" \
+    --set run.tolerance="$3" --set time.overlap=false \
     --set output.fields=false --set output.particles=false --set output.interval=0 \
     --threads 2 --quiet --overwrite --out "$WORK/$1"
 }

@@ -23,7 +23,9 @@ echo "# $(lscpu | grep 'Model name' | sed 's/  */ /g'), $THREADS threads, run.en
 echo "spheres round gas_steps particles ms_per_step ms_subdivision_and_sphere_forces"
 for ((r = 1; r <= ROUNDS; ++r)); do
   for n in 1 5; do
+    # (time.overlap=false: the sequential coupling its recorded figures ran with)
     "$FICTIO" run "$work/spheres_$n.toml" --set run.end_time="$T" --set checkpoint.wall_minutes=0 \
+      --set time.overlap=false \
       --set output.interval=0 --threads "$THREADS" --out "$work/run_$n" --overwrite --quiet 2>/dev/null
     /usr/bin/python3 - "$work/run_$n/summary.json" "$n" "$r" <<'PY'
 import json, sys
