@@ -64,6 +64,15 @@ TEST_CASE("unit: plan scene: each case's plan") {
     CHECK(ids(p.step) == Ids{"deposit", "subdivision", "fractions", "gas", "dem", "exchange",
                              "particle_forces", "sphere_forces", "monitor", "output"});
   }
+  SUBCASE("time.overlap_correction is used by the explicit coupling only") {
+    for (const bool overlap : {false, true}) {
+      const std::vector<std::string> sets{"time.overlap=" + std::string(overlap ? "true" : "false"),
+                                          "time.overlap_correction=false"};
+      const io::Scene s = io::load_scene(kCases + "bubbling_bed_sphere_quick.toml", sets);
+      const Plan p = plan_of("bubbling_bed_sphere_quick.toml", sets);
+      CHECK(io::key_used_by_plan(s, "time.overlap_correction", p) == overlap);
+    }
+  }
   SUBCASE("a fixed sphere in the coupled bed is subdivided once") {
     const Plan p = plan_of("bubbling_bed_sphere_quick.toml", {"sphere.fixed=true"});
     CHECK(ids(p.setup) == Ids{"subdivision"});

@@ -40,8 +40,8 @@ mutation umf-fixed-bed-threshold core/step/min_fluidization.hpp \
   'u_mf: fixed-bed branch taken below 0.9 instead of 0.7 of the plateau'
 
 mutation pressure-force-dropped core/step/coupled.cpp \
-  'ps.external_force[i] = drag + dem::V3{sum[3], sum[4], sum[5]};' \
-  'ps.external_force[i] = drag;' \
+  'const dem::V3 f_new = drag + dem::V3{sum[3], sum[4], sum[5]};' \
+  'const dem::V3 f_new = drag;' \
   'particles [Eq. 25]: the - V_p grad p(x_i) term dropped'
 
 mutation deposit-weights core/fractions/particle_deposit.hpp \

@@ -8,7 +8,8 @@ echo "tol,wall_s,wall_s_per_sim_s,gas_s,mean_outer,max_continuity,z_over_Hi_end,
 for tol in 1e-4 3e-4 1e-3; do
   # (time.overlap=false: the sequential coupling its recorded figures ran with)
   out=/tmp/tol_quick_$tol
-  build/bin/fictio run cases/bubbling_bed_sphere_quick.toml --set run.tolerance=$tol --set time.overlap=false --set phases.fluidize=0.4 --set phases.settle=0 \
+  build/bin/fictio run cases/bubbling_bed_sphere_quick.toml --set run.tolerance=$tol --set time.overlap=false \
+     --set phases.fluidize=0.4 --set phases.settle=0 \
      --set output.interval=0 --set output.fields=false --set output.particles=false --threads 2 --quiet --overwrite --out $out
   python3 - $out $tol <<'PY'
 import json, csv, sys
