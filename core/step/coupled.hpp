@@ -13,9 +13,9 @@
 // with it): once step n's forces are known, the velocities and positions get what they would
 // have added over the sub-steps beyond those of step n − 1, so only the contact forces of the
 // sub-steps differ from the sequential scheme's (computed from positions that lag by up to
-// ½ ΔF/m Δt_gas² and velocities by ΔF/m Δt_gas; the tangential springs do not see it). The forces
-// are held over the sub-steps (the particle relaxation time m_p (1 − ε) / (β V_p) ≈ 0.6 s in the
-// §8.3 bed is far longer than Δt_gas).
+// ½ ΔF/m Δt_gas² and velocities by ΔF/m Δt_gas; the tangential springs do not see it).
+// The forces are held over the sub-steps (the particle relaxation time
+// m_p (1 − ε) / (β V_p) ≈ 0.6 s in the §8.3 bed is far longer than Δt_gas).
 #pragma once
 #include <functional>
 #include <memory>
@@ -80,8 +80,8 @@ struct CoupledConfig {
   bool overlap_dem_with_gas = false;
   // with it: after the gas step, each particle and free sphere gets what the step's own forces
   // add over the sub-steps beyond the lagged ones they held, as under a constant acceleration
-  // ΔF/m: Δv = ΔF Δt_gas / m, Δx = ΔF Δt_gas² / 2m (Δω from the torque likewise); the contact
-  // forces of the sub-steps keep the lagged path
+  // ΔF/m: Δv = ΔF Δt_gas / m, Δx = ΔF Δt_gas² / 2m (Δω from the torque likewise);
+  // the contact forces of the sub-steps keep the lagged path
   bool overlap_correction = true;
   Schedule schedule = Schedule::Graph;
 };
