@@ -36,11 +36,10 @@ inline CoupledConfig ramp_column(double dp) {
   return c;
 }
 
-// A small fluidized bed: particles on a jittered lattice moving at random, and a free sphere.
-inline CoupledSimulation small_bed(double beta_factor, std::size_t& count, bool overlap = false,
-                                   double rs = 0.008, std::array<int, 3> cells = {6, 6, 14},
-                                   bool fixed_sphere = false, Schedule schedule = Schedule::Graph,
-                                   bool overlap_correction = true) {
+// The small beds' configuration: 5.56 mm cells, u0 = 1.4 m/s, 2.3 mm particles (d_fic = d_p/2),
+// β_inside = beta_factor × β_Ergun, 4 DEM sub-steps of 7e-5 s, a skin of d_p/2.
+inline CoupledConfig small_bed_config(double beta_factor, std::array<int, 3> cells, bool overlap,
+                                      bool overlap_correction) {
   const double h = 5.56e-3, dp = 2.3e-3;
   CoupledConfig c = base_config(cells, h, 1.4);
   c.fpm.particle_diameter_m = dp;
@@ -51,6 +50,16 @@ inline CoupledSimulation small_bed(double beta_factor, std::size_t& count, bool 
   c.dem_substeps = 4;
   c.overlap_dem_with_gas = overlap;
   c.overlap_correction = overlap_correction;
+  return c;
+}
+
+// A small fluidized bed: particles on a jittered lattice moving at random, and a free sphere.
+inline CoupledSimulation small_bed(double beta_factor, std::size_t& count, bool overlap = false,
+                                   double rs = 0.008, std::array<int, 3> cells = {6, 6, 14},
+                                   bool fixed_sphere = false, Schedule schedule = Schedule::Graph,
+                                   bool overlap_correction = true) {
+  const double dp = 2.3e-3;
+  CoupledConfig c = small_bed_config(beta_factor, cells, overlap, overlap_correction);
   c.schedule = schedule;
   // particles on a jittered lattice in the lower half, moving at random, and a free sphere
   dem::ParticleStore p;

@@ -278,16 +278,8 @@ namespace {
 // rebuilds reorder the store), and a free sphere 12 mm above them: nothing touches for the
 // first gas steps.
 CoupledSimulation dilute_cloud(bool overlap, bool correction) {
-  const double h = 5.56e-3, dp = 2.3e-3;
-  CoupledConfig c = test::base_config({6, 6, 14}, h, 1.4);
-  c.fpm.particle_diameter_m = dp;
-  c.fpm.fictitious_diameter_m = dp / 2;
-  c.fpm.beta_inside = beta_inside_from_factor(1000.0, dp, 1.4, c.gas.gas);
-  c.dem.dt_s = 7e-5;
-  c.dem.skin_m = 0.5 * dp;
-  c.dem_substeps = 4;
-  c.overlap_dem_with_gas = overlap;
-  c.overlap_correction = correction;
+  const double dp = 2.3e-3;
+  const CoupledConfig c = test::small_bed_config(1000.0, {6, 6, 14}, overlap, correction);
   dem::ParticleStore p;
   const dem::V3 box = c.dem.domain.box;
   for (double z = 3 * dp; z < 0.03; z += 3 * dp)

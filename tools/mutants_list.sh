@@ -397,14 +397,14 @@ mutation gas-gain-one-direction core/step/coupled.cpp \
   's[0] += beta_[c] * V * (solid_.u[d][c] - cell_exchange_.gas_velocity(d, c));' \
   'the exchange stage: what the gas gains over whole cells summed into x for every direction (the one-pass sum of 043ebed)'
 
-mutation correction-position-full-step core/step/coupled.cpp \
-  'const double corr_v = span, corr_x = 0.5 * span * span;' \
-  'const double corr_v = span, corr_x = span * span;' \
-  'corrected explicit coupling: the particles'"'"' position correction ΔF Δt_gas²/m instead of half of it'
+mutation correction-position-full-step core/dem/dem_solver.hpp \
+  'return {span, 0.5 * span * span};' \
+  'return {span, span * span};' \
+  'corrected explicit coupling: the position correction ΔF Δt_gas²/m instead of half of it (held_acceleration_response)'
 
 mutation correction-sphere-dropped core/step/coupled.cpp \
-  'if (lagged_step_ && config_.overlap_correction && !live.fixed) {' \
-  'if (false && lagged_step_ && config_.overlap_correction && !live.fixed) {' \
+  'if (corrects_lag() && !live.fixed) {' \
+  'if (false && corrects_lag() && !live.fixed) {' \
   'corrected explicit coupling: the free spheres keep the plain lag (only the particles corrected)'
 
 mutation correction-snapshot-index core/step/coupled.cpp \

@@ -217,4 +217,15 @@ class DemSolver {
   void restore(DemState s);
 };
 
+// What `steps` velocity-Verlet steps of `dt_s` (kick–drift–kick, as run() and the coupled step's
+// sub-steps take them) add to a body's velocity and position per unit of an extra acceleration
+// held over them: the kicks add n Δt a, the drifts Δt² a Σ_{k=1..n} (k − ½) = ½ (n Δt)² a.
+struct HeldAccelerationResponse {
+  double velocity_s, position_s2;
+};
+inline HeldAccelerationResponse held_acceleration_response(double dt_s, int steps) {
+  const double span = steps * dt_s;
+  return {span, 0.5 * span * span};
+}
+
 }  // namespace fictio::dem

@@ -356,10 +356,10 @@ void CoupledSimulation::particle_forces() {
   const ExchangeCell* const cells = ex.cells.data();
   const CicGrid cg(g);
   // explicit, corrected: what this step's forces add beyond the lagged ones the sub-steps held
-  const bool correct = lagged_step_ && config_.overlap_correction;
+  const bool correct = corrects_lag();
   assert(!correct || lagged);  // the stencils read the snapshot, not the positions corrected
-  const double span = config_.dem_substeps * config_.dem.dt_s;  // Δt_gas
-  const double corr_v = span, corr_x = 0.5 * span * span;
+  const dem::HeldAccelerationResponse held =
+      dem::held_acceleration_response(config_.dem.dt_s, config_.dem_substeps);
   particle_drag_ = tbb::parallel_deterministic_reduce(
       tbb::blocked_range<std::size_t>(0, N, 2048), dem::V3{},
       [&](const auto& r, dem::V3 acc) {
@@ -390,8 +390,8 @@ void CoupledSimulation::particle_forces() {
           const dem::V3 f_new = drag + dem::V3{sum[3], sum[4], sum[5]};
           if (correct && ps.inv_mass[i] > 0.0) {  // (a fixed particle stays where it is)
             const dem::V3 a = (f_new - ps.external_force[i]) * ps.inv_mass[i];
-            ps.velocity[i] += a * corr_v;
-            ps.position[i] += a * corr_x;
+            ps.velocity[i] += a * held.velocity_s;
+            ps.position[i] += a * held.position_s2;
           }
           ps.external_force[i] = f_new;
           acc += drag;
@@ -420,12 +420,14 @@ void CoupledSimulation::sphere_forces() {
                                        config_.fpm.fictitious_fraction, &drag);
     record_.spheres[s].fluid_force = dem::V3(load.force_N);
     record_.spheres[s].fluid_torque = dem::V3(load.torque_Nm);
-    if (lagged_step_ && config_.overlap_correction && !live.fixed) {  // as the particles'
-      const double span = config_.dem_substeps * config_.dem.dt_s;
+    if (corrects_lag() && !live.fixed) {  // as the particles'
+      const dem::HeldAccelerationResponse held =
+          dem::held_acceleration_response(config_.dem.dt_s, config_.dem_substeps);
       const dem::V3 a = (dem::V3(load.force_N) - live.external_force) * live.inv_mass();
-      live.velocity += a * span;
-      live.position += a * (0.5 * span * span);
-      live.omega += (dem::V3(load.torque_Nm) - live.external_torque) * (live.inv_inertia() * span);
+      live.velocity += a * held.velocity_s;
+      live.position += a * held.position_s2;
+      live.omega +=
+          (dem::V3(load.torque_Nm) - live.external_torque) * (live.inv_inertia() * held.velocity_s);
     }
     live.external_force = b.fixed ? dem::V3{} : dem::V3(load.force_N);
     live.external_torque = b.fixed ? dem::V3{} : dem::V3(load.torque_Nm);

@@ -258,6 +258,8 @@ class CoupledSimulation final : public Stepper {
   bool settled_ = false;
   bool trouble_in_gas_ = false;
   bool lagged_step_ = false;  // this step's DEM runs beside its gas (explicit coupling)
+  // the force stages correct the solids for this step's new forces (time.overlap_correction)
+  bool corrects_lag() const { return lagged_step_ && config_.overlap_correction; }
 };
 
 }  // namespace fictio

@@ -12,10 +12,13 @@
 #include <random>
 #include <vector>
 
+#include "core/dem/dem_solver.hpp"
 #include "core/dem/integration.hpp"
+#include "helpers.hpp"
 
 using namespace fictio::dem;
 using namespace fictio::dem::detail;
+using namespace fictio::dem::test;
 
 namespace {
 // n particles' arrays filled with values of several magnitudes, as a bed's are
@@ -168,5 +171,50 @@ TEST_SUITE("dem_integration") {
       CHECK(same_bits(rv, model(b.motion(false), 0, n, im, ii, k, 0.0)));
     }
 #endif
+  }
+
+  // What the coupled step's corrected explicit coupling adds for a change of the held gas force
+  // (core/step/coupled.cpp) must be what run(n) gives: one free particle and one free sphere
+  // with gravity, run with and without an extra held force; their differences against
+  // held_acceleration_response.
+  TEST_CASE("held_acceleration_response is what run(n) adds for an extra held force") {
+    DemParameters prm = free_space(ContactLaw::from(800, 200, 0.9, 0.5), 7e-5, {0.1, 0.1, 0.1});
+    prm.gravity = {0, 0, -9.81};
+    const V3 extra{3e-5, -2e-5, 1e-4};  // N
+    const V3 torque{1e-6, 0, -2e-6};    // N m, the sphere's
+    for (const int n : {1, 4, 7}) {
+      CAPTURE(n);
+      DemState out[2];
+      for (int with = 0; with < 2; ++with) {
+        ParticleStore p;
+        p.add({0.02, 0.05, 0.05}, kR, kRho, {0.1, 0, 0.2});
+        p.external_force.assign(1, with ? extra : V3{});
+        std::vector<SphereBody> spheres{SphereBody::make({0.07, 0.05, 0.05}, 0.01, 1530.0, false)};
+        spheres[0].external_force = with ? 100.0 * extra : V3{};
+        spheres[0].external_torque = with ? torque : V3{};
+        DemSolver s(prm, std::move(p), spheres);
+        s.run(n);
+        out[with] = s.state();
+      }
+      const HeldAccelerationResponse r = held_acceleration_response(prm.dt_s, n);
+      const ParticleStore &p0 = out[0].particles, &p1 = out[1].particles;
+      const V3 a = extra * p0.inv_mass[0];
+      const SphereBody &b0 = out[0].spheres[0], &b1 = out[1].spheres[0];
+      const V3 ab = 100.0 * extra * b0.inv_mass(), alpha = torque * b0.inv_inertia();
+      for (int d = 0; d < 3; ++d) {
+        // relative: a difference of positions near 0.05 m keeps 8–9 digits at n = 1 (Δx ≈ 3e-9
+        // m); a wrong factor (the ½, a step too many) is off by 15 % or more
+        const double tol = 1e-6;
+        CHECK(p1.velocity[0][d] - p0.velocity[0][d] ==
+              doctest::Approx(a[d] * r.velocity_s).epsilon(tol));
+        CHECK(p1.position[0][d] - p0.position[0][d] ==
+              doctest::Approx(a[d] * r.position_s2).epsilon(tol));
+        CHECK(b1.velocity[d] - b0.velocity[d] ==
+              doctest::Approx(ab[d] * r.velocity_s).epsilon(tol));
+        CHECK(b1.position[d] - b0.position[d] ==
+              doctest::Approx(ab[d] * r.position_s2).epsilon(tol));
+        CHECK(b1.omega[d] - b0.omega[d] == doctest::Approx(alpha[d] * r.velocity_s).epsilon(tol));
+      }
+    }
   }
 }
