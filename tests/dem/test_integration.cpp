@@ -15,6 +15,7 @@
 #include "core/dem/dem_solver.hpp"
 #include "core/dem/integration.hpp"
 #include "helpers.hpp"
+#include "tests/relative.hpp"
 
 using namespace fictio::dem;
 using namespace fictio::dem::detail;
@@ -206,14 +207,13 @@ TEST_SUITE("dem_integration") {
         // m); a wrong factor (the ½, a step too many) is off by 15 % or more
         const double tol = 1e-6;
         CHECK(p1.velocity[0][d] - p0.velocity[0][d] ==
-              doctest::Approx(a[d] * r.velocity_s).epsilon(tol));
+              fictio::test::relative(a[d] * r.velocity_s, tol));
         CHECK(p1.position[0][d] - p0.position[0][d] ==
-              doctest::Approx(a[d] * r.position_s2).epsilon(tol));
-        CHECK(b1.velocity[d] - b0.velocity[d] ==
-              doctest::Approx(ab[d] * r.velocity_s).epsilon(tol));
+              fictio::test::relative(a[d] * r.position_s2, tol));
+        CHECK(b1.velocity[d] - b0.velocity[d] == fictio::test::relative(ab[d] * r.velocity_s, tol));
         CHECK(b1.position[d] - b0.position[d] ==
-              doctest::Approx(ab[d] * r.position_s2).epsilon(tol));
-        CHECK(b1.omega[d] - b0.omega[d] == doctest::Approx(alpha[d] * r.velocity_s).epsilon(tol));
+              fictio::test::relative(ab[d] * r.position_s2, tol));
+        CHECK(b1.omega[d] - b0.omega[d] == fictio::test::relative(alpha[d] * r.velocity_s, tol));
       }
     }
   }
