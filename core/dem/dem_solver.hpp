@@ -217,9 +217,10 @@ class DemSolver {
   void restore(DemState s);
 };
 
-// What `steps` velocity-Verlet steps of `dt_s` (kick–drift–kick, as run() and the coupled step's
-// sub-steps take them) add to a body's velocity and position per unit of an extra acceleration
-// held over them: the kicks add n Δt a, the drifts Δt² a Σ_{k=1..n} (k − ½) = ½ (n Δt)² a.
+// What `steps` velocity-Verlet steps of `dt_s` (kick–drift–kick, as run() and the coupled
+// step's sub-steps take them) add to a body's velocity and position per unit of an extra
+// acceleration held over them: the kicks add n Δt a, the drifts
+// Δt² a Σ_{k=1..n} (k − ½) = ½ (n Δt)² a.
 struct HeldAccelerationResponse {
   double velocity_s, position_s2;
 };
